@@ -1,0 +1,107 @@
+//! The `deep-trails` command line: a thin layer over the library (DESIGN.md §5).
+//!
+//! Each sub-command lives in its own file and returns a [`CliError`] whose exit code is 2 for
+//! bad input (nothing was written) and 1 for a failure while working.
+
+pub mod fe;
+pub mod logging;
+pub mod mesh;
+pub mod progress;
+
+use clap::{Parser, Subcommand};
+
+/// Deep Trails: stigmergic trails, agent planes, shell meshes and explicit shell FE from one scene file.
+#[derive(Debug, Parser)]
+#[command(name = "deep-trails", version, about, long_about = None)]
+pub struct Cli {
+    /// More log output (-v info, -vv debug, -vvv trace); logs go to stderr.
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    pub verbose: u8,
+    /// Worker threads for parallel kernels (default: all cores). Results do not depend on it.
+    #[arg(long, global = true, value_name = "N")]
+    pub threads: Option<usize>,
+    /// The command to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Sub-commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Reconstruct a surface mesh from an oriented point cloud (ball pivoting, cleaning, quads).
+    Mesh(mesh::MeshArgs),
+    /// Run an LS-DYNA keyword deck (the supported subset) with the explicit shell solver.
+    Fe(fe::FeArgs),
+}
+
+/// A command failure with its process exit code.
+#[derive(Debug)]
+pub struct CliError {
+    /// 2: bad input (nothing written); 1: failure while working.
+    pub code: u8,
+    /// The full message, possibly multi-line, printed to stderr.
+    pub message: String,
+}
+
+impl CliError {
+    /// Bad input: exit code 2.
+    pub fn input(message: impl std::fmt::Display) -> Self {
+        Self {
+            code: 2,
+            message: message.to_string(),
+        }
+    }
+    /// Failure while working: exit code 1.
+    pub fn runtime(message: impl std::fmt::Display) -> Self {
+        Self {
+            code: 1,
+            message: message.to_string(),
+        }
+    }
+}
+
+impl From<crate::io::WriteError> for CliError {
+    fn from(e: crate::io::WriteError) -> Self {
+        Self::runtime(e)
+    }
+}
+
+/// Configure the global thread pool used by all parallel kernels.
+pub fn init_threads(threads: Option<usize>) -> Result<usize, CliError> {
+    let n = match threads {
+        Some(0) => return Err(CliError::input("--threads must be at least 1")),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build_global()
+        .map_err(|e| CliError::runtime(format!("cannot start {n} threads: {e}")))?;
+    Ok(n)
+}
+
+/// Parse arguments and run; returns the process exit code.
+pub fn main() -> u8 {
+    let cli = Cli::parse();
+    logging::init(cli.verbose);
+    let threads = match init_threads(cli.threads) {
+        Ok(n) => n,
+        Err(e) => return report(e),
+    };
+    let result = match cli.command {
+        Command::Mesh(args) => mesh::run(args),
+        Command::Fe(args) => fe::run(args, threads),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => report(e),
+    }
+}
+
+fn report(e: CliError) -> u8 {
+    #[expect(clippy::print_stderr, reason = "the CLI reports errors on stderr")]
+    {
+        eprintln!("error: {}", e.message);
+    }
+    e.code
+}

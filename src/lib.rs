@@ -1,0 +1,21 @@
+//! # Deep Trails
+//!
+//! An engine for the computational design of fibre-composite surface structures, after
+//! Casalnuovo & Erioli, "Deep Trails". See the README for getting started.
+//!
+//! Module tree (folders by domain):
+//! - [`sim`]: simulation, stages, phases, registry, stable ids, per-entity random streams
+//! - [`scene`]: RON scene schema, loading, validation and error reporting
+//! - [`field`]: the voxel field of chemo-attractant, diffusion and evaporation
+//! - [`trails`]: physarum agents, cues, sensing, deposition, trails, network analysis
+//! - [`mesh`]: meshes, ball pivoting, cleaning, quad remeshing, metrics
+//! - [`fe`]: explicit Belytschko-Tsay shell solver and LS-DYNA keyword decks
+//! - [`io`]: writers and readers
+//! - [`render`]: PNG pictures
+//! - [`cli`]: the command line
+
+pub mod cli;
+pub mod fe;
+pub mod io;
+pub mod mesh;
+pub mod render;

@@ -1,0 +1,1 @@
+//! Surface reconstruction: mesh types, ball pivoting, cleaning, quad remeshing, metrics.

@@ -1,0 +1,3 @@
+//! PNG pictures: colour maps, projections, mesh rasteriser, plots.
+pub mod colormap;
+pub use colormap::Colormap;
