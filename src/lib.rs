@@ -16,6 +16,12 @@
 
 pub mod cli;
 pub mod fe;
+pub mod field;
 pub mod io;
 pub mod mesh;
+pub mod plugins;
+pub mod prelude;
 pub mod render;
+pub mod scene;
+pub mod sim;
+pub mod trails;

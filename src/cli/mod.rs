@@ -4,9 +4,12 @@
 //! bad input (nothing was written) and 1 for a failure while working.
 
 pub mod fe;
+pub mod list_systems;
 pub mod logging;
 pub mod mesh;
 pub mod progress;
+pub mod run;
+pub mod validate;
 
 use clap::{Parser, Subcommand};
 
@@ -28,6 +31,12 @@ pub struct Cli {
 /// Sub-commands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Run all stages of a scene and write its outputs and summary.json.
+    Run(run::RunArgs),
+    /// Parse and build a scene (schedules included) without stepping it.
+    Validate(validate::ValidateArgs),
+    /// Print the registry: every system and spawner, its phase, parameters, units and defaults.
+    ListSystems,
     /// Reconstruct a surface mesh from an oriented point cloud (ball pivoting, cleaning, quads).
     Mesh(mesh::MeshArgs),
     /// Run an LS-DYNA keyword deck (the supported subset) with the explicit shell solver.
@@ -89,6 +98,9 @@ pub fn main() -> u8 {
         Err(e) => return report(e),
     };
     let result = match cli.command {
+        Command::Run(args) => run::run(args, threads),
+        Command::Validate(args) => validate::run(args),
+        Command::ListSystems => list_systems::run(),
         Command::Mesh(args) => mesh::run(args),
         Command::Fe(args) => fe::run(args, threads),
     };
@@ -96,6 +108,12 @@ pub fn main() -> u8 {
         Ok(()) => 0,
         Err(e) => report(e),
     }
+}
+
+/// Print command output on stdout.
+pub fn print(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().write_all(text.as_bytes());
 }
 
 fn report(e: CliError) -> u8 {

@@ -1,0 +1,76 @@
+//! `deep-trails run SCENE.ron --out DIR`: run all stages and write the outputs.
+
+use super::{CliError, progress};
+use crate::sim::Simulation;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Arguments of `deep-trails run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// The scene file (RON).
+    pub scene: PathBuf,
+    /// Output folder (created if missing); files are written only after a successful run.
+    #[arg(long, short)]
+    pub out: PathBuf,
+    /// Override the scene's seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Memory budget for the voxel grid, MiB (default 4096).
+    #[arg(long, value_name = "MIB", default_value_t = 4096)]
+    pub memory_budget: u64,
+}
+
+/// Build a simulation from a scene file, mapping scene errors to exit code 2.
+pub fn load(
+    scene: &Path,
+    seed: Option<u64>,
+    memory_budget_mib: u64,
+) -> Result<Simulation, CliError> {
+    Simulation::builder()
+        .seed(seed)
+        .memory_budget(memory_budget_mib.saturating_mul(1 << 20))
+        .build_path(scene)
+        .map_err(CliError::input)
+}
+
+/// Run the command.
+pub fn run(args: RunArgs, threads: usize) -> Result<(), CliError> {
+    let mut sim = load(&args.scene, args.seed, args.memory_budget)?;
+    if args.out.exists() && !args.out.is_dir() {
+        return Err(CliError::input(format!(
+            "--out {} exists and is not a folder",
+            args.out.display()
+        )));
+    }
+    let t0 = Instant::now();
+    let mut bar: Option<(String, indicatif::ProgressBar)> = None;
+    sim.run(|stage, step, cap| {
+        if bar.as_ref().is_none_or(|(s, _)| s != stage) {
+            if let Some((_, b)) = bar.take() {
+                b.finish();
+            }
+            bar = Some((stage.to_string(), progress::bar(cap, stage)));
+        }
+        if let Some((_, b)) = &bar {
+            b.set_position(step);
+        }
+    })
+    .map_err(|e| {
+        CliError::runtime(format!(
+            "{}: {e}; no outputs were written",
+            args.scene.display()
+        ))
+    })?;
+    if let Some((_, b)) = bar.take() {
+        b.finish();
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    let files =
+        crate::io::scene_outputs::collect(sim.world(), threads, wall).map_err(CliError::runtime)?;
+    for (name, bytes) in &files {
+        crate::io::write_atomic(&args.out.join(name), bytes)?;
+    }
+    tracing::info!("wrote {} files to {}", files.len(), args.out.display());
+    Ok(())
+}

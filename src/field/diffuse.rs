@@ -1,0 +1,425 @@
+//! Diffusion fused with evaporation, on 6-, 18- or 26-neighbour stencils.
+//!
+//! After Repenning's collaborative diffusion (A. Repenning, "Collaborative diffusion:
+//! programming antiobjects", OOPSLA 2006): each neighbour n exchanges with the centre in
+//! proportion to a per-neighbour coefficient, u' = (1 - e) [u + r sum_n c_n (u_n - u)], with
+//! c_n = w_n / (1 + sum_m w_m), so that r = 1 with equal weights is the plain mean over the
+//! stencil and its centre (the 3x3x3 mean of Jones 2010 / Physarealm for 26 neighbours).
+//! Every exchange is symmetric, so with closed faces and e = 0 the total is conserved, and with
+//! evaporation e it is scaled by exactly (1 - e) per step.
+
+use super::grid::{Boundary, VoxelField};
+use crate::sim::phase::Phase;
+use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use bevy_ecs::prelude::*;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Which neighbours exchange with a voxel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Stencil {
+    /// 6 face neighbours.
+    N6,
+    /// 6 faces + 12 edges.
+    N18,
+    /// 6 faces + 12 edges + 8 corners (the 3x3x3 neighbourhood).
+    #[default]
+    N26,
+}
+
+/// `Diffuse(...)`: one diffusion + evaporation sweep of the voxel field per step.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Diffuse {
+    /// Stencil (default N26).
+    pub stencil: Stencil,
+    /// Diffusion rate r in [0, 1] (default 1: the plain stencil mean).
+    pub rate: f32,
+    /// Relative weight of face neighbours (default 1).
+    pub face: f32,
+    /// Relative weight of edge neighbours (default 1).
+    pub edge: f32,
+    /// Relative weight of corner neighbours (default 1).
+    pub corner: f32,
+    /// Fraction evaporated per step, in [0, 1) (default 0.1, Jones 2010 dampT).
+    pub evaporation: f32,
+}
+
+impl Default for Diffuse {
+    fn default() -> Self {
+        Self {
+            stencil: Stencil::N26,
+            rate: 1.0,
+            face: 1.0,
+            edge: 1.0,
+            corner: 1.0,
+            evaporation: 0.1,
+        }
+    }
+}
+
+/// Per-class coefficients of one sweep.
+#[derive(Debug, Clone, Copy)]
+pub struct Coefficients {
+    /// Coefficient of each face neighbour.
+    pub face: f32,
+    /// Coefficient of each edge neighbour.
+    pub edge: f32,
+    /// Coefficient of each corner neighbour.
+    pub corner: f32,
+    /// 1 - evaporation.
+    pub keep: f32,
+}
+
+impl Diffuse {
+    /// The coefficients c_n of the formula in the module docs.
+    pub fn coefficients(&self) -> Coefficients {
+        let (we, wc) = match self.stencil {
+            Stencil::N6 => (0.0, 0.0),
+            Stencil::N18 => (self.edge, 0.0),
+            Stencil::N26 => (self.edge, self.corner),
+        };
+        let wf = self.face;
+        let norm = 1.0 + 6.0 * wf + 12.0 * we + 8.0 * wc;
+        Coefficients {
+            face: self.rate * wf / norm,
+            edge: self.rate * we / norm,
+            corner: self.rate * wc / norm,
+            keep: 1.0 - self.evaporation,
+        }
+    }
+}
+
+const PARAMS: &[ParamDoc] = &[
+    param("stencil", "-", "N6, N18 or N26 neighbours"),
+    param("rate", "1", "diffusion rate r in [0, 1]; 1 = stencil mean"),
+    param("face", "1", "relative weight of face neighbours"),
+    param("edge", "1", "relative weight of edge neighbours"),
+    param("corner", "1", "relative weight of corner neighbours"),
+    param("evaporation", "1/step", "fraction lost per step, [0, 1)"),
+];
+
+impl SimSystem for Diffuse {
+    const NAME: &'static str = "Diffuse";
+    const PHASE: Phase = Phase::Field;
+    const DOC: &'static str =
+        "Diffuses and evaporates the voxel field (Repenning's collaborative diffusion).";
+    const PARAMS: &'static [ParamDoc] = PARAMS;
+    fn validate(&self) -> Result<(), String> {
+        if !(0.0..=1.0).contains(&self.rate) {
+            return Err(format!("rate must be in [0, 1] (got {})", self.rate));
+        }
+        if !(0.0..1.0).contains(&self.evaporation) {
+            return Err(format!(
+                "evaporation must be in [0, 1) (got {})",
+                self.evaporation
+            ));
+        }
+        for (n, w) in [
+            ("face", self.face),
+            ("edge", self.edge),
+            ("corner", self.corner),
+        ] {
+            if !(w.is_finite() && w >= 0.0) {
+                return Err(format!("{n} weight must be >= 0 (got {w})"));
+            }
+        }
+        Ok(())
+    }
+    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+        crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
+        let c = self.coefficients();
+        Ok(system(move |mut field: ResMut<VoxelField>| {
+            field.diffuse(c)
+        }))
+    }
+}
+
+static ZEROS: [f32; 4096] = [0.0; 4096];
+
+impl VoxelField {
+    /// One fused diffusion + evaporation sweep (see the module docs), then the domain mask.
+    /// Parallel over z-planes; each output voxel is computed independently, so the result is
+    /// the same for any thread count.
+    pub fn diffuse(&mut self, c: Coefficients) {
+        let [nx, ny, nz] = self.dims();
+        let boundary = self.boundary();
+        let plane = nx * ny;
+        let src = std::mem::take(&mut self.data);
+        let mut dst = std::mem::take(&mut self.back);
+        let zeros_owned;
+        let zeros: &[f32] = if nx <= ZEROS.len() {
+            &ZEROS[..nx]
+        } else {
+            zeros_owned = vec![0.0; nx];
+            &zeros_owned
+        };
+        dst.par_chunks_mut(plane)
+            .enumerate()
+            .for_each(|(z, out_plane)| {
+                for y in 0..ny {
+                    let row = |dy: i64, dz: i64| -> Option<&[f32]> {
+                        let yy = wrap(y as i64 + dy, ny, boundary)?;
+                        let zz = wrap(z as i64 + dz, nz, boundary)?;
+                        let s = (yy + ny * zz) * nx;
+                        Some(&src[s..s + nx])
+                    };
+                    let centre = row(0, 0).expect("centre row exists");
+                    let faces = [row(-1, 0), row(1, 0), row(0, -1), row(0, 1)];
+                    let edges = [row(-1, -1), row(-1, 1), row(1, -1), row(1, 1)];
+                    let out = &mut out_plane[y * nx..(y + 1) * nx];
+                    sweep_row(out, centre, &faces, &edges, zeros, c, boundary);
+                }
+            });
+        self.data = dst;
+        self.back = src;
+        self.apply_mask();
+    }
+}
+
+/// Neighbour index along one axis under the boundary policy; None when it falls outside.
+#[inline]
+fn wrap(i: i64, n: usize, b: Boundary) -> Option<usize> {
+    if (0..n as i64).contains(&i) {
+        Some(i as usize)
+    } else if b == Boundary::Periodic {
+        Some(i.rem_euclid(n as i64) as usize)
+    } else {
+        None
+    }
+}
+
+/// One output row. `faces` are the rows at (dy, dz) = (-1,0), (1,0), (0,-1), (0,1); `edges` the
+/// four diagonal rows; None = outside the grid.
+fn sweep_row(
+    out: &mut [f32],
+    c0: &[f32],
+    faces: &[Option<&[f32]>; 4],
+    edges: &[Option<&[f32]>; 4],
+    zeros: &[f32],
+    c: Coefficients,
+    boundary: Boundary,
+) {
+    let nx = out.len();
+    // Neighbours outside the grid: closed faces exchange nothing with them (they count as the
+    // centre's own value), absorbing faces see zero. Missing rows are replaced by zeros and the
+    // centre coefficient is corrected for the neighbours that really exchange.
+    let present = |rows: &[Option<&[f32]>; 4]| rows.iter().filter(|r| r.is_some()).count() as f32;
+    let (pf, pe) = (present(faces), present(edges));
+    let (nf, ne, nc) = match boundary {
+        Boundary::Closed => (2.0 + pf, 2.0 * pf + pe, 2.0 * pe),
+        _ => (6.0, 12.0, 8.0),
+    };
+    let f: [&[f32]; 4] = faces.map(|r| &r.unwrap_or(zeros)[..nx]);
+    let e: [&[f32]; 4] = edges.map(|r| &r.unwrap_or(zeros)[..nx]);
+    let c0 = &c0[..nx];
+    if nx >= 3 {
+        let out_inner = &mut out[1..nx - 1];
+        for (k, o) in out_inner.iter_mut().enumerate() {
+            let x = k + 1;
+            let sf = c0[x - 1] + c0[x + 1] + f[0][x] + f[1][x] + f[2][x] + f[3][x];
+            let se = (f[0][x - 1] + f[0][x + 1])
+                + (f[1][x - 1] + f[1][x + 1])
+                + (f[2][x - 1] + f[2][x + 1])
+                + (f[3][x - 1] + f[3][x + 1])
+                + (e[0][x] + e[1][x] + e[2][x] + e[3][x]);
+            let sc = (e[0][x - 1] + e[0][x + 1])
+                + (e[1][x - 1] + e[1][x + 1])
+                + (e[2][x - 1] + e[2][x + 1])
+                + (e[3][x - 1] + e[3][x + 1]);
+            // Difference form u + c (s - n u): rounding errors do not bias the total the way a
+            // precomputed centre weight 1 - sum(c n) would (measured: 1e-6 drift in 50 steps).
+            let u = c0[x];
+            *o = c.keep
+                * (u + c.face * (sf - nf * u) + c.edge * (se - ne * u) + c.corner * (sc - nc * u));
+        }
+    }
+    // The two end voxels of the row: x - 1 or x + 1 may fall outside.
+    let ends: &[usize] = if nx == 1 { &[0] } else { &[0, nx - 1] };
+    for &x in ends {
+        let xm = wrap(x as i64 - 1, nx, boundary);
+        let xp = wrap(x as i64 + 1, nx, boundary);
+        let u = c0[x];
+        // (value, exists) of row r at x-1 / x+1.
+        let side = |r: &[f32], present: bool| -> (f32, f32) {
+            let mut s = 0.0;
+            let mut n = 0.0;
+            for xi in [xm, xp].into_iter().flatten() {
+                s += r[xi];
+                n += 1.0;
+            }
+            if present { (s, n) } else { (0.0, 0.0) }
+        };
+        let (s0, n0) = side(c0, true);
+        let mut sf = s0;
+        let mut nfx = n0;
+        let mut se = 0.0;
+        let mut nex = 0.0;
+        let mut sc = 0.0;
+        let mut ncx = 0.0;
+        for (r, p) in f.iter().zip(faces.iter().map(Option::is_some)) {
+            if p {
+                sf += r[x];
+                nfx += 1.0;
+                let (s, n) = side(r, true);
+                se += s;
+                nex += n;
+            }
+        }
+        for (r, p) in e.iter().zip(edges.iter().map(Option::is_some)) {
+            if p {
+                se += r[x];
+                nex += 1.0;
+                let (s, n) = side(r, true);
+                sc += s;
+                ncx += n;
+            }
+        }
+        let (nf, ne, nc) = match boundary {
+            Boundary::Closed => (nfx, nex, ncx),
+            _ => (6.0, 12.0, 8.0),
+        };
+        out[x] = c.keep
+            * (u + c.face * (sf - nf * u) + c.edge * (se - ne * u) + c.corner * (sc - nc * u));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    fn field(n: usize, b: Boundary) -> VoxelField {
+        VoxelField::new([n, n + 1, n + 2], 1.0, Vec3::ZERO, b)
+    }
+
+    fn noisy(f: &mut VoxelField) {
+        let mut r = crate::sim::StreamRng::new(3, 0, 0);
+        for v in f.values_mut() {
+            *v = r.f32() * 10.0;
+        }
+    }
+
+    #[test]
+    fn closed_conserves_for_every_stencil() {
+        for stencil in [Stencil::N6, Stencil::N18, Stencil::N26] {
+            let d = Diffuse {
+                stencil,
+                evaporation: 0.0,
+                face: 1.0,
+                edge: 0.5,
+                corner: 0.25,
+                ..Default::default()
+            };
+            let mut f = field(9, Boundary::Closed);
+            noisy(&mut f);
+            let t0 = f.total();
+            for _ in 0..50 {
+                f.diffuse(d.coefficients());
+            }
+            let rel = (f.total() - t0).abs() / t0;
+            assert!(rel < 1e-6, "{stencil:?}: relative drift {rel}");
+        }
+    }
+
+    #[test]
+    fn periodic_conserves_and_absorbing_loses() {
+        let d = Diffuse {
+            evaporation: 0.0,
+            ..Default::default()
+        };
+        let mut p = field(7, Boundary::Periodic);
+        noisy(&mut p);
+        let mut a = field(7, Boundary::Absorbing);
+        a.values_mut().copy_from_slice(p.values());
+        let t0 = p.total();
+        for _ in 0..30 {
+            p.diffuse(d.coefficients());
+            a.diffuse(d.coefficients());
+        }
+        assert!((p.total() - t0).abs() / t0 < 1e-6);
+        assert!(a.total() < 0.9 * t0);
+    }
+
+    #[test]
+    fn evaporation_scales_total_exactly() {
+        let e = 0.07;
+        let d = Diffuse {
+            evaporation: e,
+            ..Default::default()
+        };
+        let mut f = field(8, Boundary::Closed);
+        noisy(&mut f);
+        for _ in 0..20 {
+            let t0 = f.total();
+            f.diffuse(d.coefficients());
+            let ratio = f.total() / t0;
+            assert!((ratio - (1.0 - e as f64)).abs() < 1e-6, "ratio {ratio}");
+        }
+    }
+
+    #[test]
+    fn impulse_spreads_identically_along_axes() {
+        for stencil in [Stencil::N6, Stencil::N18, Stencil::N26] {
+            let d = Diffuse {
+                stencil,
+                evaporation: 0.0,
+                edge: 0.7,
+                corner: 0.3,
+                ..Default::default()
+            };
+            let n = 21;
+            let mut f = VoxelField::new([n, n, n], 1.0, Vec3::ZERO, Boundary::Closed);
+            let c = n / 2;
+            let i = f.index(c, c, c);
+            f.values_mut()[i] = 1000.0;
+            for _ in 0..6 {
+                f.diffuse(d.coefficients());
+            }
+            for k in 1..=7 {
+                let vx = f.values()[f.index(c + k, c, c)];
+                let vy = f.values()[f.index(c, c + k, c)];
+                let vz = f.values()[f.index(c, c, c + k)];
+                let tol = 1e-6 * vx.abs().max(1e-30);
+                assert!(
+                    (vx - vy).abs() <= tol && (vx - vz).abs() <= tol,
+                    "{stencil:?} k={k}: {vx} {vy} {vz}"
+                );
+                let dxy = f.values()[f.index(c + k, c + 1, c)];
+                let dyz = f.values()[f.index(c, c + k, c + 1)];
+                let dzx = f.values()[f.index(c + 1, c, c + k)];
+                assert!(
+                    (dxy - dyz).abs() <= 1e-6 * dxy.abs().max(1e-30)
+                        && (dxy - dzx).abs() <= 1e-6 * dxy.abs().max(1e-30)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn unit_rate_equal_weights_is_the_27_mean() {
+        let d = Diffuse {
+            evaporation: 0.0,
+            ..Default::default()
+        };
+        let mut f = VoxelField::new([5, 5, 5], 1.0, Vec3::ZERO, Boundary::Periodic);
+        noisy(&mut f);
+        let before = f.values().to_vec();
+        f.diffuse(d.coefficients());
+        let (x, y, z) = (2usize, 2usize, 2usize);
+        let mut s = 0.0;
+        for dz in -1i64..=1 {
+            for dy in -1i64..=1 {
+                for dx in -1i64..=1 {
+                    s += before[f.index(
+                        (x as i64 + dx) as usize,
+                        (y as i64 + dy) as usize,
+                        (z as i64 + dz) as usize,
+                    )];
+                }
+            }
+        }
+        let got = f.values()[f.index(x, y, z)];
+        assert!((got - s / 27.0).abs() < 1e-5, "{got} vs {}", s / 27.0);
+    }
+}

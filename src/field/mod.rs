@@ -1,0 +1,24 @@
+//! The voxel field of chemo-attractant: a double-buffered f32 grid resource with boundary
+//! policies and an optional domain mask, and its diffusion + evaporation kernel.
+//!
+//! See [`VoxelField`] for the layout and [`Diffuse`] for the kernel; [`FieldPlugin`] registers
+//! the `Diffuse` behaviour.
+
+mod diffuse;
+mod grid;
+mod spec;
+
+pub use diffuse::{Coefficients, Diffuse, Stencil};
+pub use grid::{BYTES_PER_VOXEL, Boundary, VoxelField};
+pub use spec::FieldSpec;
+
+use crate::sim::registry::RegisterSim;
+
+/// Registers the field behaviours.
+pub struct FieldPlugin;
+
+impl bevy_app::Plugin for FieldPlugin {
+    fn build(&self, app: &mut bevy_app::App) {
+        app.add_sim_system::<Diffuse>();
+    }
+}

@@ -1,0 +1,55 @@
+//! Polylines as Wavefront OBJ `l` elements (Rhino, Blender and MeshLab read them as curves).
+
+use glam::Vec3;
+use std::fmt::Write as _;
+
+/// OBJ text with one `l` element per polyline (polylines with fewer than two points are skipped);
+/// coordinates in metres. `groups` optionally names each polyline (`o name`).
+pub fn polylines_obj<'a>(
+    header: &str,
+    lines: impl IntoIterator<Item = (Option<String>, &'a [Vec3])>,
+) -> Vec<u8> {
+    let mut s = String::new();
+    for l in header.lines() {
+        let _ = writeln!(s, "# {l}");
+    }
+    let mut next = 1usize;
+    for (name, pts) in lines {
+        if pts.len() < 2 {
+            continue;
+        }
+        if let Some(n) = name {
+            let _ = writeln!(s, "o {n}");
+        }
+        for p in pts {
+            let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
+        }
+        s.push('l');
+        for k in 0..pts.len() {
+            let _ = write!(s, " {}", next + k);
+        }
+        s.push('\n');
+        next += pts.len();
+    }
+    s.into_bytes()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn indices_are_one_based_and_continue() {
+        let a = [Vec3::ZERO, Vec3::X];
+        let b = [Vec3::Y, Vec3::Z, Vec3::ONE];
+        let c = [Vec3::ONE];
+        let text = String::from_utf8(polylines_obj(
+            "t",
+            [(None, &a[..]), (None, &c[..]), (Some("b".into()), &b[..])],
+        ))
+        .unwrap();
+        let ls: Vec<&str> = text.lines().filter(|l| l.starts_with('l')).collect();
+        assert_eq!(ls, ["l 1 2", "l 3 4 5"]);
+        assert_eq!(text.lines().filter(|l| l.starts_with("v ")).count(), 5);
+    }
+}

@@ -1,0 +1,218 @@
+//! Cues: fixed emitters of stimulus (the paper's "Cues"; Jones' nutrient sources), spawned by
+//! `Cues(...)` and emitting each step in `EmitCues()`.
+
+use crate::field::VoxelField;
+use crate::scene::Region;
+use crate::sim::registry::{ParamDoc, SimSpawner, SimSystem, SystemConfig, param, system};
+use crate::sim::{IdAllocator, Phase, StableId};
+use bevy_ecs::prelude::*;
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// A cue's shape and strength, as written in a scene (world metres).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum CueSpec {
+    /// The voxel containing a point.
+    Point {
+        /// Position, m.
+        at: [f32; 3],
+        /// Stimulus per step (default 5).
+        #[serde(default = "five")]
+        stimulus: f32,
+        /// Weight multiplying the stimulus (default 1).
+        #[serde(default = "one")]
+        weight: f32,
+    },
+    /// Voxels whose centres lie in a ball.
+    Sphere {
+        /// Centre, m.
+        center: [f32; 3],
+        /// Radius, m.
+        radius: f32,
+        /// Stimulus per step (default 5).
+        #[serde(default = "five")]
+        stimulus: f32,
+        /// Weight (default 1).
+        #[serde(default = "one")]
+        weight: f32,
+    },
+    /// Voxels whose centres lie in a box.
+    Box {
+        /// Minimum corner, m.
+        min: [f32; 3],
+        /// Maximum corner, m.
+        max: [f32; 3],
+        /// Stimulus per step (default 5).
+        #[serde(default = "five")]
+        stimulus: f32,
+        /// Weight (default 1).
+        #[serde(default = "one")]
+        weight: f32,
+    },
+}
+
+fn five() -> f32 {
+    5.0
+}
+fn one() -> f32 {
+    1.0
+}
+
+impl CueSpec {
+    /// Centre, m.
+    pub fn centre(&self) -> Vec3 {
+        match *self {
+            CueSpec::Point { at, .. } => Vec3::from(at),
+            CueSpec::Sphere { center, .. } => Vec3::from(center),
+            CueSpec::Box { min, max, .. } => (Vec3::from(min) + Vec3::from(max)) / 2.0,
+        }
+    }
+    /// Amount added to each covered voxel per step.
+    pub fn emission(&self) -> f32 {
+        match *self {
+            CueSpec::Point {
+                stimulus, weight, ..
+            }
+            | CueSpec::Sphere {
+                stimulus, weight, ..
+            }
+            | CueSpec::Box {
+                stimulus, weight, ..
+            } => stimulus * weight,
+        }
+    }
+    /// Radius of the covered region, m (0 for a point; half-diagonal for a box).
+    pub fn radius(&self) -> f32 {
+        match *self {
+            CueSpec::Point { .. } => 0.0,
+            CueSpec::Sphere { radius, .. } => radius,
+            CueSpec::Box { min, max, .. } => (Vec3::from(max) - Vec3::from(min)).length() / 2.0,
+        }
+    }
+    fn voxels(&self, field: &VoxelField) -> Vec<usize> {
+        match *self {
+            CueSpec::Point { at, .. } => field
+                .index_of(field.to_voxel(Vec3::from(at)))
+                .into_iter()
+                .collect(),
+            CueSpec::Sphere { center, radius, .. } => {
+                let mut v = field.voxels_in(&Region::Sphere { center, radius });
+                if v.is_empty() {
+                    v.extend(field.index_of(field.to_voxel(Vec3::from(center))));
+                }
+                v
+            }
+            CueSpec::Box { min, max, .. } => field.voxels_in(&Region::Box { min, max }),
+        }
+    }
+    fn validate(&self) -> Result<(), String> {
+        let (s, w) = match *self {
+            CueSpec::Point {
+                stimulus, weight, ..
+            }
+            | CueSpec::Sphere {
+                stimulus, weight, ..
+            }
+            | CueSpec::Box {
+                stimulus, weight, ..
+            } => (stimulus, weight),
+        };
+        if !(s.is_finite() && w.is_finite() && s >= 0.0 && w >= 0.0) {
+            return Err(format!("stimulus and weight must be >= 0 (got {s}, {w})"));
+        }
+        match *self {
+            CueSpec::Sphere { center, radius, .. } => Region::Sphere { center, radius }.validate(),
+            CueSpec::Box { min, max, .. } => Region::Box { min, max }.validate(),
+            CueSpec::Point { at, .. } if at.iter().all(|v| v.is_finite()) => Ok(()),
+            CueSpec::Point { .. } => Err("cue position must be finite".into()),
+        }
+    }
+}
+
+/// A cue entity: its shape and the voxels it feeds.
+#[derive(Component, Debug, Clone)]
+pub struct Cue {
+    /// As written in the scene.
+    pub spec: CueSpec,
+    /// Voxels fed each step, ascending.
+    pub voxels: Vec<usize>,
+}
+
+/// `Cues(cues: [...])`: spawn cue entities.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Cues {
+    /// The cues.
+    pub cues: Vec<CueSpec>,
+}
+
+impl SimSpawner for Cues {
+    const NAME: &'static str = "Cues";
+    const DOC: &'static str = "Fixed stimulus emitters (Point, Sphere, Box) in world metres.";
+    const PARAMS: &'static [ParamDoc] = &[param(
+        "cues",
+        "-",
+        "list of Point(at), Sphere(center, radius), Box(min, max), each with stimulus and weight",
+    )];
+    fn validate(&self) -> Result<(), String> {
+        self.cues.iter().try_for_each(CueSpec::validate)
+    }
+    fn check(&self, world: &World) -> Result<(), String> {
+        crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
+        let field = world.resource::<VoxelField>();
+        let (lo, hi) = field.bounds();
+        for c in &self.cues {
+            let p = c.centre();
+            if p.cmplt(lo).any() || p.cmpge(hi).any() {
+                return Err(format!(
+                    "cue at {p} m lies outside the field ({lo} .. {hi} m)"
+                ));
+            }
+        }
+        Ok(())
+    }
+    fn spawn(&self, world: &mut World) -> Result<(), String> {
+        let cues: Vec<Cue> = {
+            let field = world.resource::<VoxelField>();
+            self.cues
+                .iter()
+                .map(|spec| Cue {
+                    spec: spec.clone(),
+                    voxels: spec.voxels(field),
+                })
+                .collect()
+        };
+        for cue in cues {
+            let id = world.resource_mut::<IdAllocator>().next_id();
+            world.spawn((cue, id));
+        }
+        Ok(())
+    }
+}
+
+/// `EmitCues()`: every cue adds stimulus x weight to its voxels each step.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EmitCues {}
+
+impl SimSystem for EmitCues {
+    const NAME: &'static str = "EmitCues";
+    const PHASE: Phase = Phase::Emit;
+    const DOC: &'static str = "Cues add stimulus x weight to their voxels every step.";
+    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+        crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
+        Ok(system(
+            |mut field: ResMut<VoxelField>, cues: Query<(&StableId, &Cue)>| {
+                let mut sorted: Vec<(&StableId, &Cue)> = cues.iter().collect();
+                sorted.sort_by_key(|(id, _)| **id);
+                let data = field.values_mut();
+                for (_, cue) in sorted {
+                    let e = cue.spec.emission();
+                    for &i in &cue.voxels {
+                        data[i] += e;
+                    }
+                }
+            },
+        ))
+    }
+}

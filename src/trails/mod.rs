@@ -1,0 +1,44 @@
+//! Physarum trails: 3D Jones-type agents, cues, sensing, motor, deposition, trail recording and
+//! network analysis of the converged field.
+//!
+//! One step with the usual scene systems: `EmitCues` (cues feed the field), `Sense` (17-sensor
+//! cone, turn toward the best sensor), `Move` (step into a free voxel, one agent per voxel),
+//! `Deposit` (depT where the agent moved), `Diffuse` (field kernel), `RecordTrails`.
+//! See [`TrailsPlugin`].
+
+mod agent;
+mod cue;
+mod deposit;
+mod motor;
+mod record;
+pub mod sense;
+pub mod sensor;
+mod spawn;
+mod steady;
+
+pub use agent::{Agent, Heading, Moved, Occupancy, Position, TrailsStats};
+pub use cue::{Cue, CueSpec, Cues, EmitCues};
+pub use deposit::Deposit;
+pub use motor::{Border, Move};
+pub use record::{RecordTrails, Trails};
+pub use sense::{Sense, SenseKernel};
+pub use spawn::Agents;
+pub use steady::FieldSteady;
+
+use crate::sim::registry::RegisterSim;
+
+/// Registers the physarum behaviours and spawners.
+pub struct TrailsPlugin;
+
+impl bevy_app::Plugin for TrailsPlugin {
+    fn build(&self, app: &mut bevy_app::App) {
+        app.add_sim_spawner::<Agents>()
+            .add_sim_spawner::<Cues>()
+            .add_sim_system::<EmitCues>()
+            .add_sim_system::<Sense>()
+            .add_sim_system::<Move>()
+            .add_sim_system::<Deposit>()
+            .add_sim_system::<RecordTrails>()
+            .add_sim_system::<FieldSteady>();
+    }
+}
