@@ -71,8 +71,25 @@ fn describe(code: &ron::Error) -> String {
                 expected.join(", ")
             )
         }
+        ron::Error::Message(msg) => rewrite_unknown_field(msg).unwrap_or_else(|| msg.clone()),
         other => other.to_string(),
     }
+}
+
+/// Errors from inside registered parameter types arrive as text (they pass through a type-erased
+/// deserializer); recognise RON's unknown-field message and add the suggestion.
+fn rewrite_unknown_field(msg: &str) -> Option<String> {
+    let rest = msg.strip_prefix("Unexpected field named `")?;
+    let ticks: Vec<&str> = rest.split('`').collect();
+    let found = ticks.first()?;
+    let expected: Vec<&str> = ticks.iter().skip(2).step_by(2).copied().collect();
+    let hint = suggest(found, expected.iter().copied())
+        .map(|s| format!("; did you mean `{s}`?"))
+        .unwrap_or_default();
+    Some(format!(
+        "unknown field `{found}`{hint} (expected one of: {})",
+        expected.join(", ")
+    ))
 }
 
 fn check_scene(scene: &Scene, file: &str, text: &str) -> Result<(), SceneError> {

@@ -249,6 +249,15 @@ pub struct Simulation {
     started: Option<Instant>,
 }
 
+impl std::fmt::Debug for Simulation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Simulation")
+            .field("stages", &self.stages.iter().map(|s| &s.name).collect::<Vec<_>>())
+            .field("current", &self.current)
+            .finish()
+    }
+}
+
 impl Simulation {
     /// A builder (built-in plugins, your plugins, seed and budget overrides).
     pub fn builder() -> SimulationBuilder {

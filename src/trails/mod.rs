@@ -13,6 +13,7 @@ mod motor;
 mod record;
 pub mod sense;
 pub mod sensor;
+mod shrink;
 mod spawn;
 mod steady;
 
@@ -22,6 +23,7 @@ pub use deposit::Deposit;
 pub use motor::{Border, Move};
 pub use record::{RecordTrails, Trails};
 pub use sense::{Sense, SenseKernel};
+pub use shrink::Shrink;
 pub use spawn::Agents;
 pub use steady::FieldSteady;
 
@@ -39,6 +41,7 @@ impl bevy_app::Plugin for TrailsPlugin {
             .add_sim_system::<Move>()
             .add_sim_system::<Deposit>()
             .add_sim_system::<RecordTrails>()
-            .add_sim_system::<FieldSteady>();
+            .add_sim_system::<FieldSteady>()
+            .add_sim_system::<Shrink>();
     }
 }

@@ -1,0 +1,61 @@
+//! A system registered from outside the crate is written and run from a scene exactly like a
+//! built-in one.
+
+use bevy_ecs::prelude::*;
+use deep_trails::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Adds `amount` to every voxel inside a box each step: a custom emitter.
+#[derive(Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+struct Flood {
+    amount: f32,
+}
+
+impl SimSystem for Flood {
+    const NAME: &'static str = "Flood";
+    const PHASE: Phase = Phase::Emit;
+    const DOC: &'static str = "Adds `amount` to every voxel each step.";
+    fn validate(&self) -> Result<(), String> {
+        if self.amount < 0.0 { Err("amount must be >= 0".into()) } else { Ok(()) }
+    }
+    fn build(&self, _world: &mut World) -> Result<SystemConfig, String> {
+        let a = self.amount;
+        Ok(system(move |mut f: ResMut<VoxelField>| f.values_mut().iter_mut().for_each(|v| *v += a)))
+    }
+}
+
+struct FloodPlugin;
+impl bevy_app::Plugin for FloodPlugin {
+    fn build(&self, app: &mut bevy_app::App) {
+        app.add_sim_system::<Flood>();
+    }
+}
+
+const SCENE: &str = r#"Scene(
+    name: "custom",
+    field: Field(dims: (4, 4, 4), voxel_size: 1.0),
+    stages: [Stage(name: "s", run: Steps(3), systems: [Flood(amount: 2.0), Diffuse(evaporation: 0.5)])],
+)"#;
+
+#[test]
+fn custom_system_runs_from_a_scene_string() {
+    let mut sim = Simulation::builder().add_plugin(FloodPlugin).build_str(SCENE, "custom.ron").unwrap();
+    sim.step_n(3).unwrap();
+    // Emit runs before Field: total after k steps t_k = (t_{k-1} + 128) * 0.5 with 64 voxels x 2.
+    let mut t = 0.0;
+    for _ in 0..3 {
+        t = (t + 128.0) * 0.5;
+    }
+    let total = sim.world().resource::<VoxelField>().total();
+    assert!((total - t).abs() < 1e-4, "{total} vs {t}");
+}
+
+#[test]
+fn custom_system_is_unknown_without_its_plugin_and_validated_with_it() {
+    let e = Simulation::from_scene_str(SCENE).unwrap_err();
+    assert!(e.message.contains("unknown system `Flood`"), "{e}");
+    let bad = SCENE.replace("amount: 2.0", "amount: -1.0");
+    let e = Simulation::builder().add_plugin(FloodPlugin).build_str(&bad, "custom.ron").unwrap_err();
+    assert!(e.message.contains("amount must be >= 0") && e.line == 4, "{e}");
+}
