@@ -23,10 +23,14 @@
 pub mod camera;
 pub mod colormap;
 pub mod font;
+pub mod heatmap;
 pub mod overlay;
+pub mod plot;
 pub mod raster;
 pub mod ticks;
 pub use camera::{Camera, View};
 pub use colormap::Colormap;
+pub use heatmap::{Heatmap, HeatmapError, Scale, max_intensity_projection};
 pub use overlay::Marker;
+pub use plot::LinePlot;
 pub use raster::{Canvas, Shading};

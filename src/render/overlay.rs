@@ -86,12 +86,13 @@ impl Canvas {
                 self.line_2d(x, y - r, x, y + r, colour, STROKE);
             }
             Marker::Circle | Marker::Dot => {
-                let inner = if marker == Marker::Dot {
-                    -1.0
+                // Pixels with centre distance in [inner, r] are set (a Dot has no hole).
+                let i2 = if marker == Marker::Dot {
+                    0.0
                 } else {
-                    (r - STROKE).max(0.0)
+                    (r - STROKE).max(0.0).powi(2)
                 };
-                let (i2, o2) = (inner * inner.abs(), r * r);
+                let o2 = r * r;
                 let x0 = (x - r).floor() as i64;
                 let y0 = (y - r).floor() as i64;
                 for py in y0..=(y + r).ceil() as i64 {
@@ -235,7 +236,7 @@ mod tests {
             let s = "Hi, 42 g/m^2\nEnergy [J]";
             let (x, y) = (7i64, 5i64);
             let (w, h) = font::text_size(s, scale);
-            let mut c = Canvas::new(200, 60, BG);
+            let mut c = Canvas::new(260, 70, BG);
             c.text(x, y, s, INK, scale);
             let px = inked(&c);
             assert!(!px.is_empty());

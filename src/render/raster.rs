@@ -65,7 +65,11 @@ pub struct Canvas {
 impl Canvas {
     /// A `width` x `height` canvas filled with `background`, empty depth buffer and
     /// [`Shading::Flat`].
+    ///
+    /// # Panics
+    /// If `width` or `height` is zero (a PNG needs at least one pixel).
     pub fn new(width: u32, height: u32, background: [u8; 3]) -> Canvas {
+        assert!(width > 0 && height > 0, "canvas size {width} x {height} has no pixels");
         let n = width as usize * height as usize;
         let mut rgb = Vec::with_capacity(3 * n);
         for _ in 0..n {
@@ -369,10 +373,8 @@ impl Canvas {
         let step_x = edges.map(|(a, b)| -(b.1 - a.1) * SUBPIXEL);
         let step_y = edges.map(|(a, b)| (b.0 - a.0) * SUBPIXEL);
         let (px0, py0) = (ix0 * SUBPIXEL + half, iy0 * SUBPIXEL + half);
-        let mut row = [0i64; 3];
-        for k in 0..3 {
-            row[k] = edge(edges[k].0, edges[k].1, px0, py0) + bias[k];
-        }
+        let mut row: [i64; 3] =
+            std::array::from_fn(|k| edge(edges[k].0, edges[k].1, px0, py0) + bias[k]);
         let inv_area = 1.0 / area as f32;
         let z0 = q[0].2;
         let dz1 = (q[1].2 - z0) * inv_area;
@@ -404,12 +406,12 @@ impl Canvas {
                         self.rgb[3 * i..3 * i + 3].copy_from_slice(&colour);
                     }
                 }
-                for k in 0..3 {
-                    e[k] += step_x[k];
+                for (ek, sk) in e.iter_mut().zip(step_x) {
+                    *ek += sk;
                 }
             }
-            for k in 0..3 {
-                row[k] += step_y[k];
+            for (rk, sk) in row.iter_mut().zip(step_y) {
+                *rk += sk;
             }
         }
     }
