@@ -66,7 +66,9 @@ fn bench(c: &mut Criterion) {
             std::hint::black_box(picks);
         })
     });
-    g.bench_function("full_step_sense_move_deposit", |b| b.iter(|| sim.step().unwrap()));
+    g.bench_function("full_step_sense_move_deposit", |b| {
+        b.iter(|| sim.step().unwrap())
+    });
     g.finish();
 }
 

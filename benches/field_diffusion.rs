@@ -24,8 +24,14 @@ fn bench(c: &mut Criterion) {
         })
     });
     for stencil in [Stencil::N26, Stencil::N6] {
-        let k = Diffuse { stencil, ..Default::default() }.coefficients();
-        g.bench_function(format!("diffuse_{stencil:?}"), |b| b.iter(|| field.diffuse(k)));
+        let k = Diffuse {
+            stencil,
+            ..Default::default()
+        }
+        .coefficients();
+        g.bench_function(format!("diffuse_{stencil:?}"), |b| {
+            b.iter(|| field.diffuse(k))
+        });
     }
     g.finish();
 }

@@ -17,11 +17,17 @@ impl SimSystem for Flood {
     const PHASE: Phase = Phase::Emit;
     const DOC: &'static str = "Adds `amount` to every voxel each step.";
     fn validate(&self) -> Result<(), String> {
-        if self.amount < 0.0 { Err("amount must be >= 0".into()) } else { Ok(()) }
+        if self.amount < 0.0 {
+            Err("amount must be >= 0".into())
+        } else {
+            Ok(())
+        }
     }
     fn build(&self, _world: &mut World) -> Result<SystemConfig, String> {
         let a = self.amount;
-        Ok(system(move |mut f: ResMut<VoxelField>| f.values_mut().iter_mut().for_each(|v| *v += a)))
+        Ok(system(move |mut f: ResMut<VoxelField>| {
+            f.values_mut().iter_mut().for_each(|v| *v += a)
+        }))
     }
 }
 
@@ -40,7 +46,10 @@ const SCENE: &str = r#"Scene(
 
 #[test]
 fn custom_system_runs_from_a_scene_string() {
-    let mut sim = Simulation::builder().add_plugin(FloodPlugin).build_str(SCENE, "custom.ron").unwrap();
+    let mut sim = Simulation::builder()
+        .add_plugin(FloodPlugin)
+        .build_str(SCENE, "custom.ron")
+        .unwrap();
     sim.step_n(3).unwrap();
     // Emit runs before Field: total after k steps t_k = (t_{k-1} + 128) * 0.5 with 64 voxels x 2.
     let mut t = 0.0;
@@ -56,6 +65,12 @@ fn custom_system_is_unknown_without_its_plugin_and_validated_with_it() {
     let e = Simulation::from_scene_str(SCENE).unwrap_err();
     assert!(e.message.contains("unknown system `Flood`"), "{e}");
     let bad = SCENE.replace("amount: 2.0", "amount: -1.0");
-    let e = Simulation::builder().add_plugin(FloodPlugin).build_str(&bad, "custom.ron").unwrap_err();
-    assert!(e.message.contains("amount must be >= 0") && e.line == 4, "{e}");
+    let e = Simulation::builder()
+        .add_plugin(FloodPlugin)
+        .build_str(&bad, "custom.ron")
+        .unwrap_err();
+    assert!(
+        e.message.contains("amount must be >= 0") && e.line == 4,
+        "{e}"
+    );
 }

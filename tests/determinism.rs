@@ -25,14 +25,24 @@ const SCENE: &str = r#"Scene(
 fn run(dir: &Path, scene: &Path, threads: u32) -> BTreeMap<String, Vec<u8>> {
     let out = dir.join(format!("out{threads}"));
     let o = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args(["run", scene.to_str().unwrap(), "--out", out.to_str().unwrap(), "--threads", &threads.to_string()])
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--threads",
+            &threads.to_string(),
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let mut files = BTreeMap::new();
     for e in std::fs::read_dir(&out).unwrap() {
         let p = e.unwrap().path();
-        files.insert(p.file_name().unwrap().to_string_lossy().into_owned(), std::fs::read(&p).unwrap());
+        files.insert(
+            p.file_name().unwrap().to_string_lossy().into_owned(),
+            std::fs::read(&p).unwrap(),
+        );
     }
     files
 }
@@ -42,7 +52,13 @@ fn untimed(bytes: &[u8]) -> serde_json::Value {
     fn strip(v: &mut serde_json::Value) {
         match v {
             serde_json::Value::Object(m) => {
-                for k in ["wall_seconds", "seconds", "agent_steps_per_second", "threads", "element_cycles_per_second"] {
+                for k in [
+                    "wall_seconds",
+                    "seconds",
+                    "agent_steps_per_second",
+                    "threads",
+                    "element_cycles_per_second",
+                ] {
                     m.remove(k);
                 }
                 m.values_mut().for_each(strip);
@@ -64,7 +80,11 @@ fn one_and_two_threads_write_identical_files() {
     let a = run(dir.path(), &scene, 1);
     let b = run(dir.path(), &scene, 2);
     assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
-    assert!(a.len() >= 3, "field, trails and summary at least: {:?}", a.keys());
+    assert!(
+        a.len() >= 3,
+        "field, trails and summary at least: {:?}",
+        a.keys()
+    );
     for (name, bytes) in &a {
         if name == "summary.json" {
             assert_eq!(untimed(bytes), untimed(&b[name]), "summary.json differs");

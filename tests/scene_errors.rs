@@ -30,7 +30,12 @@ fn run_scene(text: &str) -> Outcome {
     std::fs::write(&scene, text).unwrap();
     let out = dir.path().join("out");
     let o = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args(["run", scene.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     Outcome {
@@ -66,33 +71,61 @@ fn the_good_scene_runs() {
 
 #[test]
 fn syntax_error() {
-    assert_bad(&broken("name: \"trails\"", "name \"trails\""), 6, &["Expected"]);
+    assert_bad(
+        &broken("name: \"trails\"", "name \"trails\""),
+        6,
+        &["Expected"],
+    );
 }
 
 #[test]
 fn unknown_system_with_suggestion() {
-    assert_bad(&broken("Deposit()", "Depozit()"), 9, &["unknown system `Depozit`", "did you mean `Deposit`"]);
+    assert_bad(
+        &broken("Deposit()", "Depozit()"),
+        9,
+        &["unknown system `Depozit`", "did you mean `Deposit`"],
+    );
 }
 
 #[test]
 fn misspelt_field_with_suggestion() {
-    assert_bad(&broken("Sense(offset: 3.0)", "Sense(ofset: 3.0)"), 9, &["unknown field `ofset`", "did you mean `offset`"]);
-    assert_bad(&broken("voxel_size: 0.1", "voxel_sise: 0.1"), 3, &["unknown field `voxel_sise`", "did you mean `voxel_size`"]);
+    assert_bad(
+        &broken("Sense(offset: 3.0)", "Sense(ofset: 3.0)"),
+        9,
+        &["unknown field `ofset`", "did you mean `offset`"],
+    );
+    assert_bad(
+        &broken("voxel_size: 0.1", "voxel_sise: 0.1"),
+        3,
+        &["unknown field `voxel_sise`", "did you mean `voxel_size`"],
+    );
 }
 
 #[test]
 fn wrong_type() {
-    assert_bad(&broken("Sense(offset: 3.0)", "Sense(offset: \"far\")"), 9, &["float"]);
+    assert_bad(
+        &broken("Sense(offset: 3.0)", "Sense(offset: \"far\")"),
+        9,
+        &["float"],
+    );
 }
 
 #[test]
 fn negative_voxel_size() {
-    assert_bad(&broken("voxel_size: 0.1", "voxel_size: -0.1"), 3, &["voxel_size must be a positive length"]);
+    assert_bad(
+        &broken("voxel_size: 0.1", "voxel_size: -0.1"),
+        3,
+        &["voxel_size must be a positive length"],
+    );
 }
 
 #[test]
 fn out_of_range_parameter() {
-    assert_bad(&broken("Diffuse()", "Diffuse(evaporation: 1.5)"), 9, &["evaporation must be in [0, 1)"]);
+    assert_bad(
+        &broken("Diffuse()", "Diffuse(evaporation: 1.5)"),
+        9,
+        &["evaporation must be in [0, 1)"],
+    );
 }
 
 #[test]

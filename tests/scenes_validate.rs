@@ -15,7 +15,12 @@ fn every_shipped_scene_validates() {
                     .args(["validate", p.to_str().unwrap()])
                     .output()
                     .unwrap();
-                assert!(o.status.success(), "{}: {}", p.display(), String::from_utf8_lossy(&o.stderr));
+                assert!(
+                    o.status.success(),
+                    "{}: {}",
+                    p.display(),
+                    String::from_utf8_lossy(&o.stderr)
+                );
                 n += 1;
             }
         }

@@ -23,13 +23,18 @@ fn scene(extra: &str, border: &str) -> String {
 
 fn voxels(sim: &mut Simulation) -> (usize, BTreeSet<[i32; 3]>) {
     let dims = sim.world().resource::<VoxelField>().dims();
-    let mut q = sim.world_mut().query_filtered::<&Position, bevy_ecs::query::With<Agent>>();
+    let mut q = sim
+        .world_mut()
+        .query_filtered::<&Position, bevy_ecs::query::With<Agent>>();
     let mut set = BTreeSet::new();
     let mut n = 0;
     for p in q.iter(sim.world()) {
         let v = p.0.floor();
         assert!(v.x >= 0.0 && v.y >= 0.0 && v.z >= 0.0, "inside: {v}");
-        assert!((v.x as usize) < dims[0] && (v.y as usize) < dims[1] && (v.z as usize) < dims[2], "inside: {v}");
+        assert!(
+            (v.x as usize) < dims[0] && (v.y as usize) < dims[1] && (v.z as usize) < dims[2],
+            "inside: {v}"
+        );
         set.insert([v.x as i32, v.y as i32, v.z as i32]);
         n += 1;
     }
@@ -48,7 +53,12 @@ fn no_two_agents_ever_share_a_voxel() {
         for _ in 0..59 {
             sim.step().unwrap();
             let (n, set) = voxels(&mut sim);
-            assert_eq!(set.len(), n, "{border}: {} agents share voxels", n - set.len());
+            assert_eq!(
+                set.len(),
+                n,
+                "{border}: {} agents share voxels",
+                n - set.len()
+            );
             moved_any |= !last.is_empty() && set != last;
             last = set;
         }
@@ -58,7 +68,11 @@ fn no_two_agents_ever_share_a_voxel() {
 
 #[test]
 fn shrink_reaches_its_target_and_keeps_exclusion() {
-    let mut sim = Simulation::from_scene_str(&scene(", Shrink(from_step: 10, to_step: 40, to_count: 300)", "Clamp")).unwrap();
+    let mut sim = Simulation::from_scene_str(&scene(
+        ", Shrink(from_step: 10, to_step: 40, to_count: 300)",
+        "Clamp",
+    ))
+    .unwrap();
     sim.step_n(25).unwrap();
     let (mid, set) = voxels(&mut sim);
     assert_eq!(set.len(), mid);

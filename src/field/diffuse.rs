@@ -250,7 +250,9 @@ fn sweep_row(
                 // Difference form u + c (s - n u): rounding errors do not bias the total the way
                 // a precomputed centre weight 1 - sum(c n) would (measured: 1e-6 drift in 50 steps).
                 o[i] = c.keep
-                    * (u + c.face * (sf - nf * u) + c.edge * (se - ne * u) + c.corner * (sc - nc * u));
+                    * (u + c.face * (sf - nf * u)
+                        + c.edge * (se - ne * u)
+                        + c.corner * (sc - nc * u));
             }
         });
     }

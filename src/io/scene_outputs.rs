@@ -2,8 +2,10 @@
 //! written unless the whole run succeeded.
 
 use crate::field::VoxelField;
+use crate::render::heatmap::{Heatmap, Scale, max_intensity_projection};
 use crate::trails::{Cue, Trails};
 use bevy_ecs::prelude::*;
+use glam::Vec3;
 
 /// Output files: (name relative to the output folder, bytes).
 pub type Files = Vec<(String, Vec<u8>)>;
@@ -37,12 +39,49 @@ pub fn collect(world: &World, threads: usize, wall_seconds: f64) -> Result<Files
             super::polyline_obj::polylines_obj("Deep Trails agent trails (metres)", lines),
         ));
     }
-    let _ = world
-        .iter_entities()
-        .filter(|e| e.contains::<Cue>())
-        .count();
+    if let Some(field) = world.get_resource::<VoxelField>() {
+        let cues: Vec<Vec3> = world
+            .iter_entities()
+            .filter_map(|e| e.get::<Cue>())
+            .map(|c| field.to_voxel(c.spec.centre()))
+            .collect();
+        for (axis, name) in ["x", "y", "z"].iter().enumerate() {
+            files.push((
+                format!("field_{name}.png"),
+                projection_png(field, axis, &cues)?,
+            ));
+        }
+    }
     let summary = super::summary::summary(world, threads, wall_seconds, &[]);
     let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
     files.push(("summary.json".into(), text.into_bytes()));
     Ok(files)
+}
+
+/// Maximum-intensity projection of the field along `axis` (linear scale), cues marked.
+fn projection_png(field: &VoxelField, axis: usize, cues: &[Vec3]) -> Result<Vec<u8>, String> {
+    let dims = field.dims();
+    let (img, w, h) =
+        max_intensity_projection(field.values(), dims, axis).map_err(|e| e.to_string())?;
+    // Pixel coordinates per the orientation table of `render::heatmap`.
+    let marks: Vec<(f32, f32)> = cues
+        .iter()
+        .map(|c| match axis {
+            0 => (c.y, dims[2] as f32 - c.z),
+            1 => (c.x, dims[2] as f32 - c.z),
+            _ => (c.x, dims[1] as f32 - c.y),
+        })
+        .collect();
+    let max = img.iter().copied().fold(0f32, f32::max);
+    let along = ["X", "Y", "Z"][axis];
+    let scale = (800 / w.max(h)).max(1) as u32;
+    let map = Heatmap::new(&img, w, h)
+        .map_err(|e| e.to_string())?
+        .scale(Scale::Linear)
+        .range(0.0, max.max(f32::MIN_POSITIVE))
+        .markers(&marks)
+        .pixel_size(scale)
+        .title(&format!("attractant, max along {along} (cues +)"))
+        .label("attractant");
+    Ok(map.render().to_png_bytes())
 }

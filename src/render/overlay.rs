@@ -207,7 +207,11 @@ impl Canvas {
         let [r, g, b] = self.pixel(cx, cy);
         // Rec. 601 luma weights.
         let luma = 0.299 * r as f32 + 0.587 * g as f32 + 0.114 * b as f32;
-        if luma > 128.0 { [0, 0, 0] } else { [255, 255, 255] }
+        if luma > 128.0 {
+            [0, 0, 0]
+        } else {
+            [255, 255, 255]
+        }
     }
 }
 
@@ -291,8 +295,14 @@ mod tests {
             let n = px.len() as f32;
             let mx = px.iter().map(|p| p.0 as f32).sum::<f32>() / n;
             let my = px.iter().map(|p| p.1 as f32).sum::<f32>() / n;
-            assert!((mx - 10.0).abs() < 0.6 && (my - 10.0).abs() < 0.6, "{m:?} {mx} {my}");
-            assert!(px.iter().all(|p| p.0.abs_diff(10) <= 6 && p.1.abs_diff(10) <= 6));
+            assert!(
+                (mx - 10.0).abs() < 0.6 && (my - 10.0).abs() < 0.6,
+                "{m:?} {mx} {my}"
+            );
+            assert!(
+                px.iter()
+                    .all(|p| p.0.abs_diff(10) <= 6 && p.1.abs_diff(10) <= 6)
+            );
         }
     }
 

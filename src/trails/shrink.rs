@@ -44,7 +44,10 @@ impl SimSystem for Shrink {
     ];
     fn validate(&self) -> Result<(), String> {
         if self.to_step <= self.from_step {
-            return Err(format!("to_step ({}) must be after from_step ({})", self.to_step, self.from_step));
+            return Err(format!(
+                "to_step ({}) must be after from_step ({})",
+                self.to_step, self.from_step
+            ));
         }
         Ok(())
     }
