@@ -19,3 +19,4 @@ pub mod fe;
 pub mod io;
 pub mod mesh;
 pub mod render;
+pub mod trails;

@@ -1,0 +1,2 @@
+//! Physarum agents, cues, sensing, deposition, trail recording and network analysis.
+pub mod network;

@@ -1,0 +1,42 @@
+//! Network analysis of a converged field: how long is the trail network, where are its
+//! junctions and at what angles do branches meet, are all cues connected, and how does it
+//! compare with the Steiner minimal tree and the minimum spanning tree of the cues.
+//!
+//! The pipeline ([`analyse`]):
+//! 1. [`threshold`]: a fraction of a high percentile of the field computed away from the
+//!    cue peaks; [`mask`]: cavity filling and component selection.
+//! 2. [`thinning`]: Lee, Kashyap & Chu (1994) 3D thinning to a curve skeleton, with
+//!    [`simple_point`] tests by topological numbers.
+//! 3. [`graph`]: the skeleton graph; [`prune`]: cue joining, junction merging, spur pruning.
+//! 4. [`simplify`]: lengths on Douglas-Peucker polylines; [`angles`]: junction angles;
+//!    [`report`]: the result. [`steiner`] and [`mst`] are usable on their own.
+//!
+//! Physarum.md §9 (the prototype's measurement) is the reference this follows.
+
+mod analyse;
+mod angles;
+mod cue_site;
+mod eigen;
+mod error;
+mod graph;
+mod grid;
+mod mask;
+pub mod mst;
+mod obj;
+mod params;
+mod prune;
+mod report;
+mod simple_point;
+mod simplify;
+pub mod steiner;
+pub mod thinning;
+mod threshold;
+
+pub use analyse::analyse;
+pub use cue_site::CueSite;
+pub use error::NetworkError;
+pub use mst::{minimum_spanning_tree, minimum_spanning_tree_length};
+pub use obj::write_obj;
+pub use params::{KeepComponents, NetworkParams};
+pub use report::{NetworkBranch, NetworkGraph, NetworkNode, NetworkReport};
+pub use steiner::{fermat_torricelli_length, steiner_minimal_tree_length};

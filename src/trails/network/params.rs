@@ -1,0 +1,151 @@
+//! Knobs of the network analysis, readable from a scene (RON) with defaults for every field.
+
+use serde::{Deserialize, Serialize};
+
+use super::NetworkError;
+
+/// Which connected components of the thresholded mask are analysed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum KeepComponents {
+    /// Every component.
+    All,
+    /// Components that reach a cue (within cue radius + `cue_tolerance`); every component when
+    /// there are no cues. Default.
+    #[default]
+    CueComponents,
+    /// The component with the most voxels (the first one in index order on a tie).
+    Largest,
+}
+
+/// Parameters of [`analyse`](super::analyse). Distances on the skeleton are in voxels (they
+/// scale with the resolution); every field has a default.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NetworkParams {
+    /// Threshold as a fraction of the reference percentile of the field (dimensionless, in
+    /// (0, 1]). Default 0.2 (physarum.md §9: 0.1-0.3 worked).
+    pub threshold_fraction: f64,
+    /// Percentile (in (0, 100]) of the field values away from the cues that the threshold is a
+    /// fraction of. Default 99.5.
+    pub percentile: f64,
+    /// Voxels whose centre lies within cue radius + this margin (voxels) of a cue centre are
+    /// left out of the percentile, so that the cue peaks do not swamp it. Default 4 voxels.
+    pub cue_exclusion: f64,
+    /// Fill enclosed cavities of the mask (background not connected to the grid border)
+    /// before thinning. Default true.
+    pub fill_holes: bool,
+    /// Which mask components to analyse. Default [`KeepComponents::CueComponents`].
+    pub keep: KeepComponents,
+    /// Terminal branches shorter than this (voxels, measured along the simplified polyline)
+    /// that end at no cue are pruned, shortest first, until none is left. Default 8 voxels.
+    pub spur_length: f64,
+    /// Junctions joined by a branch shorter than this (voxels) are merged into one node at the
+    /// centroid of their junction voxels. Default 4 voxels.
+    pub junction_merge_distance: f64,
+    /// A terminal node within cue radius + this tolerance (voxels) of a cue centre is joined
+    /// to the cue centre (a skeleton stops short of a thick tube's end). Default 4 voxels.
+    pub cue_tolerance: f64,
+    /// Douglas-Peucker tolerance (voxels) of the branch polylines that lengths are measured
+    /// on. Default 1 voxel.
+    pub simplify_tolerance: f64,
+    /// Arc-length window `[from, to]` (voxels from the junction) over which a branch's initial
+    /// direction is fitted for the junction angles. Default `[2, 10]` voxels.
+    pub angle_window: [f64; 2],
+}
+
+impl Default for NetworkParams {
+    fn default() -> Self {
+        Self {
+            threshold_fraction: 0.2,
+            percentile: 99.5,
+            cue_exclusion: 4.0,
+            fill_holes: true,
+            keep: KeepComponents::CueComponents,
+            spur_length: 8.0,
+            junction_merge_distance: 4.0,
+            cue_tolerance: 4.0,
+            simplify_tolerance: 1.0,
+            angle_window: [2.0, 10.0],
+        }
+    }
+}
+
+impl NetworkParams {
+    /// Check every field's range; the error names the field and what was expected.
+    pub fn validate(&self) -> Result<(), NetworkError> {
+        let check = |field: &'static str, value: f64, ok: bool, expected: &'static str| {
+            if ok && value.is_finite() {
+                Ok(())
+            } else {
+                Err(NetworkError::Param {
+                    field,
+                    value,
+                    expected,
+                })
+            }
+        };
+        let f = self.threshold_fraction;
+        check("threshold_fraction", f, f > 0.0 && f <= 1.0, "a fraction in (0, 1]")?;
+        let p = self.percentile;
+        check("percentile", p, p > 0.0 && p <= 100.0, "a percentile in (0, 100]")?;
+        for (field, v) in [
+            ("cue_exclusion", self.cue_exclusion),
+            ("spur_length", self.spur_length),
+            ("junction_merge_distance", self.junction_merge_distance),
+            ("cue_tolerance", self.cue_tolerance),
+        ] {
+            check(field, v, v >= 0.0, "a distance >= 0 (voxels)")?;
+        }
+        let t = self.simplify_tolerance;
+        check("simplify_tolerance", t, t > 0.0, "a distance > 0 (voxels)")?;
+        let [a, b] = self.angle_window;
+        check("angle_window", a, a >= 0.0, "a start >= 0 (voxels)")?;
+        check("angle_window", b, b > a, "an end > the start (voxels)")?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_validate_and_fields_default_when_omitted() {
+        NetworkParams::default().validate().unwrap();
+        let p: NetworkParams = ron::from_str("(spur_length: 5.0, keep: All)").unwrap();
+        assert_eq!(p.spur_length, 5.0);
+        assert_eq!(p.keep, KeepComponents::All);
+        assert_eq!(p.percentile, 99.5);
+    }
+
+    #[test]
+    fn unknown_fields_are_refused() {
+        let err = ron::from_str::<NetworkParams>("(spur_lenght: 5.0)").unwrap_err();
+        assert!(err.to_string().contains("spur_lenght"), "{err}");
+    }
+
+    #[test]
+    fn out_of_range_values_name_the_field() {
+        let p = NetworkParams {
+            threshold_fraction: 1.5,
+            ..Default::default()
+        };
+        match p.validate() {
+            Err(NetworkError::Param { field, .. }) => assert_eq!(field, "threshold_fraction"),
+            other => panic!("{other:?}"),
+        }
+        let p = NetworkParams {
+            angle_window: [5.0, 5.0],
+            ..Default::default()
+        };
+        assert!(matches!(
+            p.validate(),
+            Err(NetworkError::Param { field: "angle_window", .. })
+        ));
+        let p = NetworkParams {
+            spur_length: f64::NAN,
+            ..Default::default()
+        };
+        assert!(p.validate().is_err());
+    }
+}

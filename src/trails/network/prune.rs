@@ -1,0 +1,288 @@
+//! Clean-up of the skeleton graph: join terminals to the cues they reach, merge nearby
+//! junctions, drop cue-end forks and tiny loops, prune spurs, and dissolve degree-2 nodes;
+//! repeated until nothing changes.
+
+use glam::DVec3;
+
+use super::NetworkParams;
+use super::graph::{Branch, Node, SkeletonGraph};
+
+/// A cue in voxel coordinates.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct VoxelCue {
+    /// Centre (voxel coordinates).
+    pub centre: DVec3,
+    /// Radius (voxels).
+    pub radius: f64,
+}
+
+/// Run every clean-up step until the graph stops changing. Distances in `params` are voxels.
+pub(crate) fn clean(graph: &mut SkeletonGraph, cues: &[VoxelCue], params: &NetworkParams) {
+    let tol = params.simplify_tolerance;
+    let mut cue_node: Vec<Option<usize>> = vec![None; cues.len()];
+    // Each pass changes the graph or ends the loop; the cap only guards against a bug.
+    for _ in 0..(4 * (graph.branches.len() + graph.nodes.len()) + 8) {
+        let changed = join_terminals_to_cues(graph, cues, params.cue_tolerance, &mut cue_node)
+            || merge_close_junctions(graph, params.junction_merge_distance, tol)
+            || drop_redundant_branches(graph, params.spur_length, tol)
+            || prune_shortest_spur(graph, params.spur_length, tol)
+            || dissolve_degree_two(graph);
+        if !changed {
+            return;
+        }
+    }
+    tracing::warn!("network clean-up did not settle; the graph is left as it is");
+}
+
+/// A terminal node (degree 1, not on a cue) within cue radius + `tolerance` of a cue centre is
+/// moved onto the cue: its branch is extended to the cue centre, and all terminals reaching the
+/// same cue share one node there. The nearest cue wins.
+fn join_terminals_to_cues(
+    graph: &mut SkeletonGraph,
+    cues: &[VoxelCue],
+    tolerance: f64,
+    cue_node: &mut [Option<usize>],
+) -> bool {
+    let deg = graph.degrees();
+    let mut changed = false;
+    for n in 0..graph.nodes.len() {
+        let node = &graph.nodes[n];
+        if !node.alive || node.cue.is_some() || deg[n] != 1 {
+            continue;
+        }
+        let reach = cues
+            .iter()
+            .enumerate()
+            .map(|(c, cue)| (c, node.pos.distance(cue.centre), cue))
+            .filter(|(_, d, cue)| *d <= cue.radius + tolerance)
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        let Some((c, _, cue)) = reach else { continue };
+        let target = *cue_node[c].get_or_insert_with(|| {
+            graph.nodes.push(Node {
+                pos: cue.centre,
+                members: Vec::new(),
+                cue: Some(c),
+                alive: true,
+            });
+            graph.nodes.len() - 1
+        });
+        let centre = cue.centre;
+        for b in graph.branches.iter_mut().filter(|b| b.alive) {
+            if b.a == n {
+                b.a = target;
+                b.pts.insert(0, centre);
+            } else if b.b == n {
+                b.b = target;
+                b.pts.push(centre);
+            }
+        }
+        graph.nodes[n].alive = false;
+        changed = true;
+    }
+    changed
+}
+
+fn is_junction(graph: &SkeletonGraph, deg: &[usize], n: usize) -> bool {
+    graph.nodes[n].cue.is_none() && deg[n] >= 3
+}
+
+/// Merge the two ends of the shortest branch shorter than `distance` (voxels) that joins two
+/// distinct junctions: one node at the centroid of both junctions' voxels.
+fn merge_close_junctions(graph: &mut SkeletonGraph, distance: f64, tol: f64) -> bool {
+    let deg = graph.degrees();
+    let shortest = graph
+        .branches
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.alive && b.a != b.b)
+        .filter(|(_, b)| is_junction(graph, &deg, b.a) && is_junction(graph, &deg, b.b))
+        .map(|(i, b)| (i, b.length(tol)))
+        .filter(|&(_, len)| len < distance)
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    let Some((i, _)) = shortest else { return false };
+    let (keep, gone) = (graph.branches[i].a, graph.branches[i].b);
+    graph.branches[i].alive = false;
+    let moved = std::mem::take(&mut graph.nodes[gone].members);
+    graph.nodes[gone].alive = false;
+    let node = &mut graph.nodes[keep];
+    node.members.extend(moved);
+    node.pos = node.members.iter().sum::<DVec3>() / node.members.len() as f64;
+    let pos = node.pos;
+    for b in graph.branches.iter_mut().filter(|b| b.alive) {
+        let last = b.pts.len() - 1;
+        if b.a == keep || b.a == gone {
+            b.a = keep;
+            b.pts[0] = pos;
+        }
+        if b.b == keep || b.b == gone {
+            b.b = keep;
+            b.pts[last] = pos;
+        }
+    }
+    true
+}
+
+/// Drop branches that add no connection: loops (both ends on one node) shorter than
+/// `spur_length`, and all but the shortest of parallel branches between a node and a cue node
+/// (the fork a thick tube's skeleton makes where it ends in a cue).
+fn drop_redundant_branches(graph: &mut SkeletonGraph, spur_length: f64, tol: f64) -> bool {
+    let mut changed = false;
+    for i in 0..graph.branches.len() {
+        let b = &graph.branches[i];
+        if b.alive && b.a == b.b && b.length(tol) < spur_length {
+            graph.branches[i].alive = false;
+            changed = true;
+        }
+    }
+    let alive: Vec<usize> = (0..graph.branches.len())
+        .filter(|&i| graph.branches[i].alive)
+        .collect();
+    let key = |b: &Branch| (b.a.min(b.b), b.a.max(b.b));
+    for (x, &i) in alive.iter().enumerate() {
+        for &j in &alive[x + 1..] {
+            let (bi, bj) = (&graph.branches[i], &graph.branches[j]);
+            if !bi.alive || !bj.alive || key(bi) != key(bj) {
+                continue;
+            }
+            let (a, b) = key(bi);
+            if graph.nodes[a].cue.is_none() && graph.nodes[b].cue.is_none() {
+                continue;
+            }
+            let longer = if bj.length(tol) < bi.length(tol) { i } else { j };
+            graph.branches[longer].alive = false;
+            changed = true;
+        }
+    }
+    changed
+}
+
+/// Remove the shortest spur: a branch shorter than `spur_length` (voxels) with a degree-1 end
+/// that is on no cue. Its other end is removed too if that leaves it with no branch.
+fn prune_shortest_spur(graph: &mut SkeletonGraph, spur_length: f64, tol: f64) -> bool {
+    let deg = graph.degrees();
+    let free_end = |n: usize| deg[n] == 1 && graph.nodes[n].cue.is_none();
+    let shortest = graph
+        .branches
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.alive && b.a != b.b && (free_end(b.a) || free_end(b.b)))
+        .map(|(i, b)| (i, b.length(tol)))
+        .filter(|&(_, len)| len < spur_length)
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    let Some((i, _)) = shortest else { return false };
+    let (a, b) = (graph.branches[i].a, graph.branches[i].b);
+    graph.branches[i].alive = false;
+    for n in [a, b] {
+        if deg[n] == 1 && graph.nodes[n].cue.is_none() {
+            graph.nodes[n].alive = false;
+        }
+    }
+    true
+}
+
+/// Replace every non-cue node with exactly two branch ends (from two different branches) by
+/// the concatenation of those branches.
+fn dissolve_degree_two(graph: &mut SkeletonGraph) -> bool {
+    let mut changed = false;
+    for n in 0..graph.nodes.len() {
+        if !graph.nodes[n].alive || graph.nodes[n].cue.is_some() {
+            continue;
+        }
+        let ends: Vec<usize> = (0..graph.branches.len())
+            .filter(|&i| {
+                let b = &graph.branches[i];
+                b.alive && (b.a == n || b.b == n)
+            })
+            .collect();
+        let count: usize = ends
+            .iter()
+            .map(|&i| (graph.branches[i].a == n) as usize + (graph.branches[i].b == n) as usize)
+            .sum();
+        if count == 0 {
+            graph.nodes[n].alive = false;
+            continue;
+        }
+        if count != 2 || ends.len() != 2 {
+            continue;
+        }
+        let (first, second) = (&graph.branches[ends[0]], &graph.branches[ends[1]]);
+        // First runs into n, second runs out of n.
+        let mut pts = first.from_node(first.b == n);
+        let start = if first.a == n { first.b } else { first.a };
+        let end = if second.a == n { second.b } else { second.a };
+        pts.extend(second.from_node(second.a == n).into_iter().skip(1));
+        graph.branches[ends[0]] = Branch {
+            a: start,
+            b: end,
+            pts,
+            alive: true,
+        };
+        graph.branches[ends[1]].alive = false;
+        graph.nodes[n].alive = false;
+        changed = true;
+    }
+    changed
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn node(pos: DVec3) -> Node {
+        Node {
+            pos,
+            members: vec![pos],
+            cue: None,
+            alive: true,
+        }
+    }
+
+    fn line(a: DVec3, b: DVec3) -> Vec<DVec3> {
+        let n = a.distance(b).ceil().max(1.0) as usize;
+        (0..=n).map(|t| a.lerp(b, t as f64 / n as f64)).collect()
+    }
+
+    /// A Y whose arms stop 3 voxels short of three cues, plus a 4-voxel spur off one arm.
+    #[test]
+    fn terminals_join_cues_spurs_go_and_the_y_remains() {
+        let centre = DVec3::new(20.0, 20.0, 5.0);
+        let dirs: Vec<DVec3> = (0..3)
+            .map(|k| {
+                let t = k as f64 * std::f64::consts::TAU / 3.0;
+                DVec3::new(t.cos(), t.sin(), 0.0)
+            })
+            .collect();
+        let mut g = SkeletonGraph::default();
+        g.nodes.push(node(centre));
+        for d in &dirs {
+            g.nodes.push(node(centre + *d * 12.0));
+        }
+        let fork = centre + dirs[0] * 6.0;
+        g.nodes.push(node(fork));
+        g.nodes.push(node(fork + DVec3::Z * 4.0));
+        let add = |a: usize, b: usize, g: &mut SkeletonGraph| {
+            let pts = line(g.nodes[a].pos, g.nodes[b].pos);
+            g.branches.push(Branch { a, b, pts, alive: true });
+        };
+        add(0, 4, &mut g);
+        add(4, 1, &mut g);
+        add(4, 5, &mut g);
+        add(0, 2, &mut g);
+        add(0, 3, &mut g);
+        let cues: Vec<VoxelCue> = dirs
+            .iter()
+            .map(|d| VoxelCue {
+                centre: centre + *d * 15.0,
+                radius: 1.0,
+            })
+            .collect();
+        clean(&mut g, &cues, &NetworkParams::default());
+        let deg = g.degrees();
+        let alive: Vec<usize> = (0..g.nodes.len()).filter(|&n| g.nodes[n].alive && deg[n] > 0).collect();
+        assert_eq!(alive.len(), 4, "{g:?}");
+        assert_eq!(alive.iter().filter(|&&n| deg[n] == 3).count(), 1);
+        assert_eq!(alive.iter().filter(|&&n| g.nodes[n].cue.is_some()).count(), 3);
+        let total: f64 = g.branches.iter().filter(|b| b.alive).map(|b| b.length(1.0)).sum();
+        assert!((total - 45.0).abs() < 1e-9, "{total}");
+    }
+}

@@ -1,0 +1,100 @@
+//! Polyline simplification and length: branch lengths are measured on simplified polylines,
+//! not by counting voxel steps (1 / sqrt 2 / sqrt 3 step weights over-count oblique lines by up
+//! to about 8 %, physarum.md §9).
+
+use glam::DVec3;
+
+/// Distance from `p` to the segment `a`-`b`.
+pub(crate) fn point_segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
+    let ab = b - a;
+    let len2 = ab.length_squared();
+    if len2 == 0.0 {
+        return p.distance(a);
+    }
+    let t = ((p - a).dot(ab) / len2).clamp(0.0, 1.0);
+    p.distance(a + ab * t)
+}
+
+/// Douglas-Peucker simplification (Douglas & Peucker 1973): keep the end points, and recursively
+/// the point farthest from the chord while it lies more than `tolerance` away. Returns the kept
+/// points in order.
+pub(crate) fn douglas_peucker(points: &[DVec3], tolerance: f64) -> Vec<DVec3> {
+    if points.len() <= 2 {
+        return points.to_vec();
+    }
+    let mut keep = vec![false; points.len()];
+    keep[0] = true;
+    keep[points.len() - 1] = true;
+    let mut stack = vec![(0, points.len() - 1)];
+    while let Some((first, last)) = stack.pop() {
+        let (mut far, mut far_d) = (first, -1.0);
+        for (i, p) in points.iter().enumerate().take(last).skip(first + 1) {
+            let d = point_segment_distance(*p, points[first], points[last]);
+            if d > far_d {
+                far = i;
+                far_d = d;
+            }
+        }
+        if far_d > tolerance {
+            keep[far] = true;
+            stack.push((far, last));
+            stack.push((first, far));
+        }
+    }
+    points
+        .iter()
+        .zip(&keep)
+        .filter(|(_, k)| **k)
+        .map(|(p, _)| *p)
+        .collect()
+}
+
+/// Sum of segment lengths of a polyline.
+pub(crate) fn polyline_length(points: &[DVec3]) -> f64 {
+    points.windows(2).map(|w| w[0].distance(w[1])).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A digital line from the origin to `end`: voxel centres stepping with a 26-connected
+    /// Bresenham-like walk (round the exact line at each step of the major axis).
+    fn digital_line(end: DVec3) -> Vec<DVec3> {
+        let steps = end.abs().max_element().round() as usize;
+        (0..=steps)
+            .map(|s| (end * (s as f64 / steps as f64)).round())
+            .collect()
+    }
+
+    #[test]
+    fn oblique_digital_lines_measure_their_true_length() {
+        // A line at 22.5 degrees: voxel-step weights read 1.082 of the truth (physarum.md §9);
+        // the simplified polyline must be within 1 %.
+        for end in [
+            DVec3::new(60.0, 60.0 * (22.5f64).to_radians().tan(), 0.0),
+            DVec3::new(50.0, 31.0, 17.0),
+            DVec3::new(40.0, 40.0, 40.0),
+        ] {
+            let line = digital_line(end);
+            let simplified = douglas_peucker(&line, 1.0);
+            let truth = line[0].distance(*line.last().unwrap());
+            let measured = polyline_length(&simplified);
+            assert!((measured / truth - 1.0).abs() < 0.01, "{end}: {measured} vs {truth}");
+        }
+    }
+
+    #[test]
+    fn corners_are_kept() {
+        let pts = [
+            DVec3::ZERO,
+            DVec3::new(5.0, 0.1, 0.0),
+            DVec3::new(10.0, 0.0, 0.0),
+            DVec3::new(10.0, 5.0, 0.0),
+            DVec3::new(10.0, 10.0, 0.0),
+        ];
+        let s = douglas_peucker(&pts, 1.0);
+        assert_eq!(s, vec![pts[0], pts[2], pts[4]]);
+        assert!((polyline_length(&s) - 20.0).abs() < 1e-12);
+    }
+}

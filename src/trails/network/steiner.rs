@@ -1,0 +1,261 @@
+//! Euclidean Steiner minimal trees of cue points in 3D: exact for up to 4 points, a documented
+//! heuristic above.
+//!
+//! - 3 points: the Fermat-Torricelli point in closed form, or the two shorter sides when an
+//!   angle is >= 120 degrees.
+//! - 4 points: the minimum over the three full Steiner topologies (each solved by Smith's
+//!   iteration, a convex problem) and every degenerate topology (the spanning trees, and a
+//!   3-point Steiner tree with the fourth point hung on its nearest terminal).
+//! - 5 or more points: minimum spanning tree + iterative Steiner point insertion (Dreyer &
+//!   Overton 1998, "Two heuristics for the Euclidean Steiner tree problem"): repeatedly replace
+//!   the pair of edges meeting at less than 120 degrees whose replacement by a Fermat point
+//!   saves the most, then re-optimise all Steiner points by Smith's iteration. The result is a
+//!   valid tree, never longer than the MST, but not guaranteed minimal.
+
+use glam::DVec3;
+
+use super::mst::{minimum_spanning_tree, minimum_spanning_tree_length};
+
+/// Relative change of the Steiner points (per iteration) below which Smith's iteration stops.
+const ITERATION_TOLERANCE: f64 = 1e-13;
+/// Iteration cap of Smith's iteration.
+const MAX_ITERATIONS: usize = 20_000;
+
+/// Length of a Steiner minimal tree of `points` (same unit as the points). Exact for
+/// `points.len() <= 4`, the insertion heuristic (see the module docs) above; 0 for fewer than 2.
+pub fn steiner_minimal_tree_length(points: &[DVec3]) -> f64 {
+    match points.len() {
+        0 | 1 => 0.0,
+        2 => points[0].distance(points[1]),
+        3 => fermat_torricelli_length(points[0], points[1], points[2]),
+        4 => four_point_length([points[0], points[1], points[2], points[3]]),
+        _ => insertion_heuristic_length(points),
+    }
+}
+
+/// Length of the Steiner minimal tree of three points. If an angle of the triangle is >= 120
+/// degrees the tree is the two sides at that vertex; otherwise the distances to the Fermat point
+/// sum to `sqrt((a^2 + b^2 + c^2) / 2 + 2 sqrt(3) area)` (classical Fermat-Torricelli identity,
+/// e.g. Kimberling, Encyclopedia of Triangle Centers, X(13)).
+pub fn fermat_torricelli_length(p0: DVec3, p1: DVec3, p2: DVec3) -> f64 {
+    let a = p1.distance(p2);
+    let b = p0.distance(p2);
+    let c = p0.distance(p1);
+    let mst = a + b + c - a.max(b).max(c);
+    if a.min(b).min(c) <= f64::EPSILON * (a + b + c) {
+        return mst;
+    }
+    // Law of cosines at each vertex: cos >= 120 deg <=> cos <= -1/2.
+    for (s1, s2, opposite) in [(b, c, a), (a, c, b), (a, b, c)] {
+        if (s1 * s1 + s2 * s2 - opposite * opposite) / (2.0 * s1 * s2) <= -0.5 {
+            return s1 + s2;
+        }
+    }
+    let area = 0.5 * (p1 - p0).cross(p2 - p0).length();
+    ((a * a + b * b + c * c) / 2.0 + 2.0 * 3f64.sqrt() * area).sqrt()
+}
+
+/// Exact Steiner minimal tree length of four points: the minimum over all full and degenerate
+/// topologies (Gilbert & Pollak 1968: a Steiner minimal tree of 4 points is one of these).
+fn four_point_length(p: [DVec3; 4]) -> f64 {
+    let mut best = minimum_spanning_tree_length(&p);
+    for left_out in 0..4 {
+        let t: Vec<DVec3> = (0..4).filter(|&i| i != left_out).map(|i| p[i]).collect();
+        let hang = t
+            .iter()
+            .map(|q| q.distance(p[left_out]))
+            .fold(f64::INFINITY, f64::min);
+        best = best.min(fermat_torricelli_length(t[0], t[1], t[2]) + hang);
+    }
+    for [a, b, c, d] in [[0, 1, 2, 3], [0, 2, 1, 3], [0, 3, 1, 2]] {
+        best = best.min(full_topology_length(p[a], p[b], p[c], p[d]));
+    }
+    best
+}
+
+/// Shortest tree of the full topology `a, b - s1 - s2 - c, d`, by Smith's iteration (Smith 1992,
+/// "How to find Steiner minimal trees in Euclidean d-space", Algorithmica 7): with weights
+/// `1 / |edge|` frozen, the Steiner points solve a linear system; repeat. This is a
+/// majorise-minimise step of the (convex) tree length, so it decreases it monotonically.
+fn full_topology_length(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
+    let scale = a.distance(b) + b.distance(c) + c.distance(d) + d.distance(a);
+    let eps = 1e-12 * scale.max(f64::MIN_POSITIVE);
+    let centroid = (a + b + c + d) / 4.0;
+    let mut s1 = (a + b + centroid) / 3.0;
+    let mut s2 = (c + d + centroid) / 3.0;
+    let w = |p: DVec3, q: DVec3| 1.0 / p.distance(q).max(eps);
+    for _ in 0..MAX_ITERATIONS {
+        let (wa, wb, w12, wc, wd) = (w(s1, a), w(s1, b), w(s1, s2), w(s2, c), w(s2, d));
+        let alpha = wa + wb + w12;
+        let beta = wc + wd + w12;
+        let r1 = a * wa + b * wb;
+        let r2 = c * wc + d * wd;
+        let det = alpha * beta - w12 * w12;
+        let n1 = (r1 * beta + r2 * w12) / det;
+        let n2 = (r1 * w12 + r2 * alpha) / det;
+        let moved = n1.distance(s1).max(n2.distance(s2));
+        s1 = n1;
+        s2 = n2;
+        if moved <= ITERATION_TOLERANCE * scale {
+            break;
+        }
+    }
+    s1.distance(a) + s1.distance(b) + s1.distance(s2) + s2.distance(c) + s2.distance(d)
+}
+
+/// Fermat point of three points by Weiszfeld's iteration (Weiszfeld 1937), for triangles whose
+/// angles are all below 120 degrees (then the point is interior and the iteration converges).
+fn fermat_point(p: [DVec3; 3]) -> DVec3 {
+    let scale = p[0].distance(p[1]) + p[1].distance(p[2]) + p[2].distance(p[0]);
+    let eps = 1e-12 * scale.max(f64::MIN_POSITIVE);
+    let mut x = (p[0] + p[1] + p[2]) / 3.0;
+    for _ in 0..MAX_ITERATIONS {
+        let (mut num, mut den) = (DVec3::ZERO, 0.0);
+        for q in p {
+            let wq = 1.0 / x.distance(q).max(eps);
+            num += q * wq;
+            den += wq;
+        }
+        let next = num / den;
+        let moved = next.distance(x);
+        x = next;
+        if moved <= ITERATION_TOLERANCE * scale {
+            break;
+        }
+    }
+    x
+}
+
+/// A tree over terminals (the first `terminals` points) and Steiner points (the rest).
+struct SteinerTree {
+    points: Vec<DVec3>,
+    terminals: usize,
+    adjacency: Vec<Vec<usize>>,
+}
+
+impl SteinerTree {
+    fn length(&self) -> f64 {
+        let mut total = 0.0;
+        for (i, nbrs) in self.adjacency.iter().enumerate() {
+            for &j in nbrs.iter().filter(|&&j| j > i) {
+                total += self.points[i].distance(self.points[j]);
+            }
+        }
+        total
+    }
+
+    fn remove_edge(&mut self, i: usize, j: usize) {
+        self.adjacency[i].retain(|&k| k != j);
+        self.adjacency[j].retain(|&k| k != i);
+    }
+
+    fn add_edge(&mut self, i: usize, j: usize) {
+        self.adjacency[i].push(j);
+        self.adjacency[j].push(i);
+    }
+
+    /// Gauss-Seidel sweeps of Smith's iteration: each Steiner point moves to the
+    /// `1 / distance`-weighted mean of its neighbours (a Weiszfeld step, which never lengthens
+    /// the tree).
+    fn relax_steiner_points(&mut self, scale: f64) {
+        let eps = 1e-12 * scale.max(f64::MIN_POSITIVE);
+        for _ in 0..MAX_ITERATIONS {
+            let mut moved: f64 = 0.0;
+            for s in self.terminals..self.points.len() {
+                let (mut num, mut den) = (DVec3::ZERO, 0.0);
+                for &j in &self.adjacency[s] {
+                    let wj = 1.0 / self.points[s].distance(self.points[j]).max(eps);
+                    num += self.points[j] * wj;
+                    den += wj;
+                }
+                if den > 0.0 {
+                    let next = num / den;
+                    moved = moved.max(next.distance(self.points[s]));
+                    self.points[s] = next;
+                }
+            }
+            if moved <= ITERATION_TOLERANCE * scale * 1e3 {
+                break;
+            }
+        }
+    }
+}
+
+/// MST + iterative Steiner point insertion (Dreyer & Overton 1998); see the module docs.
+fn insertion_heuristic_length(points: &[DVec3]) -> f64 {
+    let n = points.len();
+    let mut tree = SteinerTree {
+        points: points.to_vec(),
+        terminals: n,
+        adjacency: vec![Vec::new(); n],
+    };
+    for (i, j) in minimum_spanning_tree(points) {
+        tree.add_edge(i, j);
+    }
+    let scale = tree.length();
+    for _ in 0..(2 * n) {
+        let mut best: Option<(f64, usize, usize, usize, DVec3)> = None;
+        for v in 0..tree.points.len() {
+            let nbrs = &tree.adjacency[v];
+            for (x, &u) in nbrs.iter().enumerate() {
+                for &w in &nbrs[x + 1..] {
+                    let (pv, pu, pw) = (tree.points[v], tree.points[u], tree.points[w]);
+                    let (du, dw) = (pu - pv, pw - pv);
+                    if du.length() == 0.0 || dw.length() == 0.0 {
+                        continue;
+                    }
+                    // Only an angle below 120 degrees can be shortened by a Steiner point.
+                    if du.dot(dw) / (du.length() * dw.length()) <= -0.5 {
+                        continue;
+                    }
+                    let s = fermat_point([pv, pu, pw]);
+                    let gain =
+                        du.length() + dw.length() - s.distance(pv) - s.distance(pu) - s.distance(pw);
+                    if best.is_none_or(|b| gain > b.0) {
+                        best = Some((gain, v, u, w, s));
+                    }
+                }
+            }
+        }
+        let Some((gain, v, u, w, s)) = best else {
+            break;
+        };
+        if gain <= 1e-12 * scale {
+            break;
+        }
+        tree.remove_edge(v, u);
+        tree.remove_edge(v, w);
+        tree.points.push(s);
+        tree.adjacency.push(Vec::new());
+        let si = tree.points.len() - 1;
+        for k in [v, u, w] {
+            tree.add_edge(si, k);
+        }
+        tree.relax_steiner_points(scale);
+    }
+    tree.length()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn obtuse_triangle_is_its_two_short_sides() {
+        let p = [DVec3::ZERO, DVec3::new(2.0, 0.0, 0.0), DVec3::new(-1.0, 0.1, 0.0)];
+        let expected = 2.0 + DVec3::new(-1.0, 0.1, 0.0).length();
+        assert!((fermat_torricelli_length(p[0], p[1], p[2]) - expected).abs() < 1e-12);
+    }
+
+    #[test]
+    fn fermat_point_sees_the_sides_at_120_degrees() {
+        let p = [DVec3::new(0.0, 0.0, 1.0), DVec3::new(3.0, 0.5, 0.0), DVec3::new(1.0, 2.5, -1.0)];
+        let f = fermat_point(p);
+        for (i, j) in [(0, 1), (1, 2), (2, 0)] {
+            let cos = (p[i] - f).normalize().dot((p[j] - f).normalize());
+            assert!((cos + 0.5).abs() < 1e-9, "cos {cos}");
+        }
+        let len: f64 = p.iter().map(|q| q.distance(f)).sum();
+        assert!((len - fermat_torricelli_length(p[0], p[1], p[2])).abs() < 1e-9);
+    }
+}
