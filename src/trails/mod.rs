@@ -10,6 +10,7 @@ mod agent;
 mod cue;
 mod deposit;
 mod motor;
+pub mod network;
 mod record;
 pub mod sense;
 pub mod sensor;
