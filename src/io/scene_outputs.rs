@@ -39,6 +39,22 @@ pub fn collect(world: &World, threads: usize, wall_seconds: f64) -> Result<Files
             super::polyline_obj::polylines_obj("Deep Trails agent trails (metres)", lines),
         ));
     }
+    if let Some(net) = world.get_resource::<crate::trails::Network>() {
+        let lines: Vec<Vec<Vec3>> = net
+            .0
+            .graph
+            .branches
+            .iter()
+            .map(|b| b.polyline.iter().map(|p| p.as_vec3()).collect())
+            .collect();
+        files.push((
+            "network.obj".into(),
+            super::polyline_obj::polylines_obj(
+                "Deep Trails trail network: skeleton branches between nodes (metres)",
+                lines.iter().map(|l| (None, l.as_slice())),
+            ),
+        ));
+    }
     if let Some(field) = world.get_resource::<VoxelField>() {
         let cues: Vec<Vec3> = world
             .iter_entities()

@@ -10,7 +10,7 @@ use serde_json::{Map, Value, json};
 pub type Section = (&'static str, fn(&World) -> Option<Value>);
 
 /// The built-in sections, in output order.
-pub const SECTIONS: &[Section] = &[("trails", trails_section)];
+pub const SECTIONS: &[Section] = &[("trails", trails_section), ("network", network_section)];
 
 /// Build the summary of a finished run. `extra` sections (e.g. `network`) are added after the
 /// built-in ones; keys with `None` are left out.
@@ -58,4 +58,9 @@ fn trails_section(world: &World) -> Option<Value> {
         "agent_steps_per_second": if seconds > 0.0 { stats.agent_steps as f64 / seconds } else { 0.0 },
         "field_total": field_total,
     }))
+}
+
+fn network_section(world: &World) -> Option<Value> {
+    let n = world.get_resource::<crate::trails::Network>()?;
+    serde_json::to_value(&n.0).ok()
 }

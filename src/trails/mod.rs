@@ -7,6 +7,7 @@
 //! See [`TrailsPlugin`].
 
 mod agent;
+mod analyse_system;
 mod cue;
 mod deposit;
 mod motor;
@@ -18,6 +19,7 @@ mod shrink;
 mod spawn;
 mod steady;
 
+pub use analyse_system::Network;
 pub use agent::{Agent, Heading, Moved, Occupancy, Position, TrailsStats};
 pub use cue::{Cue, CueSpec, Cues, EmitCues};
 pub use deposit::Deposit;
@@ -43,6 +45,7 @@ impl bevy_app::Plugin for TrailsPlugin {
             .add_sim_system::<Deposit>()
             .add_sim_system::<RecordTrails>()
             .add_sim_system::<FieldSteady>()
-            .add_sim_system::<Shrink>();
+            .add_sim_system::<Shrink>()
+            .add_sim_system::<network::NetworkParams>();
     }
 }
