@@ -30,7 +30,8 @@ fn triangles(c: &mut Criterion) {
     let cam = Camera::fit(Vec3::splat(-1.0), Vec3::splat(1.0), View::Iso, 1024, 1024);
     c.bench_function("100k_triangles_1024", |b| {
         b.iter(|| {
-            let mut canvas = Canvas::new(1024, 1024, [255, 255, 255]).with_shading(Shading::LAMBERT);
+            let mut canvas =
+                Canvas::new(1024, 1024, [255, 255, 255]).with_shading(Shading::LAMBERT);
             for t in &tris {
                 canvas.triangle(&cam, *t, [180, 120, 60]);
             }
@@ -54,7 +55,9 @@ fn triangles(c: &mut Criterion) {
         }
         c
     };
-    c.bench_function("png_encode_1024", |b| b.iter(|| black_box(canvas.to_png_bytes().len())));
+    c.bench_function("png_encode_1024", |b| {
+        b.iter(|| black_box(canvas.to_png_bytes().len()))
+    });
 }
 
 criterion_group! {

@@ -79,8 +79,13 @@ fn mesh_scene_is_deterministic_and_depth_correct() {
     for view in [View::Iso, View::Top, View::Front, View::Side] {
         let a = scene(view);
         let b = scene(view);
-        assert_eq!(a.to_png_bytes(), b.to_png_bytes(), "{view:?} not deterministic");
-        a.save_png(&dir.join(format!("torus_{view:?}.png"))).unwrap();
+        assert_eq!(
+            a.to_png_bytes(),
+            b.to_png_bytes(),
+            "{view:?} not deterministic"
+        );
+        a.save_png(&dir.join(format!("torus_{view:?}.png")))
+            .unwrap();
     }
     // Top view: the torus hole at the image centre shows the background, the tube at radius 2
     // does not.
@@ -168,6 +173,7 @@ fn heatmap_of_projected_blobs() {
             .markers(&markers)
             .title(&format!("MIP along {}", ["X", "Y", "Z"][axis]))
             .label("deposit");
-        hm.save_png(&dir.join(format!("mip_axis{axis}.png"))).unwrap();
+        hm.save_png(&dir.join(format!("mip_axis{axis}.png")))
+            .unwrap();
     }
 }

@@ -110,8 +110,16 @@ impl Camera {
         }
         let avail_x = (width as f32 - 2.0 * margin_px).max(1.0) * 0.5;
         let avail_y = (height as f32 - 2.0 * margin_px).max(1.0) * 0.5;
-        let sx = if ex > 0.0 { avail_x / ex } else { f32::INFINITY };
-        let sy = if ey > 0.0 { avail_y / ey } else { f32::INFINITY };
+        let sx = if ex > 0.0 {
+            avail_x / ex
+        } else {
+            f32::INFINITY
+        };
+        let sy = if ey > 0.0 {
+            avail_y / ey
+        } else {
+            f32::INFINITY
+        };
         let mut scale = sx.min(sy);
         if !scale.is_finite() || scale <= 0.0 {
             scale = 1.0;

@@ -183,7 +183,11 @@ mod tests {
         for code in 33u8..=126 {
             let g = glyph(code as char);
             assert!(g.iter().any(|&r| r != 0), "glyph {:?} empty", code as char);
-            assert!(g.iter().all(|&r| r < 32), "glyph {:?} wider than 5", code as char);
+            assert!(
+                g.iter().all(|&r| r < 32),
+                "glyph {:?} wider than 5",
+                code as char
+            );
         }
         assert!(glyph(' ').iter().all(|&r| r == 0));
     }
@@ -192,7 +196,13 @@ mod tests {
     fn glyphs_are_distinct() {
         for a in 33u8..=126 {
             for b in (a + 1)..=126 {
-                assert_ne!(glyph(a as char), glyph(b as char), "{:?} == {:?}", a as char, b as char);
+                assert_ne!(
+                    glyph(a as char),
+                    glyph(b as char),
+                    "{:?} == {:?}",
+                    a as char,
+                    b as char
+                );
             }
         }
     }

@@ -288,7 +288,10 @@ impl Heatmap {
         c.rect_2d(x0 - 1, y0 - 1, iw + 2, ih + 2, [0, 0, 0]);
         let marker_r = (2.0 * s as f32).clamp(4.0, 10.0);
         for &(mx, my) in &self.markers {
-            let (px, py) = (x0 as f32 + mx * s as f32 - 0.5, y0 as f32 + my * s as f32 - 0.5);
+            let (px, py) = (
+                x0 as f32 + mx * s as f32 - 0.5,
+                y0 as f32 + my * s as f32 - 0.5,
+            );
             c.marker_2d(px, py, Marker::Circle, marker_r + 1.5, [255, 255, 255]);
             c.marker_2d(px, py, Marker::Cross, marker_r, [230, 30, 30]);
         }
@@ -380,7 +383,11 @@ mod tests {
     fn mip_rejects_bad_shapes() {
         assert!(matches!(
             max_intensity_projection(&[0.0; 5], [2, 2, 2], 0),
-            Err(HeatmapError::Shape { len: 5, expected: 8, .. })
+            Err(HeatmapError::Shape {
+                len: 5,
+                expected: 8,
+                ..
+            })
         ));
         assert!(matches!(
             max_intensity_projection(&[], [0, 2, 2], 0),

@@ -170,7 +170,9 @@ impl Canvas {
             }
         }
         self.rect_2d(x - 1, y - 1, w + 2, h + 2, ink);
-        let ticks = nice_ticks(lo as f64, hi as f64, 5);
+        // Aim high (8): Heckbert widens a range just above a power of ten to 2x, which would
+        // leave only two or three ticks inside the bar.
+        let ticks = nice_ticks(lo as f64, hi as f64, 8);
         let span = (hi - lo) as f64;
         let eps = 1e-9 * ticks.step;
         for &v in &ticks.values {
@@ -207,7 +209,11 @@ impl Canvas {
         let [r, g, b] = self.pixel(cx, cy);
         // Rec. 601 luma weights.
         let luma = 0.299 * r as f32 + 0.587 * g as f32 + 0.114 * b as f32;
-        if luma > 128.0 { [0, 0, 0] } else { [255, 255, 255] }
+        if luma > 128.0 {
+            [0, 0, 0]
+        } else {
+            [255, 255, 255]
+        }
     }
 }
 
@@ -291,8 +297,14 @@ mod tests {
             let n = px.len() as f32;
             let mx = px.iter().map(|p| p.0 as f32).sum::<f32>() / n;
             let my = px.iter().map(|p| p.1 as f32).sum::<f32>() / n;
-            assert!((mx - 10.0).abs() < 0.6 && (my - 10.0).abs() < 0.6, "{m:?} {mx} {my}");
-            assert!(px.iter().all(|p| p.0.abs_diff(10) <= 6 && p.1.abs_diff(10) <= 6));
+            assert!(
+                (mx - 10.0).abs() < 0.6 && (my - 10.0).abs() < 0.6,
+                "{m:?} {mx} {my}"
+            );
+            assert!(
+                px.iter()
+                    .all(|p| p.0.abs_diff(10) <= 6 && p.1.abs_diff(10) <= 6)
+            );
         }
     }
 

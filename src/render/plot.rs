@@ -218,7 +218,13 @@ impl LinePlot {
         }
         if !self.y_label.is_empty() {
             let (lw, _) = font::text_size(&self.y_label, 1);
-            c.text_vertical(10, (top + bottom) / 2 - lw as i64 / 2, &self.y_label, INK, 1);
+            c.text_vertical(
+                10,
+                (top + bottom) / 2 - lw as i64 / 2,
+                &self.y_label,
+                INK,
+                1,
+            );
         }
         self.legend(&mut c, right);
         c
@@ -284,9 +290,12 @@ mod tests {
     #[test]
     fn a_straight_series_is_drawn_on_the_diagonal_of_its_axes() {
         // y = x on [0, 1]: axes are exactly [0, 1] x [0, 1], so the curve runs corner to corner.
-        let p = LinePlot::new("")
-            .size(400, 300)
-            .series("id", (0..=10).map(|i| (i as f64 / 10.0, i as f64 / 10.0)).collect());
+        let p = LinePlot::new("").size(400, 300).series(
+            "id",
+            (0..=10)
+                .map(|i| (i as f64 / 10.0, i as f64 / 10.0))
+                .collect(),
+        );
         let c = p.render();
         let col = PALETTE[0];
         let (left, top) = (MARGIN_LEFT, MARGIN_TOP);

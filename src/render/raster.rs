@@ -69,7 +69,10 @@ impl Canvas {
     /// # Panics
     /// If `width` or `height` is zero (a PNG needs at least one pixel).
     pub fn new(width: u32, height: u32, background: [u8; 3]) -> Canvas {
-        assert!(width > 0 && height > 0, "canvas size {width} x {height} has no pixels");
+        assert!(
+            width > 0 && height > 0,
+            "canvas size {width} x {height} has no pixels"
+        );
         let n = width as usize * height as usize;
         let mut rgb = Vec::with_capacity(3 * n);
         for _ in 0..n {
@@ -108,14 +111,20 @@ impl Canvas {
 
     /// Colour of pixel `(x, y)`; panics outside the image.
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 3] {
-        assert!(x < self.width && y < self.height, "pixel ({x}, {y}) outside");
+        assert!(
+            x < self.width && y < self.height,
+            "pixel ({x}, {y}) outside"
+        );
         let i = 3 * (y as usize * self.width as usize + x as usize);
         [self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]
     }
 
     /// Depth stored at pixel `(x, y)` (`+inf` where nothing 3D was drawn); panics outside.
     pub fn depth_at(&self, x: u32, y: u32) -> f32 {
-        assert!(x < self.width && y < self.height, "pixel ({x}, {y}) outside");
+        assert!(
+            x < self.width && y < self.height,
+            "pixel ({x}, {y}) outside"
+        );
         self.depth[y as usize * self.width as usize + x as usize]
     }
 
@@ -153,7 +162,12 @@ impl Canvas {
         }
         let c = self.shade(cam, newell_normal(v), colour);
         for i in 1..v.len() - 1 {
-            self.fill_projected(cam, [v[0], v[i], v[i + 1]], c, DepthMode::Test { bias: 0.0 });
+            self.fill_projected(
+                cam,
+                [v[0], v[i], v[i + 1]],
+                c,
+                DepthMode::Test { bias: 0.0 },
+            );
         }
     }
 
@@ -330,7 +344,8 @@ impl Canvas {
     /// rasterization", SIGGRAPH 1988; fill convention as in Direct3D 10 rasterisation rules).
     pub(crate) fn fill_triangle_px(&mut self, p: [[f32; 3]; 3], colour: [u8; 3], mode: DepthMode) {
         if p.iter().flatten().any(|c| !c.is_finite())
-            || p.iter().any(|q| q[0].abs() > MAX_COORD_PX || q[1].abs() > MAX_COORD_PX)
+            || p.iter()
+                .any(|q| q[0].abs() > MAX_COORD_PX || q[1].abs() > MAX_COORD_PX)
         {
             tracing::debug!("skipping triangle with non-finite or out-of-range vertex");
             return;
@@ -438,7 +453,12 @@ fn newell_normal(v: &[Vec3]) -> Vec3 {
 
 /// Encode RGB bytes as PNG into a writer (default compression, no filters chosen adaptively by
 /// time, so output is deterministic).
-fn encode_png(w: &mut dyn std::io::Write, width: u32, height: u32, rgb: &[u8]) -> std::io::Result<()> {
+fn encode_png(
+    w: &mut dyn std::io::Write,
+    width: u32,
+    height: u32,
+    rgb: &[u8],
+) -> std::io::Result<()> {
     use image::ImageEncoder;
     image::codecs::png::PngEncoder::new(w)
         .write_image(rgb, width, height, image::ExtendedColorType::Rgb8)
@@ -481,7 +501,11 @@ mod tests {
         let mut c = Canvas::new(w, h, BG);
         c.triangle(
             &cam,
-            [px(0.0, 0.0, 0.0, h), px(8.0, 0.0, 0.0, h), px(0.0, 8.0, 0.0, h)],
+            [
+                px(0.0, 0.0, 0.0, h),
+                px(8.0, 0.0, 0.0, h),
+                px(0.0, 8.0, 0.0, h),
+            ],
             RED,
         );
         let mut count = 0;
@@ -663,7 +687,11 @@ mod tests {
         let mut c = Canvas::new(8, 8, BG);
         c.triangle(
             &cam,
-            [Vec3::NAN, Vec3::new(8.0, 0.0, 0.0), Vec3::new(0.0, 8.0, 0.0)],
+            [
+                Vec3::NAN,
+                Vec3::new(8.0, 0.0, 0.0),
+                Vec3::new(0.0, 8.0, 0.0),
+            ],
             RED,
         );
         c.line(&cam, Vec3::NAN, Vec3::ONE, RED, 2.0);
@@ -677,7 +705,11 @@ mod tests {
         let mut c = Canvas::new(w, h, [10, 20, 30]);
         for j in 0..h {
             for i in 0..w {
-                c.put_pixel(i as i64, j as i64, [(i * 19) as u8, (j * 37) as u8, (i + j) as u8]);
+                c.put_pixel(
+                    i as i64,
+                    j as i64,
+                    [(i * 19) as u8, (j * 37) as u8, (i + j) as u8],
+                );
             }
         }
         let dir = tempfile::tempdir().unwrap();
