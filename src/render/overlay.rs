@@ -170,7 +170,9 @@ impl Canvas {
             }
         }
         self.rect_2d(x - 1, y - 1, w + 2, h + 2, ink);
-        let ticks = nice_ticks(lo as f64, hi as f64, 5);
+        // Aim high (8): Heckbert widens a range just above a power of ten to 2x, which would
+        // leave only two or three ticks inside the bar.
+        let ticks = nice_ticks(lo as f64, hi as f64, 8);
         let span = (hi - lo) as f64;
         let eps = 1e-9 * ticks.step;
         for &v in &ticks.values {
