@@ -116,7 +116,11 @@ fn a_disconnected_layout_reports_unconnected_cues() {
     let r = run(&layout, dims);
     assert!(!r.cues_connected, "{r:?}");
     let truth = (a0.distance(a1) + b0.distance(b1)) * VOXEL;
-    assert!((r.length / truth - 1.0).abs() < 0.03, "{} vs {truth}", r.length);
+    assert!(
+        (r.length / truth - 1.0).abs() < 0.03,
+        "{} vs {truth}",
+        r.length
+    );
     assert_eq!(r.junctions, 0);
 
     // A Y whose third arm stops 10 voxels short of its cue.
@@ -143,7 +147,11 @@ fn short_side_bumps_are_pruned_and_long_arms_kept() {
     }
     let r = run(&bumpy, dims);
     assert_eq!(r.junctions, 1, "bumps pruned: {:?}", r.graph);
-    assert!((r.length / truth - 1.0).abs() <= 0.03, "{}", r.length / truth);
+    assert!(
+        (r.length / truth - 1.0).abs() <= 0.03,
+        "{}",
+        r.length / truth
+    );
     assert!(r.cues_connected);
 
     // A long free arm (15 voxels, ending at no cue) is a real branch, not a spur.
@@ -154,5 +162,9 @@ fn short_side_bumps_are_pruned_and_long_arms_kept() {
     let r = run(&armed, dims);
     assert_eq!(r.junctions, 2, "{:?}", r.graph);
     let with_arm = truth + 15.0 * VOXEL;
-    assert!((r.length / with_arm - 1.0).abs() <= 0.05, "{}", r.length / with_arm);
+    assert!(
+        (r.length / with_arm - 1.0).abs() <= 0.05,
+        "{}",
+        r.length / with_arm
+    );
 }

@@ -10,14 +10,22 @@ use deep_trails::trails::network::NetworkReport;
 use std::path::Path;
 
 fn run(scene: &str, seed: u64) -> NetworkReport {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(scene);
-    let mut sim = Simulation::builder().seed(Some(seed)).build_path(&path).unwrap();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(scene);
+    let mut sim = Simulation::builder()
+        .seed(Some(seed))
+        .build_path(&path)
+        .unwrap();
     sim.run(|_, _, _| {}).unwrap();
     sim.world().resource::<Network>().0.clone()
 }
 
 /// Run seeds 1-5 in parallel and return (seed, report, failure reason).
-fn seeds(scene: &'static str, check: fn(&NetworkReport) -> Result<(), String>) -> Vec<(u64, Result<(), String>)> {
+fn seeds(
+    scene: &'static str,
+    check: fn(&NetworkReport) -> Result<(), String>,
+) -> Vec<(u64, Result<(), String>)> {
     let handles: Vec<_> = (1..=5u64)
         .map(|s| std::thread::spawn(move || (s, check(&run(scene, s)))))
         .collect();
@@ -30,7 +38,10 @@ fn angles_ok(r: &NetworkReport, junctions: usize) -> Result<(), String> {
     }
     for a in r.junction_angles_deg.iter().flatten() {
         if (a - 120.0).abs() > 15.0 {
-            return Err(format!("junction angle {a:.1} deg outside 120 +- 15 ({:?})", r.junction_angles_deg));
+            return Err(format!(
+                "junction angle {a:.1} deg outside 120 +- 15 ({:?})",
+                r.junction_angles_deg
+            ));
         }
     }
     Ok(())
@@ -38,7 +49,10 @@ fn angles_ok(r: &NetworkReport, junctions: usize) -> Result<(), String> {
 
 fn report(results: &[(u64, Result<(), String>)]) -> usize {
     for (s, r) in results {
-        eprintln!("seed {s}: {}", r.as_ref().err().map_or("ok", String::as_str));
+        eprintln!(
+            "seed {s}: {}",
+            r.as_ref().err().map_or("ok", String::as_str)
+        );
     }
     results.iter().filter(|(_, r)| r.is_ok()).count()
 }
@@ -50,14 +64,19 @@ fn triangle_converges_to_the_steiner_tree() {
         let smt = 3f64.sqrt() * a;
         let (s, m) = (r.steiner_length.unwrap(), r.mst_length.unwrap());
         if (s - smt).abs() > 1e-3 * smt || (m - 2.0 * a).abs() > 1e-3 {
-            return Err(format!("reference lengths {s} / {m} are not sqrt(3) a / 2a"));
+            return Err(format!(
+                "reference lengths {s} / {m} are not sqrt(3) a / 2a"
+            ));
         }
         if !r.cues_connected {
             return Err("cues not connected".into());
         }
         let ratio = r.length / smt;
         if (ratio - 1.0).abs() > 0.10 || r.length >= m {
-            return Err(format!("length {:.3} m = {ratio:.3} x SMT (MST {m:.3})", r.length));
+            return Err(format!(
+                "length {:.3} m = {ratio:.3} x SMT (MST {m:.3})",
+                r.length
+            ));
         }
         angles_ok(r, 1)
     });

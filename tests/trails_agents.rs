@@ -83,3 +83,31 @@ fn shrink_reaches_its_target_and_keeps_exclusion() {
     assert_eq!(end, 300);
     assert_eq!(set.len(), end);
 }
+
+#[test]
+fn the_domain_mask_absorbs_and_blocks_agents() {
+    // A ball of radius 0.8 m in a 2.4 x 2.0 x 1.2 m box: everything else is outside the domain.
+    let text = scene("", "Clamp").replace(
+        "boundary: Closed)",
+        "boundary: Closed, mask: [Sphere(center: (1.2, 1.0, 0.6), radius: 0.8)])",
+    );
+    let mut sim = Simulation::from_scene_str(&text).unwrap();
+    for _ in 0..40 {
+        sim.step().unwrap();
+        let world = sim.world_mut();
+        let field = world.resource::<VoxelField>().clone();
+        for (i, v) in field.values().iter().enumerate() {
+            if !field.is_inside(i) {
+                assert_eq!(*v, 0.0, "masked voxel {i} holds attractant");
+            }
+        }
+        let mut q = world.query_filtered::<&Position, bevy_ecs::query::With<Agent>>();
+        let mut n = 0;
+        for p in q.iter(world) {
+            let i = field.index_of(p.0).unwrap();
+            assert!(field.is_inside(i), "agent in a masked voxel at {}", p.0);
+            n += 1;
+        }
+        assert!(n > 0);
+    }
+}

@@ -14,16 +14,52 @@ use glam::DVec3;
 pub struct Network(pub NetworkReport);
 
 const PARAMS: &[ParamDoc] = &[
-    param("threshold_fraction", "1", "mask level as a fraction of the percentile"),
-    param("percentile", "%", "percentile of the field away from the cues"),
-    param("cue_exclusion", "voxels", "margin around cues left out of the percentile"),
-    param("fill_holes", "bool", "fill enclosed cavities before thinning"),
+    param(
+        "threshold_fraction",
+        "1",
+        "mask level as a fraction of the percentile",
+    ),
+    param(
+        "percentile",
+        "%",
+        "percentile of the field away from the cues",
+    ),
+    param(
+        "cue_exclusion",
+        "voxels",
+        "margin around cues left out of the percentile",
+    ),
+    param(
+        "fill_holes",
+        "bool",
+        "fill enclosed cavities before thinning",
+    ),
     param("keep", "-", "All, CueComponents or Largest"),
-    param("spur_length", "voxels", "terminal branches shorter than this that end at no cue are pruned"),
-    param("junction_merge_distance", "voxels", "junctions closer than this are merged"),
-    param("cue_tolerance", "voxels", "ends this close to a cue are joined to its centre"),
-    param("simplify_tolerance", "voxels", "Douglas-Peucker tolerance for lengths"),
-    param("angle_window", "voxels", "[from, to] arc length for branch directions at junctions"),
+    param(
+        "spur_length",
+        "voxels",
+        "terminal branches shorter than this that end at no cue are pruned",
+    ),
+    param(
+        "junction_merge_distance",
+        "voxels",
+        "junctions closer than this are merged",
+    ),
+    param(
+        "cue_tolerance",
+        "voxels",
+        "ends this close to a cue are joined to its centre",
+    ),
+    param(
+        "simplify_tolerance",
+        "voxels",
+        "Douglas-Peucker tolerance for lengths",
+    ),
+    param(
+        "angle_window",
+        "voxels",
+        "[from, to] arc length for branch directions at junctions",
+    ),
 ];
 
 impl SimSystem for NetworkParams {
@@ -45,7 +81,10 @@ impl SimSystem for NetworkParams {
                 let mut sites: Vec<(StableId, CueSite)> = cues
                     .iter()
                     .map(|(id, c)| {
-                        (*id, CueSite::new(c.spec.centre().as_dvec3(), c.spec.radius() as f64))
+                        (
+                            *id,
+                            CueSite::new(c.spec.centre().as_dvec3(), c.spec.radius() as f64),
+                        )
                     })
                     .collect();
                 sites.sort_by_key(|(id, _)| *id);

@@ -19,8 +19,8 @@ mod shrink;
 mod spawn;
 mod steady;
 
-pub use analyse_system::Network;
 pub use agent::{Agent, Heading, Moved, Occupancy, Position, TrailsStats};
+pub use analyse_system::Network;
 pub use cue::{Cue, CueSpec, Cues, EmitCues};
 pub use deposit::Deposit;
 pub use motor::{Border, Move};

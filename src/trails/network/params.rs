@@ -85,9 +85,19 @@ impl NetworkParams {
             }
         };
         let f = self.threshold_fraction;
-        check("threshold_fraction", f, f > 0.0 && f <= 1.0, "a fraction in (0, 1]")?;
+        check(
+            "threshold_fraction",
+            f,
+            f > 0.0 && f <= 1.0,
+            "a fraction in (0, 1]",
+        )?;
         let p = self.percentile;
-        check("percentile", p, p > 0.0 && p <= 100.0, "a percentile in (0, 100]")?;
+        check(
+            "percentile",
+            p,
+            p > 0.0 && p <= 100.0,
+            "a percentile in (0, 100]",
+        )?;
         for (field, v) in [
             ("cue_exclusion", self.cue_exclusion),
             ("spur_length", self.spur_length),
@@ -140,7 +150,10 @@ mod tests {
         };
         assert!(matches!(
             p.validate(),
-            Err(NetworkError::Param { field: "angle_window", .. })
+            Err(NetworkError::Param {
+                field: "angle_window",
+                ..
+            })
         ));
         let p = NetworkParams {
             spur_length: f64::NAN,

@@ -148,7 +148,11 @@ fn drop_redundant_branches(graph: &mut SkeletonGraph, spur_length: f64, tol: f64
             if graph.nodes[a].cue.is_none() && graph.nodes[b].cue.is_none() {
                 continue;
             }
-            let longer = if bj.length(tol) < bi.length(tol) { i } else { j };
+            let longer = if bj.length(tol) < bi.length(tol) {
+                i
+            } else {
+                j
+            };
             graph.branches[longer].alive = false;
             changed = true;
         }
@@ -262,7 +266,12 @@ mod tests {
         g.nodes.push(node(fork + DVec3::Z * 4.0));
         let add = |a: usize, b: usize, g: &mut SkeletonGraph| {
             let pts = line(g.nodes[a].pos, g.nodes[b].pos);
-            g.branches.push(Branch { a, b, pts, alive: true });
+            g.branches.push(Branch {
+                a,
+                b,
+                pts,
+                alive: true,
+            });
         };
         add(0, 4, &mut g);
         add(4, 1, &mut g);
@@ -278,11 +287,21 @@ mod tests {
             .collect();
         clean(&mut g, &cues, &NetworkParams::default());
         let deg = g.degrees();
-        let alive: Vec<usize> = (0..g.nodes.len()).filter(|&n| g.nodes[n].alive && deg[n] > 0).collect();
+        let alive: Vec<usize> = (0..g.nodes.len())
+            .filter(|&n| g.nodes[n].alive && deg[n] > 0)
+            .collect();
         assert_eq!(alive.len(), 4, "{g:?}");
         assert_eq!(alive.iter().filter(|&&n| deg[n] == 3).count(), 1);
-        assert_eq!(alive.iter().filter(|&&n| g.nodes[n].cue.is_some()).count(), 3);
-        let total: f64 = g.branches.iter().filter(|b| b.alive).map(|b| b.length(1.0)).sum();
+        assert_eq!(
+            alive.iter().filter(|&&n| g.nodes[n].cue.is_some()).count(),
+            3
+        );
+        let total: f64 = g
+            .branches
+            .iter()
+            .filter(|b| b.alive)
+            .map(|b| b.length(1.0))
+            .sum();
         assert!((total - 45.0).abs() < 1e-9, "{total}");
     }
 }

@@ -80,7 +80,10 @@ mod tests {
             let simplified = douglas_peucker(&line, 1.0);
             let truth = line[0].distance(*line.last().unwrap());
             let measured = polyline_length(&simplified);
-            assert!((measured / truth - 1.0).abs() < 0.01, "{end}: {measured} vs {truth}");
+            assert!(
+                (measured / truth - 1.0).abs() < 0.01,
+                "{end}: {measured} vs {truth}"
+            );
         }
     }
 
