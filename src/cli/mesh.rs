@@ -1,12 +1,141 @@
 //! `deep-trails mesh`: surface reconstruction of an oriented point cloud.
+//!
+//! Reads a PLY cloud (x y z, and nx ny nz unless `--normals estimate`), runs
+//! [`crate::mesh::reconstruct`] and writes the mesh as PLY, OBJ or STL (by the extension of
+//! `--out`) and optionally a JSON report. All input is checked before any work; on bad input
+//! nothing is written and the exit code is 2.
 
 use super::CliError;
+use crate::io::ply::{PlyFormat, read_ply, write_mesh_ply};
+use crate::io::{obj::write_mesh_obj, stl::write_mesh_stl, write_atomic};
+use crate::mesh::stage::{MeshParams, NormalMode, Radii, validate_params};
+use crate::mesh::{MeshError, OrientedCloud, reconstruct};
+use std::path::{Path, PathBuf};
 
 /// Arguments of `deep-trails mesh`.
 #[derive(Debug, clap::Args)]
-pub struct MeshArgs {}
+pub struct MeshArgs {
+    /// Input point cloud (PLY, ASCII or binary, with x y z and normals nx ny nz).
+    pub cloud: PathBuf,
+    /// Output mesh; the format follows the extension: .ply, .obj or .stl.
+    #[arg(long, value_name = "MESH")]
+    pub out: PathBuf,
+    /// Ball radii: `auto` (from the point spacing) or increasing values `r1,r2,...` in model units.
+    #[arg(long, default_value = "auto", value_name = "auto|r1,r2,...")]
+    pub radii: String,
+    /// Remesh to an all-quad mesh for shell elements.
+    #[arg(long)]
+    pub quads: bool,
+    /// Write a JSON report (counts, topology, area, horizontality, quality, seconds).
+    #[arg(long, value_name = "R.json")]
+    pub report: Option<PathBuf>,
+    /// Normals: `auto` (required; signs repaired if inconsistent), `keep`, or `estimate`.
+    #[arg(long, default_value = "auto", value_name = "auto|keep|estimate")]
+    pub normals: String,
+    /// Write ASCII instead of binary PLY.
+    #[arg(long)]
+    pub ascii: bool,
+    /// Largest hole to fill, in boundary edges (0: none).
+    #[arg(long, default_value_t = 30, value_name = "EDGES")]
+    pub max_hole_edges: usize,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum OutFormat {
+    Ply,
+    Obj,
+    Stl,
+}
+
+fn parse_radii(s: &str) -> Result<Radii, CliError> {
+    if s.eq_ignore_ascii_case("auto") {
+        return Ok(Radii::Auto);
+    }
+    let mut r = Vec::new();
+    for (i, part) in s.split(',').enumerate() {
+        let v: f64 = part.trim().parse().map_err(|_| {
+            CliError::input(format!(
+                "--radii: value {} `{part}` is not a number; expected `auto` or increasing radii like 0.02,0.04",
+                i + 1
+            ))
+        })?;
+        r.push(v);
+    }
+    Ok(Radii::List(r))
+}
+
+fn out_format(p: &Path) -> Result<OutFormat, CliError> {
+    match p.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("ply") => Ok(OutFormat::Ply),
+        Some("obj") => Ok(OutFormat::Obj),
+        Some("stl") => Ok(OutFormat::Stl),
+        _ => Err(CliError::input(format!(
+            "--out {}: unknown mesh format; expected a .ply, .obj or .stl file",
+            p.display()
+        ))),
+    }
+}
+
+fn input_error(path: &Path, e: MeshError) -> CliError {
+    match e {
+        MeshError::Empty { .. } => CliError::runtime(format!("{}: {e}", path.display())),
+        _ => CliError::input(format!("{}: {e}", path.display())),
+    }
+}
 
 /// Run the command.
-pub fn run(_args: MeshArgs) -> Result<(), CliError> {
-    Err(CliError::runtime("mesh: not built yet"))
+pub fn run(args: MeshArgs) -> Result<(), CliError> {
+    let format = out_format(&args.out)?;
+    let normals = match args.normals.to_ascii_lowercase().as_str() {
+        "auto" => NormalMode::Auto,
+        "keep" => NormalMode::Keep,
+        "estimate" => NormalMode::Estimate,
+        other => {
+            return Err(CliError::input(format!(
+                "--normals `{other}`: expected auto, keep or estimate"
+            )));
+        }
+    };
+    let params = MeshParams {
+        radii: parse_radii(&args.radii)?,
+        normals,
+        quads: args.quads,
+        max_hole_edges: args.max_hole_edges,
+        ..MeshParams::default()
+    };
+    validate_params(&params).map_err(|e| CliError::input(format!("--{e}")))?;
+    let data = read_ply(&args.cloud).map_err(CliError::input)?;
+    let mut cloud = OrientedCloud::new(data.points, data.normals);
+    cloud.validate().map_err(|e| input_error(&args.cloud, e))?;
+    if normals != NormalMode::Estimate && !cloud.has_normals() {
+        return Err(CliError::input(format!(
+            "{}: the vertex element has no nx, ny, nz properties; ball pivoting needs oriented normals (or pass --normals estimate)",
+            args.cloud.display()
+        )));
+    }
+    let (mesh, report) = reconstruct(cloud, &params).map_err(|e| input_error(&args.cloud, e))?;
+    match format {
+        OutFormat::Ply => write_mesh_ply(
+            &args.out,
+            &mesh,
+            if args.ascii { PlyFormat::Ascii } else { PlyFormat::Binary },
+        )?,
+        OutFormat::Obj => write_mesh_obj(&args.out, &mesh)?,
+        OutFormat::Stl => write_mesh_stl(&args.out, &mesh)?,
+    }
+    if let Some(path) = &args.report {
+        let json = serde_json::to_string_pretty(&report)
+            .map_err(|e| CliError::runtime(format!("cannot encode the report: {e}")))?;
+        write_atomic(path, json.as_bytes())?;
+    }
+    tracing::info!(
+        "{}: {} vertices, {} triangles, {} quads, {} boundary loops, {:.3} s",
+        args.out.display(),
+        report.vertices,
+        report.triangles,
+        report.quads,
+        report.boundary_loops,
+        report.seconds
+    );
+    Ok(())
 }

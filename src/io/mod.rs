@@ -1,3 +1,6 @@
 //! Writers and readers: atomic output, OBJ, PLY, STL, glTF, VTK, CSV/JSON.
 pub mod atomic;
+pub mod obj;
+pub mod ply;
+pub mod stl;
 pub use atomic::{WriteError, write_atomic, write_atomic_with};

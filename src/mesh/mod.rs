@@ -1,1 +1,28 @@
-//! Surface reconstruction: mesh types, ball pivoting, cleaning, quad remeshing, metrics.
+//! Surface reconstruction: mesh types, ball pivoting, normal orientation, cleaning, hole
+//! filling, quad remeshing, element quality and mesh metrics.
+//!
+//! The one call for a pipeline is [`stage::reconstruct`] (oriented cloud + [`stage::MeshParams`]
+//! -> mesh + [`stage::MeshReport`]).
+
+pub mod ball_pivot;
+pub mod clean;
+pub mod cloud;
+pub mod edges;
+pub mod error;
+pub mod holes;
+pub mod metrics;
+pub mod normals;
+pub mod quad;
+pub mod quadmesh;
+pub mod quality;
+pub mod radius;
+pub mod samples;
+pub mod spatial;
+pub mod stage;
+pub mod trimesh;
+
+pub use cloud::OrientedCloud;
+pub use error::MeshError;
+pub use quadmesh::{PolyMesh, QuadMesh};
+pub use stage::{MeshParams, MeshReport, reconstruct};
+pub use trimesh::TriMesh;

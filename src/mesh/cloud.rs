@@ -1,0 +1,88 @@
+//! Oriented point clouds: positions with unit normals.
+
+use super::MeshError;
+use glam::DVec3;
+
+/// A point cloud with one normal per point (normals may be empty when none are known).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct OrientedCloud {
+    /// Positions (model units).
+    pub points: Vec<DVec3>,
+    /// Unit normals, one per point, or empty when the cloud carries none.
+    pub normals: Vec<DVec3>,
+}
+
+impl OrientedCloud {
+    /// Build from glam vectors.
+    pub fn new(points: Vec<DVec3>, normals: Vec<DVec3>) -> Self {
+        Self { points, normals }
+    }
+
+    /// Build from plain arrays.
+    pub fn from_arrays(points: &[[f64; 3]], normals: &[[f64; 3]]) -> Self {
+        Self {
+            points: points.iter().map(|&p| DVec3::from_array(p)).collect(),
+            normals: normals.iter().map(|&n| DVec3::from_array(n)).collect(),
+        }
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// True if there are no points.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// True if every point has a normal.
+    pub fn has_normals(&self) -> bool {
+        !self.points.is_empty() && self.normals.len() == self.points.len()
+    }
+
+    /// Check the cloud before any work: at least 3 points, finite coordinates, normals (if any)
+    /// finite, non-zero and one per point. Normals are normalised in place.
+    pub fn validate(&mut self) -> Result<(), MeshError> {
+        if self.points.len() < 3 {
+            return Err(MeshError::TooFewPoints {
+                found: self.points.len(),
+                needed: 3,
+            });
+        }
+        for (index, p) in self.points.iter().enumerate() {
+            if let Some(&value) = p.to_array().iter().find(|c| !c.is_finite()) {
+                return Err(MeshError::NonFinite {
+                    index,
+                    what: "position",
+                    value,
+                });
+            }
+        }
+        if self.normals.is_empty() {
+            return Ok(());
+        }
+        if self.normals.len() != self.points.len() {
+            return Err(MeshError::Normals(format!(
+                "{} normals for {} points",
+                self.normals.len(),
+                self.points.len()
+            )));
+        }
+        for (index, n) in self.normals.iter_mut().enumerate() {
+            if let Some(&value) = n.to_array().iter().find(|c| !c.is_finite()) {
+                return Err(MeshError::NonFinite {
+                    index,
+                    what: "normal",
+                    value,
+                });
+            }
+            let len = n.length();
+            if len < 1e-12 {
+                return Err(MeshError::Normals(format!("point {index} has a zero normal")));
+            }
+            *n /= len;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,271 @@
+//! Mesh metrics: topology (boundary, manifoldness, components, Euler characteristic, genus),
+//! area and the paper's horizontality, defined as in `shared/tools/mesh_metrics.py` so numbers
+//! from other tools are comparable.
+
+use super::edges::{EdgeTable, UnionFind};
+use super::PolyMesh;
+use glam::DVec3;
+
+/// Topology of a polygon mesh.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct Topology {
+    /// Vertices referenced by a face.
+    pub vertices: usize,
+    /// Unique undirected edges.
+    pub edges: usize,
+    /// Faces.
+    pub faces: usize,
+    /// Edges used by exactly one face (hole rims).
+    pub boundary_edges: usize,
+    /// Connected components of the boundary-edge graph (about the number of holes).
+    pub boundary_loops: usize,
+    /// Edges used by three or more faces.
+    pub nonmanifold_edges: usize,
+    /// Vertices whose faces do not form one fan (disc or half-disc).
+    pub nonmanifold_vertices: usize,
+    /// Two-face edges both faces traverse in the same direction.
+    pub misoriented_edges: usize,
+    /// Connected components (vertices joined by face edges).
+    pub components: usize,
+    /// Euler characteristic V - E + F over referenced vertices.
+    pub euler: i64,
+    /// Genus (2 - chi) / 2 if the mesh is closed, edge-manifold and connected.
+    pub genus: Option<i64>,
+}
+
+impl Topology {
+    /// No boundary and no non-manifold edge.
+    pub fn watertight(&self) -> bool {
+        self.boundary_edges == 0 && self.nonmanifold_edges == 0
+    }
+}
+
+/// Compute the topology of `mesh`.
+pub fn topology(mesh: &PolyMesh) -> Topology {
+    let table = EdgeTable::build(mesh.faces());
+    let n = mesh.positions.len();
+    let mut referenced = vec![false; n];
+    for f in mesh.faces() {
+        for &v in f {
+            referenced[v as usize] = true;
+        }
+    }
+    let mut t = Topology {
+        vertices: referenced.iter().filter(|r| **r).count(),
+        edges: table.len(),
+        faces: mesh.face_count(),
+        ..Topology::default()
+    };
+    let mut boundary = UnionFind::new(n);
+    let mut on_boundary = vec![false; n];
+    let mut comps = UnionFind::new(n);
+    for e in 0..table.len() {
+        let [a, b] = table.edges[e];
+        comps.union(a, b);
+        match table.valence(e) {
+            1 => {
+                t.boundary_edges += 1;
+                boundary.union(a, b);
+                on_boundary[a as usize] = true;
+                on_boundary[b as usize] = true;
+            }
+            2 => {
+                let u = table.uses_of(e);
+                if u[0].forward == u[1].forward {
+                    t.misoriented_edges += 1;
+                }
+            }
+            _ => t.nonmanifold_edges += 1,
+        }
+    }
+    t.boundary_loops = count_roots(&mut boundary, &on_boundary);
+    t.components = count_roots(&mut comps, &referenced);
+    t.nonmanifold_vertices = nonmanifold_vertices(mesh, &table);
+    t.euler = t.vertices as i64 - t.edges as i64 + t.faces as i64;
+    if t.watertight() && t.components == 1 {
+        t.genus = Some((2 - t.euler) / 2);
+    }
+    t
+}
+
+fn count_roots(uf: &mut UnionFind, member: &[bool]) -> usize {
+    (0..member.len() as u32)
+        .filter(|&v| member[v as usize] && uf.find(v) == v)
+        .count()
+}
+
+/// Vertices whose incident faces, linked through shared edges at the vertex, form more than one
+/// group (Open3D `GetNonManifoldVertices`), or that sit on a non-manifold edge.
+fn nonmanifold_vertices(mesh: &PolyMesh, table: &EdgeTable) -> usize {
+    let n = mesh.positions.len();
+    // faces around each vertex (CSR)
+    let mut count = vec![0u32; n + 1];
+    for f in mesh.faces() {
+        for &v in f {
+            count[v as usize + 1] += 1;
+        }
+    }
+    for i in 0..n {
+        count[i + 1] += count[i];
+    }
+    let mut fill = count.clone();
+    let mut around = vec![0u32; count[n] as usize];
+    for (fi, f) in mesh.faces().enumerate() {
+        for &v in f {
+            around[fill[v as usize] as usize] = fi as u32;
+            fill[v as usize] += 1;
+        }
+    }
+    // for every vertex: union its faces through edges incident to it
+    let mut bad = vec![false; n];
+    let mut group: Vec<u32> = Vec::new();
+    let mut parent: Vec<usize> = Vec::new();
+    let find = |p: &mut Vec<usize>, mut x: usize| {
+        while p[x] != x {
+            x = p[x];
+        }
+        x
+    };
+    for e in 0..table.len() {
+        if table.valence(e) > 2 {
+            bad[table.edges[e][0] as usize] = true;
+            bad[table.edges[e][1] as usize] = true;
+        }
+    }
+    for v in 0..n {
+        let faces = &around[count[v] as usize..count[v + 1] as usize];
+        if faces.len() < 2 || bad[v] {
+            continue;
+        }
+        group.clear();
+        group.extend_from_slice(faces);
+        parent.clear();
+        parent.extend(0..group.len());
+        for (gi, &f) in group.iter().enumerate() {
+            for (k, &e) in table.face_edges[f as usize].iter().enumerate() {
+                let [a, b] = table.edges[e as usize];
+                if a as usize != v && b as usize != v {
+                    continue;
+                }
+                let _ = k;
+                for u in table.uses_of(e as usize) {
+                    if let Some(gj) = group.iter().position(|&g| g == u.face) {
+                        let (ra, rb) = (find(&mut parent, gi), find(&mut parent, gj));
+                        if ra != rb {
+                            parent[ra.max(rb)] = ra.min(rb);
+                        }
+                    }
+                }
+            }
+        }
+        let roots = (0..group.len()).filter(|&g| find(&mut parent, g) == g).count();
+        if roots > 1 {
+            bad[v] = true;
+        }
+    }
+    bad.iter().filter(|b| **b).count()
+}
+
+/// Area and normal of every face: triangles exactly, quads as the two triangles of the 0-2
+/// diagonal; the normal is the unit vector area.
+pub fn face_areas_normals(mesh: &PolyMesh) -> Vec<(f64, DVec3)> {
+    mesh.faces()
+        .map(|f| {
+            let p = |k: usize| mesh.positions[f[k] as usize];
+            let mut va = (p(1) - p(0)).cross(p(2) - p(0));
+            if f.len() == 4 {
+                va += (p(2) - p(0)).cross(p(3) - p(0));
+            }
+            let norm = va.length();
+            // area of the two triangles (not of the vector area, which is smaller when warped)
+            let area = if f.len() == 4 {
+                0.5 * ((p(1) - p(0)).cross(p(2) - p(0)).length()
+                    + (p(2) - p(0)).cross(p(3) - p(0)).length())
+            } else {
+                0.5 * norm
+            };
+            (area, va.normalize_or_zero())
+        })
+        .collect()
+}
+
+/// Total face area.
+pub fn area(mesh: &PolyMesh) -> f64 {
+    face_areas_normals(mesh).iter().map(|(a, _)| a).sum()
+}
+
+/// Settings of the horizontality measure.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HorizontalitySettings {
+    /// Largest angle between a face normal and vertical for the face to count (degrees;
+    /// default 15).
+    pub angle_deg: f64,
+    /// Lowest centroid elevation counted (model units; default: no limit).
+    pub zmin: Option<f64>,
+    /// Highest centroid elevation counted (model units; default: no limit).
+    pub zmax: Option<f64>,
+}
+
+impl Default for HorizontalitySettings {
+    fn default() -> Self {
+        Self {
+            angle_deg: 15.0,
+            zmin: None,
+            zmax: None,
+        }
+    }
+}
+
+/// Horizontality after the paper (sec. 3.3): the share of faces "parallel to the XY plane
+/// within a given angle and elevation thresholds".
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Horizontality {
+    /// Angle threshold used (degrees).
+    pub angle_deg: f64,
+    /// Elevation band used (model units), if any.
+    pub zmin: Option<f64>,
+    /// Elevation band used (model units), if any.
+    pub zmax: Option<f64>,
+    /// Percentage of faces facing up (normal within the angle of +Z) inside the band.
+    pub faces_up_pct: f64,
+    /// Percentage of faces facing up or down (normal within the angle of +Z or -Z).
+    pub faces_up_or_down_pct: f64,
+    /// Percentage of area of the faces counted in `faces_up_pct`.
+    pub area_up_pct: f64,
+    /// Percentage of area of the faces counted in `faces_up_or_down_pct`.
+    pub area_up_or_down_pct: f64,
+}
+
+/// Compute horizontality of `mesh`.
+pub fn horizontality(mesh: &PolyMesh, s: &HorizontalitySettings) -> Horizontality {
+    let an = face_areas_normals(mesh);
+    let cos_limit = s.angle_deg.to_radians().cos();
+    let (mut up, mut upd, mut a_up, mut a_upd, mut a_all) = (0usize, 0usize, 0.0, 0.0, 0.0);
+    for (f, &(a, n)) in mesh.faces().zip(&an) {
+        a_all += a;
+        let z = f.iter().map(|&v| mesh.positions[v as usize].z).sum::<f64>() / f.len() as f64;
+        if s.zmin.is_some_and(|lo| z < lo) || s.zmax.is_some_and(|hi| z > hi) {
+            continue;
+        }
+        if n.z >= cos_limit {
+            up += 1;
+            a_up += a;
+        }
+        if n.z.abs() >= cos_limit {
+            upd += 1;
+            a_upd += a;
+        }
+    }
+    let nf = an.len().max(1) as f64;
+    let pa = |x: f64| if a_all > 0.0 { 100.0 * x / a_all } else { 0.0 };
+    Horizontality {
+        angle_deg: s.angle_deg,
+        zmin: s.zmin,
+        zmax: s.zmax,
+        faces_up_pct: 100.0 * up as f64 / nf,
+        faces_up_or_down_pct: 100.0 * upd as f64 / nf,
+        area_up_pct: pa(a_up),
+        area_up_or_down_pct: pa(a_upd),
+    }
+}

@@ -1,0 +1,181 @@
+//! Tangential smoothing of a quad mesh on a reference triangle surface.
+//!
+//! Each iteration moves every interior vertex towards the area-weighted mean of its faces'
+//! centroids (centroidal smoothing, e.g. Botsch et al., "Polygon Mesh Processing", 2010,
+//! sec. 6.4), keeps only the tangential part of the move (vertex normal removed) and projects the
+//! result onto the closest point of the reference surface (closest point on a triangle:
+//! Ericson, "Real-Time Collision Detection", 2005, sec. 5.1.5). All vertices are updated from
+//! the previous positions (Jacobi order), so the result is independent of threads.
+
+use crate::mesh::edges::EdgeTable;
+use crate::mesh::spatial::PointIndex;
+use crate::mesh::{QuadMesh, TriMesh};
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Closest point to `p` on triangle (a, b, c) (Ericson 2005, sec. 5.1.5).
+pub fn closest_point_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
+    let ab = b - a;
+    let ac = c - a;
+    let ap = p - a;
+    let d1 = ab.dot(ap);
+    let d2 = ac.dot(ap);
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = p - b;
+    let d3 = ab.dot(bp);
+    let d4 = ac.dot(bp);
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return a + ab * (d1 / (d1 - d3));
+    }
+    let cp = p - c;
+    let d5 = ab.dot(cp);
+    let d6 = ac.dot(cp);
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return a + ac * (d2 / (d2 - d6));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    }
+    let denom = 1.0 / (va + vb + vc);
+    a + ab * (vb * denom) + ac * (vc * denom)
+}
+
+/// A triangle surface prepared for closest-point projection.
+pub struct Surface<'a> {
+    mesh: &'a TriMesh,
+    index: PointIndex,
+    offsets: Vec<u32>,
+    faces: Vec<u32>,
+}
+
+impl<'a> Surface<'a> {
+    /// Index `mesh` (its vertices and the triangles around each).
+    pub fn new(mesh: &'a TriMesh) -> Self {
+        let n = mesh.positions.len();
+        let mut offsets = vec![0u32; n + 1];
+        for t in &mesh.triangles {
+            for &v in t {
+                offsets[v as usize + 1] += 1;
+            }
+        }
+        for i in 0..n {
+            offsets[i + 1] += offsets[i];
+        }
+        let mut fill = offsets.clone();
+        let mut faces = vec![0u32; offsets[n] as usize];
+        for (ti, t) in mesh.triangles.iter().enumerate() {
+            for &v in t {
+                faces[fill[v as usize] as usize] = ti as u32;
+                fill[v as usize] += 1;
+            }
+        }
+        Self {
+            mesh,
+            index: PointIndex::new(&mesh.positions),
+            offsets,
+            faces,
+        }
+    }
+
+    /// Closest point on the triangles around the few reference vertices nearest to `p`.
+    pub fn project(&self, p: DVec3) -> DVec3 {
+        let mut best = p;
+        let mut best_d = f64::INFINITY;
+        for (v, _) in self.index.nearest(p, 3) {
+            let v = v as usize;
+            for &t in &self.faces[self.offsets[v] as usize..self.offsets[v + 1] as usize] {
+                let [a, b, c] = self.mesh.corners(t as usize);
+                let q = closest_point_on_triangle(p, a, b, c);
+                let d = q.distance_squared(p);
+                if d < best_d {
+                    best_d = d;
+                    best = q;
+                }
+            }
+        }
+        best
+    }
+}
+
+/// Smooth `quads` on the surface of `reference` for `iterations` steps; boundary vertices stay.
+pub fn smooth_on_surface(quads: &mut QuadMesh, reference: &TriMesh, iterations: usize) {
+    if iterations == 0 || quads.quads.is_empty() {
+        return;
+    }
+    let surface = Surface::new(reference);
+    let n = quads.positions.len();
+    let table = EdgeTable::build(quads.quads.iter().map(|q| q.as_slice()));
+    let mut fixed = vec![false; n];
+    for e in 0..table.len() {
+        if table.valence(e) != 2 {
+            fixed[table.edges[e][0] as usize] = true;
+            fixed[table.edges[e][1] as usize] = true;
+        }
+    }
+    let mut offsets = vec![0u32; n + 1];
+    for q in &quads.quads {
+        for &v in q {
+            offsets[v as usize + 1] += 1;
+        }
+    }
+    for i in 0..n {
+        offsets[i + 1] += offsets[i];
+    }
+    let mut fill = offsets.clone();
+    let mut around = vec![0u32; offsets[n] as usize];
+    for (qi, q) in quads.quads.iter().enumerate() {
+        for &v in q {
+            around[fill[v as usize] as usize] = qi as u32;
+            fill[v as usize] += 1;
+        }
+    }
+    // the initial positions of face centres and midpoints are off the surface: project first
+    let first: Vec<DVec3> = quads
+        .positions
+        .par_iter()
+        .enumerate()
+        .map(|(v, &p)| if fixed[v] { p } else { surface.project(p) })
+        .collect();
+    quads.positions = first;
+    for _ in 0..iterations {
+        let old = &quads.positions;
+        let new: Vec<DVec3> = (0..n)
+            .into_par_iter()
+            .map(|v| {
+                let p = old[v];
+                let faces = &around[offsets[v] as usize..offsets[v + 1] as usize];
+                if fixed[v] || faces.is_empty() {
+                    return p;
+                }
+                let (mut sum, mut wsum, mut normal) = (DVec3::ZERO, 0.0, DVec3::ZERO);
+                for &f in faces {
+                    let c = quads.quads[f as usize].map(|k| old[k as usize]);
+                    let va = 0.5 * (c[2] - c[0]).cross(c[3] - c[1]);
+                    let a = va.length();
+                    sum += a * 0.25 * (c[0] + c[1] + c[2] + c[3]);
+                    wsum += a;
+                    normal += va;
+                }
+                if wsum <= 0.0 {
+                    return p;
+                }
+                let nrm = normal.normalize_or_zero();
+                let mut d = sum / wsum - p;
+                d -= nrm * d.dot(nrm);
+                surface.project(p + d)
+            })
+            .collect();
+        quads.positions = new;
+    }
+}

@@ -1,0 +1,97 @@
+//! Indexed polygon meshes for shells: all-quad meshes and mixed triangle/quad meshes.
+
+use super::TriMesh;
+use glam::DVec3;
+
+/// An indexed quad mesh; quads are counter-clockwise seen from the outside.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct QuadMesh {
+    /// Vertex positions (model units).
+    pub positions: Vec<DVec3>,
+    /// Vertex indices of each quad, in order around it.
+    pub quads: Vec<[u32; 4]>,
+}
+
+impl QuadMesh {
+    /// The four corner positions of quad `q`.
+    pub fn corners(&self, q: usize) -> [DVec3; 4] {
+        self.quads[q].map(|v| self.positions[v as usize])
+    }
+
+    /// Area of quad `q` as half the norm of the diagonals' cross product (exact for planar quads).
+    pub fn area(&self, q: usize) -> f64 {
+        let [a, b, c, d] = self.corners(q);
+        0.5 * (c - a).cross(d - b).length()
+    }
+
+    /// Unit normal of quad `q` from its diagonals.
+    pub fn normal(&self, q: usize) -> DVec3 {
+        let [a, b, c, d] = self.corners(q);
+        (c - a).cross(d - b).normalize_or_zero()
+    }
+}
+
+/// A mesh as handed on to writers and later stages: triangles, quads, or both.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PolyMesh {
+    /// Vertex positions (model units).
+    pub positions: Vec<DVec3>,
+    /// Triangles (counter-clockwise outside).
+    pub triangles: Vec<[u32; 3]>,
+    /// Quads (counter-clockwise outside).
+    pub quads: Vec<[u32; 4]>,
+}
+
+impl PolyMesh {
+    /// Every face as a slice of vertex indices: triangles first, then quads.
+    pub fn faces(&self) -> impl Iterator<Item = &[u32]> {
+        self.triangles
+            .iter()
+            .map(|t| t.as_slice())
+            .chain(self.quads.iter().map(|q| q.as_slice()))
+    }
+
+    /// Number of faces.
+    pub fn face_count(&self) -> usize {
+        self.triangles.len() + self.quads.len()
+    }
+
+    /// Split every quad along its shorter diagonal (for STL and for area sums).
+    pub fn triangulated(&self) -> TriMesh {
+        let mut triangles = self.triangles.clone();
+        for q in &self.quads {
+            let p = q.map(|v| self.positions[v as usize]);
+            if p[0].distance_squared(p[2]) <= p[1].distance_squared(p[3]) {
+                triangles.push([q[0], q[1], q[2]]);
+                triangles.push([q[0], q[2], q[3]]);
+            } else {
+                triangles.push([q[0], q[1], q[3]]);
+                triangles.push([q[1], q[2], q[3]]);
+            }
+        }
+        TriMesh {
+            positions: self.positions.clone(),
+            triangles,
+        }
+    }
+}
+
+impl From<TriMesh> for PolyMesh {
+    fn from(m: TriMesh) -> Self {
+        Self {
+            positions: m.positions,
+            triangles: m.triangles,
+            quads: Vec::new(),
+        }
+    }
+}
+
+impl From<QuadMesh> for PolyMesh {
+    fn from(m: QuadMesh) -> Self {
+        Self {
+            positions: m.positions,
+            triangles: Vec::new(),
+            quads: m.quads,
+        }
+    }
+}

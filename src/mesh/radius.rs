@@ -1,0 +1,61 @@
+//! Automatic ball radius from the point spacing.
+//!
+//! The mean nearest-neighbour distance fails on clumpy (random) clouds: clumps make it small
+//! while the gaps the ball must bridge stay large (meshing.md sec. 2.3: such clouds needed 4x the
+//! mean NN distance). Here each point's local density is estimated from the area of the disc
+//! reaching its k-th neighbour, rho_i = (k - 1) / (pi d_k^2) (the k-NN density estimator,
+//! Loftsgaarden & Quesenberry 1965), turned into the hexagonal spacing that density would have,
+//! s_i = sqrt(2 / (sqrt 3 rho_i)), and a high percentile of s_i is taken, so sparse regions are
+//! covered while a few outliers are not.
+
+use super::spatial::PointIndex;
+use glam::DVec3;
+
+/// Neighbours used for the density estimate.
+pub const DENSITY_NEIGHBOURS: usize = 12;
+/// Percentile of the per-point spacing used as "the" spacing.
+pub const SPACING_PERCENTILE: f64 = 75.0;
+
+/// Spacing of the cloud (model units): the SPACING_PERCENTILE-th percentile of the per-point
+/// hexagonal spacing implied by the k-NN density.
+pub fn spacing(points: &[DVec3], index: &PointIndex) -> f64 {
+    let k = DENSITY_NEIGHBOURS.min(points.len().saturating_sub(1)).max(1);
+    let mut s: Vec<f64> = index
+        .all_nearest(points, k)
+        .iter()
+        .filter_map(|nb| nb.last().map(|&(_, d)| d))
+        .filter(|d| *d > 0.0)
+        .map(|dk| {
+            let rho = (k as f64 - 1.0).max(0.5) / (std::f64::consts::PI * dk * dk);
+            (2.0 / (3f64.sqrt() * rho)).sqrt()
+        })
+        .collect();
+    if s.is_empty() {
+        return 0.0;
+    }
+    s.sort_unstable_by(f64::total_cmp);
+    let at = ((SPACING_PERCENTILE / 100.0) * (s.len() - 1) as f64).round() as usize;
+    s[at]
+}
+
+/// Radii for ball pivoting: `factors` times the spacing.
+pub fn auto_radii(points: &[DVec3], index: &PointIndex, factors: &[f64]) -> Vec<f64> {
+    let s = spacing(points, index);
+    factors.iter().map(|f| f * s).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::samples;
+
+    #[test]
+    fn spacing_of_even_sphere_matches_hexagonal_spacing() {
+        let n = 5000;
+        let c = samples::sphere(n, 1.0);
+        let idx = PointIndex::new(&c.points);
+        let s = spacing(&c.points, &idx);
+        let hex = samples::hex_spacing(4.0 * std::f64::consts::PI, n);
+        assert!((s / hex - 1.0).abs() < 0.1, "{s} vs {hex}");
+    }
+}

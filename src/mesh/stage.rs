@@ -1,0 +1,223 @@
+//! The meshing stage as one library call: oriented cloud + parameters -> cleaned mesh (triangles
+//! or quads) + report. Used by `deep-trails mesh` and by the scene stage after planes (whose
+//! report goes under the `mesh` key of `summary.json`).
+//!
+//! Steps: validate the cloud; repair or estimate normals; choose radii; ball pivoting; clean;
+//! fill small holes; optionally remesh to quads; measure.
+
+use super::ball_pivot::{PivotStats, ball_pivot};
+use super::clean::{CleanParams, CleanReport, clean};
+use super::holes::fill_holes;
+use super::metrics::{Horizontality, HorizontalitySettings, area, horizontality, topology};
+use super::normals::{INCONSISTENT_SHARE, estimate_normals, inconsistent_share, orient_normals};
+use super::quad::{QuadParams, QuadStats, remesh_quads};
+use super::quality::{QualityReport, QualityThresholds, quality_report};
+use super::radius::auto_radii;
+use super::spatial::PointIndex;
+use super::{MeshError, OrientedCloud, PolyMesh};
+use std::time::Instant;
+
+/// Ball radii.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum Radii {
+    /// From the point spacing: `radius_factors` times it (see [`super::radius`]).
+    Auto,
+    /// Absolute radii (model units), increasing.
+    List(Vec<f64>),
+}
+
+/// What to do with the cloud's normals.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum NormalMode {
+    /// Require normals; repair their signs by propagation if more than 1 % of neighbour pairs
+    /// disagree (default).
+    Auto,
+    /// Use the normals as given.
+    Keep,
+    /// Estimate normals from neighbours (PCA) and orient them by propagation, ignoring any given.
+    Estimate,
+}
+
+/// Parameters of the meshing stage.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MeshParams {
+    /// Ball radii (default `Auto`).
+    pub radii: Radii,
+    /// Multiples of the point spacing used by `Auto` radii (default [1.8, 2.7]: one radius that
+    /// closes evenly spaced clouds, one hole-filling pass; meshing.md sec. 2.3).
+    pub radius_factors: Vec<f64>,
+    /// Normal handling (default `Auto`).
+    pub normals: NormalMode,
+    /// Remesh to an all-quad mesh (default false: triangles).
+    pub quads: bool,
+    /// Cleaning thresholds.
+    pub clean: CleanParams,
+    /// Largest hole filled, in boundary edges (default 30; 0 disables).
+    pub max_hole_edges: usize,
+    /// Quad remeshing settings.
+    pub quad: QuadParams,
+    /// Element quality thresholds.
+    pub quality: QualityThresholds,
+    /// Horizontality settings.
+    pub horizontality: HorizontalitySettings,
+}
+
+impl Default for MeshParams {
+    fn default() -> Self {
+        Self {
+            radii: Radii::Auto,
+            radius_factors: vec![1.8, 2.7],
+            normals: NormalMode::Auto,
+            quads: false,
+            clean: CleanParams::default(),
+            max_hole_edges: 30,
+            quad: QuadParams::default(),
+            quality: QualityThresholds::default(),
+            horizontality: HorizontalitySettings::default(),
+        }
+    }
+}
+
+/// Report of the meshing stage (`--report` JSON and the `mesh` section of `summary.json`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct MeshReport {
+    /// Vertices of the output mesh.
+    pub vertices: usize,
+    /// Triangles of the output mesh.
+    pub triangles: usize,
+    /// Quads of the output mesh.
+    pub quads: usize,
+    /// Edges used by one face.
+    pub boundary_edges: usize,
+    /// Boundary loops (holes and open rims).
+    pub boundary_loops: usize,
+    /// Edges used by three or more faces.
+    pub nonmanifold_edges: usize,
+    /// Vertices whose faces are not one fan.
+    pub nonmanifold_vertices: usize,
+    /// Connected components.
+    pub components: usize,
+    /// Euler characteristic.
+    pub euler: i64,
+    /// Genus, if closed and connected.
+    pub genus: Option<i64>,
+    /// Surface area (model units squared).
+    pub area: f64,
+    /// Horizontality (paper sec. 3.3).
+    pub horizontality: Horizontality,
+    /// Element quality per metric.
+    pub quality: QualityReport,
+    /// Wall time of the stage (seconds).
+    pub seconds: f64,
+    /// Radii used (model units).
+    pub radii: Vec<f64>,
+    /// Normals flipped by orientation repair (or estimated: all points).
+    pub normals_repaired: usize,
+    /// Ball pivoting counts.
+    pub ball_pivoting: PivotStats,
+    /// Cleaning counts.
+    pub cleaning: CleanReport,
+    /// Holes filled.
+    pub holes_filled: usize,
+    /// Triangles added by hole filling.
+    pub hole_triangles_added: usize,
+    /// Quad remeshing counts (if quads were made).
+    pub quad_remeshing: Option<QuadStats>,
+}
+
+/// Check parameters before work.
+pub fn validate_params(p: &MeshParams) -> Result<(), MeshError> {
+    let bad = |name, message: String| Err(MeshError::Parameter { name, message });
+    if let Radii::List(r) = &p.radii {
+        if r.is_empty() || r.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+            return bad("radii", format!("expected positive finite radii, got {r:?}"));
+        }
+        if r.windows(2).any(|w| w[1] <= w[0]) {
+            return bad("radii", format!("expected increasing radii, got {r:?}"));
+        }
+    }
+    if p.radius_factors.is_empty() || p.radius_factors.iter().any(|x| !(x.is_finite() && *x > 0.0)) || p.radius_factors.windows(2).any(|w| w[1] <= w[0]) {
+        return bad("radius_factors", format!("expected increasing positive factors, got {:?}", p.radius_factors));
+    }
+    if !(0.0..1.0).contains(&p.clean.min_component_area_fraction) {
+        return bad("clean.min_component_area_fraction", "expected a fraction in [0, 1)".into());
+    }
+    if !(0.0..90.0).contains(&p.horizontality.angle_deg) {
+        return bad("horizontality.angle_deg", "expected degrees in [0, 90)".into());
+    }
+    Ok(())
+}
+
+/// Reconstruct, clean and measure a mesh from an oriented cloud.
+pub fn reconstruct(mut cloud: OrientedCloud, p: &MeshParams) -> Result<(PolyMesh, MeshReport), MeshError> {
+    let start = Instant::now();
+    validate_params(p)?;
+    cloud.validate()?;
+    let index = PointIndex::new(&cloud.points);
+    let mut normals_repaired = 0;
+    match p.normals {
+        NormalMode::Estimate => {
+            cloud.normals = estimate_normals(&cloud.points, &index);
+            orient_normals(&cloud.points, &mut cloud.normals, &index);
+            normals_repaired = cloud.points.len();
+        }
+        NormalMode::Auto | NormalMode::Keep => {
+            if !cloud.has_normals() {
+                return Err(MeshError::Normals(
+                    "the cloud has no normals (nx, ny, nz); ball pivoting needs them: add them or let them be estimated (normals: Estimate, --normals estimate)".into(),
+                ));
+            }
+            if p.normals == NormalMode::Auto {
+                let share = inconsistent_share(&cloud.points, &cloud.normals, &index);
+                if share > INCONSISTENT_SHARE {
+                    tracing::info!("{:.1} % of neighbour normals disagree: re-orienting", 100.0 * share);
+                    normals_repaired = orient_normals(&cloud.points, &mut cloud.normals, &index);
+                }
+            }
+        }
+    }
+    let radii = match &p.radii {
+        Radii::List(r) => r.clone(),
+        Radii::Auto => auto_radii(&cloud.points, &index, &p.radius_factors),
+    };
+    drop(index);
+    tracing::info!("ball pivoting {} points with radii {radii:?}", cloud.len());
+    let (mut tri, stats) = ball_pivot(&cloud.points, &cloud.normals, &radii)?;
+    let cleaning = clean(&mut tri, &p.clean);
+    let (holes_filled, hole_triangles_added) = if p.max_hole_edges >= 3 { fill_holes(&mut tri, p.max_hole_edges) } else { (0, 0) };
+    let (mesh, quad_stats) = if p.quads {
+        let (q, s) = remesh_quads(&tri, &p.quad);
+        (PolyMesh::from(q), Some(s))
+    } else {
+        (PolyMesh::from(tri), None)
+    };
+    if let Some(i) = mesh.positions.iter().position(|v| !v.is_finite()) {
+        return Err(MeshError::Parameter { name: "mesh", message: format!("vertex {i} became non-finite") });
+    }
+    let t = topology(&mesh);
+    let report = MeshReport {
+        vertices: t.vertices,
+        triangles: mesh.triangles.len(),
+        quads: mesh.quads.len(),
+        boundary_edges: t.boundary_edges,
+        boundary_loops: t.boundary_loops,
+        nonmanifold_edges: t.nonmanifold_edges,
+        nonmanifold_vertices: t.nonmanifold_vertices,
+        components: t.components,
+        euler: t.euler,
+        genus: t.genus,
+        area: area(&mesh),
+        horizontality: horizontality(&mesh, &p.horizontality),
+        quality: quality_report(&mesh, &p.quality),
+        seconds: start.elapsed().as_secs_f64(),
+        radii,
+        normals_repaired,
+        ball_pivoting: stats,
+        cleaning,
+        holes_filled,
+        hole_triangles_added,
+        quad_remeshing: quad_stats,
+    };
+    Ok((mesh, report))
+}
