@@ -90,7 +90,7 @@ fn bad_inputs_are_clear_errors_with_exit_code_2() {
     expect_input_error("nonormals.ply", no_normals.as_bytes(), "nx, ny, nz");
     let nrm = "property float nx\nproperty float ny\nproperty float nz\nend_header\n";
     let nan = format!("{HEAD}{nrm}0 0 0 0 0 1\n1 0 0 0 0 1\n0 nan 0 0 0 1\n0 0 1 0 0 1\n");
-    expect_input_error("nan.ply", nan.as_bytes(), ":11:2");
+    expect_input_error("nan.ply", nan.as_bytes(), ":13:2");
     let few = format!("{}{nrm}0 0 0 0 0 1\n1 0 0 0 0 1\n", HEAD.replace("vertex 4", "vertex 2"));
     expect_input_error("few.ply", few.as_bytes(), "at least 3");
     let short = format!("{HEAD}{nrm}0 0 0 0 0 1\n");
