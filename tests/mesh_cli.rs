@@ -31,24 +31,54 @@ fn mesh_writes_mesh_and_report_with_issue_keys() {
     let cloud = sphere_cloud(dir.path());
     let out = dir.path().join("m.obj");
     let rep = dir.path().join("r.json");
-    let (code, err) = run(&["mesh", &cloud, "--out", out.to_str().unwrap(), "--report", rep.to_str().unwrap()]);
+    let (code, err) = run(&[
+        "mesh",
+        &cloud,
+        "--out",
+        out.to_str().unwrap(),
+        "--report",
+        rep.to_str().unwrap(),
+    ]);
     assert_eq!(code, 0, "{err}");
-    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&rep).unwrap()).unwrap();
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&rep).unwrap()).unwrap();
     for key in [
-        "vertices", "triangles", "quads", "boundary_edges", "boundary_loops", "nonmanifold_edges",
-        "nonmanifold_vertices", "components", "euler", "area", "horizontality", "quality", "seconds",
+        "vertices",
+        "triangles",
+        "quads",
+        "boundary_edges",
+        "boundary_loops",
+        "nonmanifold_edges",
+        "nonmanifold_vertices",
+        "components",
+        "euler",
+        "area",
+        "horizontality",
+        "quality",
+        "seconds",
     ] {
         assert!(r.get(key).is_some(), "report lacks `{key}`");
     }
     assert_eq!(r["euler"], 2);
     assert_eq!(r["boundary_edges"], 0);
-    for m in ["aspect", "warpage_deg", "skew_deg", "jacobian", "min_angle_deg", "max_angle_deg", "taper"] {
+    for m in [
+        "aspect",
+        "warpage_deg",
+        "skew_deg",
+        "jacobian",
+        "min_angle_deg",
+        "max_angle_deg",
+        "taper",
+    ] {
         for k in ["min", "median", "max", "over_threshold"] {
             assert!(r["quality"][m].get(k).is_some(), "quality.{m}.{k}");
         }
     }
     let obj = std::fs::read_to_string(&out).unwrap();
-    assert_eq!(obj.lines().filter(|l| l.starts_with("f ")).count() as u64, r["triangles"].as_u64().unwrap());
+    assert_eq!(
+        obj.lines().filter(|l| l.starts_with("f ")).count() as u64,
+        r["triangles"].as_u64().unwrap()
+    );
 }
 
 #[test]
@@ -58,7 +88,15 @@ fn outputs_are_identical_with_one_and_two_threads() {
     let mut bytes = Vec::new();
     for threads in ["1", "2"] {
         let out = dir.path().join(format!("m{threads}.ply"));
-        let (code, err) = run(&["--threads", threads, "mesh", &cloud, "--out", out.to_str().unwrap(), "--quads"]);
+        let (code, err) = run(&[
+            "--threads",
+            threads,
+            "mesh",
+            &cloud,
+            "--out",
+            out.to_str().unwrap(),
+            "--quads",
+        ]);
         assert_eq!(code, 0, "{err}");
         bytes.push(std::fs::read(&out).unwrap());
     }
@@ -73,8 +111,14 @@ fn expect_input_error(name: &str, content: &[u8], needle: &str) {
     let out = dir.path().join("out.ply");
     let (code, err) = run(&["mesh", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert_eq!(code, 2, "{name}: {err}");
-    assert!(err.contains(name), "{name}: message does not name the file: {err}");
-    assert!(err.contains(needle), "{name}: expected `{needle}` in: {err}");
+    assert!(
+        err.contains(name),
+        "{name}: message does not name the file: {err}"
+    );
+    assert!(
+        err.contains(needle),
+        "{name}: expected `{needle}` in: {err}"
+    );
     assert!(!out.exists(), "{name}: an output file was written");
     let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
     assert_eq!(left.len(), 1, "{name}: stray files {left:?}");
@@ -91,7 +135,10 @@ fn bad_inputs_are_clear_errors_with_exit_code_2() {
     let nrm = "property float nx\nproperty float ny\nproperty float nz\nend_header\n";
     let nan = format!("{HEAD}{nrm}0 0 0 0 0 1\n1 0 0 0 0 1\n0 nan 0 0 0 1\n0 0 1 0 0 1\n");
     expect_input_error("nan.ply", nan.as_bytes(), ":13:2");
-    let few = format!("{}{nrm}0 0 0 0 0 1\n1 0 0 0 0 1\n", HEAD.replace("vertex 4", "vertex 2"));
+    let few = format!(
+        "{}{nrm}0 0 0 0 0 1\n1 0 0 0 0 1\n",
+        HEAD.replace("vertex 4", "vertex 2")
+    );
     expect_input_error("few.ply", few.as_bytes(), "at least 3");
     let short = format!("{HEAD}{nrm}0 0 0 0 0 1\n");
     expect_input_error("short.ply", short.as_bytes(), "file ends after 1 of 4");
@@ -101,9 +148,21 @@ fn bad_inputs_are_clear_errors_with_exit_code_2() {
 fn bad_arguments_are_exit_code_2() {
     let dir = tempfile::tempdir().unwrap();
     let cloud = sphere_cloud(dir.path());
-    let (code, err) = run(&["mesh", &cloud, "--out", dir.path().join("m.xyz").to_str().unwrap()]);
+    let (code, err) = run(&[
+        "mesh",
+        &cloud,
+        "--out",
+        dir.path().join("m.xyz").to_str().unwrap(),
+    ]);
     assert_eq!(code, 2, "{err}");
-    let (code, err) = run(&["mesh", &cloud, "--out", dir.path().join("m.ply").to_str().unwrap(), "--radii", "0.2,0.1"]);
+    let (code, err) = run(&[
+        "mesh",
+        &cloud,
+        "--out",
+        dir.path().join("m.ply").to_str().unwrap(),
+        "--radii",
+        "0.2,0.1",
+    ]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("increasing"), "{err}");
 }

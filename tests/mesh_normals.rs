@@ -25,7 +25,10 @@ fn flipped_normals_on_sphere_and_torus_are_repaired() {
 fn estimated_normals_give_a_closed_sphere() {
     let mut cloud = samples::sphere(3000, 1.0);
     cloud.normals.clear();
-    let params = MeshParams { normals: NormalMode::Estimate, ..MeshParams::default() };
+    let params = MeshParams {
+        normals: NormalMode::Estimate,
+        ..MeshParams::default()
+    };
     let (_, r) = reconstruct(cloud, &params).unwrap();
     assert_eq!(r.boundary_edges, 0, "{r:?}");
     assert_eq!(r.euler, 2);

@@ -8,7 +8,10 @@ use std::f64::consts::PI;
 #[test]
 fn torus_quads_meet_the_default_thresholds() {
     let cloud = samples::torus(8000, 1.0, 0.4);
-    let params = MeshParams { quads: true, ..MeshParams::default() };
+    let params = MeshParams {
+        quads: true,
+        ..MeshParams::default()
+    };
     let (mesh, r) = reconstruct(cloud, &params).unwrap();
     assert_eq!(mesh.triangles.len(), 0);
     assert!(r.quads > 0);
@@ -17,5 +20,9 @@ fn torus_quads_meet_the_default_thresholds() {
     assert_eq!(r.boundary_edges, 0);
     assert_eq!(r.euler, 0);
     let a_ref = 4.0 * PI * PI * 0.4;
-    assert!((r.area / a_ref - 1.0).abs() < 0.01, "area {} vs {a_ref}", r.area);
+    assert!(
+        (r.area / a_ref - 1.0).abs() < 0.01,
+        "area {} vs {a_ref}",
+        r.area
+    );
 }

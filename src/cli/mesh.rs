@@ -65,7 +65,12 @@ fn parse_radii(s: &str) -> Result<Radii, CliError> {
 }
 
 fn out_format(p: &Path) -> Result<OutFormat, CliError> {
-    match p.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+    match p
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
         Some("ply") => Ok(OutFormat::Ply),
         Some("obj") => Ok(OutFormat::Obj),
         Some("stl") => Ok(OutFormat::Stl),
@@ -118,7 +123,11 @@ pub fn run(args: MeshArgs) -> Result<(), CliError> {
         OutFormat::Ply => write_mesh_ply(
             &args.out,
             &mesh,
-            if args.ascii { PlyFormat::Ascii } else { PlyFormat::Binary },
+            if args.ascii {
+                PlyFormat::Ascii
+            } else {
+                PlyFormat::Binary
+            },
         )?,
         OutFormat::Obj => write_mesh_obj(&args.out, &mesh)?,
         OutFormat::Stl => write_mesh_stl(&args.out, &mesh)?,

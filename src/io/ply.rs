@@ -157,7 +157,11 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
         message,
     };
     if bytes.is_empty() {
-        return Err(err(1, None, "empty file; expected a PLY header starting with `ply`".into()));
+        return Err(err(
+            1,
+            None,
+            "empty file; expected a PLY header starting with `ply`".into(),
+        ));
     }
     // header
     let mut pos = 0;
@@ -177,13 +181,24 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
         let raw = &bytes[pos..pos + nl];
         pos += nl + 1;
         let Ok(line) = std::str::from_utf8(raw) else {
-            return Err(err(line_no, None, "header line is not text; expected a PLY header".into()));
+            return Err(err(
+                line_no,
+                None,
+                "header line is not text; expected a PLY header".into(),
+            ));
         };
         let line = line.trim_end_matches('\r').trim();
         let words: Vec<&str> = line.split_whitespace().collect();
         if line_no == 1 {
             if line != "ply" {
-                return Err(err(1, Some(1), format!("expected `ply` (the PLY magic word), found `{}`", truncate(line))));
+                return Err(err(
+                    1,
+                    Some(1),
+                    format!(
+                        "expected `ply` (the PLY magic word), found `{}`",
+                        truncate(line)
+                    ),
+                ));
             }
             continue;
         }
@@ -195,10 +210,14 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
                     Some("binary_little_endian") => Format::BinaryLe,
                     Some("binary_big_endian") => Format::BinaryBe,
                     other => {
-                        return Err(err(line_no, Some(2), format!(
-                            "unknown format `{}`; expected ascii, binary_little_endian or binary_big_endian",
-                            other.unwrap_or("")
-                        )));
+                        return Err(err(
+                            line_no,
+                            Some(2),
+                            format!(
+                                "unknown format `{}`; expected ascii, binary_little_endian or binary_big_endian",
+                                other.unwrap_or("")
+                            ),
+                        ));
                     }
                 });
             }
@@ -207,7 +226,11 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
                     return Err(err(line_no, None, "expected `element NAME COUNT`".into()));
                 };
                 let count = count.parse::<usize>().map_err(|_| {
-                    err(line_no, Some(3), format!("element count `{count}` is not a non-negative integer"))
+                    err(
+                        line_no,
+                        Some(3),
+                        format!("element count `{count}` is not a non-negative integer"),
+                    )
                 })?;
                 elements.push(Element {
                     name: name.to_string(),
@@ -230,11 +253,19 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
                 };
                 if words.get(1) == Some(&"list") {
                     let (c, t) = (scalar(2)?, scalar(3)?);
-                    let name = words.get(4).ok_or_else(|| err(line_no, None, "expected `property list COUNT_TYPE TYPE NAME`".into()))?;
+                    let name = words.get(4).ok_or_else(|| {
+                        err(
+                            line_no,
+                            None,
+                            "expected `property list COUNT_TYPE TYPE NAME`".into(),
+                        )
+                    })?;
                     el.props.push(Property::List(name.to_string(), c, t));
                 } else {
                     let t = scalar(1)?;
-                    let name = words.get(2).ok_or_else(|| err(line_no, None, "expected `property TYPE NAME`".into()))?;
+                    let name = words.get(2).ok_or_else(|| {
+                        err(line_no, None, "expected `property TYPE NAME`".into())
+                    })?;
                     el.props.push(Property::Scalar(name.to_string(), t));
                 }
             }
@@ -243,10 +274,14 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
                 break;
             }
             Some(w) => {
-                return Err(err(line_no, Some(1), format!(
-                    "unexpected `{}` in the header; expected format, element, property, comment or end_header",
-                    truncate(w)
-                )));
+                return Err(err(
+                    line_no,
+                    Some(1),
+                    format!(
+                        "unexpected `{}` in the header; expected format, element, property, comment or end_header",
+                        truncate(w)
+                    ),
+                ));
             }
         }
     }
@@ -254,11 +289,21 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
     let vi = elements
         .iter()
         .position(|e| e.name == "vertex")
-        .ok_or_else(|| err(header_end_line, None, "no `element vertex`; expected a vertex element with x, y, z".into()))?;
+        .ok_or_else(|| {
+            err(
+                header_end_line,
+                None,
+                "no `element vertex`; expected a vertex element with x, y, z".into(),
+            )
+        })?;
     let vel = &elements[vi];
     let find = |n: &str| vel.props.iter().position(|p| p.name() == n);
     let (Some(ix), Some(iy), Some(iz)) = (find("x"), find("y"), find("z")) else {
-        return Err(err(vel.line, None, "the vertex element lacks `x`, `y` or `z` properties".into()));
+        return Err(err(
+            vel.line,
+            None,
+            "the vertex element lacks `x`, `y` or `z` properties".into(),
+        ));
     };
     let normal_idx = match (find("nx"), find("ny"), find("nz")) {
         (Some(a), Some(b), Some(c)) => Some([a, b, c]),
@@ -266,29 +311,48 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
     };
     for &k in [ix, iy, iz].iter().chain(normal_idx.iter().flatten()) {
         if matches!(vel.props[k], Property::List(..)) {
-            return Err(err(vel.line, None, format!("vertex property `{}` must be a scalar, not a list", vel.props[k].name())));
+            return Err(err(
+                vel.line,
+                None,
+                format!(
+                    "vertex property `{}` must be a scalar, not a list",
+                    vel.props[k].name()
+                ),
+            ));
         }
     }
     let mut data = PlyData::default();
     data.points.reserve(vel.count);
     let face_list = |el: &Element| {
-        el.props
-            .iter()
-            .position(|p| matches!(p, Property::List(n, ..) if n == "vertex_indices" || n == "vertex_index"))
+        el.props.iter().position(
+            |p| matches!(p, Property::List(n, ..) if n == "vertex_indices" || n == "vertex_index"),
+        )
     };
     let mut values: Vec<f64> = Vec::new();
     match format {
         Format::Ascii => {
             let body = std::str::from_utf8(&bytes[pos..]).map_err(|e| {
-                err(header_end_line + 1, None, format!("ASCII body is not text ({e})"))
+                err(
+                    header_end_line + 1,
+                    None,
+                    format!("ASCII body is not text ({e})"),
+                )
             })?;
-            let mut lines = body.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+            let mut lines = body
+                .lines()
+                .enumerate()
+                .filter(|(_, l)| !l.trim().is_empty());
             for el in &elements {
                 for item in 0..el.count {
                     let Some((ln, text)) = lines.next() else {
-                        return Err(err(header_end_line + body.lines().count() + 1, None, format!(
-                            "file ends after {item} of {} `{}` entries", el.count, el.name
-                        )));
+                        return Err(err(
+                            header_end_line + body.lines().count() + 1,
+                            None,
+                            format!(
+                                "file ends after {item} of {} `{}` entries",
+                                el.count, el.name
+                            ),
+                        ));
                     };
                     let line = header_end_line + 1 + ln;
                     let fields: Vec<&str> = text.split_whitespace().collect();
@@ -298,14 +362,24 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
                     for p in &el.props {
                         let num = |f: &mut usize, what: &str| -> Result<f64, PlyError> {
                             let w = fields.get(*f).ok_or_else(|| {
-                                err(line, Some(*f + 1), format!("missing value for `{what}` of {} {item}", el.name))
+                                err(
+                                    line,
+                                    Some(*f + 1),
+                                    format!("missing value for `{what}` of {} {item}", el.name),
+                                )
                             })?;
                             *f += 1;
                             match w.parse::<f64>() {
                                 Ok(v) if v.is_finite() => Ok(v),
-                                _ => Err(err(line, Some(*f), format!(
-                                    "`{}` is not a finite number (property `{what}` of {} {item})", truncate(w), el.name
-                                ))),
+                                _ => Err(err(
+                                    line,
+                                    Some(*f),
+                                    format!(
+                                        "`{}` is not a finite number (property `{what}` of {} {item})",
+                                        truncate(w),
+                                        el.name
+                                    ),
+                                )),
                             }
                         };
                         match p {
@@ -313,7 +387,11 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
                             Property::List(n, _, _) => {
                                 let c = num(&mut f, n)?;
                                 if c < 0.0 || c.fract() != 0.0 {
-                                    return Err(err(line, Some(f), format!("list length `{c}` of `{n}` is not a count")));
+                                    return Err(err(
+                                        line,
+                                        Some(f),
+                                        format!("list length `{c}` of `{n}` is not a count"),
+                                    ));
                                 }
                                 let mut l = Vec::with_capacity(c as usize);
                                 for _ in 0..c as usize {
@@ -325,12 +403,29 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
                         }
                     }
                     if f < fields.len() {
-                        return Err(err(line, Some(f + 1), format!(
-                            "{} values on the line, {} expected for {} {item}", fields.len(), f, el.name
-                        )));
+                        return Err(err(
+                            line,
+                            Some(f + 1),
+                            format!(
+                                "{} values on the line, {} expected for {} {item}",
+                                fields.len(),
+                                f,
+                                el.name
+                            ),
+                        ));
                     }
-                    store(&mut data, el, vi, &elements, [ix, iy, iz], normal_idx, &values, &lists, face_list(el))
-                        .map_err(|m| err(line, None, m))?;
+                    store(
+                        &mut data,
+                        el,
+                        vi,
+                        &elements,
+                        [ix, iy, iz],
+                        normal_idx,
+                        &values,
+                        &lists,
+                        face_list(el),
+                    )
+                    .map_err(|m| err(line, None, m))?;
                 }
             }
         }
@@ -342,10 +437,14 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
                     values.clear();
                     let mut lists: Vec<Vec<f64>> = Vec::new();
                     let short = |what: &str| {
-                        err(header_end_line, None, format!(
-                            "binary body ends inside {} {item} of {} (property `{what}`); the header promises more data",
-                            el.name, el.count
-                        ))
+                        err(
+                            header_end_line,
+                            None,
+                            format!(
+                                "binary body ends inside {} {item} of {} (property `{what}`); the header promises more data",
+                                el.name, el.count
+                            ),
+                        )
                     };
                     for p in &el.props {
                         match p {
@@ -363,21 +462,37 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
                                 let len = c.read(&bytes[at..], big);
                                 at += c.size();
                                 if len < 0.0 {
-                                    return Err(err(header_end_line, None, format!("negative list length in {} {item}", el.name)));
+                                    return Err(err(
+                                        header_end_line,
+                                        None,
+                                        format!("negative list length in {} {item}", el.name),
+                                    ));
                                 }
                                 let len = len as usize;
                                 if at + len * t.size() > bytes.len() {
                                     return Err(short(n));
                                 }
-                                let l = (0..len).map(|k| t.read(&bytes[at + k * t.size()..], big)).collect();
+                                let l = (0..len)
+                                    .map(|k| t.read(&bytes[at + k * t.size()..], big))
+                                    .collect();
                                 at += len * t.size();
                                 values.push(f64::NAN);
                                 lists.push(l);
                             }
                         }
                     }
-                    store(&mut data, el, vi, &elements, [ix, iy, iz], normal_idx, &values, &lists, face_list(el))
-                        .map_err(|m| err(header_end_line, None, m))?;
+                    store(
+                        &mut data,
+                        el,
+                        vi,
+                        &elements,
+                        [ix, iy, iz],
+                        normal_idx,
+                        &values,
+                        &lists,
+                        face_list(el),
+                    )
+                    .map_err(|m| err(header_end_line, None, m))?;
                 }
             }
         }
@@ -385,7 +500,11 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
     let nv = data.points.len();
     for (fi, f) in data.faces.iter().enumerate() {
         if let Some(&v) = f.iter().find(|&&v| v as usize >= nv) {
-            return Err(err(header_end_line, None, format!("face {fi} uses vertex {v}, but there are {nv} vertices")));
+            return Err(err(
+                header_end_line,
+                None,
+                format!("face {fi} uses vertex {v}, but there are {nv} vertices"),
+            ));
         }
     }
     Ok(data)
@@ -414,17 +533,25 @@ fn store(
                 values[k]
             ));
         }
-        data.points.push(DVec3::new(values[xyz[0]], values[xyz[1]], values[xyz[2]]));
+        data.points
+            .push(DVec3::new(values[xyz[0]], values[xyz[1]], values[xyz[2]]));
         if let Some(n) = nrm {
-            data.normals.push(DVec3::new(values[n[0]], values[n[1]], values[n[2]]));
+            data.normals
+                .push(DVec3::new(values[n[0]], values[n[1]], values[n[2]]));
         }
     } else if el.name == "face"
         && let Some(k) = face_list
     {
-        let li = el.props[..k].iter().filter(|p| matches!(p, Property::List(..))).count();
+        let li = el.props[..k]
+            .iter()
+            .filter(|p| matches!(p, Property::List(..)))
+            .count();
         let l = &lists[li];
         if l.iter().any(|&v| v < 0.0 || v.fract() != 0.0) {
-            return Err(format!("face {} has a negative or fractional vertex index", data.faces.len()));
+            return Err(format!(
+                "face {} has a negative or fractional vertex index",
+                data.faces.len()
+            ));
         }
         data.faces.push(l.iter().map(|&v| v as u32).collect());
     }
@@ -485,7 +612,13 @@ pub fn write_mesh_ply(path: &Path, mesh: &PolyMesh, format: PlyFormat) -> Result
         if let Some(i) = mesh.positions.iter().position(|p| !p.is_finite()) {
             return Err(nan_error("vertex", i));
         }
-        header(w, format, mesh.positions.len(), false, Some(mesh.face_count()))?;
+        header(
+            w,
+            format,
+            mesh.positions.len(),
+            false,
+            Some(mesh.face_count()),
+        )?;
         for p in &mesh.positions {
             vertex(w, format, *p, None)?;
         }
@@ -522,12 +655,18 @@ fn header(
         PlyFormat::Ascii => "ascii",
     };
     writeln!(w, "ply\nformat {f} 1.0\ncomment written by deep-trails")?;
-    writeln!(w, "element vertex {nv}\nproperty float x\nproperty float y\nproperty float z")?;
+    writeln!(
+        w,
+        "element vertex {nv}\nproperty float x\nproperty float y\nproperty float z"
+    )?;
     if normals {
         writeln!(w, "property float nx\nproperty float ny\nproperty float nz")?;
     }
     if let Some(nf) = faces {
-        writeln!(w, "element face {nf}\nproperty list uchar int vertex_indices")?;
+        writeln!(
+            w,
+            "element face {nf}\nproperty list uchar int vertex_indices"
+        )?;
     }
     writeln!(w, "end_header")
 }
@@ -536,7 +675,10 @@ fn vertex(w: &mut dyn Write, format: PlyFormat, p: DVec3, n: Option<DVec3>) -> s
     let vals = [p.x, p.y, p.z];
     match format {
         PlyFormat::Binary => {
-            for v in vals.iter().chain(n.as_ref().map(|n| [n.x, n.y, n.z]).iter().flatten()) {
+            for v in vals
+                .iter()
+                .chain(n.as_ref().map(|n| [n.x, n.y, n.z]).iter().flatten())
+            {
                 w.write_all(&(*v as f32).to_le_bytes())?;
             }
         }

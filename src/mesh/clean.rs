@@ -1,9 +1,9 @@
 //! Mesh cleaning after reconstruction: degenerate, duplicate and sliver triangles, non-manifold
 //! edges and vertices, tiny components, unreferenced vertices. Every change is counted.
 
+use super::TriMesh;
 use super::edges::{EdgeTable, UnionFind};
 use super::quality::element_quality;
-use super::TriMesh;
 use std::collections::HashSet;
 
 /// Cleaning thresholds.
@@ -61,7 +61,11 @@ pub fn clean(mesh: &mut TriMesh, p: &CleanParams) -> CleanReport {
     let mut keep = Vec::with_capacity(before);
     for t in 0..before {
         let tri = mesh.triangles[t];
-        if tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] || mesh.area(t) <= p.degenerate_area_fraction * mean_area {
+        if tri[0] == tri[1]
+            || tri[1] == tri[2]
+            || tri[0] == tri[2]
+            || mesh.area(t) <= p.degenerate_area_fraction * mean_area
+        {
             r.degenerate_removed += 1;
             continue;
         }
@@ -82,7 +86,12 @@ pub fn clean(mesh: &mut TriMesh, p: &CleanParams) -> CleanReport {
         if uses.len() > 2 {
             let mut fs: Vec<(f64, u32)> = uses
                 .iter()
-                .map(|u| (element_quality(&mesh.corners(u.face as usize)).min_angle_deg, u.face))
+                .map(|u| {
+                    (
+                        element_quality(&mesh.corners(u.face as usize)).min_angle_deg,
+                        u.face,
+                    )
+                })
                 .collect();
             fs.sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
             for &(_, f) in &fs[2..] {
@@ -91,13 +100,22 @@ pub fn clean(mesh: &mut TriMesh, p: &CleanParams) -> CleanReport {
         }
     }
     r.nonmanifold_edge_faces_removed = retain(mesh, &drop);
+    let table = if r.nonmanifold_edge_faces_removed > 0 {
+        EdgeTable::build(mesh.triangles.iter().map(|t| t.as_slice()))
+    } else {
+        table
+    };
     // non-manifold vertices: keep the largest fan at each
-    let drop = nonmanifold_vertex_faces(mesh);
+    let drop = nonmanifold_vertex_faces(mesh, &table);
     r.nonmanifold_vertex_faces_removed = retain(mesh, &drop);
+    let table = if r.nonmanifold_vertex_faces_removed > 0 {
+        EdgeTable::build(mesh.triangles.iter().map(|t| t.as_slice()))
+    } else {
+        table
+    };
     // small components by area
     let total = mesh.total_area();
     let mut uf = UnionFind::new(mesh.triangles.len());
-    let table = EdgeTable::build(mesh.triangles.iter().map(|t| t.as_slice()));
     for e in 0..table.len() {
         let u = table.uses_of(e);
         for w in u.windows(2) {
@@ -113,10 +131,17 @@ pub fn clean(mesh: &mut TriMesh, p: &CleanParams) -> CleanReport {
         .map(|t| comp_area[uf.find(t as u32) as usize] < p.min_component_area_fraction * total)
         .collect();
     r.small_components_removed = (0..mesh.triangles.len())
-        .filter(|&t| uf.find(t as u32) as usize == t && comp_area[t] < p.min_component_area_fraction * total)
+        .filter(|&t| {
+            uf.find(t as u32) as usize == t && comp_area[t] < p.min_component_area_fraction * total
+        })
         .count();
     r.small_component_faces_removed = retain(mesh, &drop);
-    r.slivers_flipped = flip_slivers(mesh, p.sliver_angle_deg);
+    let table = if r.small_component_faces_removed > 0 {
+        EdgeTable::build(mesh.triangles.iter().map(|t| t.as_slice()))
+    } else {
+        table
+    };
+    r.slivers_flipped = flip_slivers(mesh, &table, p.sliver_angle_deg);
     let before_v = mesh.positions.len();
     mesh.compact();
     r.unreferenced_removed = before_v - mesh.positions.len();
@@ -134,23 +159,34 @@ fn retain(mesh: &mut TriMesh, drop: &[bool]) -> usize {
 }
 
 /// Faces outside the largest fan of each non-manifold vertex.
-fn nonmanifold_vertex_faces(mesh: &TriMesh) -> Vec<bool> {
-    let table = EdgeTable::build(mesh.triangles.iter().map(|t| t.as_slice()));
+fn nonmanifold_vertex_faces(mesh: &TriMesh, table: &EdgeTable) -> Vec<bool> {
     let mut drop = vec![false; mesh.triangles.len()];
     let n = mesh.positions.len();
-    let mut around: Vec<Vec<u32>> = vec![Vec::new(); n];
-    for (t, tri) in mesh.triangles.iter().enumerate() {
+    let mut offsets = vec![0u32; n + 1];
+    for tri in &mesh.triangles {
         for &v in tri {
-            around[v as usize].push(t as u32);
+            offsets[v as usize + 1] += 1;
         }
     }
-    for (v, faces) in around.iter().enumerate() {
+    for i in 0..n {
+        offsets[i + 1] += offsets[i];
+    }
+    let mut fill = offsets.clone();
+    let mut around = vec![0u32; offsets[n] as usize];
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for &v in tri {
+            around[fill[v as usize] as usize] = t as u32;
+            fill[v as usize] += 1;
+        }
+    }
+    for v in 0..n {
+        let faces = &around[offsets[v] as usize..offsets[v + 1] as usize];
         if faces.len() < 2 {
             continue;
         }
         let mut uf = UnionFind::new(faces.len());
         for (i, &f) in faces.iter().enumerate() {
-            for &e in &table.face_edges[f as usize] {
+            for &e in table.face_edges(f as usize) {
                 let [a, b] = table.edges[e as usize];
                 if a as usize != v && b as usize != v {
                     continue;
@@ -171,7 +207,11 @@ fn nonmanifold_vertex_faces(mesh: &TriMesh) -> Vec<bool> {
             }
         }
         if sizes.len() > 1 {
-            let best = sizes.iter().max_by(|a, b| a.0.cmp(&b.0).then(b.1.cmp(&a.1))).expect("non-empty").1;
+            let best = sizes
+                .iter()
+                .max_by(|a, b| a.0.cmp(&b.0).then(b.1.cmp(&a.1)))
+                .expect("non-empty")
+                .1;
             for (i, &f) in faces.iter().enumerate() {
                 if roots[i] != best {
                     drop[f as usize] = true;
@@ -184,36 +224,52 @@ fn nonmanifold_vertex_faces(mesh: &TriMesh) -> Vec<bool> {
 
 /// Flip the longest edge of slivers when both new triangles have a larger minimum angle
 /// (Lawson-style flip, Lawson 1977) and the new edge does not exist yet.
-fn flip_slivers(mesh: &mut TriMesh, limit_deg: f64) -> usize {
-    let table = EdgeTable::build(mesh.triangles.iter().map(|t| t.as_slice()));
+fn flip_slivers(mesh: &mut TriMesh, table: &EdgeTable, limit_deg: f64) -> usize {
+    let min_angle = |m: &TriMesh, t: [u32; 3]| {
+        element_quality(&t.map(|v| m.positions[v as usize])).min_angle_deg
+    };
+    let slivers: Vec<usize> = (0..mesh.triangles.len())
+        .filter(|&t| min_angle(mesh, mesh.triangles[t]) < limit_deg)
+        .collect();
+    if slivers.is_empty() {
+        return 0;
+    }
     let mut existing: HashSet<(u32, u32)> = table.edges.iter().map(|e| (e[0], e[1])).collect();
     let mut touched = vec![false; mesh.triangles.len()];
     let mut flips = 0;
-    let min_angle = |m: &TriMesh, t: [u32; 3]| element_quality(&t.map(|v| m.positions[v as usize])).min_angle_deg;
-    for t in 0..mesh.triangles.len() {
+    for t in slivers {
         let tri = mesh.triangles[t];
-        if touched[t] || min_angle(mesh, tri) >= limit_deg {
+        if touched[t] {
             continue;
         }
         // longest edge k: tri[k] -> tri[k+1]
         let k = (0..3)
             .max_by(|&i, &j| {
-                let l = |s: usize| mesh.positions[tri[s] as usize].distance_squared(mesh.positions[tri[(s + 1) % 3] as usize]);
+                let l = |s: usize| {
+                    mesh.positions[tri[s] as usize]
+                        .distance_squared(mesh.positions[tri[(s + 1) % 3] as usize])
+                };
                 l(i).total_cmp(&l(j))
             })
             .expect("three edges");
-        let e = table.face_edges[t][k] as usize;
+        let e = table.face_edges(t)[k] as usize;
         let uses = table.uses_of(e);
         if uses.len() != 2 {
             continue;
         }
-        let o = if uses[0].face as usize == t { uses[1].face } else { uses[0].face } as usize;
+        let o = if uses[0].face as usize == t {
+            uses[1].face
+        } else {
+            uses[0].face
+        } as usize;
         if touched[o] {
             continue;
         }
         let (a, b, c) = (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]);
         let other = mesh.triangles[o];
-        let Some(&d) = other.iter().find(|&&v| v != a && v != b) else { continue };
+        let Some(&d) = other.iter().find(|&&v| v != a && v != b) else {
+            continue;
+        };
         let key = (c.min(d), c.max(d));
         if existing.contains(&key) {
             continue;

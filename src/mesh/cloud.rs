@@ -79,7 +79,9 @@ impl OrientedCloud {
             }
             let len = n.length();
             if len < 1e-12 {
-                return Err(MeshError::Normals(format!("point {index} has a zero normal")));
+                return Err(MeshError::Normals(format!(
+                    "point {index} has a zero normal"
+                )));
             }
             *n /= len;
         }

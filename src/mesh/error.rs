@@ -33,7 +33,9 @@ pub enum MeshError {
         message: String,
     },
     /// The reconstruction produced no triangle.
-    #[error("ball pivoting produced no triangle (radii {radii:?}); the cloud may be too sparse for them")]
+    #[error(
+        "ball pivoting produced no triangle (radii {radii:?}); the cloud may be too sparse for them"
+    )]
     Empty {
         /// Radii used.
         radii: Vec<f64>,

@@ -6,8 +6,8 @@
 //! energy sum |p - mean of neighbours|^2 of the patch is minimal (Kobbelt et al. 1998,
 //! "Interactive multi-resolution modeling on arbitrary meshes").
 
-use super::edges::EdgeTable;
 use super::TriMesh;
+use super::edges::EdgeTable;
 use glam::DVec3;
 
 /// Boundary loops of a triangle mesh as vertex cycles, oriented so that a patch triangle
@@ -74,7 +74,11 @@ pub fn fill_holes(mesh: &mut TriMesh, max_edges: usize) -> (usize, usize) {
             added += 1;
             continue;
         }
-        let c = lp.iter().map(|&v| mesh.positions[v as usize]).sum::<DVec3>() / k as f64;
+        let c = lp
+            .iter()
+            .map(|&v| mesh.positions[v as usize])
+            .sum::<DVec3>()
+            / k as f64;
         let ci = mesh.positions.len() as u32;
         mesh.positions.push(c);
         for i in 0..k {

@@ -2,8 +2,8 @@
 //! area and the paper's horizontality, defined as in `shared/tools/mesh_metrics.py` so numbers
 //! from other tools are comparable.
 
-use super::edges::{EdgeTable, UnionFind};
 use super::PolyMesh;
+use super::edges::{EdgeTable, UnionFind};
 use glam::DVec3;
 
 /// Topology of a polygon mesh.
@@ -142,7 +142,7 @@ fn nonmanifold_vertices(mesh: &PolyMesh, table: &EdgeTable) -> usize {
         parent.clear();
         parent.extend(0..group.len());
         for (gi, &f) in group.iter().enumerate() {
-            for (k, &e) in table.face_edges[f as usize].iter().enumerate() {
+            for (k, &e) in table.face_edges(f as usize).iter().enumerate() {
                 let [a, b] = table.edges[e as usize];
                 if a as usize != v && b as usize != v {
                     continue;
@@ -158,7 +158,9 @@ fn nonmanifold_vertices(mesh: &PolyMesh, table: &EdgeTable) -> usize {
                 }
             }
         }
-        let roots = (0..group.len()).filter(|&g| find(&mut parent, g) == g).count();
+        let roots = (0..group.len())
+            .filter(|&g| find(&mut parent, g) == g)
+            .count();
         if roots > 1 {
             bad[v] = true;
         }

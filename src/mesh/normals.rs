@@ -8,7 +8,6 @@
 //!   component at its highest point, whose normal is made to point up (+z): the top of a closed
 //!   surface faces outward.
 
-use super::spatial::PointIndex;
 use glam::{DMat3, DVec3};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -38,16 +37,19 @@ pub fn smallest_eigenvector(m: DMat3) -> DVec3 {
             let t = if theta == 0.0 { 1.0 } else { t };
             let c = 1.0 / (t * t + 1.0).sqrt();
             let s = t * c;
-            for k in 0..3 {
-                let (akp, akq) = (a[k][p], a[k][q]);
-                a[k][p] = c * akp - s * akq;
-                a[k][q] = s * akp + c * akq;
+            for row in a.iter_mut() {
+                let (akp, akq) = (row[p], row[q]);
+                row[p] = c * akp - s * akq;
+                row[q] = s * akp + c * akq;
             }
-            for k in 0..3 {
-                let (apk, aqk) = (a[p][k], a[q][k]);
-                a[p][k] = c * apk - s * aqk;
-                a[q][k] = s * apk + c * aqk;
+            let (mut rp, mut rq) = (a[p], a[q]);
+            for (x, y) in rp.iter_mut().zip(rq.iter_mut()) {
+                let (apk, aqk) = (*x, *y);
+                *x = c * apk - s * aqk;
+                *y = s * apk + c * aqk;
             }
+            a[p] = rp;
+            a[q] = rq;
             for row in &mut v {
                 let (vp, vq) = (row[p], row[q]);
                 row[p] = c * vp - s * vq;
@@ -61,14 +63,16 @@ pub fn smallest_eigenvector(m: DMat3) -> DVec3 {
     DVec3::new(v[0][k], v[1][k], v[2][k]).normalize()
 }
 
-/// Estimate unoriented unit normals by k-NN PCA (Hoppe et al. 1992).
-pub fn estimate_normals(points: &[DVec3], index: &PointIndex) -> Vec<DVec3> {
-    let nb = index.all_nearest(points, NORMAL_NEIGHBOURS);
+/// Estimate unoriented unit normals by k-NN PCA (Hoppe et al. 1992) from nearest-neighbour
+/// lists (the first NORMAL_NEIGHBOURS of each are used).
+pub fn estimate_normals(points: &[DVec3], knn: &[Vec<(u32, f64)>]) -> Vec<DVec3> {
+    let nb = knn;
     points
         .iter()
-        .zip(&nb)
+        .zip(nb)
         .map(|(&p, list)| {
             let mut c = p;
+            let list = &list[..list.len().min(NORMAL_NEIGHBOURS)];
             for &(j, _) in list {
                 c += points[j as usize];
             }
@@ -85,12 +89,10 @@ pub fn estimate_normals(points: &[DVec3], index: &PointIndex) -> Vec<DVec3> {
 
 /// Share of k-NN pairs (i, j) with n_i . n_j < 0: near zero for a consistently oriented,
 /// evenly sampled cloud, about one half for random signs.
-pub fn inconsistent_share(points: &[DVec3], normals: &[DVec3], index: &PointIndex) -> f64 {
-    let k = 8;
-    let nb = index.all_nearest(points, k);
+pub fn inconsistent_share(normals: &[DVec3], knn: &[Vec<(u32, f64)>]) -> f64 {
     let (mut bad, mut all) = (0usize, 0usize);
-    for (i, list) in nb.iter().enumerate() {
-        for &(j, _) in list {
+    for (i, list) in knn.iter().enumerate() {
+        for &(j, _) in &list[..list.len().min(8)] {
             all += 1;
             if normals[i].dot(normals[j as usize]) < 0.0 {
                 bad += 1;
@@ -102,13 +104,13 @@ pub fn inconsistent_share(points: &[DVec3], normals: &[DVec3], index: &PointInde
 
 /// Flip normals in place so neighbouring normals agree (Hoppe et al. 1992 MST propagation).
 /// Returns how many normals were flipped.
-pub fn orient_normals(points: &[DVec3], normals: &mut [DVec3], index: &PointIndex) -> usize {
+pub fn orient_normals(points: &[DVec3], normals: &mut [DVec3], knn: &[Vec<(u32, f64)>]) -> usize {
     let n = points.len();
-    let nb = index.all_nearest(points, NORMAL_NEIGHBOURS);
+    let nb = knn;
     // symmetric adjacency, sorted for determinism
     let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(2 * n * NORMAL_NEIGHBOURS);
     for (i, list) in nb.iter().enumerate() {
-        for &(j, _) in list {
+        for &(j, _) in &list[..list.len().min(NORMAL_NEIGHBOURS)] {
             pairs.push((i as u32, j));
             pairs.push((j, i as u32));
         }
@@ -124,7 +126,12 @@ pub fn orient_normals(points: &[DVec3], normals: &mut [DVec3], index: &PointInde
     }
     // roots: highest points first (ties by index)
     let mut order: Vec<u32> = (0..n as u32).collect();
-    order.sort_unstable_by(|&a, &b| points[b as usize].z.total_cmp(&points[a as usize].z).then(a.cmp(&b)));
+    order.sort_unstable_by(|&a, &b| {
+        points[b as usize]
+            .z
+            .total_cmp(&points[a as usize].z)
+            .then(a.cmp(&b))
+    });
     let mut done = vec![false; n];
     let mut flipped = 0;
     let mut heap: BinaryHeap<Reverse<(u64, u32, u32)>> = BinaryHeap::new();

@@ -80,7 +80,11 @@ pub fn element_quality(p: &[DVec3]) -> ElementQuality {
         .map(|k| angle_deg(p[(k + 1) % n] - p[k], p[(k + n - 1) % n] - p[k]))
         .collect();
     let mut q = ElementQuality {
-        aspect: if lmin > 0.0 { lmax / lmin } else { f64::INFINITY },
+        aspect: if lmin > 0.0 {
+            lmax / lmin
+        } else {
+            f64::INFINITY
+        },
         warpage_deg: 0.0,
         skew_deg: 0.0,
         jacobian: 1.0,
@@ -106,9 +110,14 @@ pub fn element_quality(p: &[DVec3]) -> ElementQuality {
     q.skew_deg = 90.0 - theta.min(180.0 - theta);
     // Jacobian of the bilinear map at the 2x2 Gauss points, in the plane of the mean normal
     let normal = (p[2] - p[0]).cross(p[3] - p[1]).normalize_or_zero();
-    let ex = (p[1] - p[0]).reject_from_normalized(normal).normalize_or_zero();
+    let ex = (p[1] - p[0])
+        .reject_from_normalized(normal)
+        .normalize_or_zero();
     let ey = normal.cross(ex);
-    let xy: Vec<(f64, f64)> = p.iter().map(|&c| ((c - p[0]).dot(ex), (c - p[0]).dot(ey))).collect();
+    let xy: Vec<(f64, f64)> = p
+        .iter()
+        .map(|&c| ((c - p[0]).dot(ex), (c - p[0]).dot(ey)))
+        .collect();
     let g = 1.0 / 3f64.sqrt();
     let dets: Vec<f64> = [(-g, -g), (g, -g), (g, g), (-g, g)]
         .iter()
@@ -131,7 +140,11 @@ pub fn element_quality(p: &[DVec3]) -> ElementQuality {
     q.jacobian = if dmax > 0.0 { dmin / dmax } else { -1.0 };
     // taper: 1 - smallest corner-triangle area / mean corner-triangle area (HyperMesh)
     let corner: Vec<f64> = (0..4)
-        .map(|k| 0.5 * (p[(k + 1) % 4] - p[k]).cross(p[(k + 3) % 4] - p[k]).length())
+        .map(|k| {
+            0.5 * (p[(k + 1) % 4] - p[k])
+                .cross(p[(k + 3) % 4] - p[k])
+                .length()
+        })
         .collect();
     let mean = corner.iter().sum::<f64>() / 4.0;
     q.taper = if mean > 0.0 {
@@ -203,7 +216,13 @@ pub struct QualityReport {
 fn summary(mut v: Vec<f64>, threshold: f64, lower_is_bad: bool) -> MetricSummary {
     let over = v
         .iter()
-        .filter(|&&x| if lower_is_bad { x < threshold } else { x > threshold })
+        .filter(|&&x| {
+            if lower_is_bad {
+                x < threshold
+            } else {
+                x > threshold
+            }
+        })
         .count();
     v.sort_unstable_by(f64::total_cmp);
     let pick = |i: usize| v.get(i).copied().unwrap_or(0.0);
@@ -232,7 +251,11 @@ pub fn quality_report(mesh: &PolyMesh, t: &QualityThresholds) -> QualityReport {
     let nt = mesh.triangles.len();
     let any_quad = !mesh.quads.is_empty();
     let col = |f: fn(&ElementQuality) -> f64| q.iter().map(f).collect::<Vec<_>>();
-    let passing = q.iter().enumerate().filter(|(i, e)| e.passes(t, *i >= nt)).count();
+    let passing = q
+        .iter()
+        .enumerate()
+        .filter(|(i, e)| e.passes(t, *i >= nt))
+        .count();
     QualityReport {
         aspect: summary(col(|e| e.aspect), t.aspect, false),
         warpage_deg: summary(col(|e| e.warpage_deg), t.warpage_deg, false),
@@ -240,12 +263,20 @@ pub fn quality_report(mesh: &PolyMesh, t: &QualityThresholds) -> QualityReport {
         jacobian: summary(col(|e| e.jacobian), t.jacobian, true),
         min_angle_deg: summary(
             col(|e| e.min_angle_deg),
-            if any_quad { t.quad_min_angle_deg } else { t.tria_min_angle_deg },
+            if any_quad {
+                t.quad_min_angle_deg
+            } else {
+                t.tria_min_angle_deg
+            },
             true,
         ),
         max_angle_deg: summary(
             col(|e| e.max_angle_deg),
-            if any_quad { t.quad_max_angle_deg } else { t.tria_max_angle_deg },
+            if any_quad {
+                t.quad_max_angle_deg
+            } else {
+                t.tria_max_angle_deg
+            },
             false,
         ),
         taper: summary(col(|e| e.taper), t.taper, false),
@@ -272,11 +303,21 @@ mod tests {
     #[test]
     fn trapezoid_taper_and_rhombus_skew_match_closed_forms() {
         // trapezoid with parallel sides 1 and 3, height 1: taper (b - a) / (a + b) = 0.5
-        let p = [DVec3::ZERO, DVec3::X * 3.0, DVec3::new(2.0, 1.0, 0.0), DVec3::new(1.0, 1.0, 0.0)];
+        let p = [
+            DVec3::ZERO,
+            DVec3::X * 3.0,
+            DVec3::new(2.0, 1.0, 0.0),
+            DVec3::new(1.0, 1.0, 0.0),
+        ];
         assert!((element_quality(&p).taper - 0.5).abs() < 1e-12);
         // 60-degree rhombus: midlines are parallel to the sides, 60 deg apart -> skew 30
         let s = 3f64.sqrt() / 2.0;
-        let p = [DVec3::ZERO, DVec3::X, DVec3::new(1.5, s, 0.0), DVec3::new(0.5, s, 0.0)];
+        let p = [
+            DVec3::ZERO,
+            DVec3::X,
+            DVec3::new(1.5, s, 0.0),
+            DVec3::new(0.5, s, 0.0),
+        ];
         let q = element_quality(&p);
         assert!((q.skew_deg - 30.0).abs() < 1e-9, "{q:?}");
         // parallelogram: constant Jacobian

@@ -19,13 +19,20 @@ pub const SPACING_PERCENTILE: f64 = 75.0;
 /// Spacing of the cloud (model units): the SPACING_PERCENTILE-th percentile of the per-point
 /// hexagonal spacing implied by the k-NN density.
 pub fn spacing(points: &[DVec3], index: &PointIndex) -> f64 {
-    let k = DENSITY_NEIGHBOURS.min(points.len().saturating_sub(1)).max(1);
-    let mut s: Vec<f64> = index
-        .all_nearest(points, k)
+    spacing_from_knn(&index.all_nearest(points, DENSITY_NEIGHBOURS))
+}
+
+/// [`spacing`] from precomputed nearest-neighbour lists (by distance, at least
+/// DENSITY_NEIGHBOURS long where the cloud allows).
+pub fn spacing_from_knn(knn: &[Vec<(u32, f64)>]) -> f64 {
+    let mut s: Vec<f64> = knn
         .iter()
-        .filter_map(|nb| nb.last().map(|&(_, d)| d))
-        .filter(|d| *d > 0.0)
-        .map(|dk| {
+        .filter_map(|nb| {
+            let k = nb.len().min(DENSITY_NEIGHBOURS);
+            nb.get(k.checked_sub(1)?).map(|&(_, d)| (k, d))
+        })
+        .filter(|(_, d)| *d > 0.0)
+        .map(|(k, dk)| {
             let rho = (k as f64 - 1.0).max(0.5) / (std::f64::consts::PI * dk * dk);
             (2.0 / (3f64.sqrt() * rho)).sqrt()
         })
@@ -41,6 +48,12 @@ pub fn spacing(points: &[DVec3], index: &PointIndex) -> f64 {
 /// Radii for ball pivoting: `factors` times the spacing.
 pub fn auto_radii(points: &[DVec3], index: &PointIndex, factors: &[f64]) -> Vec<f64> {
     let s = spacing(points, index);
+    factors.iter().map(|f| f * s).collect()
+}
+
+/// [`auto_radii`] from precomputed nearest-neighbour lists.
+pub fn auto_radii_from_knn(knn: &[Vec<(u32, f64)>], factors: &[f64]) -> Vec<f64> {
+    let s = spacing_from_knn(knn);
     factors.iter().map(|f| f * s).collect()
 }
 

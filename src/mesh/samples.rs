@@ -114,12 +114,16 @@ pub fn disc(n: usize, radius: f64, height: f64) -> OrientedCloud {
     for i in 0..inner {
         let r = fill * ((i as f64 + 0.5) / inner as f64).sqrt();
         let a = GOLDEN_ANGLE * i as f64;
-        cloud.points.push(DVec3::new(r * a.cos(), r * a.sin(), height));
+        cloud
+            .points
+            .push(DVec3::new(r * a.cos(), r * a.sin(), height));
         cloud.normals.push(DVec3::Z);
     }
     for k in 0..rim {
         let a = TAU * k as f64 / rim as f64;
-        cloud.points.push(DVec3::new(radius * a.cos(), radius * a.sin(), height));
+        cloud
+            .points
+            .push(DVec3::new(radius * a.cos(), radius * a.sin(), height));
         cloud.normals.push(DVec3::Z);
     }
     cloud

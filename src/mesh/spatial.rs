@@ -88,7 +88,8 @@ impl PointIndex {
     }
 
     /// For every point, its neighbours within `radius` (itself excluded), computed in parallel
-    /// chunks and merged in point order.
+    /// chunks and merged in point order. (A kiddo dual-tree self-join was measured slower here:
+    /// 2.2 s against 1.5 s CPU for the 11 M pairs of a 200 000-point torus.)
     pub fn all_within(&self, points: &[DVec3], radius: f64) -> Neighbours {
         let chunks: Vec<Vec<Vec<u32>>> = points
             .par_chunks(CHUNK)

@@ -9,10 +9,12 @@ use super::ball_pivot::{PivotStats, ball_pivot};
 use super::clean::{CleanParams, CleanReport, clean};
 use super::holes::fill_holes;
 use super::metrics::{Horizontality, HorizontalitySettings, area, horizontality, topology};
-use super::normals::{INCONSISTENT_SHARE, estimate_normals, inconsistent_share, orient_normals};
+use super::normals::{
+    INCONSISTENT_SHARE, NORMAL_NEIGHBOURS, estimate_normals, inconsistent_share, orient_normals,
+};
 use super::quad::{QuadParams, QuadStats, remesh_quads};
 use super::quality::{QualityReport, QualityThresholds, quality_report};
-use super::radius::auto_radii;
+use super::radius::{DENSITY_NEIGHBOURS, auto_radii_from_knn};
 use super::spatial::PointIndex;
 use super::{MeshError, OrientedCloud, PolyMesh};
 use std::time::Instant;
@@ -131,35 +133,61 @@ pub fn validate_params(p: &MeshParams) -> Result<(), MeshError> {
     let bad = |name, message: String| Err(MeshError::Parameter { name, message });
     if let Radii::List(r) = &p.radii {
         if r.is_empty() || r.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
-            return bad("radii", format!("expected positive finite radii, got {r:?}"));
+            return bad(
+                "radii",
+                format!("expected positive finite radii, got {r:?}"),
+            );
         }
         if r.windows(2).any(|w| w[1] <= w[0]) {
             return bad("radii", format!("expected increasing radii, got {r:?}"));
         }
     }
-    if p.radius_factors.is_empty() || p.radius_factors.iter().any(|x| !(x.is_finite() && *x > 0.0)) || p.radius_factors.windows(2).any(|w| w[1] <= w[0]) {
-        return bad("radius_factors", format!("expected increasing positive factors, got {:?}", p.radius_factors));
+    if p.radius_factors.is_empty()
+        || p.radius_factors
+            .iter()
+            .any(|x| !(x.is_finite() && *x > 0.0))
+        || p.radius_factors.windows(2).any(|w| w[1] <= w[0])
+    {
+        return bad(
+            "radius_factors",
+            format!(
+                "expected increasing positive factors, got {:?}",
+                p.radius_factors
+            ),
+        );
     }
     if !(0.0..1.0).contains(&p.clean.min_component_area_fraction) {
-        return bad("clean.min_component_area_fraction", "expected a fraction in [0, 1)".into());
+        return bad(
+            "clean.min_component_area_fraction",
+            "expected a fraction in [0, 1)".into(),
+        );
     }
     if !(0.0..90.0).contains(&p.horizontality.angle_deg) {
-        return bad("horizontality.angle_deg", "expected degrees in [0, 90)".into());
+        return bad(
+            "horizontality.angle_deg",
+            "expected degrees in [0, 90)".into(),
+        );
     }
     Ok(())
 }
 
 /// Reconstruct, clean and measure a mesh from an oriented cloud.
-pub fn reconstruct(mut cloud: OrientedCloud, p: &MeshParams) -> Result<(PolyMesh, MeshReport), MeshError> {
+pub fn reconstruct(
+    mut cloud: OrientedCloud,
+    p: &MeshParams,
+) -> Result<(PolyMesh, MeshReport), MeshError> {
     let start = Instant::now();
     validate_params(p)?;
     cloud.validate()?;
     let index = PointIndex::new(&cloud.points);
+    // one k-NN pass shared by normal checks, estimation, orientation and the spacing
+    let knn = index.all_nearest(&cloud.points, DENSITY_NEIGHBOURS.max(NORMAL_NEIGHBOURS));
+    drop(index);
     let mut normals_repaired = 0;
     match p.normals {
         NormalMode::Estimate => {
-            cloud.normals = estimate_normals(&cloud.points, &index);
-            orient_normals(&cloud.points, &mut cloud.normals, &index);
+            cloud.normals = estimate_normals(&cloud.points, &knn);
+            orient_normals(&cloud.points, &mut cloud.normals, &knn);
             normals_repaired = cloud.points.len();
         }
         NormalMode::Auto | NormalMode::Keep => {
@@ -169,23 +197,41 @@ pub fn reconstruct(mut cloud: OrientedCloud, p: &MeshParams) -> Result<(PolyMesh
                 ));
             }
             if p.normals == NormalMode::Auto {
-                let share = inconsistent_share(&cloud.points, &cloud.normals, &index);
+                let share = inconsistent_share(&cloud.normals, &knn);
                 if share > INCONSISTENT_SHARE {
-                    tracing::info!("{:.1} % of neighbour normals disagree: re-orienting", 100.0 * share);
-                    normals_repaired = orient_normals(&cloud.points, &mut cloud.normals, &index);
+                    tracing::info!(
+                        "{:.1} % of neighbour normals disagree: re-orienting",
+                        100.0 * share
+                    );
+                    normals_repaired = orient_normals(&cloud.points, &mut cloud.normals, &knn);
                 }
             }
         }
     }
     let radii = match &p.radii {
         Radii::List(r) => r.clone(),
-        Radii::Auto => auto_radii(&cloud.points, &index, &p.radius_factors),
+        Radii::Auto => auto_radii_from_knn(&knn, &p.radius_factors),
     };
-    drop(index);
+    drop(knn);
     tracing::info!("ball pivoting {} points with radii {radii:?}", cloud.len());
+    let lap = |what: &str| {
+        tracing::debug!(
+            "{what} done at {:.3} s (cpu {:.2} s)",
+            start.elapsed().as_secs_f64(),
+            cpu_seconds()
+        )
+    };
+    lap("normals and radii");
     let (mut tri, stats) = ball_pivot(&cloud.points, &cloud.normals, &radii)?;
+    lap("ball pivoting");
     let cleaning = clean(&mut tri, &p.clean);
-    let (holes_filled, hole_triangles_added) = if p.max_hole_edges >= 3 { fill_holes(&mut tri, p.max_hole_edges) } else { (0, 0) };
+    lap("cleaning");
+    let (holes_filled, hole_triangles_added) = if p.max_hole_edges >= 3 {
+        fill_holes(&mut tri, p.max_hole_edges)
+    } else {
+        (0, 0)
+    };
+    lap("hole filling");
     let (mesh, quad_stats) = if p.quads {
         let (q, s) = remesh_quads(&tri, &p.quad);
         (PolyMesh::from(q), Some(s))
@@ -193,9 +239,14 @@ pub fn reconstruct(mut cloud: OrientedCloud, p: &MeshParams) -> Result<(PolyMesh
         (PolyMesh::from(tri), None)
     };
     if let Some(i) = mesh.positions.iter().position(|v| !v.is_finite()) {
-        return Err(MeshError::Parameter { name: "mesh", message: format!("vertex {i} became non-finite") });
+        return Err(MeshError::Parameter {
+            name: "mesh",
+            message: format!("vertex {i} became non-finite"),
+        });
     }
+    lap("quads");
     let t = topology(&mesh);
+    lap("topology");
     let report = MeshReport {
         vertices: t.vertices,
         triangles: mesh.triangles.len(),
@@ -220,4 +271,26 @@ pub fn reconstruct(mut cloud: OrientedCloud, p: &MeshParams) -> Result<(PolyMesh
         quad_remeshing: quad_stats,
     };
     Ok((mesh, report))
+}
+
+/// CPU seconds used by this process so far (Linux `/proc/self/stat` utime + stime; 0 elsewhere),
+/// for debug logs: wall time is meaningless on a shared, loaded machine.
+pub fn cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    let fields: Vec<&str> = stat
+        .rsplit(')')
+        .next()
+        .unwrap_or("")
+        .split_whitespace()
+        .collect();
+    let tick = |i: usize| {
+        fields
+            .get(i)
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(0.0)
+    };
+    // after the command name: state is field 0, utime field 11, stime field 12 (proc(5))
+    (tick(11) + tick(12)) / 100.0
 }

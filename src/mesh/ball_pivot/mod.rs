@@ -78,9 +78,16 @@ pub fn ball_pivot(
             message: format!("must increase, got {radii:?}"),
         });
     }
+    let t0 = std::time::Instant::now();
     let index = PointIndex::new(points);
     let pre_radius = 2.0 * radii[0];
     let pre = index.all_within(points, pre_radius);
+    tracing::debug!(
+        "neighbour lists: {} entries in {:.3} s (cpu {:.2} s)",
+        pre.items.len(),
+        t0.elapsed().as_secs_f64(),
+        super::stage::cpu_seconds()
+    );
     let mut run = Pivoter {
         points,
         normals,
@@ -111,6 +118,11 @@ pub fn ball_pivot(
             }
         }
     }
+    tracing::debug!(
+        "pivoting done at {:.3} s (cpu {:.2} s)",
+        t0.elapsed().as_secs_f64(),
+        super::stage::cpu_seconds()
+    );
     debug_assert!(run.front.check().is_ok(), "{:?}", run.front.check());
     run.stats.boundary_edges = run.front.boundary_edges().len();
     run.stats.orphans = run.used.iter().filter(|u| !**u).count();
@@ -194,7 +206,10 @@ impl Pivoter<'_> {
         };
         let k = hit.vertex;
         let inner = self.used[k as usize] && !self.front.on_front(k);
-        if inner || self.has_edge(i, k) || self.has_edge(k, j) || !self.compatible(i, k, j, hit.centre)
+        if inner
+            || self.has_edge(i, k)
+            || self.has_edge(k, j)
+            || !self.compatible(i, k, j, hit.centre)
         {
             self.front.set_boundary(e);
             return;
@@ -227,9 +242,7 @@ impl Pivoter<'_> {
                 continue;
             }
             let near = self.near(v, 2.0 * r);
-            if let Some(s) =
-                seed::find_seed(v, r, &near, self.points, self.normals, &self.used)
-            {
+            if let Some(s) = seed::find_seed(v, r, &near, self.points, self.normals, &self.used) {
                 return Some(s);
             }
         }
@@ -245,7 +258,10 @@ impl Pivoter<'_> {
                 continue;
             };
             let inside = self.index.within(c, r * (1.0 - EMPTY_TOL).sqrt());
-            if inside.iter().all(|&x| x == edge.a || x == edge.b || x == edge.opp) {
+            if inside
+                .iter()
+                .all(|&x| x == edge.a || x == edge.b || x == edge.opp)
+            {
                 self.front.reactivate(e, c);
                 self.stats.reactivated += 1;
             }

@@ -26,8 +26,14 @@ pub const MIN_WEIGHT: f64 = 0.2;
 
 /// The quad from triangles t1 = (a, b, c) and t2 sharing edge b -> a with apex d: [a, d, b, c].
 fn quad_of(t1: [u32; 3], t2: [u32; 3], a: u32, b: u32) -> [u32; 4] {
-    let c = *t1.iter().find(|&&v| v != a && v != b).expect("triangle apex");
-    let d = *t2.iter().find(|&&v| v != a && v != b).expect("triangle apex");
+    let c = *t1
+        .iter()
+        .find(|&&v| v != a && v != b)
+        .expect("triangle apex");
+    let d = *t2
+        .iter()
+        .find(|&&v| v != a && v != b)
+        .expect("triangle apex");
     [a, d, b, c]
 }
 
@@ -62,8 +68,17 @@ pub fn pair_triangles(mesh: &TriMesh, augment_depth: usize) -> Pairing {
         }
         let [lo, hi] = table.edges[e];
         // the face traversing lo -> hi is t1 with a = lo, b = hi
-        let (t1, t2) = if u[0].forward { (u[0].face, u[1].face) } else { (u[1].face, u[0].face) };
-        let q = quad_of(mesh.triangles[t1 as usize], mesh.triangles[t2 as usize], lo, hi);
+        let (t1, t2) = if u[0].forward {
+            (u[0].face, u[1].face)
+        } else {
+            (u[1].face, u[0].face)
+        };
+        let q = quad_of(
+            mesh.triangles[t1 as usize],
+            mesh.triangles[t2 as usize],
+            lo,
+            hi,
+        );
         let w = weight(mesh, q);
         if w >= MIN_WEIGHT {
             cand.push((w, e as u32, t1, t2));
@@ -92,7 +107,15 @@ pub fn pair_triangles(mesh: &TriMesh, augment_depth: usize) -> Pairing {
         round += 1;
         let mut path = vec![start];
         stamp[start as usize] = round;
-        if augment(start, augment_depth, &adj, &mate, &mut stamp, round, &mut path) {
+        if augment(
+            start,
+            augment_depth,
+            &adj,
+            &mate,
+            &mut stamp,
+            round,
+            &mut path,
+        ) {
             // path = [free, x1, m(x1), x2, m(x2), ..., free']: re-pair consecutive pairs
             for pair in path.chunks(2) {
                 mate[pair[0] as usize] = pair[1];

@@ -26,9 +26,9 @@ pub fn split_all_quad(mesh: &TriMesh, quads: &[[u32; 4]], single: &[u32]) -> Qua
         let centre = f.iter().map(|&v| mesh.positions[v as usize]).sum::<DVec3>() / f.len() as f64;
         positions.push(centre);
         let k = f.len();
-        let mid = |s: usize| n + table.face_edges[fi][s];
-        for s in 0..k {
-            out.push([f[s], mid(s), c, mid((s + k - 1) % k)]);
+        let mid = |s: usize| n + table.face_edges(fi)[s];
+        for (s, &v) in f.iter().enumerate() {
+            out.push([v, mid(s), c, mid((s + k - 1) % k)]);
         }
     }
     QuadMesh {
