@@ -32,7 +32,5 @@ fn estimated_normals_give_a_closed_sphere() {
     let (_, r) = reconstruct(cloud, &params).unwrap();
     assert_eq!(r.boundary_edges, 0, "{r:?}");
     assert_eq!(r.euler, 2);
-    // outward: the enclosed volume from the divergence theorem is positive, checked via area > 0
-    // and the report's orientation counts
     assert_eq!(r.components, 1);
 }
