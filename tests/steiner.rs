@@ -9,6 +9,9 @@ use deep_trails::trails::Network;
 use deep_trails::trails::network::NetworkReport;
 use std::path::Path;
 
+/// Side of the triangle and of the square, metres (60 voxels of 0.05 m).
+const A: f64 = 3.0;
+
 fn run(scene: &str, seed: u64) -> NetworkReport {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("scenes")
@@ -59,11 +62,10 @@ fn report(results: &[(u64, Result<(), String>)]) -> usize {
 
 #[test]
 fn triangle_converges_to_the_steiner_tree() {
-    let a = 3.0f64; // side, metres (60 voxels of 0.05 m)
     let results = seeds("steiner_triangle.ron", |r| {
-        let smt = 3f64.sqrt() * a;
+        let smt = 3f64.sqrt() * A;
         let (s, m) = (r.steiner_length.unwrap(), r.mst_length.unwrap());
-        if (s - smt).abs() > 1e-3 * smt || (m - 2.0 * a).abs() > 1e-3 {
+        if (s - smt).abs() > 1e-3 * smt || (m - 2.0 * A).abs() > 1e-3 {
             return Err(format!(
                 "reference lengths {s} / {m} are not sqrt(3) a / 2a"
             ));
@@ -85,9 +87,8 @@ fn triangle_converges_to_the_steiner_tree() {
 
 #[test]
 fn square_converges_to_the_double_y() {
-    let a = 3.0f64;
     let results = seeds("steiner_square.ron", |r| {
-        let smt = (1.0 + 3f64.sqrt()) * a;
+        let smt = (1.0 + 3f64.sqrt()) * A;
         let s = r.steiner_length.unwrap();
         if (s - smt).abs() > 1e-3 * smt {
             return Err(format!("reference length {s} is not (1 + sqrt 3) a"));
