@@ -10,7 +10,10 @@ const SQRT3: f64 = 1.732_050_807_568_877_2;
 
 /// Points of the plane z = 0 moved by a rotation and a shift, so that nothing depends on axes.
 fn embed(points: &[[f64; 2]], q: DQuat, shift: DVec3) -> Vec<DVec3> {
-    points.iter().map(|p| q * DVec3::new(p[0], p[1], 0.0) + shift).collect()
+    points
+        .iter()
+        .map(|p| q * DVec3::new(p[0], p[1], 0.0) + shift)
+        .collect()
 }
 
 fn tilt() -> (DQuat, DVec3) {
@@ -24,9 +27,16 @@ fn tilt() -> (DQuat, DVec3) {
 fn equilateral_triangle() {
     let (q, shift) = tilt();
     for a in [1.0, 0.37, 60.0] {
-        let p = embed(&[[0.0, 0.0], [a, 0.0], [a / 2.0, a * SQRT3 / 2.0]], q, shift);
+        let p = embed(
+            &[[0.0, 0.0], [a, 0.0], [a / 2.0, a * SQRT3 / 2.0]],
+            q,
+            shift,
+        );
         let smt = steiner_minimal_tree_length(&p);
-        assert!((smt - SQRT3 * a).abs() <= 1e-12 * a, "SMT {smt} vs sqrt(3) {a}");
+        assert!(
+            (smt - SQRT3 * a).abs() <= 1e-12 * a,
+            "SMT {smt} vs sqrt(3) {a}"
+        );
         let mst = minimum_spanning_tree_length(&p);
         assert!((mst - 2.0 * a).abs() <= 1e-12 * a, "MST {mst} vs 2 {a}");
     }
@@ -58,7 +68,10 @@ fn square_and_rectangle() {
     for a in [1.0, 2.5, 36.0] {
         let p = embed(&[[0.0, 0.0], [a, 0.0], [a, a], [0.0, a]], q, shift);
         let smt = steiner_minimal_tree_length(&p);
-        assert!((smt - (1.0 + SQRT3) * a).abs() <= 1e-9 * a, "SMT {smt} vs (1 + sqrt 3) {a}");
+        assert!(
+            (smt - (1.0 + SQRT3) * a).abs() <= 1e-9 * a,
+            "SMT {smt} vs (1 + sqrt 3) {a}"
+        );
         let mst = minimum_spanning_tree_length(&p);
         assert!((mst - 3.0 * a).abs() <= 1e-12 * a, "MST {mst}");
     }
@@ -113,7 +126,9 @@ fn random_planar_sets_obey_the_gilbert_pollak_bounds() {
     let mut ratios = Vec::new();
     for trial in 0..400 {
         let n = 3 + trial % 4;
-        let pts: Vec<[f64; 2]> = (0..n).map(|_| [rng.unit() * 10.0, rng.unit() * 10.0]).collect();
+        let pts: Vec<[f64; 2]> = (0..n)
+            .map(|_| [rng.unit() * 10.0, rng.unit() * 10.0])
+            .collect();
         let q = DQuat::from_axis_angle(
             DVec3::new(rng.unit() - 0.5, rng.unit() - 0.5, rng.unit() + 0.1).normalize(),
             rng.unit() * 3.0,
@@ -122,7 +137,10 @@ fn random_planar_sets_obey_the_gilbert_pollak_bounds() {
         let smt = steiner_minimal_tree_length(&p);
         let mst = minimum_spanning_tree_length(&p);
         assert!(smt <= mst * (1.0 + 1e-12), "n {n}: SMT {smt} > MST {mst}");
-        assert!(smt >= SQRT3 / 2.0 * mst * (1.0 - 1e-12), "n {n}: SMT {smt} below bound, MST {mst}");
+        assert!(
+            smt >= SQRT3 / 2.0 * mst * (1.0 - 1e-12),
+            "n {n}: SMT {smt} below bound, MST {mst}"
+        );
         ratios.push(smt / mst);
     }
     // The Steiner points must actually help on random sets (mean ratio about 0.96-0.97).

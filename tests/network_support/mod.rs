@@ -80,8 +80,14 @@ pub fn square(a: f64) -> Layout {
 pub fn orientations() -> Vec<(&'static str, DQuat)> {
     vec![
         ("axis-aligned", DQuat::IDENTITY),
-        ("in-plane 22.5 deg", DQuat::from_rotation_z(22.5f64.to_radians())),
-        ("tilted 35 deg about x", DQuat::from_rotation_x(35f64.to_radians())),
+        (
+            "in-plane 22.5 deg",
+            DQuat::from_rotation_z(22.5f64.to_radians()),
+        ),
+        (
+            "tilted 35 deg about x",
+            DQuat::from_rotation_x(35f64.to_radians()),
+        ),
         (
             "oblique (1,2,3) 1.1 rad",
             DQuat::from_axis_angle(DVec3::new(1.0, 2.0, 3.0).normalize(), 1.1),

@@ -49,8 +49,14 @@ pub fn analyse(
         })
         .collect();
     let excluded: Vec<(DVec3, f64)> = voxel_cues.iter().map(|c| (c.centre, c.radius)).collect();
-    let level = reference_level(field, &grid, &excluded, params.cue_exclusion, params.percentile)
-        .unwrap_or(0.0);
+    let level = reference_level(
+        field,
+        &grid,
+        &excluded,
+        params.cue_exclusion,
+        params.percentile,
+    )
+    .unwrap_or(0.0);
     let threshold = (level as f64 * params.threshold_fraction) as f32;
     let mut mask = binary_mask(field, threshold);
     if params.fill_holes {
@@ -79,7 +85,7 @@ pub fn analyse(
         &grid,
         &voxel_cues,
         params.cue_tolerance,
-        params.simplify_tolerance,
+        params.measure(),
         params.angle_window,
     );
     let centres: Vec<DVec3> = cues.iter().map(|c| c.centre).collect();
@@ -142,7 +148,11 @@ fn validate(
         });
     }
     if let Some(i) = field.iter().position(|v| !v.is_finite()) {
-        let (x, y, z) = (i % dims[0], (i / dims[0]) % dims[1], i / (dims[0] * dims[1]));
+        let (x, y, z) = (
+            i % dims[0],
+            (i / dims[0]) % dims[1],
+            i / (dims[0] * dims[1]),
+        );
         return Err(NetworkError::NonFinite {
             x,
             y,

@@ -32,7 +32,11 @@ pub(crate) fn branch_direction(pts: &[DVec3], window: [f64; 2]) -> DVec3 {
     let (_, axes) = symmetric_eigen(scatter(inside.iter().map(|p| *p - mean)));
     let axis = axes[2];
     let outward = *inside.last().unwrap() - inside[0];
-    let outward = if outward.length() > 0.0 { outward } else { chord };
+    let outward = if outward.length() > 0.0 {
+        outward
+    } else {
+        chord
+    };
     if axis.dot(outward) < 0.0 { -axis } else { axis }
 }
 
@@ -60,7 +64,14 @@ pub(crate) fn junction_angles(dirs: &[DVec3]) -> Vec<f64> {
         .enumerate()
         .map(|(i, d)| {
             let az = d.dot(v).atan2(d.dot(u));
-            (if az < -1e-12 { az + std::f64::consts::TAU } else { az.max(0.0) }, i)
+            (
+                if az < -1e-12 {
+                    az + std::f64::consts::TAU
+                } else {
+                    az.max(0.0)
+                },
+                i,
+            )
         })
         .collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
@@ -96,14 +107,21 @@ mod tests {
             .map(|a| q * DVec3::new(a.to_radians().cos(), a.to_radians().sin(), 0.0))
             .collect();
         for a in junction_angles(&x) {
-            assert!((a - 90.0).abs() < 1e-9, "adjacent, not opposite, branches: {a}");
+            assert!(
+                (a - 90.0).abs() < 1e-9,
+                "adjacent, not opposite, branches: {a}"
+            );
         }
     }
 
     #[test]
     fn direction_fit_ignores_a_bend_at_the_junction() {
         // A branch that leaves the junction sideways for 2 voxels, then runs along +x.
-        let mut pts = vec![DVec3::ZERO, DVec3::new(0.5, 1.0, 0.0), DVec3::new(1.0, 1.5, 0.0)];
+        let mut pts = vec![
+            DVec3::ZERO,
+            DVec3::new(0.5, 1.0, 0.0),
+            DVec3::new(1.0, 1.5, 0.0),
+        ];
         for i in 2..20 {
             pts.push(DVec3::new(i as f64, 1.5, 0.0));
         }

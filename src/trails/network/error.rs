@@ -19,7 +19,9 @@ pub enum NetworkError {
     #[error("network analysis: dims {0:?} must all be at least 1")]
     EmptyGrid([usize; 3]),
     /// A field value is NaN or infinite.
-    #[error("network analysis: field value at voxel ({x}, {y}, {z}) is {value}; expected a finite number")]
+    #[error(
+        "network analysis: field value at voxel ({x}, {y}, {z}) is {value}; expected a finite number"
+    )]
     NonFinite {
         /// Voxel x.
         x: usize,

@@ -5,7 +5,7 @@
 use glam::DVec3;
 
 use super::grid::{Grid, OFFSETS26};
-use super::simplify::{douglas_peucker, polyline_length};
+use super::simplify::Measure;
 
 /// A graph node.
 #[derive(Clone, Debug)]
@@ -30,9 +30,9 @@ pub(crate) struct Branch {
 }
 
 impl Branch {
-    /// Length (voxels) along the Douglas-Peucker simplified polyline.
-    pub fn length(&self, tolerance: f64) -> f64 {
-        polyline_length(&douglas_peucker(&self.pts, tolerance))
+    /// Length (voxels) along the measured (smoothed, simplified) polyline.
+    pub fn length(&self, measure: Measure) -> f64 {
+        measure.length(&self.pts)
     }
 
     /// The points ordered from end `a` (`at_a`) or end `b` outward.
@@ -259,7 +259,11 @@ mod tests {
         assert_eq!(ends, 3);
         assert_eq!(junctions.len(), 1, "{graph:?}");
         // Total chain length: 8 + 2 * 8 sqrt(2) voxel steps, about 30.6.
-        let total: f64 = graph.branches.iter().map(|b| b.length(0.5)).sum();
+        let m = Measure {
+            tolerance: 0.5,
+            smoothing: 0,
+        };
+        let total: f64 = graph.branches.iter().map(|b| b.length(m)).sum();
         assert!((total - (8.0 + 16.0 * 2f64.sqrt())).abs() < 1.5, "{total}");
     }
 

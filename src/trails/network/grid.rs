@@ -14,7 +14,11 @@ const fn offsets26() -> [[i64; 3]; 26] {
     let mut k = 0;
     while k < 27 {
         if k != 13 {
-            out[n] = [(k % 3) as i64 - 1, ((k / 3) % 3) as i64 - 1, (k / 9) as i64 - 1];
+            out[n] = [
+                (k % 3) as i64 - 1,
+                ((k / 3) % 3) as i64 - 1,
+                (k / 9) as i64 - 1,
+            ];
             n += 1;
         }
         k += 1;

@@ -10,14 +10,20 @@ use super::NetworkGraph;
 /// Write `graph`'s branch polylines to `path` (world coordinates, metres) atomically.
 pub fn write_obj(path: &Path, graph: &NetworkGraph) -> Result<(), WriteError> {
     write_atomic_with(path, |w| {
-        writeln!(w, "# deep-trails network: {} branches", graph.branches.len())?;
+        writeln!(
+            w,
+            "# deep-trails network: {} branches",
+            graph.branches.len()
+        )?;
         writeln!(w, "o network")?;
         let mut next = 1usize;
         for b in &graph.branches {
             for p in &b.polyline {
                 writeln!(w, "v {} {} {}", p.x, p.y, p.z)?;
             }
-            let ids: Vec<String> = (next..next + b.polyline.len()).map(|i| i.to_string()).collect();
+            let ids: Vec<String> = (next..next + b.polyline.len())
+                .map(|i| i.to_string())
+                .collect();
             writeln!(w, "l {}", ids.join(" "))?;
             next += b.polyline.len();
         }
@@ -48,7 +54,11 @@ mod tests {
                     from: 1,
                     to: 2,
                     length: 2.0,
-                    polyline: vec![DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::new(1.0, 2.0, 0.5)],
+                    polyline: vec![
+                        DVec3::X,
+                        DVec3::new(1.0, 1.0, 0.0),
+                        DVec3::new(1.0, 2.0, 0.5),
+                    ],
                 },
             ],
         };

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::NetworkError;
+use super::simplify::Measure;
 
 /// Which connected components of the thresholded mask are analysed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -45,11 +46,16 @@ pub struct NetworkParams {
     /// A terminal node within cue radius + this tolerance (voxels) of a cue centre is joined
     /// to the cue centre (a skeleton stops short of a thick tube's end). Default 4 voxels.
     pub cue_tolerance: f64,
+    /// Half-width (in chain points) of the symmetric moving average applied to a branch's
+    /// voxel chain before simplification; damps the skeleton's one-voxel zigzag. Default 3.
+    pub smoothing: usize,
     /// Douglas-Peucker tolerance (voxels) of the branch polylines that lengths are measured
     /// on. Default 1 voxel.
     pub simplify_tolerance: f64,
     /// Arc-length window `[from, to]` (voxels from the junction) over which a branch's initial
-    /// direction is fitted for the junction angles. Default `[2, 10]` voxels.
+    /// direction is fitted (on the smoothed chain) for the junction angles. Default `[5, 15]`
+    /// voxels: past the few voxels where a thick junction bends the skeleton (calibrated on
+    /// rasterised exact Steiner trees, tests/network_synthetic.rs).
     pub angle_window: [f64; 2],
 }
 
@@ -64,13 +70,22 @@ impl Default for NetworkParams {
             spur_length: 8.0,
             junction_merge_distance: 4.0,
             cue_tolerance: 4.0,
+            smoothing: 3,
             simplify_tolerance: 1.0,
-            angle_window: [2.0, 10.0],
+            angle_window: [5.0, 15.0],
         }
     }
 }
 
 impl NetworkParams {
+    /// How branch polylines are measured.
+    pub(crate) fn measure(&self) -> Measure {
+        Measure {
+            tolerance: self.simplify_tolerance,
+            smoothing: self.smoothing,
+        }
+    }
+
     /// Check every field's range; the error names the field and what was expected.
     pub fn validate(&self) -> Result<(), NetworkError> {
         let check = |field: &'static str, value: f64, ok: bool, expected: &'static str| {
@@ -85,9 +100,19 @@ impl NetworkParams {
             }
         };
         let f = self.threshold_fraction;
-        check("threshold_fraction", f, f > 0.0 && f <= 1.0, "a fraction in (0, 1]")?;
+        check(
+            "threshold_fraction",
+            f,
+            f > 0.0 && f <= 1.0,
+            "a fraction in (0, 1]",
+        )?;
         let p = self.percentile;
-        check("percentile", p, p > 0.0 && p <= 100.0, "a percentile in (0, 100]")?;
+        check(
+            "percentile",
+            p,
+            p > 0.0 && p <= 100.0,
+            "a percentile in (0, 100]",
+        )?;
         for (field, v) in [
             ("cue_exclusion", self.cue_exclusion),
             ("spur_length", self.spur_length),
@@ -140,7 +165,10 @@ mod tests {
         };
         assert!(matches!(
             p.validate(),
-            Err(NetworkError::Param { field: "angle_window", .. })
+            Err(NetworkError::Param {
+                field: "angle_window",
+                ..
+            })
         ));
         let p = NetworkParams {
             spur_length: f64::NAN,

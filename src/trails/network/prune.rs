@@ -6,6 +6,7 @@ use glam::DVec3;
 
 use super::NetworkParams;
 use super::graph::{Branch, Node, SkeletonGraph};
+use super::simplify::Measure;
 
 /// A cue in voxel coordinates.
 #[derive(Clone, Copy, Debug)]
@@ -18,7 +19,7 @@ pub(crate) struct VoxelCue {
 
 /// Run every clean-up step until the graph stops changing. Distances in `params` are voxels.
 pub(crate) fn clean(graph: &mut SkeletonGraph, cues: &[VoxelCue], params: &NetworkParams) {
-    let tol = params.simplify_tolerance;
+    let tol = params.measure();
     let mut cue_node: Vec<Option<usize>> = vec![None; cues.len()];
     // Each pass changes the graph or ends the loop; the cap only guards against a bug.
     for _ in 0..(4 * (graph.branches.len() + graph.nodes.len()) + 8) {
@@ -35,8 +36,11 @@ pub(crate) fn clean(graph: &mut SkeletonGraph, cues: &[VoxelCue], params: &Netwo
 }
 
 /// A terminal node (degree 1, not on a cue) within cue radius + `tolerance` of a cue centre is
-/// moved onto the cue: its branch is extended to the cue centre, and all terminals reaching the
-/// same cue share one node there. The nearest cue wins.
+/// moved onto the cue, and all terminals reaching the same cue share one node there (the
+/// nearest cue wins). The branch's points inside that reach are replaced by a straight segment
+/// to the cue centre: inside a cue's blob the skeleton ends wherever thinning left it (it stops
+/// short of a thick tube's end, or overshoots into the blob), which says nothing about the
+/// network.
 fn join_terminals_to_cues(
     graph: &mut SkeletonGraph,
     cues: &[VoxelCue],
@@ -66,14 +70,16 @@ fn join_terminals_to_cues(
             });
             graph.nodes.len() - 1
         });
-        let centre = cue.centre;
+        let (centre, reach) = (cue.centre, cue.radius + tolerance);
         for b in graph.branches.iter_mut().filter(|b| b.alive) {
             if b.a == n {
                 b.a = target;
-                b.pts.insert(0, centre);
+                b.pts.reverse();
+                trim_into(&mut b.pts, centre, reach);
+                b.pts.reverse();
             } else if b.b == n {
                 b.b = target;
-                b.pts.push(centre);
+                trim_into(&mut b.pts, centre, reach);
             }
         }
         graph.nodes[n].alive = false;
@@ -82,13 +88,22 @@ fn join_terminals_to_cues(
     changed
 }
 
+/// Drop the trailing points of `pts` within `reach` of `centre` (keeping the first point),
+/// then end the polyline at `centre`.
+fn trim_into(pts: &mut Vec<DVec3>, centre: DVec3, reach: f64) {
+    while pts.len() > 1 && pts.last().is_some_and(|p| p.distance(centre) <= reach) {
+        pts.pop();
+    }
+    pts.push(centre);
+}
+
 fn is_junction(graph: &SkeletonGraph, deg: &[usize], n: usize) -> bool {
     graph.nodes[n].cue.is_none() && deg[n] >= 3
 }
 
 /// Merge the two ends of the shortest branch shorter than `distance` (voxels) that joins two
 /// distinct junctions: one node at the centroid of both junctions' voxels.
-fn merge_close_junctions(graph: &mut SkeletonGraph, distance: f64, tol: f64) -> bool {
+fn merge_close_junctions(graph: &mut SkeletonGraph, distance: f64, tol: Measure) -> bool {
     let deg = graph.degrees();
     let shortest = graph
         .branches
@@ -125,7 +140,7 @@ fn merge_close_junctions(graph: &mut SkeletonGraph, distance: f64, tol: f64) -> 
 /// Drop branches that add no connection: loops (both ends on one node) shorter than
 /// `spur_length`, and all but the shortest of parallel branches between a node and a cue node
 /// (the fork a thick tube's skeleton makes where it ends in a cue).
-fn drop_redundant_branches(graph: &mut SkeletonGraph, spur_length: f64, tol: f64) -> bool {
+fn drop_redundant_branches(graph: &mut SkeletonGraph, spur_length: f64, tol: Measure) -> bool {
     let mut changed = false;
     for i in 0..graph.branches.len() {
         let b = &graph.branches[i];
@@ -148,7 +163,11 @@ fn drop_redundant_branches(graph: &mut SkeletonGraph, spur_length: f64, tol: f64
             if graph.nodes[a].cue.is_none() && graph.nodes[b].cue.is_none() {
                 continue;
             }
-            let longer = if bj.length(tol) < bi.length(tol) { i } else { j };
+            let longer = if bj.length(tol) < bi.length(tol) {
+                i
+            } else {
+                j
+            };
             graph.branches[longer].alive = false;
             changed = true;
         }
@@ -158,7 +177,7 @@ fn drop_redundant_branches(graph: &mut SkeletonGraph, spur_length: f64, tol: f64
 
 /// Remove the shortest spur: a branch shorter than `spur_length` (voxels) with a degree-1 end
 /// that is on no cue. Its other end is removed too if that leaves it with no branch.
-fn prune_shortest_spur(graph: &mut SkeletonGraph, spur_length: f64, tol: f64) -> bool {
+fn prune_shortest_spur(graph: &mut SkeletonGraph, spur_length: f64, tol: Measure) -> bool {
     let deg = graph.degrees();
     let free_end = |n: usize| deg[n] == 1 && graph.nodes[n].cue.is_none();
     let shortest = graph
@@ -262,7 +281,12 @@ mod tests {
         g.nodes.push(node(fork + DVec3::Z * 4.0));
         let add = |a: usize, b: usize, g: &mut SkeletonGraph| {
             let pts = line(g.nodes[a].pos, g.nodes[b].pos);
-            g.branches.push(Branch { a, b, pts, alive: true });
+            g.branches.push(Branch {
+                a,
+                b,
+                pts,
+                alive: true,
+            });
         };
         add(0, 4, &mut g);
         add(4, 1, &mut g);
@@ -278,11 +302,21 @@ mod tests {
             .collect();
         clean(&mut g, &cues, &NetworkParams::default());
         let deg = g.degrees();
-        let alive: Vec<usize> = (0..g.nodes.len()).filter(|&n| g.nodes[n].alive && deg[n] > 0).collect();
+        let alive: Vec<usize> = (0..g.nodes.len())
+            .filter(|&n| g.nodes[n].alive && deg[n] > 0)
+            .collect();
         assert_eq!(alive.len(), 4, "{g:?}");
         assert_eq!(alive.iter().filter(|&&n| deg[n] == 3).count(), 1);
-        assert_eq!(alive.iter().filter(|&&n| g.nodes[n].cue.is_some()).count(), 3);
-        let total: f64 = g.branches.iter().filter(|b| b.alive).map(|b| b.length(1.0)).sum();
+        assert_eq!(
+            alive.iter().filter(|&&n| g.nodes[n].cue.is_some()).count(),
+            3
+        );
+        let total: f64 = g
+            .branches
+            .iter()
+            .filter(|b| b.alive)
+            .map(|b| b.length(NetworkParams::default().measure()))
+            .sum();
         assert!((total - 45.0).abs() < 1e-9, "{total}");
     }
 }

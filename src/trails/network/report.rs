@@ -7,7 +7,7 @@ use super::angles::{branch_direction, junction_angles};
 use super::graph::{SkeletonGraph, UnionFind};
 use super::grid::Grid;
 use super::prune::VoxelCue;
-use super::simplify::{douglas_peucker, polyline_length};
+use super::simplify::{Measure, polyline_length, smooth};
 
 /// A node of the analysed network.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -78,14 +78,15 @@ pub(crate) struct Measured {
     pub cues_connected: bool,
 }
 
-/// Compact the cleaned graph (alive nodes with a branch), measure lengths, junction angles and
+/// Compact the cleaned graph (alive nodes with a branch), measure lengths (along
+/// `measure`'s polylines), junction angles and
 /// cue connectivity. `reach` is the cue tolerance (voxels).
 pub(crate) fn measure(
     g: &SkeletonGraph,
     grid: &Grid,
     cues: &[VoxelCue],
     reach: f64,
-    simplify_tolerance: f64,
+    measure: Measure,
     angle_window: [f64; 2],
 ) -> Measured {
     let deg = g.degrees();
@@ -104,7 +105,7 @@ pub(crate) fn measure(
     let alive: Vec<_> = g.branches.iter().filter(|b| b.alive).collect();
     let mut length_vox = 0.0;
     for b in &alive {
-        let simplified = douglas_peucker(&b.pts, simplify_tolerance);
+        let simplified = measure.polyline(&b.pts);
         let len = polyline_length(&simplified);
         length_vox += len;
         graph.branches.push(NetworkBranch {
@@ -120,10 +121,12 @@ pub(crate) fn measure(
         let mut dirs = Vec::new();
         for b in &alive {
             if b.a == n {
-                dirs.push(branch_direction(&b.from_node(true), angle_window));
+                let pts = smooth(&b.from_node(true), measure.smoothing);
+                dirs.push(branch_direction(&pts, angle_window));
             }
             if b.b == n {
-                dirs.push(branch_direction(&b.from_node(false), angle_window));
+                let pts = smooth(&b.from_node(false), measure.smoothing);
+                dirs.push(branch_direction(&pts, angle_window));
             }
         }
         junction_angles_deg.push(junction_angles(&dirs));

@@ -13,7 +13,11 @@ pub(crate) const CENTRE: u32 = 13;
 pub(crate) const FACE_BITS: [u32; 6] = [14, 12, 16, 10, 22, 4];
 
 const fn offset(n: usize) -> [i32; 3] {
-    [(n % 3) as i32 - 1, ((n / 3) % 3) as i32 - 1, (n / 9) as i32 - 1]
+    [
+        (n % 3) as i32 - 1,
+        ((n / 3) % 3) as i32 - 1,
+        (n / 9) as i32 - 1,
+    ]
 }
 
 const fn l1(o: [i32; 3]) -> i32 {
@@ -48,7 +52,11 @@ const fn adjacency(six: bool) -> [u32; 27] {
             let (a, b) = (offset(p), offset(q));
             let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
             let cheb = {
-                let x = if d[0].abs() > d[1].abs() { d[0].abs() } else { d[1].abs() };
+                let x = if d[0].abs() > d[1].abs() {
+                    d[0].abs()
+                } else {
+                    d[1].abs()
+                };
                 if x > d[2].abs() { x } else { d[2].abs() }
             };
             let ok = if six {

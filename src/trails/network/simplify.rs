@@ -49,6 +49,40 @@ pub(crate) fn douglas_peucker(points: &[DVec3], tolerance: f64) -> Vec<DVec3> {
         .collect()
 }
 
+/// Symmetric moving average over `half_width` points on each side; the window shrinks near the
+/// ends so that it stays symmetric, which keeps the end points fixed and straight lines exactly
+/// straight. Damps the one-voxel zigzag of a digital skeleton before simplification.
+pub(crate) fn smooth(points: &[DVec3], half_width: usize) -> Vec<DVec3> {
+    let n = points.len();
+    (0..n)
+        .map(|i| {
+            let k = half_width.min(i).min(n - 1 - i);
+            points[i - k..=i + k].iter().sum::<DVec3>() / (2 * k + 1) as f64
+        })
+        .collect()
+}
+
+/// How branch polylines are measured: smoothed, then simplified.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Measure {
+    /// Douglas-Peucker tolerance (voxels).
+    pub tolerance: f64,
+    /// Half-width (chain points) of the moving average applied first.
+    pub smoothing: usize,
+}
+
+impl Measure {
+    /// The measured polyline of a voxel chain.
+    pub fn polyline(&self, points: &[DVec3]) -> Vec<DVec3> {
+        douglas_peucker(&smooth(points, self.smoothing), self.tolerance)
+    }
+
+    /// Length (voxels) of the measured polyline.
+    pub fn length(&self, points: &[DVec3]) -> f64 {
+        polyline_length(&self.polyline(points))
+    }
+}
+
 /// Sum of segment lengths of a polyline.
 pub(crate) fn polyline_length(points: &[DVec3]) -> f64 {
     points.windows(2).map(|w| w[0].distance(w[1])).sum()
@@ -80,8 +114,34 @@ mod tests {
             let simplified = douglas_peucker(&line, 1.0);
             let truth = line[0].distance(*line.last().unwrap());
             let measured = polyline_length(&simplified);
-            assert!((measured / truth - 1.0).abs() < 0.01, "{end}: {measured} vs {truth}");
+            assert!(
+                (measured / truth - 1.0).abs() < 0.01,
+                "{end}: {measured} vs {truth}"
+            );
         }
+    }
+
+    #[test]
+    fn smoothing_keeps_lines_and_ends_and_damps_zigzag() {
+        let line: Vec<DVec3> = (0..10)
+            .map(|i| DVec3::new(i as f64, 2.0 * i as f64, 1.0))
+            .collect();
+        let s = smooth(&line, 3);
+        for (a, b) in s.iter().zip(&line) {
+            assert!(a.distance(*b) < 1e-12);
+        }
+        let zigzag: Vec<DVec3> = (0..40)
+            .map(|i| DVec3::new(i as f64, (i % 2) as f64, 0.0))
+            .collect();
+        let m = Measure {
+            tolerance: 1.0,
+            smoothing: 3,
+        };
+        assert!(
+            (m.length(&zigzag) - 39.0).abs() < 0.05,
+            "{}",
+            m.length(&zigzag)
+        );
     }
 
     #[test]

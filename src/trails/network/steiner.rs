@@ -209,8 +209,10 @@ fn insertion_heuristic_length(points: &[DVec3]) -> f64 {
                         continue;
                     }
                     let s = fermat_point([pv, pu, pw]);
-                    let gain =
-                        du.length() + dw.length() - s.distance(pv) - s.distance(pu) - s.distance(pw);
+                    let gain = du.length() + dw.length()
+                        - s.distance(pv)
+                        - s.distance(pu)
+                        - s.distance(pw);
                     if best.is_none_or(|b| gain > b.0) {
                         best = Some((gain, v, u, w, s));
                     }
@@ -242,14 +244,22 @@ mod tests {
 
     #[test]
     fn obtuse_triangle_is_its_two_short_sides() {
-        let p = [DVec3::ZERO, DVec3::new(2.0, 0.0, 0.0), DVec3::new(-1.0, 0.1, 0.0)];
+        let p = [
+            DVec3::ZERO,
+            DVec3::new(2.0, 0.0, 0.0),
+            DVec3::new(-1.0, 0.1, 0.0),
+        ];
         let expected = 2.0 + DVec3::new(-1.0, 0.1, 0.0).length();
         assert!((fermat_torricelli_length(p[0], p[1], p[2]) - expected).abs() < 1e-12);
     }
 
     #[test]
     fn fermat_point_sees_the_sides_at_120_degrees() {
-        let p = [DVec3::new(0.0, 0.0, 1.0), DVec3::new(3.0, 0.5, 0.0), DVec3::new(1.0, 2.5, -1.0)];
+        let p = [
+            DVec3::new(0.0, 0.0, 1.0),
+            DVec3::new(3.0, 0.5, 0.0),
+            DVec3::new(1.0, 2.5, -1.0),
+        ];
         let f = fermat_point(p);
         for (i, j) in [(0, 1), (1, 2), (2, 0)] {
             let cos = (p[i] - f).normalize().dot((p[j] - f).normalize());

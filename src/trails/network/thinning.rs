@@ -23,7 +23,11 @@ pub fn thin(mask: &mut [bool], dims: [usize; 3]) -> usize {
     let (px, pxy) = (padded_dims[0], padded_dims[0] * padded_dims[1]);
     let mut img = vec![0u8; padded_dims[0] * padded_dims[1] * padded_dims[2]];
     let to_padded = |i: usize| {
-        let (x, y, z) = (i % dims[0], (i / dims[0]) % dims[1], i / (dims[0] * dims[1]));
+        let (x, y, z) = (
+            i % dims[0],
+            (i / dims[0]) % dims[1],
+            i / (dims[0] * dims[1]),
+        );
         (x + 1) + px * ((y + 1) + padded_dims[1] * (z + 1))
     };
     let mut active: Vec<usize> = Vec::new();
@@ -37,7 +41,11 @@ pub fn thin(mask: &mut [bool], dims: [usize; 3]) -> usize {
     // Index offsets of the 27 neighbourhood bits in the padded image.
     let mut offsets = [0isize; 27];
     for (n, o) in offsets.iter_mut().enumerate() {
-        let (dx, dy, dz) = ((n % 3) as isize - 1, ((n / 3) % 3) as isize - 1, (n / 9) as isize - 1);
+        let (dx, dy, dz) = (
+            (n % 3) as isize - 1,
+            ((n / 3) % 3) as isize - 1,
+            (n / 9) as isize - 1,
+        );
         *o = dx + px as isize * dy + pxy as isize * dz;
     }
     let gather = |img: &[u8], p: usize| -> u32 {
@@ -153,7 +161,11 @@ mod tests {
         thin(&mut b, g.dims);
         assert_eq!(a, b);
         let deg = degrees(&a, &g);
-        assert_eq!(deg.iter().filter(|&&d| d == 1).count(), 2, "two ends: {deg:?}");
+        assert_eq!(
+            deg.iter().filter(|&&d| d == 1).count(),
+            2,
+            "two ends: {deg:?}"
+        );
         assert!(deg.iter().all(|&d| d <= 2));
         for i in (0..a.len()).filter(|&i| a[i]) {
             let p = Grid::centre(g.coords(i));
