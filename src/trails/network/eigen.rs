@@ -26,11 +26,9 @@ pub(crate) fn symmetric_eigen(mut m: [[f64; 3]; 3]) -> ([f64; 3], [DVec3; 3]) {
                 row[p] = c * a - s * b;
                 row[q] = s * a + c * b;
             }
-            for k in 0..3 {
-                let (a, b) = (m[p][k], m[q][k]);
-                m[p][k] = c * a - s * b;
-                m[q][k] = s * a + c * b;
-            }
+            let (rp, rq) = (m[p], m[q]);
+            m[p] = std::array::from_fn(|k| c * rp[k] - s * rq[k]);
+            m[q] = std::array::from_fn(|k| s * rp[k] + c * rq[k]);
             for row in v.iter_mut() {
                 let (a, b) = (row[p], row[q]);
                 row[p] = c * a - s * b;

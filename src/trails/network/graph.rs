@@ -36,7 +36,7 @@ impl Branch {
     }
 
     /// The points ordered from end `a` (`at_a`) or end `b` outward.
-    pub fn from_node(&self, at_a: bool) -> Vec<DVec3> {
+    pub fn points_from(&self, at_a: bool) -> Vec<DVec3> {
         let mut p = self.pts.clone();
         if !at_a {
             p.reverse();

@@ -74,12 +74,12 @@ impl Grid {
     }
 
     /// World point (metres) to voxel coordinates.
-    pub fn to_voxel(&self, p: DVec3) -> DVec3 {
+    pub fn to_voxel(self, p: DVec3) -> DVec3 {
         (p - self.origin) / self.voxel_size
     }
 
     /// Voxel coordinates to a world point (metres).
-    pub fn to_world(&self, v: DVec3) -> DVec3 {
+    pub fn to_world(self, v: DVec3) -> DVec3 {
         self.origin + v * self.voxel_size
     }
 

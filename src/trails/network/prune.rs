@@ -49,9 +49,9 @@ fn join_terminals_to_cues(
 ) -> bool {
     let deg = graph.degrees();
     let mut changed = false;
-    for n in 0..graph.nodes.len() {
+    for (n, &d) in deg.iter().enumerate() {
         let node = &graph.nodes[n];
-        if !node.alive || node.cue.is_some() || deg[n] != 1 {
+        if !node.alive || node.cue.is_some() || d != 1 {
             continue;
         }
         let reach = cues
@@ -226,10 +226,10 @@ fn dissolve_degree_two(graph: &mut SkeletonGraph) -> bool {
         }
         let (first, second) = (&graph.branches[ends[0]], &graph.branches[ends[1]]);
         // First runs into n, second runs out of n.
-        let mut pts = first.from_node(first.b == n);
+        let mut pts = first.points_from(first.b == n);
         let start = if first.a == n { first.b } else { first.a };
         let end = if second.a == n { second.b } else { second.a };
-        pts.extend(second.from_node(second.a == n).into_iter().skip(1));
+        pts.extend(second.points_from(second.a == n).into_iter().skip(1));
         graph.branches[ends[0]] = Branch {
             a: start,
             b: end,

@@ -121,11 +121,11 @@ pub(crate) fn measure(
         let mut dirs = Vec::new();
         for b in &alive {
             if b.a == n {
-                let pts = smooth(&b.from_node(true), measure.smoothing);
+                let pts = smooth(&b.points_from(true), measure.smoothing);
                 dirs.push(branch_direction(&pts, angle_window));
             }
             if b.b == n {
-                let pts = smooth(&b.from_node(false), measure.smoothing);
+                let pts = smooth(&b.points_from(false), measure.smoothing);
                 dirs.push(branch_direction(&pts, angle_window));
             }
         }
