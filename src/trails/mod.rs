@@ -1,2 +1,51 @@
-//! Physarum agents, cues, sensing, deposition, trail recording and network analysis.
+//! Physarum trails: 3D Jones-type agents, cues, sensing, motor, deposition, trail recording and
+//! network analysis of the converged field.
+//!
+//! One step with the usual scene systems: `EmitCues` (cues feed the field), `Sense` (17-sensor
+//! cone, turn toward the best sensor), `Move` (step into a free voxel, one agent per voxel),
+//! `Deposit` (depT where the agent moved), `Diffuse` (field kernel), `RecordTrails`.
+//! See [`TrailsPlugin`].
+
+mod agent;
+mod analyse_system;
+mod cue;
+mod deposit;
+mod motor;
 pub mod network;
+mod record;
+pub mod sense;
+pub mod sensor;
+mod shrink;
+mod spawn;
+mod steady;
+
+pub use agent::{Agent, Heading, Moved, Occupancy, Position, TrailsStats};
+pub use analyse_system::Network;
+pub use cue::{Cue, CueSpec, Cues, EmitCues};
+pub use deposit::Deposit;
+pub use motor::{Border, Move};
+pub use record::{RecordTrails, Trails};
+pub use sense::{Sense, SenseKernel};
+pub use shrink::Shrink;
+pub use spawn::Agents;
+pub use steady::FieldSteady;
+
+use crate::sim::registry::RegisterSim;
+
+/// Registers the physarum behaviours and spawners.
+pub struct TrailsPlugin;
+
+impl bevy_app::Plugin for TrailsPlugin {
+    fn build(&self, app: &mut bevy_app::App) {
+        app.add_sim_spawner::<Agents>()
+            .add_sim_spawner::<Cues>()
+            .add_sim_system::<EmitCues>()
+            .add_sim_system::<Sense>()
+            .add_sim_system::<Move>()
+            .add_sim_system::<Deposit>()
+            .add_sim_system::<RecordTrails>()
+            .add_sim_system::<FieldSteady>()
+            .add_sim_system::<Shrink>()
+            .add_sim_system::<network::NetworkParams>();
+    }
+}
