@@ -97,7 +97,7 @@ fn square_double_y_measures_its_length_in_every_orientation() {
     assert!((base.length() * VOXEL - truth).abs() < 1e-12);
     // The double-Y's middle branch is short (0.42 a = 15 voxels) and its two thick junctions
     // bend the skeleton at both ends: the worst single angle measured is about 6.6 degrees off
-    // (2 of 36 angles beyond 5), so single angles are held to 8 degrees and their mean to 3.
+    // (3 of 36 angles beyond 5), so single angles are held to 8 degrees and their mean to 3.
     let mut errors = Vec::new();
     for (name, q) in orientations() {
         let layout = base.placed(q, centre(dims));
