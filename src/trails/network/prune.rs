@@ -6,6 +6,7 @@ use glam::DVec3;
 
 use super::NetworkParams;
 use super::graph::{Branch, Node, SkeletonGraph};
+use super::simplify::Measure;
 
 /// A cue in voxel coordinates.
 #[derive(Clone, Copy, Debug)]
@@ -18,7 +19,7 @@ pub(crate) struct VoxelCue {
 
 /// Run every clean-up step until the graph stops changing. Distances in `params` are voxels.
 pub(crate) fn clean(graph: &mut SkeletonGraph, cues: &[VoxelCue], params: &NetworkParams) {
-    let tol = params.simplify_tolerance;
+    let tol = params.measure();
     let mut cue_node: Vec<Option<usize>> = vec![None; cues.len()];
     // Each pass changes the graph or ends the loop; the cap only guards against a bug.
     for _ in 0..(4 * (graph.branches.len() + graph.nodes.len()) + 8) {
@@ -35,8 +36,11 @@ pub(crate) fn clean(graph: &mut SkeletonGraph, cues: &[VoxelCue], params: &Netwo
 }
 
 /// A terminal node (degree 1, not on a cue) within cue radius + `tolerance` of a cue centre is
-/// moved onto the cue: its branch is extended to the cue centre, and all terminals reaching the
-/// same cue share one node there. The nearest cue wins.
+/// moved onto the cue, and all terminals reaching the same cue share one node there (the
+/// nearest cue wins). The branch's points inside that reach are replaced by a straight segment
+/// to the cue centre: inside a cue's blob the skeleton ends wherever thinning left it (it stops
+/// short of a thick tube's end, or overshoots into the blob), which says nothing about the
+/// network.
 fn join_terminals_to_cues(
     graph: &mut SkeletonGraph,
     cues: &[VoxelCue],
@@ -45,9 +49,9 @@ fn join_terminals_to_cues(
 ) -> bool {
     let deg = graph.degrees();
     let mut changed = false;
-    for n in 0..graph.nodes.len() {
+    for (n, &d) in deg.iter().enumerate() {
         let node = &graph.nodes[n];
-        if !node.alive || node.cue.is_some() || deg[n] != 1 {
+        if !node.alive || node.cue.is_some() || d != 1 {
             continue;
         }
         let reach = cues
@@ -66,14 +70,16 @@ fn join_terminals_to_cues(
             });
             graph.nodes.len() - 1
         });
-        let centre = cue.centre;
+        let (centre, reach) = (cue.centre, cue.radius + tolerance);
         for b in graph.branches.iter_mut().filter(|b| b.alive) {
             if b.a == n {
                 b.a = target;
-                b.pts.insert(0, centre);
+                b.pts.reverse();
+                trim_into(&mut b.pts, centre, reach);
+                b.pts.reverse();
             } else if b.b == n {
                 b.b = target;
-                b.pts.push(centre);
+                trim_into(&mut b.pts, centre, reach);
             }
         }
         graph.nodes[n].alive = false;
@@ -82,13 +88,22 @@ fn join_terminals_to_cues(
     changed
 }
 
+/// Drop the trailing points of `pts` within `reach` of `centre` (keeping the first point),
+/// then end the polyline at `centre`.
+fn trim_into(pts: &mut Vec<DVec3>, centre: DVec3, reach: f64) {
+    while pts.len() > 1 && pts.last().is_some_and(|p| p.distance(centre) <= reach) {
+        pts.pop();
+    }
+    pts.push(centre);
+}
+
 fn is_junction(graph: &SkeletonGraph, deg: &[usize], n: usize) -> bool {
     graph.nodes[n].cue.is_none() && deg[n] >= 3
 }
 
 /// Merge the two ends of the shortest branch shorter than `distance` (voxels) that joins two
 /// distinct junctions: one node at the centroid of both junctions' voxels.
-fn merge_close_junctions(graph: &mut SkeletonGraph, distance: f64, tol: f64) -> bool {
+fn merge_close_junctions(graph: &mut SkeletonGraph, distance: f64, tol: Measure) -> bool {
     let deg = graph.degrees();
     let shortest = graph
         .branches
@@ -125,7 +140,7 @@ fn merge_close_junctions(graph: &mut SkeletonGraph, distance: f64, tol: f64) -> 
 /// Drop branches that add no connection: loops (both ends on one node) shorter than
 /// `spur_length`, and all but the shortest of parallel branches between a node and a cue node
 /// (the fork a thick tube's skeleton makes where it ends in a cue).
-fn drop_redundant_branches(graph: &mut SkeletonGraph, spur_length: f64, tol: f64) -> bool {
+fn drop_redundant_branches(graph: &mut SkeletonGraph, spur_length: f64, tol: Measure) -> bool {
     let mut changed = false;
     for i in 0..graph.branches.len() {
         let b = &graph.branches[i];
@@ -162,7 +177,7 @@ fn drop_redundant_branches(graph: &mut SkeletonGraph, spur_length: f64, tol: f64
 
 /// Remove the shortest spur: a branch shorter than `spur_length` (voxels) with a degree-1 end
 /// that is on no cue. Its other end is removed too if that leaves it with no branch.
-fn prune_shortest_spur(graph: &mut SkeletonGraph, spur_length: f64, tol: f64) -> bool {
+fn prune_shortest_spur(graph: &mut SkeletonGraph, spur_length: f64, tol: Measure) -> bool {
     let deg = graph.degrees();
     let free_end = |n: usize| deg[n] == 1 && graph.nodes[n].cue.is_none();
     let shortest = graph
@@ -211,10 +226,10 @@ fn dissolve_degree_two(graph: &mut SkeletonGraph) -> bool {
         }
         let (first, second) = (&graph.branches[ends[0]], &graph.branches[ends[1]]);
         // First runs into n, second runs out of n.
-        let mut pts = first.from_node(first.b == n);
+        let mut pts = first.points_from(first.b == n);
         let start = if first.a == n { first.b } else { first.a };
         let end = if second.a == n { second.b } else { second.a };
-        pts.extend(second.from_node(second.a == n).into_iter().skip(1));
+        pts.extend(second.points_from(second.a == n).into_iter().skip(1));
         graph.branches[ends[0]] = Branch {
             a: start,
             b: end,
@@ -300,7 +315,7 @@ mod tests {
             .branches
             .iter()
             .filter(|b| b.alive)
-            .map(|b| b.length(1.0))
+            .map(|b| b.length(NetworkParams::default().measure()))
             .sum();
         assert!((total - 45.0).abs() < 1e-9, "{total}");
     }
