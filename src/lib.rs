@@ -8,6 +8,8 @@
 //! - [`scene`]: RON scene schema, loading, validation and error reporting
 //! - [`field`]: the voxel field of chemo-attractant, diffusion and evaporation
 //! - [`trails`]: physarum agents, cues, sensing, deposition, trails, network analysis
+//! - [`planes`]: agent planes wrapping the trails into an implicit surface, oriented point cloud
+//! - [`spatial`]: KD-tree indices with deterministic result order
 //! - [`mesh`]: meshes, ball pivoting, cleaning, quad remeshing, metrics
 //! - [`fe`]: explicit Belytschko-Tsay shell solver and LS-DYNA keyword decks
 //! - [`io`]: writers and readers
@@ -19,9 +21,11 @@ pub mod fe;
 pub mod field;
 pub mod io;
 pub mod mesh;
+pub mod planes;
 pub mod plugins;
 pub mod prelude;
 pub mod render;
 pub mod scene;
 pub mod sim;
+pub mod spatial;
 pub mod trails;

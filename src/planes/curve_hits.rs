@@ -1,0 +1,43 @@
+//! [`CurveHits`]: each plane's closest point on the trajectories, computed once per step and
+//! shared by curve cohesion and frame alignment.
+//!
+//! The nearest segment within any radius r is the overall nearest segment when its distance
+//! is at most r, so one unbounded query serves every behaviour whatever its radius.
+
+use super::plane::{CHUNK, PlaneState};
+use super::trajectories::{CurveHit, Trajectories};
+use bevy_ecs::prelude::*;
+use rayon::prelude::*;
+
+/// Closest trajectory point per plane (index = [`PlaneState`] order), valid for one step.
+#[derive(Resource, Debug, Default)]
+pub struct CurveHits {
+    step: u64,
+    hits: Vec<Option<CurveHit>>,
+}
+
+impl CurveHits {
+    /// The hits for global step `step`, computing them if this step has none yet.
+    pub fn for_step(
+        &mut self,
+        step: u64,
+        state: &PlaneState,
+        trajectories: &Trajectories,
+    ) -> &[Option<CurveHit>] {
+        if self.step != step || self.hits.len() != state.len() {
+            self.step = step;
+            self.hits.clear();
+            self.hits.resize(state.len(), None);
+            self.hits
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, out)| {
+                    let mut scratch = Vec::new();
+                    for (k, h) in out.iter_mut().enumerate() {
+                        *h = trajectories.nearest(state.origins[c * CHUNK + k], &mut scratch);
+                    }
+                });
+        }
+        &self.hits
+    }
+}

@@ -1,0 +1,118 @@
+//! `FrameAlignment(...)`: each plane's tripod turns toward the trajectory frame at the closest
+//! point of the nearest trajectory (paper: "frame alignment", adapting Reynolds' alignment).
+
+use super::axis::Axis;
+use super::curve_hits::CurveHits;
+use super::plane::{PlaneState, Steering, add_steering, turn_toward};
+use super::trajectories::{CurveHit, Trajectories};
+use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::{Clock, Phase};
+use bevy_ecs::prelude::*;
+use glam::{Mat3, Quat, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// Frame alignment parameters.
+///
+/// Trajectories have no inside or outside, so each target axis is taken with the sign closest
+/// to the plane's current axis (a plane never flips to follow a curve's direction).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FrameAlignment {
+    /// Fraction of the remaining rotation applied per step, in [0, 1] (default 0.2).
+    pub rate: f32,
+    /// Search radius around the plane origin, m (default 1.0).
+    pub radius: f32,
+    /// Plane axis aligned with the trajectory tangent (default X).
+    pub tangent_axis: Axis,
+    /// Plane axis aligned with the trajectory's rotation-minimising normal; `None` (default)
+    /// aligns only the tangent and leaves the turn about it free (for surface cohesion to set).
+    pub normal_axis: Option<Axis>,
+}
+
+impl Default for FrameAlignment {
+    fn default() -> Self {
+        Self {
+            rate: 0.2,
+            radius: 1.0,
+            tangent_axis: Axis::X,
+            normal_axis: None,
+        }
+    }
+}
+
+impl SimSystem for FrameAlignment {
+    const NAME: &'static str = "FrameAlignment";
+    const PHASE: Phase = Phase::Steer;
+    const DOC: &'static str =
+        "Plane tripods turn toward the trajectory frame (tangent, normal) at the closest point.";
+    const PARAMS: &'static [ParamDoc] = &[
+        param("rate", "1/step", "fraction of the remaining rotation per step"),
+        param("radius", "m", "search radius"),
+        param("tangent_axis", "-", "X, Y or Z: axis following the tangent"),
+        param(
+            "normal_axis",
+            "-",
+            "None or X, Y, Z: axis following the curve normal",
+        ),
+    ];
+    fn validate(&self) -> Result<(), String> {
+        if !(0.0..=1.0).contains(&self.rate) {
+            return Err(format!("rate must be in [0, 1] (got {})", self.rate));
+        }
+        if !(self.radius > 0.0 && self.radius.is_finite()) {
+            return Err(format!("radius must be > 0 m (got {})", self.radius));
+        }
+        if self.normal_axis == Some(self.tangent_axis) {
+            return Err("normal_axis must differ from tangent_axis".into());
+        }
+        Ok(())
+    }
+    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+        world.init_resource::<CurveHits>();
+        world.init_resource::<Steering>();
+        let p = self.clone();
+        Ok(system(
+            move |clock: Res<Clock>,
+                  state: Option<Res<PlaneState>>,
+                  trajectories: Option<Res<Trajectories>>,
+                  mut hits: ResMut<CurveHits>,
+                  mut steering: ResMut<Steering>| {
+                let (Some(state), Some(tr)) = (state, trajectories) else {
+                    return;
+                };
+                let hits = hits.for_step(clock.step, &state, &tr);
+                add_steering::<()>(&mut steering, |i, _| match &hits[i] {
+                    Some(h) if h.distance <= p.radius => {
+                        (Vec3::ZERO, alignment_spin(&p, state.rotations[i], h))
+                    }
+                    _ => (Vec3::ZERO, Vec3::ZERO),
+                });
+            },
+        ))
+    }
+}
+
+/// World-frame rotation vector turning frame `q` a fraction `rate` of the way toward the
+/// trajectory frame: the shortest arc for one axis (Rodrigues), or the relative rotation
+/// `q_target q⁻¹` in axis-angle form for two (Shoemake, "Animating rotation with quaternion
+/// curves", SIGGRAPH 1985).
+fn alignment_spin(p: &FrameAlignment, q: Quat, hit: &CurveHit) -> Vec3 {
+    let a = p.tangent_axis.of(q);
+    let t = hit.frame.t * hit.frame.t.dot(a).signum();
+    let Some(na) = p.normal_axis else {
+        return turn_toward(a, t, p.rate);
+    };
+    let c = na.of(q);
+    let n = hit.frame.n * hit.frame.n.dot(c).signum();
+    let mut cols = [Vec3::ZERO; 3];
+    cols[p.tangent_axis.index()] = t;
+    cols[na.index()] = n;
+    let k = 3 - p.tangent_axis.index() - na.index();
+    cols[k] = cols[(k + 1) % 3].cross(cols[(k + 2) % 3]);
+    let target = Quat::from_mat3(&Mat3::from_cols(cols[0], cols[1], cols[2])).normalize();
+    let mut rel = target * q.conjugate();
+    if rel.w < 0.0 {
+        rel = -rel;
+    }
+    rel.to_scaled_axis() * p.rate
+}

@@ -1,0 +1,171 @@
+//! `PlaneIntegrate(...)`: applies the behaviours' sums (velocity damping, speed and turn caps),
+//! writes the plane components, refreshes the [`PlaneState`] and ends the stage at equilibrium.
+
+use super::plane::{AgentPlane, CHUNK, PlaneState, PlaneVelocity, Steering};
+use super::stats::PlanesStats;
+use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::{Clock, Converged, Fault, Phase};
+use bevy_ecs::prelude::*;
+use glam::{Quat, Vec3};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Integration and equilibrium parameters.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlaneIntegrate {
+    /// Fraction of the velocity removed per step, [0, 1) (default 0.3).
+    pub damping: f32,
+    /// Speed cap, m/step (default 0.05).
+    pub max_speed: f32,
+    /// Turn cap, degrees per step (default 10).
+    pub max_turn_deg: f32,
+    /// Equilibrium: mean origin displacement per step below this, m/step (default 1e-4).
+    pub tolerance: f32,
+    /// ... for this many consecutive steps (default 20).
+    pub window: u64,
+}
+
+impl Default for PlaneIntegrate {
+    fn default() -> Self {
+        Self {
+            damping: 0.3,
+            max_speed: 0.05,
+            max_turn_deg: 10.0,
+            tolerance: 1e-4,
+            window: 20,
+        }
+    }
+}
+
+impl SimSystem for PlaneIntegrate {
+    const NAME: &'static str = "PlaneIntegrate";
+    const PHASE: Phase = Phase::Integrate;
+    const DOC: &'static str = "Moves and turns the planes (damping, caps); converged when the mean displacement stays below tolerance over a window.";
+    const PARAMS: &'static [ParamDoc] = &[
+        param("damping", "1", "fraction of velocity removed per step"),
+        param("max_speed", "m/step", "speed cap"),
+        param("max_turn_deg", "deg/step", "turn cap"),
+        param("tolerance", "m/step", "equilibrium: mean displacement per step"),
+        param("window", "steps", "equilibrium: consecutive steps below tolerance"),
+    ];
+    fn validate(&self) -> Result<(), String> {
+        if !(0.0..1.0).contains(&self.damping) {
+            return Err(format!("damping must be in [0, 1) (got {})", self.damping));
+        }
+        if !(self.max_speed > 0.0 && self.max_speed.is_finite()) {
+            return Err(format!("max_speed must be > 0 m/step (got {})", self.max_speed));
+        }
+        if !(self.max_turn_deg > 0.0 && self.max_turn_deg <= 180.0) {
+            return Err(format!("max_turn_deg must be in (0, 180] (got {})", self.max_turn_deg));
+        }
+        if !(self.tolerance > 0.0) || self.window == 0 {
+            return Err("tolerance > 0 and window >= 1 are needed".into());
+        }
+        Ok(())
+    }
+    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+        world.init_resource::<Steering>();
+        world.init_resource::<PlanesStats>();
+        let p = self.clone();
+        let mut calm: u64 = 0;
+        Ok(system(
+            move |clock: Res<Clock>,
+                  state: Option<ResMut<PlaneState>>,
+                  mut steering: ResMut<Steering>,
+                  mut stats: ResMut<PlanesStats>,
+                  mut conv: ResMut<Converged>,
+                  mut fault: ResMut<Fault>,
+                  mut planes: Query<(&mut AgentPlane, &mut PlaneVelocity)>| {
+                let Some(mut state) = state else { return };
+                if clock.stage_step == 1 {
+                    calm = 0;
+                }
+                let n = state.len();
+                if steering.accel.len() != n {
+                    steering.reset(n);
+                }
+                let moved = integrate(&p, &mut state, &steering);
+                steering.reset(n);
+                if let Some(k) = (0..n).find(|&k| {
+                    !(state.origins[k].is_finite()
+                        && state.velocities[k].is_finite()
+                        && state.rotations[k].is_finite())
+                }) {
+                    fault.raise(format!(
+                        "plane {} became non-finite (origin {}, velocity {})",
+                        state.ids[k], state.origins[k], state.velocities[k]
+                    ));
+                    return;
+                }
+                for k in 0..n {
+                    if let Ok((mut plane, mut vel)) = planes.get_mut(state.entities[k]) {
+                        plane.origin = state.origins[k];
+                        plane.rotation = state.rotations[k];
+                        vel.0 = state.velocities[k];
+                    }
+                }
+                if let Err(e) = state.reindex() {
+                    fault.raise(e);
+                    return;
+                }
+                // Sequential sum in index order: the same for any thread count.
+                let mean = if n > 0 { moved.iter().sum::<f64>() / n as f64 } else { 0.0 };
+                stats.steps += 1;
+                stats.last_mean_displacement = mean;
+                calm = if mean < p.tolerance as f64 { calm + 1 } else { 0 };
+                if calm >= p.window {
+                    stats.converged = true;
+                    conv.done = true;
+                    conv.reason = format!(
+                        "planes: mean displacement {mean:.2e} m/step below {:.1e} for {} steps",
+                        p.tolerance, p.window
+                    );
+                }
+            },
+        ))
+    }
+}
+
+/// Semi-implicit Euler with linear damping: v ← (1 − c)(v + a), |v| ≤ v_max, x ← x + v; the
+/// frame turns by the summed rotation vector, capped, and is renormalised (Hairer, Lubich &
+/// Wanner, Geometric Numerical Integration, 2006, §I.1: symplectic Euler). Returns each plane's
+/// displacement, m.
+fn integrate(p: &PlaneIntegrate, state: &mut PlaneState, steering: &Steering) -> Vec<f64> {
+    let max_turn = p.max_turn_deg.to_radians();
+    let mut moved = vec![0.0f64; state.len()];
+    let PlaneState {
+        origins,
+        rotations,
+        velocities,
+        ..
+    } = state;
+    origins
+        .par_chunks_mut(CHUNK)
+        .zip(rotations.par_chunks_mut(CHUNK))
+        .zip(velocities.par_chunks_mut(CHUNK))
+        .zip(moved.par_chunks_mut(CHUNK))
+        .enumerate()
+        .for_each(|(c, (((o, r), v), m))| {
+            for k in 0..o.len() {
+                let i = c * CHUNK + k;
+                let mut vel = (v[k] + steering.accel[i]) * (1.0 - p.damping);
+                let speed = vel.length();
+                if speed > p.max_speed {
+                    vel *= p.max_speed / speed;
+                }
+                v[k] = vel;
+                o[k] += vel;
+                m[k] = vel.length() as f64;
+                let mut spin: Vec3 = steering.spin[i];
+                let angle = spin.length();
+                if angle > max_turn {
+                    spin *= max_turn / angle;
+                }
+                if angle > 0.0 {
+                    r[k] = (Quat::from_scaled_axis(spin) * r[k]).normalize();
+                }
+            }
+        });
+    moved
+}

@@ -1,0 +1,71 @@
+//! Agent planes: oriented planes drawn to the trajectories that flock into an implicit surface
+//! and hand on an oriented point cloud (paper: "Agent planes and implicit surface", Fig. 5).
+//!
+//! # What one step does
+//! 1. `Steer`: each behaviour reads the planes as they were at the start of the step
+//!    ([`PlaneState`]) and adds its contribution to [`Steering`]:
+//!    [`CurveCohesion`] (toward the closest point on the nearest trajectory),
+//!    [`FrameAlignment`] (tripod toward the trajectory frame there), [`SurfaceCohesion`]
+//!    (along Z toward the neighbours' mean, Z toward their normal), [`Separation`] (even spacing).
+//! 2. `Integrate`: [`PlaneIntegrate`] applies damping and caps, writes the [`AgentPlane`] and
+//!    [`PlaneVelocity`] components, rebuilds the KD-tree and ends an `Until` stage at equilibrium.
+//! 3. `Finish` (once): [`PlaneCloud`] orients the normals consistently (Hoppe et al. 1992) and
+//!    inserts the [`PointCloud`] for the mesh stage.
+//!
+//! Spawn with `Trajectories(source: Trails | Obj("curves.obj"), spacing)` then `Planes(count)`.
+//!
+//! ```ron
+//! Stage(
+//!     name: "planes",
+//!     spawn: [Trajectories(source: Obj("scenes/curves/saddle.obj"), spacing: 0.05), Planes(count: 2000)],
+//!     run: Until(max_steps: 600),
+//!     systems: [CurveCohesion(), FrameAlignment(), SurfaceCohesion(), Separation(), PlaneIntegrate(), PlaneCloud()],
+//! )
+//! ```
+
+mod axis;
+mod cloud;
+mod curve_cohesion;
+mod curve_hits;
+mod frame_alignment;
+mod integrate;
+pub mod normal_estimate;
+pub mod obj_curves;
+pub mod orient;
+mod plane;
+mod separation;
+mod spawn;
+pub mod stats;
+mod surface_cohesion;
+pub mod trajectories;
+
+pub use axis::Axis;
+pub use cloud::{PlaneCloud, PointCloud};
+pub use curve_cohesion::CurveCohesion;
+pub use curve_hits::CurveHits;
+pub use frame_alignment::FrameAlignment;
+pub use integrate::PlaneIntegrate;
+pub use plane::{AgentPlane, CHUNK, PlaneState, PlaneVelocity, Steering, add_steering, turn_toward};
+pub use separation::Separation;
+pub use spawn::{LoadTrajectories, Planes, TrajectorySource, random_rotation, refresh_state};
+pub use stats::{PlanesStats, planes_section};
+pub use surface_cohesion::SurfaceCohesion;
+pub use trajectories::{CurveHit, FrameSample, Trajectories};
+
+use crate::sim::registry::RegisterSim;
+
+/// Registers the agent-plane behaviours and spawners.
+pub struct PlanesPlugin;
+
+impl bevy_app::Plugin for PlanesPlugin {
+    fn build(&self, app: &mut bevy_app::App) {
+        app.add_sim_spawner::<LoadTrajectories>()
+            .add_sim_spawner::<Planes>()
+            .add_sim_system::<CurveCohesion>()
+            .add_sim_system::<FrameAlignment>()
+            .add_sim_system::<SurfaceCohesion>()
+            .add_sim_system::<Separation>()
+            .add_sim_system::<PlaneIntegrate>()
+            .add_sim_system::<PlaneCloud>();
+    }
+}

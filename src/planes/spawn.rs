@@ -1,0 +1,241 @@
+//! Spawners: `Trajectories(...)` loads the curves the planes follow (the trails of an earlier
+//! stage, or an `.obj` of polylines); `Planes(...)` scatters agent planes with random frames.
+
+use super::obj_curves::read_obj_polylines;
+use super::plane::{AgentPlane, PlaneState, PlaneVelocity, Steering};
+use super::trajectories::Trajectories;
+use crate::field::VoxelField;
+use crate::scene::Region;
+use crate::sim::registry::{ParamDoc, SimSpawner, param};
+use crate::sim::{IdAllocator, Seed, StableId, StreamRng};
+use crate::trails::Trails;
+use bevy_ecs::prelude::*;
+use glam::{Quat, Vec3};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// Where trajectories come from.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub enum TrajectorySource {
+    /// The `Trails` recorded by `RecordTrails` in an earlier stage (default).
+    #[default]
+    Trails,
+    /// Polylines (`l` elements) of a Wavefront OBJ file, metres; a relative path is taken from
+    /// the working directory.
+    Obj(PathBuf),
+}
+
+/// Trajectories spawner (scene name `Trajectories`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LoadTrajectories {
+    /// `Trails` (default) or `Obj("path.obj")`.
+    pub source: TrajectorySource,
+    /// Resampling spacing along the curves, m (default 0.05).
+    pub spacing: f32,
+}
+
+impl Default for LoadTrajectories {
+    fn default() -> Self {
+        Self {
+            source: TrajectorySource::Trails,
+            spacing: 0.05,
+        }
+    }
+}
+
+impl LoadTrajectories {
+    fn load(&self, world: &World) -> Result<Trajectories, String> {
+        let polylines = match &self.source {
+            TrajectorySource::Obj(path) => read_obj_polylines(path).map_err(|e| e.to_string())?,
+            TrajectorySource::Trails => {
+                let trails = world.get_resource::<Trails>().ok_or(
+                    "source `Trails` needs `RecordTrails` in an earlier stage (or use `Obj(\"curves.obj\")`)",
+                )?;
+                trails.polylines().cloned().collect()
+            }
+        };
+        Trajectories::from_polylines(&polylines, self.spacing).map_err(|e| match &self.source {
+            TrajectorySource::Obj(path) => format!("{}: {e}", path.display()),
+            TrajectorySource::Trails => format!("trails: {e}"),
+        })
+    }
+}
+
+impl SimSpawner for LoadTrajectories {
+    const NAME: &'static str = "Trajectories";
+    const DOC: &'static str = "Curves the planes follow: the recorded trails or an .obj of polylines, resampled with rotation-minimising frames.";
+    const PARAMS: &'static [ParamDoc] = &[
+        param("source", "-", "Trails (earlier stage) or Obj(\"file.obj\")"),
+        param("spacing", "m", "resampling spacing along the curves"),
+    ];
+    fn validate(&self) -> Result<(), String> {
+        if !(self.spacing > 0.0 && self.spacing.is_finite()) {
+            return Err(format!("spacing must be > 0 m (got {})", self.spacing));
+        }
+        Ok(())
+    }
+    fn check(&self, world: &World) -> Result<(), String> {
+        match &self.source {
+            // Read and validate the whole file now, before any stage runs.
+            TrajectorySource::Obj(_) => self.load(world).map(|_| ()),
+            TrajectorySource::Trails => {
+                crate::sim::require_resource::<Trails>(world, Self::NAME, "`RecordTrails` in an earlier stage")
+            }
+        }
+    }
+    fn spawn(&self, world: &mut World) -> Result<(), String> {
+        let tr = self.load(world)?;
+        tracing::info!(
+            "trajectories: {} polylines, {} samples",
+            tr.lines(),
+            tr.samples().len()
+        );
+        world.insert_resource(tr);
+        Ok(())
+    }
+}
+
+/// Agent-plane spawner (scene name `Planes`): `count` planes uniformly in a region, each with a
+/// uniformly random frame and zero velocity.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Planes {
+    /// How many planes (default 1000).
+    pub count: u64,
+    /// Where, m; `None` (default) = the trajectories' bounding box grown by `margin`.
+    pub region: Option<Region>,
+    /// Growth of the trajectories' bounding box on every side, m (default 0.1).
+    pub margin: f32,
+}
+
+impl Default for Planes {
+    fn default() -> Self {
+        Self {
+            count: 1000,
+            region: None,
+            margin: 0.1,
+        }
+    }
+}
+
+impl SimSpawner for Planes {
+    const NAME: &'static str = "Planes";
+    const DOC: &'static str =
+        "Agent planes with random frames, in the trajectories' bounding volume (+ margin) or a region.";
+    const PARAMS: &'static [ParamDoc] = &[
+        param("count", "planes", "how many"),
+        param("region", "m", "None (trajectory bounds + margin), Box, Sphere or Field"),
+        param("margin", "m", "growth of the trajectory bounds"),
+    ];
+    fn validate(&self) -> Result<(), String> {
+        if self.count == 0 || self.count > u32::MAX as u64 {
+            return Err(format!("count must be in [1, {}] (got {})", u32::MAX, self.count));
+        }
+        if !(self.margin >= 0.0 && self.margin.is_finite()) {
+            return Err(format!("margin must be >= 0 m (got {})", self.margin));
+        }
+        self.region.as_ref().map_or(Ok(()), Region::validate)
+    }
+    fn check(&self, world: &World) -> Result<(), String> {
+        if self.region == Some(Region::Field) {
+            crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
+        }
+        Ok(())
+    }
+    fn spawn(&self, world: &mut World) -> Result<(), String> {
+        let region = match self.region {
+            Some(Region::Field) => {
+                let (lo, hi) = world
+                    .get_resource::<VoxelField>()
+                    .ok_or("region Field needs a `field:` section")?
+                    .bounds();
+                Region::Box {
+                    min: lo.to_array(),
+                    max: hi.to_array(),
+                }
+            }
+            Some(r) => r,
+            None => {
+                let tr = world.get_resource::<Trajectories>().ok_or(
+                    "without a region the planes fill the trajectories' bounds: put a `Trajectories(...)` spawner before `Planes` (or give a region)",
+                )?;
+                let (lo, hi) = tr.bounds();
+                Region::Box {
+                    min: (lo - self.margin).to_array(),
+                    max: (hi + self.margin).to_array(),
+                }
+            }
+        };
+        let seed = world.resource::<Seed>().0;
+        let mut batch = Vec::with_capacity(self.count as usize);
+        for _ in 0..self.count {
+            let id = world.resource_mut::<IdAllocator>().next_id();
+            let mut rng = StreamRng::new(seed, id.0, 0);
+            let origin = sample_region(&region, &mut rng);
+            let rotation = random_rotation(&mut rng);
+            batch.push((id, AgentPlane { origin, rotation }, PlaneVelocity::default()));
+        }
+        world.spawn_batch(batch);
+        refresh_state(world)
+    }
+}
+
+/// A uniform point of a box or ball (rejection sampling from the bounding box for the ball).
+fn sample_region(region: &Region, rng: &mut StreamRng) -> Vec3 {
+    let (lo, hi) = region.bounds((Vec3::ZERO, Vec3::ZERO));
+    let draw = |rng: &mut StreamRng| {
+        Vec3::new(
+            rng.range_f32(lo.x, hi.x),
+            rng.range_f32(lo.y, hi.y),
+            rng.range_f32(lo.z, hi.z),
+        )
+    };
+    let mut p = draw(rng);
+    // The ball fills π/6 of its box: 64 tries fail with probability < 1e-20.
+    for _ in 0..64 {
+        if region.contains(p) {
+            break;
+        }
+        p = draw(rng);
+    }
+    p
+}
+
+/// A uniformly distributed rotation (Shoemake, "Uniform random rotations", Graphics Gems III, 1992).
+pub fn random_rotation(rng: &mut StreamRng) -> Quat {
+    let (u1, u2, u3) = (rng.f32(), rng.f32(), rng.f32());
+    let tau = std::f32::consts::TAU;
+    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+    Quat::from_xyzw(
+        a * (tau * u2).sin(),
+        a * (tau * u2).cos(),
+        b * (tau * u3).sin(),
+        b * (tau * u3).cos(),
+    )
+    .normalize()
+}
+
+/// Rebuild the [`PlaneState`] from all plane entities, in stable-id order, and size the
+/// [`Steering`] buffers.
+pub fn refresh_state(world: &mut World) -> Result<(), String> {
+    let mut rows: Vec<(u64, Entity, AgentPlane, Vec3)> = world
+        .query::<(Entity, &StableId, &AgentPlane, &PlaneVelocity)>()
+        .iter(world)
+        .map(|(e, id, p, v)| (id.0, e, *p, v.0))
+        .collect();
+    rows.sort_unstable_by_key(|r| r.0);
+    let mut state = PlaneState {
+        entities: rows.iter().map(|r| r.1).collect(),
+        ids: rows.iter().map(|r| r.0).collect(),
+        origins: rows.iter().map(|r| r.2.origin).collect(),
+        rotations: rows.iter().map(|r| r.2.rotation).collect(),
+        velocities: rows.iter().map(|r| r.3).collect(),
+        ..Default::default()
+    };
+    state.reindex()?;
+    let n = state.len();
+    world.insert_resource(state);
+    world.get_resource_or_init::<Steering>().reset(n);
+    Ok(())
+}
