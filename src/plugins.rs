@@ -2,7 +2,9 @@
 
 /// Add every built-in plugin to `app`.
 pub fn add_builtin_plugins(app: &mut bevy_app::App) {
-    app.add_plugins((crate::field::FieldPlugin, crate::trails::TrailsPlugin,
+    app.add_plugins((
+        crate::field::FieldPlugin,
+        crate::trails::TrailsPlugin,
         crate::planes::PlanesPlugin,
     ));
 }

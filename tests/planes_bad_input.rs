@@ -27,10 +27,18 @@ fn run_with(contents: Option<&[u8]>) -> (i32, String, String) {
     std::fs::write(&scene, scene_for(&obj)).unwrap();
     let out = dir.path().join("out");
     let o = Command::new(BIN)
-        .args(["run", scene.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
-    assert!(!out.exists() || std::fs::read_dir(&out).unwrap().next().is_none(), "output written");
+    assert!(
+        !out.exists() || std::fs::read_dir(&out).unwrap().next().is_none(),
+        "output written"
+    );
     (
         o.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&o.stderr).into_owned(),
@@ -66,12 +74,18 @@ fn no_polylines() {
 fn nan_coordinates() {
     let (code, err, obj) = run_with(Some(b"v 0 0 0\nv 1 0 0\nv 1 NaN 0\nl 1 2 3\n"));
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains(&format!("{obj}:3:")) && err.contains("`NaN`"), "{err}");
+    assert!(
+        err.contains(&format!("{obj}:3:")) && err.contains("`NaN`"),
+        "{err}"
+    );
 }
 
 #[test]
 fn index_out_of_range() {
     let (code, err, obj) = run_with(Some(b"v 0 0 0\nv 1 0 0\n\nl 1 2 7\n"));
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains(&format!("{obj}:4:")) && err.contains("out of range"), "{err}");
+    assert!(
+        err.contains(&format!("{obj}:4:")) && err.contains("out of range"),
+        "{err}"
+    );
 }

@@ -17,7 +17,12 @@ fn repo() -> PathBuf {
 fn strip_timing(v: &mut serde_json::Value) {
     match v {
         serde_json::Value::Object(m) => {
-            for key in ["wall_seconds", "seconds", "threads", "agent_steps_per_second"] {
+            for key in [
+                "wall_seconds",
+                "seconds",
+                "threads",
+                "agent_steps_per_second",
+            ] {
                 m.remove(key);
             }
             m.values_mut().for_each(strip_timing);
@@ -30,7 +35,13 @@ fn strip_timing(v: &mut serde_json::Value) {
 fn run(threads: u32, out: &Path) -> Vec<(String, Vec<u8>)> {
     let o = Command::new(BIN)
         .current_dir(repo())
-        .args(["--threads", &threads.to_string(), "run", "scenes/planes_saddle.ron", "--out"])
+        .args([
+            "--threads",
+            &threads.to_string(),
+            "run",
+            "scenes/planes_saddle.ron",
+            "--out",
+        ])
         .arg(out)
         .output()
         .unwrap();
@@ -67,16 +78,25 @@ fn binary_outputs_match_for_one_and_two_threads() {
 }
 
 fn cloud_with_threads(threads: usize) -> (PointCloud, u64) {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     let scene = std::fs::read_to_string(repo().join("scenes/planes_saddle.ron")).unwrap();
     let scene = scene.replace(
         "scenes/curves/saddle.obj",
-        &repo().join("scenes/curves/saddle.obj").display().to_string(),
+        &repo()
+            .join("scenes/curves/saddle.obj")
+            .display()
+            .to_string(),
     );
     pool.install(move || {
         let mut sim = Simulation::from_scene_str(&scene).unwrap();
         sim.run(|_, _, _| {}).unwrap();
-        let stats = sim.world().resource::<deep_trails::planes::PlanesStats>().clone();
+        let stats = sim
+            .world()
+            .resource::<deep_trails::planes::PlanesStats>()
+            .clone();
         (sim.world().resource::<PointCloud>().clone(), stats.steps)
     })
 }
@@ -95,5 +115,8 @@ fn point_cloud_is_bit_identical_for_one_and_two_threads() {
             .map(f32::to_bits)
             .collect()
     };
-    assert!(bits(&a) == bits(&b), "point cloud differs between 1 and 2 threads");
+    assert!(
+        bits(&a) == bits(&b),
+        "point cloud differs between 1 and 2 threads"
+    );
 }

@@ -2,7 +2,7 @@
 //! parallel lines in a plane, trajectories on a cylinder, orthonormal frames and no NaN at every
 //! step, and even spacing with separation.
 
-use deep_trails::planes::{AgentPlane, PointCloud, stats::spacing_cv, PlaneState};
+use deep_trails::planes::{AgentPlane, PlaneState, PointCloud, stats::spacing_cv};
 use deep_trails::sim::Simulation;
 use glam::Vec3;
 use std::fmt::Write as _;
@@ -49,12 +49,23 @@ fn run_checked(sim: &mut Simulation) -> u64 {
             assert!(p.origin.is_finite(), "non-finite origin at step {steps}");
             let (x, y, z) = (p.x(), p.y(), p.z());
             for (name, v) in [("x", x), ("y", y), ("z", z)] {
-                assert!((v.length() - 1.0).abs() < 1e-5, "|{name}| = {} at step {steps}", v.length());
+                assert!(
+                    (v.length() - 1.0).abs() < 1e-5,
+                    "|{name}| = {} at step {steps}",
+                    v.length()
+                );
             }
             for (a, b) in [(x, y), (y, z), (z, x)] {
-                assert!(a.dot(b).abs() < 1e-5, "axes not orthogonal ({}) at step {steps}", a.dot(b));
+                assert!(
+                    a.dot(b).abs() < 1e-5,
+                    "axes not orthogonal ({}) at step {steps}",
+                    a.dot(b)
+                );
             }
-            assert!((x.cross(y) - z).length() < 1e-5, "left-handed frame at step {steps}");
+            assert!(
+                (x.cross(y) - z).length() < 1e-5,
+                "left-handed frame at step {steps}"
+            );
         }
     }
     steps
@@ -93,14 +104,27 @@ fn parallel_lines_give_one_flat_consistently_oriented_sheet_with_even_spacing() 
     assert_eq!(cloud.points.len(), 300);
     // Max offset from the plane z = 0 below 10 % of the line spacing.
     let max_off = cloud.points.iter().map(|p| p.z.abs()).fold(0.0, f32::max);
-    assert!(max_off < 0.1 * SPACING, "max |z| = {max_off} m after {steps} steps");
+    assert!(
+        max_off < 0.1 * SPACING,
+        "max |z| = {max_off} m after {steps} steps"
+    );
     // Normals parallel to e_z and all oriented the same way.
     let min_dot = cloud.normals.iter().map(|n| n.z.abs()).fold(1.0, f32::min);
     assert!(min_dot > 0.95, "min |n . e_z| = {min_dot}");
     let up = cloud.normals.iter().filter(|n| n.z > 0.0).count();
-    assert!(up == 0 || up == cloud.normals.len(), "{up} of {} normals up", cloud.normals.len());
+    assert!(
+        up == 0 || up == cloud.normals.len(),
+        "{up} of {} normals up",
+        cloud.normals.len()
+    );
     let cv = spacing_cv(sim.world().resource::<PlaneState>()).unwrap();
+    eprintln!(
+        "parallel lines: {steps} steps, max |z| = {max_off:.2e} m (bound {:.3}), min |n.z| = {min_dot:.5}, {up}/300 up, spacing CV = {cv:.3}",
+        0.1 * SPACING
+    );
     assert!(cv < 0.2, "spacing CV with separation = {cv}");
+    let png = deep_trails::planes::planes_png(sim.world()).expect("planes picture");
+    assert!(png.starts_with(b"\x89PNG"));
 }
 
 #[test]
@@ -109,6 +133,7 @@ fn without_separation_the_spacing_is_uneven() {
     // something separation earns (a uniform random scatter has CV ~0.5 in 2D).
     let (sim, _) = run_sheet("");
     let cv = spacing_cv(sim.world().resource::<PlaneState>()).unwrap();
+    eprintln!("parallel lines without separation: spacing CV = {cv:.3}");
     assert!(cv > 0.3, "spacing CV without separation = {cv}");
 }
 
@@ -134,12 +159,19 @@ fn trajectories_on_a_cylinder_keep_the_planes_on_it() {
         SurfaceCohesion(weight: 0.02, radius: 0.3, align_rate: 0.3), Separation(weight: 0.005, radius: 0.08), \
         PlaneIntegrate(max_speed: 0.03, tolerance: 2e-5), PlaneCloud()";
     let mut sim = Simulation::from_scene_str(&scene(&path, 400, 1500, systems)).unwrap();
-    run_checked(&mut sim);
+    let steps = run_checked(&mut sim);
     let cloud = sim.world().resource::<PointCloud>();
     let worst = cloud
         .points
         .iter()
         .map(|p| (Vec3::new(p.x, p.y, 0.0).length() - r).abs())
         .fold(0.0, f32::max);
-    assert!(worst < 0.05 * r, "worst distance from the cylinder {worst} m (radius {r} m)");
+    eprintln!(
+        "cylinder: {steps} steps, worst | |p_xy| - R | = {worst:.2e} m (bound {:.3} m)",
+        0.05 * r
+    );
+    assert!(
+        worst < 0.05 * r,
+        "worst distance from the cylinder {worst} m (radius {r} m)"
+    );
 }

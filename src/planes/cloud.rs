@@ -40,10 +40,15 @@ impl Default for PlaneCloud {
 impl SimSystem for PlaneCloud {
     const NAME: &'static str = "PlaneCloud";
     const PHASE: Phase = Phase::Finish;
-    const DOC: &'static str = "At stage end: orient plane normals consistently (Hoppe 1992) and hand on the point cloud.";
+    const DOC: &'static str =
+        "At stage end: orient plane normals consistently (Hoppe 1992) and hand on the point cloud.";
     const PARAMS: &'static [ParamDoc] = &[
         param("orient", "-", "propagate a consistent orientation first"),
-        param("k", "points", "neighbours per point in the orientation graph"),
+        param(
+            "k",
+            "points",
+            "neighbours per point in the orientation graph",
+        ),
     ];
     fn validate(&self) -> Result<(), String> {
         if !(1..=64).contains(&self.k) {

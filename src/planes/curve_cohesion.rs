@@ -32,8 +32,7 @@ impl Default for CurveCohesion {
 impl SimSystem for CurveCohesion {
     const NAME: &'static str = "CurveCohesion";
     const PHASE: Phase = Phase::Steer;
-    const DOC: &'static str =
-        "Planes are pulled toward the closest point (on a segment) of the nearest trajectory in range.";
+    const DOC: &'static str = "Planes are pulled toward the closest point (on a segment) of the nearest trajectory in range.";
     const PARAMS: &'static [ParamDoc] = &[
         param("weight", "1/step^2", "spring gain toward the closest point"),
         param("radius", "m", "search radius"),

@@ -46,7 +46,11 @@ impl SimSystem for FrameAlignment {
     const DOC: &'static str =
         "Plane tripods turn toward the trajectory frame (tangent, normal) at the closest point.";
     const PARAMS: &'static [ParamDoc] = &[
-        param("rate", "1/step", "fraction of the remaining rotation per step"),
+        param(
+            "rate",
+            "1/step",
+            "fraction of the remaining rotation per step",
+        ),
         param("radius", "m", "search radius"),
         param("tangent_axis", "-", "X, Y or Z: axis following the tangent"),
         param(

@@ -46,18 +46,32 @@ impl SimSystem for PlaneIntegrate {
         param("damping", "1", "fraction of velocity removed per step"),
         param("max_speed", "m/step", "speed cap"),
         param("max_turn_deg", "deg/step", "turn cap"),
-        param("tolerance", "m/step", "equilibrium: mean displacement per step"),
-        param("window", "steps", "equilibrium: consecutive steps below tolerance"),
+        param(
+            "tolerance",
+            "m/step",
+            "equilibrium: mean displacement per step",
+        ),
+        param(
+            "window",
+            "steps",
+            "equilibrium: consecutive steps below tolerance",
+        ),
     ];
     fn validate(&self) -> Result<(), String> {
         if !(0.0..1.0).contains(&self.damping) {
             return Err(format!("damping must be in [0, 1) (got {})", self.damping));
         }
         if !(self.max_speed > 0.0 && self.max_speed.is_finite()) {
-            return Err(format!("max_speed must be > 0 m/step (got {})", self.max_speed));
+            return Err(format!(
+                "max_speed must be > 0 m/step (got {})",
+                self.max_speed
+            ));
         }
         if !(self.max_turn_deg > 0.0 && self.max_turn_deg <= 180.0) {
-            return Err(format!("max_turn_deg must be in (0, 180] (got {})", self.max_turn_deg));
+            return Err(format!(
+                "max_turn_deg must be in (0, 180] (got {})",
+                self.max_turn_deg
+            ));
         }
         if !(self.tolerance > 0.0) || self.window == 0 {
             return Err("tolerance > 0 and window >= 1 are needed".into());
@@ -110,10 +124,18 @@ impl SimSystem for PlaneIntegrate {
                     return;
                 }
                 // Sequential sum in index order: the same for any thread count.
-                let mean = if n > 0 { moved.iter().sum::<f64>() / n as f64 } else { 0.0 };
+                let mean = if n > 0 {
+                    moved.iter().sum::<f64>() / n as f64
+                } else {
+                    0.0
+                };
                 stats.steps += 1;
                 stats.last_mean_displacement = mean;
-                calm = if mean < p.tolerance as f64 { calm + 1 } else { 0 };
+                calm = if mean < p.tolerance as f64 {
+                    calm + 1
+                } else {
+                    0
+                };
                 if calm >= p.window {
                     stats.converged = true;
                     conv.done = true;

@@ -33,6 +33,7 @@ pub mod normal_estimate;
 pub mod obj_curves;
 pub mod orient;
 mod plane;
+pub mod render;
 mod separation;
 mod spawn;
 pub mod stats;
@@ -45,7 +46,10 @@ pub use curve_cohesion::CurveCohesion;
 pub use curve_hits::CurveHits;
 pub use frame_alignment::FrameAlignment;
 pub use integrate::PlaneIntegrate;
-pub use plane::{AgentPlane, CHUNK, PlaneState, PlaneVelocity, Steering, add_steering, turn_toward};
+pub use plane::{
+    AgentPlane, CHUNK, PlaneState, PlaneVelocity, Steering, add_steering, turn_toward,
+};
+pub use render::planes_png;
 pub use separation::Separation;
 pub use spawn::{LoadTrajectories, Planes, TrajectorySource, random_rotation, refresh_state};
 pub use stats::{PlanesStats, planes_section};

@@ -64,9 +64,40 @@ pub enum ObjCurvesError {
 /// Statements of the OBJ format (Wavefront Technologies, "Object Files (.obj)", Appendix B1 of
 /// the Advanced Visualizer manual) that carry no polyline data and are skipped.
 const SKIPPED: &[&str] = &[
-    "vt", "vn", "vp", "f", "p", "o", "g", "s", "mg", "usemtl", "mtllib", "cstype", "deg", "bmat",
-    "step", "curv", "curv2", "surf", "parm", "trim", "hole", "scrv", "sp", "end", "con", "lod",
-    "usemap", "maplib", "shadow_obj", "trace_obj", "ctech", "stech", "bevel", "c_interp",
+    "vt",
+    "vn",
+    "vp",
+    "f",
+    "p",
+    "o",
+    "g",
+    "s",
+    "mg",
+    "usemtl",
+    "mtllib",
+    "cstype",
+    "deg",
+    "bmat",
+    "step",
+    "curv",
+    "curv2",
+    "surf",
+    "parm",
+    "trim",
+    "hole",
+    "scrv",
+    "sp",
+    "end",
+    "con",
+    "lod",
+    "usemap",
+    "maplib",
+    "shadow_obj",
+    "trace_obj",
+    "ctech",
+    "stech",
+    "bevel",
+    "c_interp",
     "d_interp",
 ];
 
@@ -83,7 +114,11 @@ pub fn read_obj_polylines(path: &Path) -> Result<Vec<Vec<Vec3>>, ObjCurvesError>
 pub fn parse_obj_polylines(bytes: &[u8], path: &Path) -> Result<Vec<Vec<Vec3>>, ObjCurvesError> {
     let p = || path.to_path_buf();
     let text = std::str::from_utf8(bytes).map_err(|e| {
-        let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
+        let line = bytes[..e.valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+            + 1;
         ObjCurvesError::NotObj {
             path: p(),
             line,
@@ -165,7 +200,10 @@ pub fn parse_obj_polylines(bytes: &[u8], path: &Path) -> Result<Vec<Vec<Vec3>>, 
                     return Err(ObjCurvesError::BadPolyline {
                         path: p(),
                         line: line_no,
-                        what: format!("{} vertex index(es); a polyline needs at least 2", idx.len()),
+                        what: format!(
+                            "{} vertex index(es); a polyline needs at least 2",
+                            idx.len()
+                        ),
                     });
                 }
                 elements.push((line_no, idx));
@@ -218,7 +256,8 @@ mod tests {
 
     #[test]
     fn reads_polylines_with_relative_indices_and_comments() {
-        let p = parse("# curves\no a\nv 0 0 0\nv 1 0 0 # end\nv 1 1 0\nl 1 2 3\nl -1 -3\n").unwrap();
+        let p =
+            parse("# curves\no a\nv 0 0 0\nv 1 0 0 # end\nv 1 1 0\nl 1 2 3\nl -1 -3\n").unwrap();
         assert_eq!(p.len(), 2);
         assert_eq!(p[0][2], Vec3::new(1.0, 1.0, 0.0));
         assert_eq!(p[1], vec![Vec3::new(1.0, 1.0, 0.0), Vec3::ZERO]);
@@ -226,13 +265,22 @@ mod tests {
 
     #[test]
     fn errors_name_file_and_line() {
-        let e = parse("v 0 0 0\nv nan 0 0\nl 1 2\n").unwrap_err().to_string();
+        let e = parse("v 0 0 0\nv nan 0 0\nl 1 2\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("c.obj:2:") && e.contains("`nan`"), "{e}");
         let e = parse("v 0 0 0\nl 1 5\n").unwrap_err().to_string();
-        assert!(e.starts_with("c.obj:2:") && e.contains("out of range"), "{e}");
-        let e = parse("v 0 0 0\nv 1 0 0\nf 1 2 1\n").unwrap_err().to_string();
+        assert!(
+            e.starts_with("c.obj:2:") && e.contains("out of range"),
+            "{e}"
+        );
+        let e = parse("v 0 0 0\nv 1 0 0\nf 1 2 1\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("no polylines"), "{e}");
-        let e = parse("solid cube\nfacet normal 0 0 1\n").unwrap_err().to_string();
+        let e = parse("solid cube\nfacet normal 0 0 1\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("c.obj:1: not an OBJ file"), "{e}");
         let e = parse_obj_polylines(b"v 0 0 0\n\xff\xfe", Path::new("c.obj"))
             .unwrap_err()

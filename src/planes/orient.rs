@@ -54,7 +54,11 @@ pub fn knn_graph(points: &[Vec3], k: usize) -> Result<Vec<Vec<u32>>, String> {
 /// gets a normal with n_z ≥ 0, then orientation propagates along the minimum spanning tree of
 /// the kNN graph with edge cost 1 − |n_i · n_j| (Prim's algorithm), flipping n_j when
 /// n_i · n_j < 0 (Hoppe et al. 1992, §3.3). Returns which normals were flipped.
-pub fn orient_normals(points: &[Vec3], normals: &mut [Vec3], k: usize) -> Result<Vec<bool>, String> {
+pub fn orient_normals(
+    points: &[Vec3],
+    normals: &mut [Vec3],
+    k: usize,
+) -> Result<Vec<bool>, String> {
     let n = points.len();
     let adj = knn_graph(points, k)?;
     let mut flipped = vec![false; n];
@@ -132,7 +136,11 @@ mod tests {
             .enumerate()
             .map(|(i, p)| if (i * 7919) % 3 == 0 { -*p } else { *p })
             .collect();
-        let wrong = normals.iter().zip(&pts).filter(|(n, p)| n.dot(**p) < 0.0).count();
+        let wrong = normals
+            .iter()
+            .zip(&pts)
+            .filter(|(n, p)| n.dot(**p) < 0.0)
+            .count();
         let flipped = orient_normals(&pts, &mut normals, 8).unwrap();
         assert!(normals.iter().zip(&pts).all(|(n, p)| n.dot(*p) > 0.0));
         assert_eq!(flipped.iter().filter(|f| **f).count(), wrong);

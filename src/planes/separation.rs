@@ -35,7 +35,8 @@ impl Default for Separation {
 impl SimSystem for Separation {
     const NAME: &'static str = "Separation";
     const PHASE: Phase = Phase::Steer;
-    const DOC: &'static str = "Planes push apart from neighbours closer than `radius` (linear fall-off).";
+    const DOC: &'static str =
+        "Planes push apart from neighbours closer than `radius` (linear fall-off).";
     const PARAMS: &'static [ParamDoc] = &[
         param("weight", "m/step^2", "push at zero distance"),
         param("radius", "m", "range of the push"),
@@ -54,7 +55,9 @@ impl SimSystem for Separation {
         world.init_resource::<Steering>();
         let p = self.clone();
         Ok(system(
-            move |seed: Res<Seed>, state: Option<Res<PlaneState>>, mut steering: ResMut<Steering>| {
+            move |seed: Res<Seed>,
+                  state: Option<Res<PlaneState>>,
+                  mut steering: ResMut<Steering>| {
                 let Some(state) = state else { return };
                 let seed = seed.0;
                 add_steering::<Vec<Hit>>(&mut steering, |i, hits| {
@@ -68,7 +71,13 @@ impl SimSystem for Separation {
 /// Sum of pushes `weight (1 − d/r) (p_i − p_j)/d` over neighbours at d < r (Reynolds 1987,
 /// "Flocks, herds and schools", separation with linear fall-off). Coincident planes push along
 /// a direction drawn from the stream of the pair, opposite for the two.
-fn separation(p: &Separation, seed: u64, state: &PlaneState, i: usize, hits: &mut Vec<Hit>) -> Vec3 {
+fn separation(
+    p: &Separation,
+    seed: u64,
+    state: &PlaneState,
+    i: usize,
+    hits: &mut Vec<Hit>,
+) -> Vec3 {
     let o = state.origins[i];
     state.index.within_into(o, p.radius, hits);
     let mut push = Vec3::ZERO;
@@ -80,7 +89,10 @@ fn separation(p: &Separation, seed: u64, state: &PlaneState, i: usize, hits: &mu
         let dir = if h.distance > 1e-9 {
             (o - state.origins[j]) / h.distance
         } else {
-            let (a, b) = (state.ids[i].min(state.ids[j]), state.ids[i].max(state.ids[j]));
+            let (a, b) = (
+                state.ids[i].min(state.ids[j]),
+                state.ids[i].max(state.ids[j]),
+            );
             let d = StreamRng::new(seed, a, b).unit_vec3();
             if state.ids[i] == a { d } else { -d }
         };

@@ -79,9 +79,11 @@ impl SimSpawner for LoadTrajectories {
         match &self.source {
             // Read and validate the whole file now, before any stage runs.
             TrajectorySource::Obj(_) => self.load(world).map(|_| ()),
-            TrajectorySource::Trails => {
-                crate::sim::require_resource::<Trails>(world, Self::NAME, "`RecordTrails` in an earlier stage")
-            }
+            TrajectorySource::Trails => crate::sim::require_resource::<Trails>(
+                world,
+                Self::NAME,
+                "`RecordTrails` in an earlier stage",
+            ),
         }
     }
     fn spawn(&self, world: &mut World) -> Result<(), String> {
@@ -121,16 +123,23 @@ impl Default for Planes {
 
 impl SimSpawner for Planes {
     const NAME: &'static str = "Planes";
-    const DOC: &'static str =
-        "Agent planes with random frames, in the trajectories' bounding volume (+ margin) or a region.";
+    const DOC: &'static str = "Agent planes with random frames, in the trajectories' bounding volume (+ margin) or a region.";
     const PARAMS: &'static [ParamDoc] = &[
         param("count", "planes", "how many"),
-        param("region", "m", "None (trajectory bounds + margin), Box, Sphere or Field"),
+        param(
+            "region",
+            "m",
+            "None (trajectory bounds + margin), Box, Sphere or Field",
+        ),
         param("margin", "m", "growth of the trajectory bounds"),
     ];
     fn validate(&self) -> Result<(), String> {
         if self.count == 0 || self.count > u32::MAX as u64 {
-            return Err(format!("count must be in [1, {}] (got {})", u32::MAX, self.count));
+            return Err(format!(
+                "count must be in [1, {}] (got {})",
+                u32::MAX,
+                self.count
+            ));
         }
         if !(self.margin >= 0.0 && self.margin.is_finite()) {
             return Err(format!("margin must be >= 0 m (got {})", self.margin));
@@ -174,7 +183,11 @@ impl SimSpawner for Planes {
             let mut rng = StreamRng::new(seed, id.0, 0);
             let origin = sample_region(&region, &mut rng);
             let rotation = random_rotation(&mut rng);
-            batch.push((id, AgentPlane { origin, rotation }, PlaneVelocity::default()));
+            batch.push((
+                id,
+                AgentPlane { origin, rotation },
+                PlaneVelocity::default(),
+            ));
         }
         world.spawn_batch(batch);
         refresh_state(world)

@@ -27,7 +27,13 @@ pub fn spacing_cv(state: &PlaneState) -> Option<f64> {
     let d: Vec<f64> = state
         .origins
         .iter()
-        .map(|&o| state.index.nearest_n(o, 2).get(1).map_or(0.0, |h| h.distance as f64))
+        .map(|&o| {
+            state
+                .index
+                .nearest_n(o, 2)
+                .get(1)
+                .map_or(0.0, |h| h.distance as f64)
+        })
         .collect();
     let n = d.len() as f64;
     let mean = d.iter().sum::<f64>() / n;
@@ -44,7 +50,10 @@ pub fn mean_distance_to_trajectories(state: &PlaneState, tr: &Trajectories) -> O
     let sum: f64 = state
         .origins
         .iter()
-        .map(|&o| tr.nearest(o, &mut scratch).map_or(0.0, |h| h.distance as f64))
+        .map(|&o| {
+            tr.nearest(o, &mut scratch)
+                .map_or(0.0, |h| h.distance as f64)
+        })
         .sum();
     Some(sum / state.len() as f64)
 }

@@ -4,8 +4,8 @@
 
 use super::normal_estimate::estimate_normal;
 use super::plane::{PlaneState, Steering, add_steering, turn_toward};
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
 use crate::sim::Phase;
+use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
 use crate::spatial::Hit;
 use bevy_ecs::prelude::*;
 use glam::Vec3;
@@ -40,20 +40,34 @@ impl Default for SurfaceCohesion {
 impl SimSystem for SurfaceCohesion {
     const NAME: &'static str = "SurfaceCohesion";
     const PHASE: Phase = Phase::Steer;
-    const DOC: &'static str =
-        "Planes move along their Z toward the average of their neighbours (in their own frame) and turn Z to the local normal.";
+    const DOC: &'static str = "Planes move along their Z toward the average of their neighbours (in their own frame) and turn Z to the local normal.";
     const PARAMS: &'static [ParamDoc] = &[
-        param("weight", "1/step^2", "gain along Z toward the neighbours' mean"),
+        param(
+            "weight",
+            "1/step^2",
+            "gain along Z toward the neighbours' mean",
+        ),
         param("radius", "m", "neighbour radius"),
-        param("align_rate", "1/step", "turn of Z toward the PCA normal per step"),
-        param("min_neighbours", "planes", "fewest neighbours for any effect"),
+        param(
+            "align_rate",
+            "1/step",
+            "turn of Z toward the PCA normal per step",
+        ),
+        param(
+            "min_neighbours",
+            "planes",
+            "fewest neighbours for any effect",
+        ),
     ];
     fn validate(&self) -> Result<(), String> {
         if !(self.weight >= 0.0 && self.weight <= 1.0) {
             return Err(format!("weight must be in [0, 1] (got {})", self.weight));
         }
         if !(0.0..=1.0).contains(&self.align_rate) {
-            return Err(format!("align_rate must be in [0, 1] (got {})", self.align_rate));
+            return Err(format!(
+                "align_rate must be in [0, 1] (got {})",
+                self.align_rate
+            ));
         }
         if !(self.radius > 0.0 && self.radius.is_finite()) {
             return Err(format!("radius must be > 0 m (got {})", self.radius));

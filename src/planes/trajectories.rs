@@ -125,6 +125,12 @@ impl Trajectories {
     pub fn spacing(&self) -> f32 {
         self.spacing
     }
+    /// The segments (consecutive samples of one polyline), as point pairs.
+    pub fn segments(&self) -> impl Iterator<Item = (Vec3, Vec3)> + '_ {
+        (0..self.samples.len())
+            .filter(|&i| self.linked[i])
+            .map(|i| (self.samples[i].p, self.samples[i + 1].p))
+    }
     /// The KD-tree over the sample positions.
     pub fn index(&self) -> &PointIndex {
         &self.index
@@ -311,7 +317,11 @@ mod tests {
 
     #[test]
     fn resampling_gives_equal_steps_no_longer_than_spacing() {
-        let line = vec![Vec3::ZERO, Vec3::new(1.0, 0.0, 0.0), Vec3::new(1.0, 1.05, 0.0)];
+        let line = vec![
+            Vec3::ZERO,
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(1.0, 1.05, 0.0),
+        ];
         let pts = resample(&line, 0.1);
         assert_eq!(pts.len(), 22); // 2.05 / 0.1 -> 21 segments
         let arc = 2.05 / 21.0;

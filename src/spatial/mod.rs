@@ -179,7 +179,12 @@ mod tests {
         assert!((n[0].distance - 0.1).abs() < 1e-6);
         assert_eq!(n.len(), 3);
         assert_eq!(idx.nearest_one(Vec3::new(3.9, 4.2, 1.0)).unwrap().index, 24);
-        assert!(PointIndex::build(&[]).unwrap().within(Vec3::ZERO, 1.0).is_empty());
+        assert!(
+            PointIndex::build(&[])
+                .unwrap()
+                .within(Vec3::ZERO, 1.0)
+                .is_empty()
+        );
         assert!(PointIndex::build(&[Vec3::NAN]).is_err());
     }
 }
