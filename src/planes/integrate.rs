@@ -73,7 +73,7 @@ impl SimSystem for PlaneIntegrate {
                 self.max_turn_deg
             ));
         }
-        if !(self.tolerance > 0.0) || self.window == 0 {
+        if self.tolerance.is_nan() || self.tolerance <= 0.0 || self.window == 0 {
             return Err("tolerance > 0 and window >= 1 are needed".into());
         }
         Ok(())

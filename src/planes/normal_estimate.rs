@@ -25,15 +25,15 @@ pub fn symmetric_eigen3(m: [[f64; 3]; 3]) -> ([f64; 3], [DVec3; 3]) {
             let t = if tau == 0.0 { 1.0 } else { t };
             let c = 1.0 / (1.0 + t * t).sqrt();
             let s = t * c;
-            for k in 0..3 {
-                let (akp, akq) = (a[k][p], a[k][q]);
-                a[k][p] = c * akp - s * akq;
-                a[k][q] = s * akp + c * akq;
+            for row in &mut a {
+                let (akp, akq) = (row[p], row[q]);
+                row[p] = c * akp - s * akq;
+                row[q] = s * akp + c * akq;
             }
+            let (rp, rq) = (a[p], a[q]);
             for k in 0..3 {
-                let (apk, aqk) = (a[p][k], a[q][k]);
-                a[p][k] = c * apk - s * aqk;
-                a[q][k] = s * apk + c * aqk;
+                a[p][k] = c * rp[k] - s * rq[k];
+                a[q][k] = s * rp[k] + c * rq[k];
             }
             for row in &mut v {
                 let (vkp, vkq) = (row[p], row[q]);
@@ -85,7 +85,7 @@ pub fn estimate_normal(points: impl Iterator<Item = Vec3> + Clone) -> Option<Nor
         }
     }
     let (vals, vecs) = symmetric_eigen3(m);
-    if !(vals[1] > 2.0 * vals[0].max(0.0)) || vals[1] <= 0.0 {
+    if vals[1].is_nan() || vals[1] <= 2.0 * vals[0].max(0.0) || vals[1] <= 0.0 {
         return None;
     }
     Some(NormalEstimate {

@@ -222,7 +222,7 @@ fn interpolate_frame(a: &FrameSample, b: &FrameSample, u: f32) -> FrameSample {
 pub fn resample(line: &[Vec3], spacing: f32) -> Vec<Vec3> {
     let lengths: Vec<f32> = line.windows(2).map(|w| w[0].distance(w[1])).collect();
     let total: f32 = lengths.iter().sum();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return Vec::new();
     }
     let n = ((total / spacing).ceil() as usize).max(1);

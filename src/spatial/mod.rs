@@ -34,6 +34,7 @@ pub struct Hit {
 }
 
 /// A static KD-tree over points (rebuilt, not updated, when points move).
+#[derive(Default)]
 pub struct PointIndex {
     tree: Option<ImmutableKdTree<f32, 3>>,
     len: usize,
@@ -47,11 +48,6 @@ impl std::fmt::Debug for PointIndex {
     }
 }
 
-impl Default for PointIndex {
-    fn default() -> Self {
-        Self { tree: None, len: 0 }
-    }
-}
 
 fn sort_hits(hits: &mut [Hit]) {
     hits.sort_unstable_by(|a, b| {
