@@ -48,7 +48,6 @@ impl std::fmt::Debug for PointIndex {
     }
 }
 
-
 fn sort_hits(hits: &mut [Hit]) {
     hits.sort_unstable_by(|a, b| {
         a.distance
