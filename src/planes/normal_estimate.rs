@@ -61,7 +61,8 @@ pub struct NormalEstimate {
 }
 
 /// Normal of the least-squares plane through `points` (at least 3), or `None` when the points
-/// are (nearly) collinear: the two smallest eigenvalues within a factor 2 leave the normal undefined.
+/// are (nearly) collinear: the two smallest eigenvalues within a factor 2, or the middle one
+/// below 1e-6 of the largest (a line, up to rounding), leave the normal undefined.
 pub fn estimate_normal(points: impl Iterator<Item = Vec3> + Clone) -> Option<NormalEstimate> {
     let (n, sum) = points
         .clone()
@@ -85,7 +86,7 @@ pub fn estimate_normal(points: impl Iterator<Item = Vec3> + Clone) -> Option<Nor
         }
     }
     let (vals, vecs) = symmetric_eigen3(m);
-    if vals[1].is_nan() || vals[1] <= 2.0 * vals[0].max(0.0) || vals[1] <= 0.0 {
+    if vals[1].is_nan() || vals[1] <= 2.0 * vals[0].max(0.0) || vals[1] <= 1e-6 * vals[2] {
         return None;
     }
     Some(NormalEstimate {
