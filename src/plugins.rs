@@ -6,5 +6,6 @@ pub fn add_builtin_plugins(app: &mut bevy_app::App) {
         crate::field::FieldPlugin,
         crate::trails::TrailsPlugin,
         crate::planes::PlanesPlugin,
+        crate::mesh::MeshPlugin,
     ));
 }

@@ -586,29 +586,41 @@ pub fn write_point_cloud_ply(
     normals: &[DVec3],
     format: PlyFormat,
 ) -> Result<(), WriteError> {
-    write_atomic_with(path, |w| {
-        if normals.len() != points.len() {
-            return Err(std::io::Error::new(
-                std::io::ErrorKind::InvalidInput,
-                format!("{} normals for {} points", normals.len(), points.len()),
-            ));
+    write_atomic_with(path, |w| encode_point_cloud(w, points, normals, format))
+}
+
+/// Encode an oriented point cloud as PLY into `w`; non-finite values are refused.
+pub fn encode_point_cloud(
+    w: &mut dyn Write,
+    points: &[DVec3],
+    normals: &[DVec3],
+    format: PlyFormat,
+) -> std::io::Result<()> {
+    if normals.len() != points.len() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!("{} normals for {} points", normals.len(), points.len()),
+        ));
+    }
+    for (i, (p, n)) in points.iter().zip(normals).enumerate() {
+        if !p.is_finite() || !n.is_finite() {
+            return Err(nan_error("point or normal", i));
         }
-        for (i, (p, n)) in points.iter().zip(normals).enumerate() {
-            if !p.is_finite() || !n.is_finite() {
-                return Err(nan_error("point or normal", i));
-            }
-        }
-        header(w, format, points.len(), true, None)?;
-        for (p, n) in points.iter().zip(normals) {
-            vertex(w, format, *p, Some(*n))?;
-        }
-        Ok(())
-    })
+    }
+    header(w, format, points.len(), true, None)?;
+    for (p, n) in points.iter().zip(normals) {
+        vertex(w, format, *p, Some(*n))?;
+    }
+    Ok(())
 }
 
 /// Write a triangle/quad mesh atomically (float x y z; face list uchar int).
 pub fn write_mesh_ply(path: &Path, mesh: &PolyMesh, format: PlyFormat) -> Result<(), WriteError> {
-    write_atomic_with(path, |w| {
+    write_atomic_with(path, |w| encode_mesh(w, mesh, format))
+}
+
+/// Encode a triangle/quad mesh as PLY into `w`; non-finite vertices are refused.
+pub fn encode_mesh(w: &mut dyn Write, mesh: &PolyMesh, format: PlyFormat) -> std::io::Result<()> {
         if let Some(i) = mesh.positions.iter().position(|p| !p.is_finite()) {
             return Err(nan_error("vertex", i));
         }
@@ -640,7 +652,6 @@ pub fn write_mesh_ply(path: &Path, mesh: &PolyMesh, format: PlyFormat) -> Result
             }
         }
         Ok(())
-    })
 }
 
 fn header(

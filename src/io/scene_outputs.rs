@@ -68,6 +68,23 @@ pub fn collect(world: &World, threads: usize, wall_seconds: f64) -> Result<Files
             ));
         }
     }
+    if let Some(cloud) = world.get_resource::<crate::planes::PointCloud>() {
+        let points: Vec<_> = cloud.points.iter().map(|p| p.as_dvec3()).collect();
+        let normals: Vec<_> = cloud.normals.iter().map(|n| n.as_dvec3()).collect();
+        let mut bytes = Vec::new();
+        super::ply::encode_point_cloud(&mut bytes, &points, &normals, super::ply::PlyFormat::Binary)
+            .map_err(|e| format!("planes.ply: {e}"))?;
+        files.push(("planes.ply".into(), bytes));
+    }
+    if let Some(png) = crate::planes::planes_png(world) {
+        files.push(("planes.png".into(), png));
+    }
+    if let Some(shell) = world.get_resource::<crate::mesh::ShellMesh>() {
+        let mut bytes = Vec::new();
+        super::ply::encode_mesh(&mut bytes, &shell.mesh, super::ply::PlyFormat::Binary)
+            .map_err(|e| format!("mesh.ply: {e}"))?;
+        files.push(("mesh.ply".into(), bytes));
+    }
     let summary = super::summary::summary(world, threads, wall_seconds, &[]);
     let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
     files.push(("summary.json".into(), text.into_bytes()));

@@ -10,7 +10,12 @@ use serde_json::{Map, Value, json};
 pub type Section = (&'static str, fn(&World) -> Option<Value>);
 
 /// The built-in sections, in output order.
-pub const SECTIONS: &[Section] = &[("trails", trails_section), ("network", network_section)];
+pub const SECTIONS: &[Section] = &[
+    ("trails", trails_section),
+    ("network", network_section),
+    ("planes", crate::planes::planes_section),
+    ("mesh", mesh_section),
+];
 
 /// Build the summary of a finished run. `extra` sections (e.g. `network`) are added after the
 /// built-in ones; keys with `None` are left out.
@@ -63,4 +68,9 @@ fn trails_section(world: &World) -> Option<Value> {
 fn network_section(world: &World) -> Option<Value> {
     let n = world.get_resource::<crate::trails::Network>()?;
     serde_json::to_value(&n.0).ok()
+}
+
+fn mesh_section(world: &World) -> Option<Value> {
+    let m = world.get_resource::<crate::mesh::ShellMesh>()?;
+    serde_json::to_value(&m.report).ok()
 }

@@ -19,10 +19,22 @@ pub mod radius;
 pub mod samples;
 pub mod spatial;
 pub mod stage;
+pub mod system;
 pub mod trimesh;
 
 pub use cloud::OrientedCloud;
 pub use error::MeshError;
 pub use quadmesh::{PolyMesh, QuadMesh};
 pub use stage::{MeshParams, MeshReport, reconstruct};
+pub use system::ShellMesh;
 pub use trimesh::TriMesh;
+
+/// Registers the `ReconstructMesh` stage system.
+pub struct MeshPlugin;
+
+impl bevy_app::Plugin for MeshPlugin {
+    fn build(&self, app: &mut bevy_app::App) {
+        use crate::sim::RegisterSim;
+        app.add_sim_system::<MeshParams>();
+    }
+}

@@ -1,0 +1,59 @@
+//! `ReconstructMesh(...)`: the scene stage after the planes. Once, when its stage ends, the
+//! planes' [`PointCloud`](crate::planes::PointCloud) becomes a cleaned shell mesh
+//! ([`ShellMesh`]) and its [`MeshReport`] (the `mesh` section of summary.json).
+
+use super::{MeshParams, MeshReport, OrientedCloud, PolyMesh, reconstruct};
+use crate::planes::PointCloud;
+use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::{Fault, Phase};
+use bevy_ecs::prelude::*;
+
+/// The shell mesh handed to the structure stage, with its report.
+#[derive(Resource, Debug, Clone)]
+pub struct ShellMesh {
+    /// Triangles and/or quads, metres.
+    pub mesh: PolyMesh,
+    /// What reconstruction measured.
+    pub report: MeshReport,
+}
+
+const PARAMS: &[ParamDoc] = &[
+    param("radii", "m", "Auto or Fixed([r1, r2, ...]) ball radii"),
+    param("radius_factors", "x spacing", "multiples of the point spacing for Auto radii"),
+    param("normals", "-", "Auto (repair signs), Keep or Estimate"),
+    param("quads", "bool", "remesh to an all-quad shell mesh"),
+    param("clean", "-", "cleaning thresholds"),
+    param("max_hole_edges", "edges", "largest hole filled (0 = none)"),
+    param("quad", "-", "quad remeshing settings"),
+    param("quality", "-", "element quality thresholds"),
+    param("horizontality", "-", "horizontality angle and elevation band"),
+];
+
+impl SimSystem for MeshParams {
+    const NAME: &'static str = "ReconstructMesh";
+    const PHASE: Phase = Phase::Finish;
+    const DOC: &'static str = "Ball pivoting, cleaning and optional quad remeshing of the planes' point cloud.";
+    const PARAMS: &'static [ParamDoc] = PARAMS;
+    fn validate(&self) -> Result<(), String> {
+        super::stage::validate_params(self).map_err(|e| e.to_string())
+    }
+    fn build(&self, _world: &mut World) -> Result<SystemConfig, String> {
+        let p = self.clone();
+        Ok(system(
+            move |mut commands: Commands, cloud: Option<Res<PointCloud>>, mut fault: ResMut<Fault>| {
+                let Some(cloud) = cloud else {
+                    fault.raise("ReconstructMesh needs the point cloud of a planes stage (PlaneCloud) before it");
+                    return;
+                };
+                let oriented = OrientedCloud::new(
+                    cloud.points.iter().map(|p| p.as_dvec3()).collect(),
+                    cloud.normals.iter().map(|n| n.as_dvec3()).collect(),
+                );
+                match reconstruct(oriented, &p) {
+                    Ok((mesh, report)) => commands.insert_resource(ShellMesh { mesh, report }),
+                    Err(e) => fault.raise(format!("mesh reconstruction: {e}")),
+                }
+            },
+        ))
+    }
+}
