@@ -1,12 +1,53 @@
 //! `deep-trails fe`: run an LS-DYNA keyword deck with the explicit shell solver.
+//!
+//! Writes into `--out DIR`: `nodout.csv`, `glstat.csv`, `fe.pvd` with `fe_NNNNN.vtu` frames and
+//! `summary.json` (`{"fe": {...}}`). The deck is read and the model validated before anything
+//! is written; bad input exits with code 2 naming file, line and field.
 
 use super::CliError;
+use crate::fe::deck;
+use crate::fe::{ModelError, Solver};
+use std::path::PathBuf;
 
 /// Arguments of `deep-trails fe`.
 #[derive(Debug, clap::Args)]
-pub struct FeArgs {}
+pub struct FeArgs {
+    /// The keyword deck (.k) to run.
+    #[arg(value_name = "DECK")]
+    pub deck: PathBuf,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Treat unknown keywords and fields read but not honoured as errors.
+    #[arg(long)]
+    pub strict: bool,
+}
 
 /// Run the command.
-pub fn run(_args: FeArgs, _threads: usize) -> Result<(), CliError> {
-    Err(CliError::runtime("fe: not built yet"))
+pub fn run(args: FeArgs, threads: usize) -> Result<(), CliError> {
+    let deck = deck::read_deck_file(&args.deck, args.strict).map_err(CliError::input)?;
+    for w in &deck.warnings {
+        tracing::warn!("{w}");
+    }
+    let name = args.deck.display().to_string();
+    let model_err = |e: ModelError| CliError::input(format!("{name}: {e}"));
+    let solver = Solver::new(&deck.model).map_err(model_err)?;
+    tracing::info!(
+        "{}: {} nodes, {} shells, {threads} thread(s)",
+        name,
+        deck.model.nodes.len(),
+        deck.model.shells.len()
+    );
+    let bar = super::progress::bar(1000, "fe");
+    let results = solver
+        .run(|f| bar.set_position((f * 1000.0) as u64))
+        .map_err(|e| CliError::runtime(format!("{name}: {e}")))?;
+    bar.finish_and_clear();
+    let out = &args.out;
+    results.write_nodout(&out.join("nodout.csv"))?;
+    results.write_glstat(&out.join("glstat.csv"))?;
+    results.write_vtk_series(out, "fe")?;
+    let json = serde_json::to_string_pretty(&results.summary_json()).map_err(CliError::runtime)?;
+    crate::io::write_atomic(&out.join("summary.json"), json.as_bytes())?;
+    Ok(())
 }

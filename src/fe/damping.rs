@@ -1,0 +1,50 @@
+//! Ways to reach the static state: global mass-proportional damping, dynamic relaxation,
+//! kinetic-energy damping (reference fe.md §3.5).
+
+/// Damped leapfrog velocity update, v+ = [(1 - D dt/2) v- + dt a] / (1 + D dt/2) (fe.md §3.5a):
+/// stable and second order for mass-proportional damping f = -D m v.
+#[inline]
+pub fn damped_velocity(v_old: f64, a: f64, dt: f64, d: f64) -> f64 {
+    if d == 0.0 {
+        v_old + dt * a
+    } else {
+        ((1.0 - 0.5 * d * dt) * v_old + dt * a) / (1.0 + 0.5 * d * dt)
+    }
+}
+
+/// Kinetic-energy damping state: all velocities are zeroed when KE passes a peak (fe.md §3.5c).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct KineticEnergyDamping {
+    /// KE of the previous cycle in J.
+    pub previous: f64,
+    /// Number of resets so far.
+    pub resets: u64,
+}
+
+impl KineticEnergyDamping {
+    /// Record this cycle's KE; true when the velocities must be zeroed now (KE decreased).
+    pub fn peak_passed(&mut self, ke: f64) -> bool {
+        let passed = ke < self.previous;
+        self.previous = if passed { 0.0 } else { ke };
+        if passed {
+            self.resets += 1;
+        }
+        passed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn damped_update_decays_free_velocity() {
+        let mut v = 1.0;
+        for _ in 0..100 {
+            v = damped_velocity(v, 0.0, 0.01, 10.0);
+        }
+        // Exact decay exp(-D t) = exp(-10) vs the rational (1 - 0.05)/(1 + 0.05) per step.
+        assert!((v - (0.95f64 / 1.05).powi(100)).abs() < 1e-15);
+        assert!((v - (-10.0f64).exp()).abs() < 1e-5);
+    }
+}

@@ -1,0 +1,109 @@
+//! Keyword-deck lexing: keyword blocks, data cards, fields in fixed columns or comma-separated
+//! free format, `$` comments (LS-DYNA Keyword Manual, general card format).
+
+use super::DeckError;
+
+/// A data card: its 1-based line number and text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Line<'a> {
+    /// 1-based line number in the file.
+    pub number: usize,
+    /// The text (without the line break).
+    pub text: &'a str,
+}
+
+/// A keyword and the data cards that follow it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Block<'a> {
+    /// Keyword in upper case without the `*` (e.g. `NODE`).
+    pub keyword: String,
+    /// Line of the keyword.
+    pub line: usize,
+    /// Data cards (comment lines removed).
+    pub cards: Vec<Line<'a>>,
+}
+
+/// Split a deck into keyword blocks. Data before the first keyword is an error.
+pub fn blocks<'a>(file: &str, text: &'a str) -> Result<Vec<Block<'a>>, DeckError> {
+    let mut out: Vec<Block<'a>> = Vec::new();
+    for (i, raw) in text.lines().enumerate() {
+        let number = i + 1;
+        let line = raw.trim_end_matches('\r');
+        if line.starts_with('$') {
+            continue;
+        }
+        if let Some(k) = line.strip_prefix('*') {
+            let keyword = k.split_whitespace().next().unwrap_or("").to_ascii_uppercase();
+            out.push(Block { keyword, line: number, cards: Vec::new() });
+            continue;
+        }
+        match out.last_mut() {
+            Some(b) => b.cards.push(Line { number, text: line }),
+            None if line.trim().is_empty() => {}
+            None => {
+                return Err(DeckError::at(file, number, 1, "", "a keyword line starting with '*' before any data"));
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// One field of a card: its text (trimmed) and 1-based column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Field<'a> {
+    /// Trimmed text; empty means "default".
+    pub text: &'a str,
+    /// 1-based starting column.
+    pub column: usize,
+}
+
+/// Split a card into fields: comma-separated when it contains a comma (free format), otherwise
+/// fixed columns of the given widths. Missing trailing fields are empty.
+pub fn fields<'a>(line: &'a str, widths: &[usize]) -> Vec<Field<'a>> {
+    let mut out = Vec::with_capacity(widths.len());
+    if line.contains(',') {
+        let mut col = 1;
+        for part in line.split(',') {
+            let lead = part.len() - part.trim_start().len();
+            out.push(Field { text: part.trim(), column: col + lead });
+            col += part.len() + 1;
+        }
+    } else {
+        let mut start = 0;
+        for &w in widths {
+            let end = (start + w).min(line.len());
+            let text = if start < line.len() { line.get(start..end).unwrap_or("").trim() } else { "" };
+            out.push(Field { text, column: start + 1 });
+            start += w;
+        }
+    }
+    while out.len() < widths.len() {
+        out.push(Field { text: "", column: line.len() + 1 });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fixed_and_free_fields() {
+        let f = fields("         1       2.5", &[10, 10, 10]);
+        assert_eq!(f[0].text, "1");
+        assert_eq!(f[1].text, "2.5");
+        assert_eq!(f[1].column, 11);
+        assert_eq!(f[2].text, "");
+        let g = fields("1, 2.5 ,,4", &[10, 10, 10, 10]);
+        assert_eq!(g.iter().map(|f| f.text).collect::<Vec<_>>(), ["1", "2.5", "", "4"]);
+        assert_eq!(g[1].column, 4);
+    }
+
+    #[test]
+    fn blocks_skip_comments() {
+        let b = blocks("d.k", "*KEYWORD\n$ c\n*NODE\n1,0,0,0\n").unwrap();
+        assert_eq!(b.len(), 2);
+        assert_eq!(b[1].cards[0].number, 4);
+        assert!(blocks("d.k", "1,2\n*NODE").is_err());
+    }
+}

@@ -1,0 +1,55 @@
+//! LS-DYNA keyword decks: the subset listed in issue 5, read ([`read_deck`]) and written
+//! ([`write_deck`]).
+//!
+//! Conventions: fixed format is 8 fields of 10 columns (`*NODE`: 8 + 3 x 16 + 8 + 8,
+//! `*ELEMENT_SHELL`: 8-column fields, curve points 2 x 20); a card containing a comma is free
+//! format; `$` starts a comment line. `*LOAD_BODY_Z` with `SF = 9.81` is gravity toward -Z
+//! (LS-DYNA base-acceleration convention, see [`crate::fe::loads`]). Unknown keywords and fields
+//! read but not honoured are reported as [`DeckWarning`]s (errors in strict mode).
+
+pub mod lexer;
+pub mod reader;
+pub mod writer;
+
+pub use reader::{Deck, read_deck, read_deck_file};
+pub use writer::write_deck;
+
+/// A malformed deck: file, line, column, field and what was expected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}:{line}:{column}: {}{message}", if field.is_empty() { String::new() } else { format!("field {field}: ") })]
+pub struct DeckError {
+    /// File name.
+    pub file: String,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// Field name (empty when not about one field).
+    pub field: String,
+    /// What was wrong / expected.
+    pub message: String,
+}
+
+impl DeckError {
+    /// Build an error.
+    pub fn at(file: &str, line: usize, column: usize, field: &str, message: impl Into<String>) -> Self {
+        Self { file: file.into(), line, column, field: field.into(), message: message.into() }
+    }
+}
+
+/// Something in the deck we read but do not act on.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DeckWarning {
+    /// File name.
+    pub file: String,
+    /// 1-based line.
+    pub line: usize,
+    /// The message.
+    pub message: String,
+}
+
+impl std::fmt::Display for DeckWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}: {}", self.file, self.line, self.message)
+    }
+}

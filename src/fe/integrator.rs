@@ -1,0 +1,327 @@
+//! Central-difference (leapfrog) integration with a variable step (reference fe.md §3.1), and the
+//! per-cycle kernels the ECS systems run: the element loop, the nodal gather, external loads and
+//! the nodal update.
+//!
+//! Parallelism is data parallelism inside each kernel (rayon) over fixed-size chunks; per-element
+//! results do not depend on the chunking, nodal forces are gathered per node in element order, and
+//! energy sums are formed per chunk and added in chunk order. Results are therefore bit-identical
+//! for any thread count.
+
+use super::constraints;
+use super::damping::damped_velocity;
+use super::shell::{self, ElementFailure};
+use super::state::{CHUNK, FeLoads, FeState};
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Sums from one element pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElementPass {
+    /// Internal work increment in J.
+    pub internal_work: f64,
+    /// Hourglass work increment in J.
+    pub hourglass_work: f64,
+    /// Smallest element step L_s / c in s, and the element index that has it.
+    pub min_step: (f64, usize),
+    /// Newly eroded elements.
+    pub eroded: usize,
+}
+
+/// A failed element: index and why.
+pub type ElementError = (usize, ElementFailure);
+
+fn element_chunk(
+    s: &FeStateView,
+    first: usize,
+    elem: &mut [shell::ElementState],
+    ips: &mut [super::material::IpState],
+    out: &mut [[DVec3; 8]],
+    dt: f64,
+) -> Result<ElementPass, ElementError> {
+    let mut pass = ElementPass { internal_work: 0.0, hourglass_work: 0.0, min_step: (f64::INFINITY, first), eroded: 0 };
+    let stride = s.nip_stride;
+    for (k, st) in elem.iter_mut().enumerate() {
+        let e = first + k;
+        let c = s.conn[e];
+        let x: [DVec3; 4] = std::array::from_fn(|i| s.x[c[i] as usize]);
+        let v: [DVec3; 4] = std::array::from_fn(|i| s.v[c[i] as usize]);
+        let w: [DVec3; 4] = std::array::from_fn(|i| s.w[c[i] as usize]);
+        let p = &s.parts[s.elem_part[e] as usize];
+        let was = st.eroded;
+        let r = shell::element_forces(
+            &x,
+            &v,
+            &w,
+            p,
+            s.rho[e],
+            dt,
+            s.triangle[e],
+            &mut ips[k * stride..(k + 1) * stride],
+            st,
+            &mut out[k],
+        )
+        .map_err(|f| (e, f))?;
+        if st.eroded && !was {
+            pass.eroded += 1;
+        }
+        pass.internal_work += r.internal_work;
+        pass.hourglass_work += r.hourglass_work;
+        let step = r.length / s.wave_speed[e];
+        if !was && step < pass.min_step.0 {
+            pass.min_step = (step, e);
+        }
+    }
+    Ok(pass)
+}
+
+/// The read-only part of the state the element loop needs.
+struct FeStateView<'a> {
+    conn: &'a [[u32; 4]],
+    x: &'a [DVec3],
+    v: &'a [DVec3],
+    w: &'a [DVec3],
+    parts: &'a [shell::ShellProps],
+    elem_part: &'a [u32],
+    rho: &'a [f64],
+    wave_speed: &'a [f64],
+    triangle: &'a [bool],
+    nip_stride: usize,
+}
+
+/// Element loop: update stresses over `dt` (the step the current velocities were integrated
+/// with) and write each element's nodal forces.
+pub fn element_pass(s: &mut FeState, dt: f64) -> Result<ElementPass, ElementError> {
+    let view = FeStateView {
+        conn: &s.conn,
+        x: &s.x,
+        v: &s.v,
+        w: &s.w,
+        parts: &s.parts,
+        elem_part: &s.elem_part,
+        rho: &s.rho,
+        wave_speed: &s.wave_speed,
+        triangle: &s.triangle,
+        nip_stride: s.nip_stride,
+    };
+    let stride = s.nip_stride;
+    let merge = |a: ElementPass, b: ElementPass| ElementPass {
+        internal_work: a.internal_work + b.internal_work,
+        hourglass_work: a.hourglass_work + b.hourglass_work,
+        min_step: if b.min_step.0 < a.min_step.0 { b.min_step } else { a.min_step },
+        eroded: a.eroded + b.eroded,
+    };
+    let ne = s.elem.len();
+    if ne <= CHUNK {
+        return element_chunk(&view, 0, &mut s.elem, &mut s.ips, &mut s.elem_force, dt);
+    }
+    let parts: Vec<Result<ElementPass, ElementError>> = s
+        .elem
+        .par_chunks_mut(CHUNK)
+        .zip(s.ips.par_chunks_mut(CHUNK * stride))
+        .zip(s.elem_force.par_chunks_mut(CHUNK))
+        .enumerate()
+        .map(|(ci, ((elem, ips), out))| element_chunk(&view, ci * CHUNK, elem, ips, out, dt))
+        .collect();
+    let mut total: Option<ElementPass> = None;
+    for p in parts {
+        let p = p?;
+        total = Some(match total {
+            None => p,
+            Some(t) => merge(t, p),
+        });
+    }
+    Ok(total.expect("at least one element"))
+}
+
+/// Gather element nodal forces into nodal internal forces and moments (fixed order per node).
+pub fn gather(s: &mut FeState) {
+    let (start, inc, ef) = (&s.incidence_start, &s.incidence, &s.elem_force);
+    let node = |i: usize, f: &mut DVec3, m: &mut DVec3| {
+        let mut a = DVec3::ZERO;
+        let mut b = DVec3::ZERO;
+        for &slot in &inc[start[i] as usize..start[i + 1] as usize] {
+            let (e, k) = ((slot / 4) as usize, (slot % 4) as usize);
+            a += ef[e][k];
+            b += ef[e][4 + k];
+        }
+        *f = a;
+        *m = b;
+    };
+    if s.f_int.len() <= 4 * CHUNK {
+        for (i, (f, m)) in s.f_int.iter_mut().zip(s.m_int.iter_mut()).enumerate() {
+            node(i, f, m);
+        }
+    } else {
+        s.f_int
+            .par_chunks_mut(4 * CHUNK)
+            .zip(s.m_int.par_chunks_mut(4 * CHUNK))
+            .enumerate()
+            .for_each(|(ci, (fs, ms))| {
+                for (k, (f, m)) in fs.iter_mut().zip(ms.iter_mut()).enumerate() {
+                    node(ci * 4 * CHUNK + k, f, m);
+                }
+            });
+    }
+}
+
+/// External forces at time `t`: body loads on the physical nodal mass and point loads.
+/// `dr` selects the dynamic-relaxation curves.
+pub fn external_forces(s: &mut FeState, loads: &FeLoads, t: f64, dr: bool) {
+    let a = loads.body_accel(t, dr);
+    for (f, &m) in s.f_ext.iter_mut().zip(&s.physical_mass) {
+        *f = a * m;
+    }
+    s.m_ext.fill(DVec3::ZERO);
+    for &(node, is_m, axis, curve, sf) in &loads.point {
+        let active = if dr { loads.curves.iter().any(|c| c.id == curve && c.sidr >= 1) || curve == 0 } else { true };
+        if !active {
+            continue;
+        }
+        let v = sf * super::loads::curve_value(&loads.curves, curve, t);
+        if is_m {
+            s.m_ext[node][axis] += v;
+        } else {
+            s.f_ext[node][axis] += v;
+        }
+    }
+}
+
+/// Settings of one nodal update.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NodeUpdate {
+    /// Step the current velocities were integrated with (0 at the start), s.
+    pub dt_old: f64,
+    /// Step to the next position, s.
+    pub dt_new: f64,
+    /// Mass-proportional damping D in 1/s and per-DOF scales.
+    pub damping: Option<(f64, [f64; 6])>,
+    /// Velocity scale applied after the update (dynamic relaxation factor; 1 otherwise).
+    pub velocity_scale: f64,
+}
+
+/// Energy sums of one nodal update.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct NodePass {
+    /// Kinetic energy at the whole step (mean of the two half-step velocities) in J.
+    pub kinetic: f64,
+    /// External work increment (trapezoidal) in J.
+    pub external_work: f64,
+    /// Energy taken out by damping in J.
+    pub damping_work: f64,
+    /// First node whose motion went non-finite.
+    pub bad_node: Option<usize>,
+}
+
+fn node_chunk(
+    first: usize,
+    u: &NodeUpdate,
+    x: &mut [DVec3],
+    v: &mut [DVec3],
+    w: &mut [DVec3],
+    ro: &NodeRo,
+) -> NodePass {
+    let mut p = NodePass::default();
+    let dt_avg = 0.5 * (u.dt_old + u.dt_new);
+    for k in 0..x.len() {
+        let i = first + k;
+        let (m, inertia) = (ro.mass[i], ro.inertia[i]);
+        let a = (ro.f_ext[i] - ro.f_int[i]) / m;
+        let al = (ro.m_ext[i] - ro.m_int[i]) / inertia;
+        let (v0, w0) = (v[k], w[k]);
+        let (mut v1, mut w1) = match u.damping {
+            None => (v0 + dt_avg * a, w0 + dt_avg * al),
+            Some((d, sc)) => (
+                DVec3::new(
+                    damped_velocity(v0.x, a.x, dt_avg, d * sc[0]),
+                    damped_velocity(v0.y, a.y, dt_avg, d * sc[1]),
+                    damped_velocity(v0.z, a.z, dt_avg, d * sc[2]),
+                ),
+                DVec3::new(
+                    damped_velocity(w0.x, al.x, dt_avg, d * sc[3]),
+                    damped_velocity(w0.y, al.y, dt_avg, d * sc[4]),
+                    damped_velocity(w0.z, al.z, dt_avg, d * sc[5]),
+                ),
+            ),
+        };
+        constraints::apply(ro.fixed[i], &mut v1, &mut w1);
+        // Work and energy at the whole step n (trapezoid over the two half steps).
+        let (vm, wm) = (0.5 * (v0 + v1), 0.5 * (w0 + w1));
+        let dx = u.dt_old * v0 + u.dt_new * v1;
+        let dr = u.dt_old * w0 + u.dt_new * w1;
+        p.external_work += 0.5 * (ro.f_ext[i].dot(dx) + ro.m_ext[i].dot(dr));
+        p.kinetic += 0.5 * (m * vm.length_squared() + inertia * wm.length_squared());
+        if let Some((d, sc)) = u.damping {
+            let dv = DVec3::new(sc[0] * vm.x * vm.x, sc[1] * vm.y * vm.y, sc[2] * vm.z * vm.z);
+            let dw = DVec3::new(sc[3] * wm.x * wm.x, sc[4] * wm.y * wm.y, sc[5] * wm.z * wm.z);
+            p.damping_work += d * dt_avg * (m * (dv.x + dv.y + dv.z) + inertia * (dw.x + dw.y + dw.z));
+        }
+        if u.velocity_scale != 1.0 {
+            let ke1 = 0.5 * (m * v1.length_squared() + inertia * w1.length_squared());
+            v1 *= u.velocity_scale;
+            w1 *= u.velocity_scale;
+            let ke2 = 0.5 * (m * v1.length_squared() + inertia * w1.length_squared());
+            p.damping_work += ke1 - ke2;
+        }
+        x[k] += u.dt_new * v1;
+        v[k] = v1;
+        w[k] = w1;
+        if p.bad_node.is_none() && !(x[k].is_finite() && v1.is_finite() && w1.is_finite()) {
+            p.bad_node = Some(i);
+        }
+    }
+    p
+}
+
+struct NodeRo<'a> {
+    mass: &'a [f64],
+    inertia: &'a [f64],
+    f_int: &'a [DVec3],
+    m_int: &'a [DVec3],
+    f_ext: &'a [DVec3],
+    m_ext: &'a [DVec3],
+    fixed: &'a [u8],
+}
+
+/// Leapfrog update of all nodes: v(n+1/2) = v(n-1/2) + (dt_old + dt_new)/2 a(n),
+/// x(n+1) = x(n) + dt_new v(n+1/2) (fe.md §3.1), with damping and constraints.
+pub fn update_nodes(s: &mut FeState, u: &NodeUpdate) -> NodePass {
+    let ro = NodeRo {
+        mass: &s.mass,
+        inertia: &s.inertia,
+        f_int: &s.f_int,
+        m_int: &s.m_int,
+        f_ext: &s.f_ext,
+        m_ext: &s.m_ext,
+        fixed: &s.fixed,
+    };
+    let n = s.x.len();
+    let block = 4 * CHUNK;
+    if n <= block {
+        return node_chunk(0, u, &mut s.x, &mut s.v, &mut s.w, &ro);
+    }
+    let parts: Vec<NodePass> = s
+        .x
+        .par_chunks_mut(block)
+        .zip(s.v.par_chunks_mut(block))
+        .zip(s.w.par_chunks_mut(block))
+        .enumerate()
+        .map(|(ci, ((x, v), w))| node_chunk(ci * block, u, x, v, w, &ro))
+        .collect();
+    parts.into_iter().fold(NodePass::default(), |a, b| NodePass {
+        kinetic: a.kinetic + b.kinetic,
+        external_work: a.external_work + b.external_work,
+        damping_work: a.damping_work + b.damping_work,
+        bad_node: a.bad_node.or(b.bad_node),
+    })
+}
+
+/// Zero all velocities (kinetic-energy damping reset); returns the kinetic energy removed in J.
+pub fn zero_velocities(s: &mut FeState) -> f64 {
+    let mut ke = 0.0;
+    for i in 0..s.v.len() {
+        ke += 0.5 * (s.mass[i] * s.v[i].length_squared() + s.inertia[i] * s.w[i].length_squared());
+    }
+    s.v.fill(DVec3::ZERO);
+    s.w.fill(DVec3::ZERO);
+    ke
+}

@@ -1,0 +1,286 @@
+//! The run driver: builds the FE world from a [`Model`], runs dynamic relaxation (when asked) and
+//! the transient cycle by cycle, samples outputs, and returns [`FeResults`].
+
+use super::error::{ModelError, RunError};
+use super::model::Model;
+use super::output::{FeResults, FeSummary, Frame, GlstatRow};
+use super::state::FeState;
+use super::world::{self, FeClock, FeEnergy, FeStatus, LastPass, Phase};
+use bevy_ecs::prelude::*;
+use std::collections::BTreeMap;
+
+/// Hard cap on dynamic-relaxation cycles when it does not converge (a warning is logged).
+pub const MAX_RELAXATION_CYCLES: u64 = 5_000_000;
+
+/// A ready-to-run FE simulation.
+pub struct Solver {
+    world: World,
+    step: Schedule,
+    sync: Schedule,
+    model: Model,
+    history: Vec<usize>,
+    constant_after: f64,
+}
+
+impl Solver {
+    /// Validate the model and build the world (entities, resources, schedules).
+    pub fn new(model: &Model) -> Result<Self, ModelError> {
+        let (state, loads) = FeState::build(model)?;
+        let mut world = World::new();
+        let part_ids: Vec<u32> = model.parts.iter().map(|p| p.id).collect();
+        world::spawn_entities(&mut world, &state, &part_ids);
+        let index = model.node_index()?;
+        let history = model.history_nodes.iter().map(|n| index[n]).collect();
+        let constant_after = loads.constant_after();
+        world.insert_resource(state);
+        world.insert_resource(loads);
+        world.insert_resource(FeClock {
+            time: 0.0,
+            cycle: 0,
+            dt_old: 0.0,
+            dt_new: 0.0,
+            tssfac: model.control.tssfac,
+            phase: Phase::Transient,
+            dr_factor: 1.0,
+            ke_damping: model.control.kinetic_energy_damping,
+        });
+        world.insert_resource(FeEnergy::default());
+        world.insert_resource(FeStatus::default());
+        world.insert_resource(LastPass::default());
+        Ok(Self { world, step: world::step_schedule(), sync: world::sync_schedule(), model: model.clone(), history, constant_after })
+    }
+
+    /// The ECS world (entities and resources).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// Mutable world access (e.g. to set initial velocities in tests).
+    pub fn world_mut(&mut self) -> &mut World {
+        &mut self.world
+    }
+
+    /// The dense state.
+    pub fn state(&self) -> &FeState {
+        self.world.resource::<FeState>()
+    }
+
+    /// Mutable dense state.
+    pub fn state_mut(&mut self) -> Mut<'_, FeState> {
+        self.world.resource_mut::<FeState>()
+    }
+
+    /// Clock.
+    pub fn clock(&self) -> FeClock {
+        *self.world.resource::<FeClock>()
+    }
+
+    /// Energies.
+    pub fn energy(&self) -> FeEnergy {
+        *self.world.resource::<FeEnergy>()
+    }
+
+    /// Run one cycle.
+    pub fn cycle(&mut self) -> Result<(), RunError> {
+        self.step.run(&mut self.world);
+        match &self.world.resource::<FeStatus>().error {
+            Some(e) => Err(e.clone()),
+            None => Ok(()),
+        }
+    }
+
+    /// Copy the dense state into the entities' components.
+    pub fn sync_entities(&mut self) {
+        self.sync.run(&mut self.world);
+    }
+
+    fn relax(&mut self) -> Result<u64, RunError> {
+        let Some(dr) = self.model.control.dynamic_relaxation else { return Ok(0) };
+        {
+            let mut c = self.world.resource_mut::<FeClock>();
+            c.phase = Phase::Relaxation;
+            c.dr_factor = dr.drfctr;
+        }
+        let mut peak: f64 = 0.0;
+        let mut cycles = 0u64;
+        loop {
+            self.cycle()?;
+            cycles += 1;
+            let ke = self.energy().kinetic;
+            peak = peak.max(ke);
+            if cycles % dr.nrcyck as u64 == 0 && peak > 0.0 && ke / peak < dr.drtol {
+                break;
+            }
+            let t = self.clock().time;
+            if dr.drterm > 0.0 && t >= dr.drterm {
+                break;
+            }
+            if cycles >= MAX_RELAXATION_CYCLES {
+                tracing::warn!("dynamic relaxation did not converge in {cycles} cycles; starting the transient anyway");
+                break;
+            }
+        }
+        let mut s = self.world.resource_mut::<FeState>();
+        super::integrator::zero_velocities(&mut s);
+        let mut c = self.world.resource_mut::<FeClock>();
+        c.phase = Phase::Transient;
+        c.time = 0.0;
+        c.dt_old = 0.0;
+        c.dr_factor = 1.0;
+        tracing::info!("dynamic relaxation converged after {cycles} cycles");
+        Ok(cycles)
+    }
+
+    /// Run to the end time / end cycle (or the static state when asked), sampling every output
+    /// interval. `progress` is called with the fraction done.
+    pub fn run(mut self, mut progress: impl FnMut(f64)) -> Result<FeResults, RunError> {
+        let started = std::time::Instant::now();
+        let relax_cycles = self.relax()?;
+        let ctl = self.model.control.clone();
+        let end_time = if ctl.end_time > 0.0 { ctl.end_time } else { f64::INFINITY };
+        let out_dt = if ctl.output_dt > 0.0 {
+            ctl.output_dt
+        } else if end_time.is_finite() {
+            end_time / 100.0
+        } else {
+            f64::INFINITY
+        };
+        let e0 = self.energy();
+        let base = (e0.kinetic, e0.internal, e0.hourglass, e0.external_work, e0.damping);
+        let mut rec = Recorder::default();
+        self.sample(&mut rec, base);
+        let mut next_out = out_dt;
+        let mut window_peak: f64 = 0.0;
+        let start_cycle = self.clock().cycle;
+        loop {
+            let c = self.clock();
+            if c.time >= end_time * (1.0 - 1e-12) || (ctl.end_cycle > 0 && c.cycle - start_cycle >= ctl.end_cycle) {
+                break;
+            }
+            self.cycle()?;
+            let c = self.clock();
+            let e = self.energy();
+            window_peak = window_peak.max(e.kinetic);
+            if ctl.static_tolerance > 0.0 && (c.cycle - start_cycle) % 200 == 0 {
+                if c.time > self.constant_after && e.internal > 0.0 && window_peak / e.internal < ctl.static_tolerance {
+                    tracing::info!("static state reached at t = {:e} s (cycle {})", c.time, c.cycle);
+                    break;
+                }
+                window_peak = 0.0;
+            }
+            if c.time >= next_out * (1.0 - 1e-12) {
+                self.sample(&mut rec, base);
+                while next_out <= c.time * (1.0 + 1e-12) {
+                    next_out += out_dt;
+                }
+                if end_time.is_finite() {
+                    progress((c.time / end_time).min(1.0));
+                }
+            }
+        }
+        if rec.frames.last().is_none_or(|f| f.time < self.clock().time) {
+            self.sample(&mut rec, base);
+        }
+        let wall = started.elapsed().as_secs_f64();
+        Ok(self.finish(rec, base, relax_cycles, wall))
+    }
+
+    fn sample(&mut self, rec: &mut Recorder, base: (f64, f64, f64, f64, f64)) {
+        self.sync_entities();
+        let c = self.clock();
+        let e = self.energy();
+        let s = self.world.resource::<FeState>();
+        let n = s.x.len();
+        let disp: Vec<[f64; 3]> = (0..n).map(|i| (s.x[i] - s.x0[i]).to_array()).collect();
+        let ne = s.elem_ids.len();
+        let mut vm_bottom = Vec::with_capacity(ne);
+        let mut vm_top = Vec::with_capacity(ne);
+        let mut eps = Vec::with_capacity(ne);
+        for el in 0..ne {
+            let (b, t, p) = s.element_results(el);
+            vm_bottom.push(b);
+            vm_top.push(t);
+            eps.push(p);
+        }
+        let eroded = s.elem.iter().map(|e| e.eroded).collect();
+        for &h in &self.history {
+            rec.nodout.push((c.time, s.node_ids[h], disp[h]));
+        }
+        rec.glstat.push(GlstatRow {
+            time: c.time,
+            kinetic: e.kinetic,
+            internal: e.internal,
+            hourglass: e.hourglass,
+            external_work: e.external_work - base.3,
+            dt: c.dt_new,
+            damping: e.damping - base.4,
+        });
+        rec.frames.push(Frame { time: c.time, displacement: disp, vm_bottom, vm_top, plastic_strain: eps, eroded });
+    }
+
+    fn finish(self, rec: Recorder, base: (f64, f64, f64, f64, f64), relax_cycles: u64, wall: f64) -> FeResults {
+        let s = self.world.resource::<FeState>();
+        let c = self.clock();
+        let e = self.energy();
+        let last = rec.frames.last().expect("sampled");
+        let max_disp = rec
+            .frames
+            .iter()
+            .flat_map(|f| f.displacement.iter())
+            .map(|d| (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt())
+            .fold(0.0, f64::max);
+        let max_vm = rec
+            .frames
+            .iter()
+            .flat_map(|f| f.vm_top.iter().chain(f.vm_bottom.iter()))
+            .copied()
+            .fold(0.0, f64::max);
+        let w_ext = e.external_work - base.3;
+        let balance = (e.kinetic - base.0) + (e.internal - base.1) + (e.hourglass - base.2) + (e.damping - base.4) - w_ext;
+        let scale = w_ext.abs().max(e.kinetic.max(e.internal).max(1e-300));
+        let mut final_displacement = BTreeMap::new();
+        for &h in &self.history {
+            final_displacement.insert(s.node_ids[h].to_string(), last.displacement[h]);
+        }
+        let cycles = c.cycle;
+        let summary = FeSummary {
+            nodes: s.x.len(),
+            elements: s.elem_ids.len(),
+            time_steps: cycles,
+            relaxation_cycles: relax_cycles,
+            dt: c.dt_new,
+            end_time: c.time,
+            max_displacement: max_disp,
+            max_von_mises: max_vm,
+            element_cycles_per_second: if wall > 0.0 { (cycles as f64 * s.elem_ids.len() as f64) / wall } else { 0.0 },
+            added_mass_fraction: s.added_mass / s.total_mass,
+            eroded: s.elem.iter().filter(|e| e.eroded).count(),
+            energy_balance_error: (balance / scale).abs(),
+            final_displacement,
+        };
+        FeResults {
+            node_ids: s.node_ids.clone(),
+            positions: s.x0.iter().map(|p| p.to_array()).collect(),
+            elem_ids: s.elem_ids.clone(),
+            connectivity: s.conn.clone(),
+            frames: rec.frames,
+            nodout: rec.nodout,
+            glstat: rec.glstat,
+            summary,
+        }
+    }
+}
+
+#[derive(Default)]
+struct Recorder {
+    frames: Vec<Frame>,
+    nodout: Vec<(f64, u32, [f64; 3])>,
+    glstat: Vec<GlstatRow>,
+}
+
+/// Validate, build and run a model in one call.
+pub fn run_model(model: &Model) -> Result<FeResults, super::FeError> {
+    let solver = Solver::new(model)?;
+    Ok(solver.run(|_| {})?)
+}
+

@@ -1,0 +1,348 @@
+//! The structure stage: a shell mesh plus parameters to an FE model, run, results.
+//!
+//! This is the entry point the pipeline hands the shell mesh to (issue 5 item 9). Defaults follow
+//! the paper ("Structural simulation", Table 1): 4 mm fibreglass, `*MAT_PLASTIC_KINEMATIC`, two
+//! through-thickness points, gravity on all nodes released by a ramp, supports at the coplanar
+//! lowest boundary nodes (pinned).
+
+use super::FeError;
+use super::loads::{BodyLoad, LoadCurve};
+use super::material::{Material, PlasticKinematic};
+use super::model::{Control, DynamicRelaxation, GlobalDamping, Hourglass, Model, Node, Part, Section, Shell, Spc, SpcTarget};
+use super::output::FeResults;
+use super::{constraints, solver};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// Material of the stage (`*MAT_PLASTIC_KINEMATIC` fields); defaults are the paper's Table 1.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StageMaterial {
+    /// Density in kg/m^3 (default 1950).
+    pub density: f64,
+    /// Young's modulus in Pa (default 1.3e10).
+    pub youngs_modulus: f64,
+    /// Poisson's ratio (default 0.284).
+    pub poisson_ratio: f64,
+    /// Yield stress in Pa (default 2.35e9).
+    pub yield_stress: f64,
+    /// Tangent modulus in Pa (default 0: not given in the paper).
+    pub tangent_modulus: f64,
+    /// Hardening mix, 0 kinematic .. 1 isotropic (default 1).
+    pub hardening_beta: f64,
+    /// Cowper-Symonds C in 1/s (default 1520).
+    pub cowper_symonds_c: f64,
+    /// Cowper-Symonds P (default 13.43).
+    pub cowper_symonds_p: f64,
+    /// Failure (effective plastic) strain (default 0.02).
+    pub failure_strain: f64,
+    /// Viscoplastic formulation flag VP (default true = 1).
+    pub viscoplastic: bool,
+}
+
+impl Default for StageMaterial {
+    fn default() -> Self {
+        let m = PlasticKinematic::fibreglass(1);
+        Self {
+            density: m.ro,
+            youngs_modulus: m.e,
+            poisson_ratio: m.pr,
+            yield_stress: m.sigy,
+            tangent_modulus: m.etan,
+            hardening_beta: m.beta,
+            cowper_symonds_c: m.src,
+            cowper_symonds_p: m.srp,
+            failure_strain: m.fs,
+            viscoplastic: m.vp == 1.0,
+        }
+    }
+}
+
+/// How the static gravity state is reached.
+#[derive(Debug, Clone, PartialEq, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub enum StageDamping {
+    /// No damping (a dynamic response).
+    None,
+    /// Mass-proportional damping D in 1/s (critical for the lowest mode: 2 omega_1).
+    Global(f64),
+    /// Kinetic-energy damping: zero all velocities at each kinetic-energy peak (default).
+    #[default]
+    KineticEnergy,
+    /// Dynamic relaxation with velocity factor `factor` per cycle (LS-DYNA DRFCTR, e.g. 0.995),
+    /// converged when KE / KE_peak < `tolerance`.
+    DynamicRelaxation {
+        /// Velocity scale per cycle.
+        factor: f64,
+        /// Convergence tolerance on KE / KE_peak.
+        tolerance: f64,
+    },
+}
+
+/// Which nodes are supported.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum SupportSelection {
+    /// Boundary nodes whose height (along -gravity) is within `tolerance` (m) of the lowest
+    /// boundary node: the paper's "coplanar lowest boundary points".
+    LowestBoundary {
+        /// Height tolerance in m.
+        tolerance: f64,
+    },
+    /// Every node whose height (along -gravity) is below `height` m.
+    Below {
+        /// Height in m.
+        height: f64,
+    },
+    /// Explicit 0-based mesh node indices.
+    Nodes(Vec<u32>),
+}
+
+impl Default for SupportSelection {
+    fn default() -> Self {
+        Self::LowestBoundary { tolerance: 1e-3 }
+    }
+}
+
+/// Structure-stage parameters (all have defaults).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StructureParams {
+    /// Shell thickness in m (default 0.004).
+    pub thickness: f64,
+    /// Material (default the paper's fibreglass).
+    pub material: StageMaterial,
+    /// Through-thickness Gauss points (default 2).
+    pub integration_points: u32,
+    /// Transverse shear factor (default 5/6).
+    pub shear_factor: f64,
+    /// Gravity magnitude in m/s^2 (default 9.81).
+    pub gravity: f64,
+    /// Direction gravity pulls toward (default [0, 0, -1]; normalised).
+    pub gravity_direction: [f64; 3],
+    /// Load-curve ramp time in s: gravity grows linearly from 0 to full, then holds (default 0.5).
+    pub ramp_time: f64,
+    /// End time in s (default 3.0); the run stops earlier at the static state when
+    /// `static_tolerance` > 0.
+    pub end_time: f64,
+    /// Stop when max KE / IE over 200 cycles falls below this after the ramp (default 1e-6; 0 off).
+    pub static_tolerance: f64,
+    /// How the static state is reached (default kinetic-energy damping).
+    pub damping: StageDamping,
+    /// Supported nodes (default the coplanar lowest boundary nodes within 1 mm).
+    pub supports: SupportSelection,
+    /// Fix rotations at supports too (default false: pinned, translations only).
+    pub clamped: bool,
+    /// Output interval in s (default 0.05).
+    pub output_interval: f64,
+    /// Hourglass IHQ, 1-3 viscous, 4-5 stiffness (default 4: static states need stiffness).
+    pub hourglass_type: i32,
+    /// Hourglass coefficient QM (default 0.1).
+    pub hourglass_coefficient: f64,
+    /// Warping projection (default true: the meshes are doubly curved).
+    pub warping_correction: bool,
+    /// Time-step scale factor (default 0.9).
+    pub tssfac: f64,
+    /// DT2MS in s (negative: add mass to elements below |DT2MS|; default 0 off).
+    pub dt2ms: f64,
+    /// 0-based mesh node indices written as history nodes (default: the free node farthest from
+    /// every support).
+    pub history_nodes: Vec<u32>,
+}
+
+impl Default for StructureParams {
+    fn default() -> Self {
+        Self {
+            thickness: 0.004,
+            material: StageMaterial::default(),
+            integration_points: 2,
+            shear_factor: 5.0 / 6.0,
+            gravity: 9.81,
+            gravity_direction: [0.0, 0.0, -1.0],
+            ramp_time: 0.5,
+            end_time: 3.0,
+            static_tolerance: 1e-6,
+            damping: StageDamping::default(),
+            supports: SupportSelection::default(),
+            clamped: false,
+            output_interval: 0.05,
+            hourglass_type: 4,
+            hourglass_coefficient: 0.1,
+            warping_correction: true,
+            tssfac: 0.9,
+            dt2ms: 0.0,
+            history_nodes: Vec::new(),
+        }
+    }
+}
+
+/// Errors of the structure stage.
+#[derive(Debug, thiserror::Error)]
+pub enum StageError {
+    /// A parameter or the mesh is unusable.
+    #[error("structure stage: {0}")]
+    Invalid(String),
+    /// The FE run failed.
+    #[error(transparent)]
+    Fe(#[from] FeError),
+}
+
+/// A point type the stage accepts ([f64; 3] or glam's DVec3).
+pub trait Point3: Copy {
+    /// As an array.
+    fn xyz(self) -> [f64; 3];
+}
+impl Point3 for [f64; 3] {
+    fn xyz(self) -> [f64; 3] {
+        self
+    }
+}
+impl Point3 for glam::DVec3 {
+    fn xyz(self) -> [f64; 3] {
+        self.to_array()
+    }
+}
+
+/// Boundary nodes: nodes on an edge used by exactly one face (BTreeMap keeps the order fixed).
+fn boundary_nodes(quads: &[[u32; 4]]) -> Vec<bool> {
+    let mut edges: BTreeMap<(u32, u32), u32> = BTreeMap::new();
+    let mut n = 0;
+    for q in quads {
+        let k = if q[2] == q[3] { 3 } else { 4 };
+        for i in 0..k {
+            let (a, b) = (q[i], q[(i + 1) % k]);
+            *edges.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+            n = n.max(a as usize + 1).max(b as usize + 1);
+        }
+    }
+    let mut out = vec![false; n];
+    for ((a, b), c) in edges {
+        if c == 1 {
+            out[a as usize] = true;
+            out[b as usize] = true;
+        }
+    }
+    out
+}
+
+/// Build the FE model of a shell mesh (node id = index + 1, element id = index + 1).
+pub fn build_model<P: Point3>(positions: &[P], quads: &[[u32; 4]], p: &StructureParams) -> Result<Model, StageError> {
+    let bad = |m: String| StageError::Invalid(m);
+    let gl = p.gravity_direction.iter().map(|c| c * c).sum::<f64>().sqrt();
+    if !(gl > 0.0) || !gl.is_finite() {
+        return Err(bad("gravity_direction must be a non-zero vector".into()));
+    }
+    if !(p.ramp_time >= 0.0 && p.end_time > 0.0 && p.output_interval > 0.0) {
+        return Err(bad("ramp_time must be >= 0, end_time and output_interval > 0".into()));
+    }
+    for (i, q) in quads.iter().enumerate() {
+        if q.iter().any(|&n| n as usize >= positions.len()) {
+            return Err(bad(format!("face {i} refers to a node beyond the {} positions", positions.len())));
+        }
+    }
+    let up: [f64; 3] = std::array::from_fn(|i| -p.gravity_direction[i] / gl);
+    let height = |x: [f64; 3]| x[0] * up[0] + x[1] * up[1] + x[2] * up[2];
+    let pts: Vec<[f64; 3]> = positions.iter().map(|q| q.xyz()).collect();
+    let support: Vec<u32> = match &p.supports {
+        SupportSelection::LowestBoundary { tolerance } => {
+            let b = boundary_nodes(quads);
+            let lowest = (0..pts.len()).filter(|&i| b.get(i) == Some(&true)).map(|i| height(pts[i])).fold(f64::INFINITY, f64::min);
+            (0..pts.len() as u32).filter(|&i| b.get(i as usize) == Some(&true) && height(pts[i as usize]) <= lowest + tolerance).collect()
+        }
+        SupportSelection::Below { height: h } => (0..pts.len() as u32).filter(|&i| height(pts[i as usize]) < *h).collect(),
+        SupportSelection::Nodes(ids) => {
+            if let Some(i) = ids.iter().find(|&&i| i as usize >= pts.len()) {
+                return Err(bad(format!("support node {i} is beyond the {} positions", pts.len())));
+            }
+            ids.clone()
+        }
+    };
+    if support.is_empty() {
+        return Err(bad("the support selection picked no nodes".into()));
+    }
+    let history = if p.history_nodes.is_empty() {
+        let far = (0..pts.len())
+            .filter(|i| !support.contains(&(*i as u32)))
+            .map(|i| {
+                let d = support
+                    .iter()
+                    .map(|&s| (0..3).map(|k| (pts[i][k] - pts[s as usize][k]).powi(2)).sum::<f64>())
+                    .fold(f64::INFINITY, f64::min);
+                (d, i)
+            })
+            .fold((f64::NEG_INFINITY, 0), |a, b| if b.0 > a.0 { b } else { a });
+        vec![far.1 as u32 + 1]
+    } else {
+        p.history_nodes.iter().map(|i| i + 1).collect()
+    };
+    let m = &p.material;
+    let material = Material::PlasticKinematic(PlasticKinematic {
+        id: 1,
+        ro: m.density,
+        e: m.youngs_modulus,
+        pr: m.poisson_ratio,
+        sigy: m.yield_stress,
+        etan: m.tangent_modulus,
+        beta: m.hardening_beta,
+        src: m.cowper_symonds_c,
+        srp: m.cowper_symonds_p,
+        fs: m.failure_strain,
+        vp: if m.viscoplastic { 1.0 } else { 0.0 },
+    });
+    let axis_pull = p.gravity * gl.recip();
+    let mut body_loads = Vec::new();
+    for (axis, c) in p.gravity_direction.iter().enumerate() {
+        if *c != 0.0 {
+            // LS-DYNA base-acceleration sign: SF > 0 pulls toward -axis.
+            body_loads.push(BodyLoad { axis, sf: -c * axis_pull, curve: 1, curve_dr: 1 });
+        }
+    }
+    let curve = if p.ramp_time > 0.0 {
+        LoadCurve::new(1, vec![(0.0, 0.0), (p.ramp_time, 1.0)])
+    } else {
+        LoadCurve::new(1, vec![(0.0, 1.0)])
+    };
+    let mut control = Control {
+        end_time: p.end_time,
+        tssfac: p.tssfac,
+        dt2ms: p.dt2ms,
+        hourglass: Hourglass { id: 0, ihq: p.hourglass_type, qm: p.hourglass_coefficient },
+        bwc: p.warping_correction,
+        static_tolerance: p.static_tolerance,
+        output_dt: p.output_interval,
+        ..Control::default()
+    };
+    let mut damping = None;
+    match &p.damping {
+        StageDamping::None => {}
+        StageDamping::Global(d) => damping = Some(GlobalDamping { curve: 0, value: *d, scale: [1.0; 6] }),
+        StageDamping::KineticEnergy => control.kinetic_energy_damping = true,
+        StageDamping::DynamicRelaxation { factor, tolerance } => {
+            control.dynamic_relaxation = Some(DynamicRelaxation { drfctr: *factor, drtol: *tolerance, ..Default::default() });
+        }
+    }
+    let dofs = if p.clamped { constraints::CLAMPED } else { constraints::PINNED };
+    Ok(Model {
+        title: "deep trails structure stage".into(),
+        nodes: pts.iter().enumerate().map(|(i, x)| Node { id: i as u32 + 1, x: *x }).collect(),
+        shells: quads.iter().enumerate().map(|(i, q)| Shell { id: i as u32 + 1, part: 1, nodes: q.map(|n| n + 1) }).collect(),
+        parts: vec![Part { id: 1, heading: "shell".into(), section: 1, material: 1, hourglass: 0 }],
+        sections: vec![Section { id: 1, elform: 2, shear_factor: p.shear_factor, nip: p.integration_points, thickness: p.thickness }],
+        materials: vec![material],
+        hourglasses: Vec::new(),
+        node_sets: BTreeMap::from([(1, support.iter().map(|i| i + 1).collect())]),
+        spcs: vec![Spc { target: SpcTarget::Set(1), dofs }],
+        curves: vec![curve],
+        body_loads,
+        point_loads: Vec::new(),
+        damping,
+        control,
+        history_nodes: history,
+    })
+}
+
+/// Build and run the structure stage on a shell mesh (a triangle repeats its last node).
+pub fn run_structure<P: Point3>(positions: &[P], quads: &[[u32; 4]], p: &StructureParams) -> Result<FeResults, StageError> {
+    let model = build_model(positions, quads, p)?;
+    Ok(solver::run_model(&model)?)
+}
