@@ -39,3 +39,104 @@ fn scordelis_lo_roof_small_load() {
     eprintln!("roof {uz} vs 0.3024");
     assert!((uz / 0.3024 - 1.0).abs() < 0.03);
 }
+
+#[test]
+fn scordelis_lo_roof_full_load_is_nonlinear() {
+    // Full self weight: the co-rotational solver lands on the geometrically non-linear state,
+    // CalculiX NLGEOM 0.2531 (S4) / 0.2540 (S8R) at N = 16 (fe.md §5, "Linear references").
+    let (m, probe) = scordelis_lo(16, 1.0);
+    let r = static_run(m, 1e-9, 40.0);
+    let uz = -r.final_displacement_of(probe).unwrap()[2];
+    eprintln!("roof full load {uz} vs 0.254");
+    assert!((uz / 0.254 - 1.0).abs() < 0.03, "{uz}");
+}
+
+#[test]
+fn cantilever_free_vibration_frequency_and_energy_balance() {
+    // Gravity applied as a step with no damping (fe.md §5 #6): f1 = 6.674 Hz, peak ~ 2 delta_static.
+    let mut m = cantilever(20, 2, 0.0);
+    m.control.end_time = 0.33;
+    m.control.output_dt = 1e-4;
+    let tip = m.history_nodes[0];
+    let r = Solver::new(&m).unwrap().run(|_| {}).unwrap();
+    let h: Vec<(f64, f64)> = r.nodout.iter().filter(|row| row.1 == tip).map(|row| (row.0, row.2[2])).collect();
+    let (lo, hi) = h.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.1), a.1.max(p.1)));
+    let mid = 0.5 * (lo + hi);
+    let mut down = Vec::new();
+    for w in h.windows(2) {
+        if w[0].1 > mid && w[1].1 <= mid {
+            down.push(w[0].0 + (w[1].0 - w[0].0) * (w[0].1 - mid) / (w[0].1 - w[1].1));
+        }
+    }
+    assert!(down.len() >= 2, "{down:?}");
+    let f = 1.0 / (down[1] - down[0]);
+    eprintln!("f1 = {f} Hz vs 6.674, peak {lo} vs 2 x -8.622e-3");
+    assert!((f / 6.674 - 1.0).abs() < 0.02, "f1 = {f}");
+    assert!((lo / (2.0 * -8.622e-3) - 1.0).abs() < 0.1, "peak {lo}");
+    // Undamped: |KE + IE + HG - W_ext| < 1 % of W_ext.
+    eprintln!("energy balance error {:e}", r.summary.energy_balance_error);
+    assert!(r.summary.energy_balance_error < 0.01, "{}", r.summary.energy_balance_error);
+    let last = r.glstat.last().unwrap();
+    let err = (last.kinetic + last.internal + last.hourglass - last.external_work).abs() / last.external_work;
+    assert!(err < 0.01, "{err}");
+}
+
+#[test]
+fn static_state_does_not_depend_on_the_damping() {
+    // Same cantilever, three ways to the static state: kinetic-energy damping, global damping
+    // 2 omega_1 and dynamic relaxation; all within 0.2 % of each other and 1 % of E-B.
+    let tip_of = |m: deep_trails::fe::Model| {
+        let tip = m.history_nodes[0];
+        Solver::new(&m).unwrap().run(|_| {}).unwrap().final_displacement_of(tip).unwrap()[2]
+    };
+    let mut ke = cantilever(20, 2, 0.0);
+    ke.control.kinetic_energy_damping = true;
+    ke.control.static_tolerance = 1e-8;
+    ke.control.end_time = 5.0;
+    let mut gd = cantilever(20, 2, 0.0);
+    gd.damping = Some(deep_trails::fe::model::GlobalDamping { curve: 0, value: 4.0 * std::f64::consts::PI * 6.674, scale: [1.0; 6] });
+    gd.curves[0] = deep_trails::fe::loads::LoadCurve::new(1, vec![(0.0, 0.0), (0.3, 1.0)]);
+    gd.control.static_tolerance = 1e-8;
+    gd.control.end_time = 5.0;
+    let mut dr = cantilever(20, 2, 0.0);
+    dr.curves[0].sidr = 2;
+    dr.control.dynamic_relaxation = Some(deep_trails::fe::model::DynamicRelaxation { drfctr: 0.9995, drtol: 1e-6, ..Default::default() });
+    dr.control.end_time = 1e-4;
+    let (a, b, c) = (tip_of(ke), tip_of(gd), tip_of(dr));
+    eprintln!("KE damping {a}, global {b}, DR {c}");
+    for v in [a, b, c] {
+        assert!((v / a - 1.0).abs() < 2e-3, "{a} {b} {c}");
+        assert!((v / -8.622e-3 - 1.0).abs() < 0.01, "{v}");
+    }
+}
+
+#[test]
+fn structure_stage_runs_a_mesh_with_lowest_boundary_supports() {
+    use deep_trails::fe::stage::{StructureParams, run_structure};
+    // A 1 m x 0.1 m strip sagging under gravity, supported along its lowest edge (x = 0 row at
+    // z = 0, the rest rises slightly): the stage picks those nodes and runs to rest.
+    let (nx, ny) = (10, 2);
+    let mut pos = Vec::new();
+    for j in 0..=ny {
+        for i in 0..=nx {
+            let x = 0.3 * i as f64 / nx as f64;
+            pos.push(glam::DVec3::new(x, 0.05 * j as f64 / ny as f64, 1e-3 * x));
+        }
+    }
+    let mut quads = Vec::new();
+    for j in 0..ny as u32 {
+        for i in 0..nx as u32 {
+            let id = |i: u32, j: u32| i + j * (nx as u32 + 1);
+            quads.push([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    let p: StructureParams = ron::from_str("(clamped: true, ramp_time: 0.05, end_time: 2.0, supports: LowestBoundary(tolerance: 1e-6))").unwrap();
+    let r = run_structure(&pos, &quads, &p).unwrap();
+    // Clamped 0.3 m strip of 4 mm fibreglass: E-B tip 3 rho g L^4 / (2 E t^2); a narrow strip
+    // with free edges and nu = 0.284 sits 1.5 % below it (CalculiX S8R, fe.md §5 #5).
+    let expect = -3.0 * 1950.0 * 9.81 * 0.3f64.powi(4) / (2.0 * 1.3e10 * 0.004f64.powi(2));
+    let (_, d) = r.summary.final_displacement.iter().next().unwrap();
+    eprintln!("stage tip {d:?} vs {expect}");
+    assert!((d[2] / expect - 1.0).abs() < 0.03, "{d:?} vs {expect}");
+    assert!(ron::from_str::<StructureParams>("(thicknes: 0.004)").is_err(), "unknown fields are rejected");
+}

@@ -93,7 +93,7 @@ pub fn add_forces(
         }
         HourglassForm::Viscous => {
             let mass = mat.rho * t * inp.area / 4.0;
-            let inertia = mass * (inp.area / 9.0 + t * t / 12.0);
+            let inertia = crate::fe::mass::rotary_inertia(mass, inp.area, t, 1.0 / 9.0);
             let mm = [mass, mass, mass, inertia, inertia];
             for i in 0..5 {
                 q[i] = 2.0 * props.qm * (k[i] * mm[i]).sqrt() * qdot[i];

@@ -11,24 +11,48 @@ pub fn element_nodal_mass(rho: f64, t: f64, area: f64, triangle: bool) -> [f64; 
     }
 }
 
-/// Scaled rotary inertia of one element's share at a node: m_eI (A/9 + t^2/12) (OpenRadioss
-/// starter cinmas.F, FAC = 9 for the Belytschko family; fe.md §3.3).
-pub fn rotary_inertia(m_node: f64, area: f64, t: f64) -> f64 {
-    m_node * (area / 9.0 + t * t / 12.0)
+/// Scaled rotary inertia of one element's share at a node: m_eI (alpha A + t^2/12), with
+/// alpha = 1/9 as in OpenRadioss's starter (cinmas.F, FAC = 9 for the Belytschko family; fe.md
+/// §3.3) unless the transverse-shear/rotation mode would then outrun the membrane one.
+///
+/// Derivation (square element, side h, lumped mass m = rho t h^2 / 4): the mode theta uniform
+/// plus w = beta theta x has omega^2 = 4 k G / (rho h^2) (1 + beta)^2 / (beta^2 + 4 alpha), at
+/// most 4 k G (1 + 1/(4 alpha)) / (rho h^2); the uniform dilatation has omega^2 =
+/// 4 E / ((1 - nu) rho h^2). Keeping the first 10 % below the second needs
+/// alpha >= 1.1 / (4 (2 (1 + nu) / ((1 - nu) k) - 1)); e.g. 0.196 for nu = 0, k = 5/6.
+pub fn rotary_inertia(m_node: f64, area: f64, t: f64, alpha: f64) -> f64 {
+    m_node * (alpha * area + t * t / 12.0)
+}
+
+/// The rotary-inertia area factor alpha for Poisson's ratio `nu` and shear factor `k` (see
+/// [`rotary_inertia`]).
+pub fn rotary_inertia_factor(nu: f64, k: f64) -> f64 {
+    let r = 2.0 * (1.0 + nu) / ((1.0 - nu) * k) - 1.0;
+    (1.0f64 / 9.0).max(1.1 / (4.0 * r))
+}
+
+/// Dilatational wave speed of the one-point element, c = sqrt(E / (rho (1 - nu))).
+///
+/// The uniform dilatation of a square element (side h, lumped mass) has omega^2 =
+/// 4 E / ((1 - nu) rho h^2), so its exact critical step is 2 / omega = h / c with this c. The
+/// LS-DYNA form sqrt(E / (rho (1 - nu^2))) (fe.md §3.2) gives a step sqrt(1 + nu) times longer,
+/// beyond the element's stability limit for nu > 0.23 at TSSFAC 0.9; we use the exact one.
+pub fn element_wave_speed(rho: f64, e: f64, nu: f64) -> f64 {
+    (e / (rho * (1.0 - nu))).sqrt()
 }
 
 /// DT2MS < 0 mass scaling: the density that brings the element step L_s / c up to |DT2MS|,
-/// rho' = E / (1 - nu^2) (|DT2MS| / L_s)^2, or `rho` when the element is already slower (fe.md §3.4).
+/// rho' = E / (1 - nu) (|DT2MS| / L_s)^2 (fe.md §3.4 with the wave speed of
+/// [`element_wave_speed`]), or `rho` when the element is already slower.
 pub fn scaled_density(rho: f64, e: f64, pr: f64, length: f64, dt2ms: f64) -> f64 {
     if dt2ms >= 0.0 {
         return rho;
     }
     let target = -dt2ms;
-    let c = (e / (rho * (1.0 - pr * pr))).sqrt();
-    if length / c >= target {
+    if length / element_wave_speed(rho, e, pr) >= target {
         rho
     } else {
-        e / (1.0 - pr * pr) * (target / length).powi(2)
+        e / (1.0 - pr) * (target / length).powi(2)
     }
 }
 
@@ -40,7 +64,7 @@ mod tests {
     fn scaled_density_reaches_target_step() {
         let (e, pr, rho, l) = (1.3e10, 0.284, 1950.0, 0.01);
         let r = scaled_density(rho, e, pr, l, -1e-5);
-        let c = (e / (r * (1.0 - pr * pr))).sqrt();
+        let c = element_wave_speed(r, e, pr);
         assert!((l / c - 1e-5).abs() < 1e-15);
         assert_eq!(scaled_density(rho, e, pr, l, -1e-9), rho);
     }

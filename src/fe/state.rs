@@ -191,7 +191,7 @@ impl FeState {
                 let ni = c[k] as usize;
                 mass[ni] += me[k];
                 physical_mass[ni] += mp[k];
-                inertia[ni] += mass::rotary_inertia(me[k], g.area, p.thickness);
+                inertia[ni] += mass::rotary_inertia(me[k], g.area, p.thickness, mass::rotary_inertia_factor(pr, p.shrf));
             }
             added_mass += (r - ro) * p.thickness * g.area;
             total_mass += ro * p.thickness * g.area;
@@ -199,7 +199,7 @@ impl FeState {
             elem_part.push(pi as u32);
             triangle.push(tri);
             rho.push(r);
-            wave_speed.push((e / (r * (1.0 - pr * pr))).sqrt());
+            wave_speed.push(mass::element_wave_speed(r, e, pr));
         }
         if let Some(i) = mass.iter().position(|&m| m <= 0.0) {
             return Err(ModelError::Invalid {

@@ -102,7 +102,7 @@ impl PlasticKinematic {
             return;
         }
         let g_mod = self.e / (2.0 * (1.0 + self.pr));
-        let ka = self.e / (3.0 * (1.0 - self.pr)) + 2.0 * hk / 9.0;
+        let ka = self.e / (3.0 * (1.0 - self.pr)) + 2.0 * hk / 3.0;
         let kb = 2.0 * g_mod + 2.0 * hk / 3.0;
         let state = |g: f64| {
             let (s1, d1, t1) = (s / (1.0 + g * ka), dd / (1.0 + g * kb), t / (1.0 + g * kb));
@@ -148,10 +148,10 @@ impl PlasticKinematic {
         let (s1, d1, t1, _) = state(g);
         let xi = [0.5 * (s1 + d1), 0.5 * (s1 - d1), t1];
         let deps = 2.0 / 3.0 * g * eq_of(s1, d1, t1);
-        // Prager back-stress update with the tensor plastic strain increment.
-        let dep = [g * (2.0 * xi[0] - xi[1]) / 3.0, g * (2.0 * xi[1] - xi[0]) / 3.0, g * xi[2]];
+        // Back stress in stress space (zz = 0), dalpha = 2/3 H_k dgamma xi, whose deviator is
+        // Prager's 2/3 H_k deps_p (Simo & Hughes §3.4, plane-stress kinematic hardening).
         for k in 0..3 {
-            ip.alpha[k] += 2.0 / 3.0 * hk * dep[k];
+            ip.alpha[k] += 2.0 / 3.0 * hk * g * xi[k];
             ip.sigma[k] = xi[k] + ip.alpha[k];
         }
         ip.eps_p += deps;

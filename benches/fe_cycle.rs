@@ -1,0 +1,104 @@
+//! Full explicit cycle (element forces, hourglass, gather, loads, integration) on a 100 x 100
+//! quad mesh, 1 and 2 threads; reports time per cycle (divide by 10 000 for ns per
+//! element-cycle). Group `gather` compares reading the element nodes through `Query::get` on the
+//! node entities with indexing the dense arrays (the measurement behind `fe::world`).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use deep_trails::fe::Solver;
+use deep_trails::fe::loads::{BodyLoad, LoadCurve};
+use deep_trails::fe::material::{Material, PlasticKinematic};
+use deep_trails::fe::model::{Control, Hourglass, Model, Node, Part, Section, Shell, Spc, SpcTarget};
+use deep_trails::fe::world::{FeNode, NodeMotion};
+use glam::DVec3;
+use std::hint::black_box;
+
+fn plate(n: usize) -> Model {
+    let id = |i: usize, j: usize| (1 + i + j * (n + 1)) as u32;
+    let mut nodes = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            let (x, y) = (i as f64 / n as f64, j as f64 / n as f64);
+            nodes.push(Node { id: id(i, j), x: [x, y, 0.05 * (x - 0.5) * (y - 0.5)] });
+        }
+    }
+    let mut shells = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            shells.push(Shell { id: (1 + i + j * n) as u32, part: 1, nodes: [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)] });
+        }
+    }
+    let spcs = (0..=n).map(|j| Spc { target: SpcTarget::Node(id(0, j)), dofs: 0b111_111 }).collect();
+    Model {
+        nodes,
+        shells,
+        parts: vec![Part { id: 1, heading: "plate".into(), section: 1, material: 1, hourglass: 0 }],
+        sections: vec![Section { id: 1, elform: 2, shear_factor: 5.0 / 6.0, nip: 2, thickness: 0.004 }],
+        materials: vec![Material::PlasticKinematic(PlasticKinematic::fibreglass(1))],
+        spcs,
+        curves: vec![LoadCurve::new(1, vec![(0.0, 1.0)])],
+        body_loads: vec![BodyLoad::gravity(2, 9.81, 1)],
+        control: Control { end_time: 1.0, hourglass: Hourglass { id: 0, ihq: 4, qm: 0.1 }, bwc: true, ..Control::default() },
+        ..Model::default()
+    }
+}
+
+fn cycle(c: &mut Criterion) {
+    let model = plate(100);
+    let mut g = c.benchmark_group("fe_cycle_100x100");
+    g.sample_size(20);
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let mut solver = Solver::new(&model).unwrap();
+        pool.install(|| {
+            for _ in 0..20 {
+                solver.cycle().unwrap();
+            }
+        });
+        g.bench_function(format!("threads_{threads}"), |b| b.iter(|| pool.install(|| solver.cycle().unwrap())));
+    }
+    g.finish();
+}
+
+fn gather(c: &mut Criterion) {
+    let model = plate(100);
+    let mut solver = Solver::new(&model).unwrap();
+    solver.sync_entities();
+    let conn = solver.state().conn.clone();
+    let x = solver.state().x.clone();
+    let entities: Vec<bevy_ecs::entity::Entity> = {
+        let w = solver.world_mut();
+        let mut q = w.query::<(bevy_ecs::entity::Entity, &FeNode)>();
+        let mut v: Vec<_> = q.iter(w).map(|(e, n)| (n.index, e)).collect();
+        v.sort();
+        v.into_iter().map(|p| p.1).collect()
+    };
+    let mut g = c.benchmark_group("gather");
+    g.bench_function("dense_arrays", |b| {
+        b.iter(|| {
+            let mut s = DVec3::ZERO;
+            for cn in &conn {
+                for &i in cn {
+                    s += x[i as usize];
+                }
+            }
+            black_box(s)
+        })
+    });
+    let w = solver.world_mut();
+    let mut q = w.query::<&NodeMotion>();
+    g.bench_function("query_get", |b| {
+        b.iter(|| {
+            let mut s = DVec3::ZERO;
+            for cn in &conn {
+                for &i in cn {
+                    s += q.get(w, entities[i as usize]).unwrap().position;
+                }
+            }
+            black_box(s)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, cycle, gather);
+criterion_main!(benches);
