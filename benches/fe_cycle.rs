@@ -7,7 +7,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use deep_trails::fe::Solver;
 use deep_trails::fe::loads::{BodyLoad, LoadCurve};
 use deep_trails::fe::material::{Material, PlasticKinematic};
-use deep_trails::fe::model::{Control, Hourglass, Model, Node, Part, Section, Shell, Spc, SpcTarget};
+use deep_trails::fe::model::{
+    Control, Hourglass, Model, Node, Part, Section, Shell, Spc, SpcTarget,
+};
 use deep_trails::fe::world::{FeNode, NodeMotion};
 use glam::DVec3;
 use std::hint::black_box;
@@ -18,26 +20,59 @@ fn plate(n: usize) -> Model {
     for j in 0..=n {
         for i in 0..=n {
             let (x, y) = (i as f64 / n as f64, j as f64 / n as f64);
-            nodes.push(Node { id: id(i, j), x: [x, y, 0.05 * (x - 0.5) * (y - 0.5)] });
+            nodes.push(Node {
+                id: id(i, j),
+                x: [x, y, 0.05 * (x - 0.5) * (y - 0.5)],
+            });
         }
     }
     let mut shells = Vec::new();
     for j in 0..n {
         for i in 0..n {
-            shells.push(Shell { id: (1 + i + j * n) as u32, part: 1, nodes: [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)] });
+            shells.push(Shell {
+                id: (1 + i + j * n) as u32,
+                part: 1,
+                nodes: [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)],
+            });
         }
     }
-    let spcs = (0..=n).map(|j| Spc { target: SpcTarget::Node(id(0, j)), dofs: 0b111_111 }).collect();
+    let spcs = (0..=n)
+        .map(|j| Spc {
+            target: SpcTarget::Node(id(0, j)),
+            dofs: 0b111_111,
+        })
+        .collect();
     Model {
         nodes,
         shells,
-        parts: vec![Part { id: 1, heading: "plate".into(), section: 1, material: 1, hourglass: 0 }],
-        sections: vec![Section { id: 1, elform: 2, shear_factor: 5.0 / 6.0, nip: 2, thickness: 0.004 }],
+        parts: vec![Part {
+            id: 1,
+            heading: "plate".into(),
+            section: 1,
+            material: 1,
+            hourglass: 0,
+        }],
+        sections: vec![Section {
+            id: 1,
+            elform: 2,
+            shear_factor: 5.0 / 6.0,
+            nip: 2,
+            thickness: 0.004,
+        }],
         materials: vec![Material::PlasticKinematic(PlasticKinematic::fibreglass(1))],
         spcs,
         curves: vec![LoadCurve::new(1, vec![(0.0, 1.0)])],
         body_loads: vec![BodyLoad::gravity(2, 9.81, 1)],
-        control: Control { end_time: 1.0, hourglass: Hourglass { id: 0, ihq: 4, qm: 0.1 }, bwc: true, ..Control::default() },
+        control: Control {
+            end_time: 1.0,
+            hourglass: Hourglass {
+                id: 0,
+                ihq: 4,
+                qm: 0.1,
+            },
+            bwc: true,
+            ..Control::default()
+        },
         ..Model::default()
     }
 }
@@ -47,14 +82,19 @@ fn cycle(c: &mut Criterion) {
     let mut g = c.benchmark_group("fe_cycle_100x100");
     g.sample_size(20);
     for threads in [1, 2] {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         let mut solver = Solver::new(&model).unwrap();
         pool.install(|| {
             for _ in 0..20 {
                 solver.cycle().unwrap();
             }
         });
-        g.bench_function(format!("threads_{threads}"), |b| b.iter(|| pool.install(|| solver.cycle().unwrap())));
+        g.bench_function(format!("threads_{threads}"), |b| {
+            b.iter(|| pool.install(|| solver.cycle().unwrap()))
+        });
     }
     g.finish();
 }

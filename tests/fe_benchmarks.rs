@@ -13,8 +13,13 @@ fn static_run(mut m: deep_trails::fe::Model, tol: f64, end: f64) -> deep_trails:
     m.control.output_dt = end;
     let t0 = std::time::Instant::now();
     let r = Solver::new(&m).unwrap().run(|_| {}).unwrap();
-    eprintln!("cycles {} end {:e} wall {:.2}s hg/ie {:e}", r.summary.time_steps, r.summary.end_time, t0.elapsed().as_secs_f64(),
-        r.glstat.last().unwrap().hourglass / r.glstat.last().unwrap().internal);
+    eprintln!(
+        "cycles {} end {:e} wall {:.2}s hg/ie {:e}",
+        r.summary.time_steps,
+        r.summary.end_time,
+        t0.elapsed().as_secs_f64(),
+        r.glstat.last().unwrap().hourglass / r.glstat.last().unwrap().internal
+    );
     r
 }
 
@@ -23,7 +28,10 @@ fn cantilever_static_tip_deflection() {
     let m = cantilever(20, 2, 0.0);
     let tip = m.history_nodes.clone();
     let r = static_run(m, 1e-8, 5.0);
-    let d: Vec<f64> = tip.iter().map(|&n| r.final_displacement_of(n).unwrap()[2]).collect();
+    let d: Vec<f64> = tip
+        .iter()
+        .map(|&n| r.final_displacement_of(n).unwrap()[2])
+        .collect();
     let reference = -8.622e-3; // 3 rho g L^4 / (2 E t^2), fe.md §5 #5
     eprintln!("tip uz {:?} vs {reference}", d);
     for v in d {
@@ -59,8 +67,15 @@ fn cantilever_free_vibration_frequency_and_energy_balance() {
     m.control.output_dt = 1e-4;
     let tip = m.history_nodes[0];
     let r = Solver::new(&m).unwrap().run(|_| {}).unwrap();
-    let h: Vec<(f64, f64)> = r.nodout.iter().filter(|row| row.1 == tip).map(|row| (row.0, row.2[2])).collect();
-    let (lo, hi) = h.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.1), a.1.max(p.1)));
+    let h: Vec<(f64, f64)> = r
+        .nodout
+        .iter()
+        .filter(|row| row.1 == tip)
+        .map(|row| (row.0, row.2[2]))
+        .collect();
+    let (lo, hi) = h.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+        (a.0.min(p.1), a.1.max(p.1))
+    });
     let mid = 0.5 * (lo + hi);
     let mut down = Vec::new();
     for w in h.windows(2) {
@@ -75,9 +90,14 @@ fn cantilever_free_vibration_frequency_and_energy_balance() {
     assert!((lo / (2.0 * -8.622e-3) - 1.0).abs() < 0.1, "peak {lo}");
     // Undamped: |KE + IE + HG - W_ext| < 1 % of W_ext.
     eprintln!("energy balance error {:e}", r.summary.energy_balance_error);
-    assert!(r.summary.energy_balance_error < 0.01, "{}", r.summary.energy_balance_error);
+    assert!(
+        r.summary.energy_balance_error < 0.01,
+        "{}",
+        r.summary.energy_balance_error
+    );
     let last = r.glstat.last().unwrap();
-    let err = (last.kinetic + last.internal + last.hourglass - last.external_work).abs() / last.external_work;
+    let err = (last.kinetic + last.internal + last.hourglass - last.external_work).abs()
+        / last.external_work;
     assert!(err < 0.01, "{err}");
 }
 
@@ -87,20 +107,33 @@ fn static_state_does_not_depend_on_the_damping() {
     // 2 omega_1 and dynamic relaxation; all within 0.2 % of each other and 1 % of E-B.
     let tip_of = |m: deep_trails::fe::Model| {
         let tip = m.history_nodes[0];
-        Solver::new(&m).unwrap().run(|_| {}).unwrap().final_displacement_of(tip).unwrap()[2]
+        Solver::new(&m)
+            .unwrap()
+            .run(|_| {})
+            .unwrap()
+            .final_displacement_of(tip)
+            .unwrap()[2]
     };
     let mut ke = cantilever(20, 2, 0.0);
     ke.control.kinetic_energy_damping = true;
     ke.control.static_tolerance = 1e-8;
     ke.control.end_time = 5.0;
     let mut gd = cantilever(20, 2, 0.0);
-    gd.damping = Some(deep_trails::fe::model::GlobalDamping { curve: 0, value: 4.0 * std::f64::consts::PI * 6.674, scale: [1.0; 6] });
+    gd.damping = Some(deep_trails::fe::model::GlobalDamping {
+        curve: 0,
+        value: 4.0 * std::f64::consts::PI * 6.674,
+        scale: [1.0; 6],
+    });
     gd.curves[0] = deep_trails::fe::loads::LoadCurve::new(1, vec![(0.0, 0.0), (0.3, 1.0)]);
     gd.control.static_tolerance = 1e-8;
     gd.control.end_time = 5.0;
     let mut dr = cantilever(20, 2, 0.0);
     dr.curves[0].sidr = 2;
-    dr.control.dynamic_relaxation = Some(deep_trails::fe::model::DynamicRelaxation { drfctr: 0.9995, drtol: 1e-6, ..Default::default() });
+    dr.control.dynamic_relaxation = Some(deep_trails::fe::model::DynamicRelaxation {
+        drfctr: 0.9995,
+        drtol: 1e-6,
+        ..Default::default()
+    });
     dr.control.end_time = 1e-4;
     let (a, b, c) = (tip_of(ke), tip_of(gd), tip_of(dr));
     eprintln!("KE damping {a}, global {b}, DR {c}");
@@ -138,5 +171,8 @@ fn structure_stage_runs_a_mesh_with_lowest_boundary_supports() {
     let (_, d) = r.summary.final_displacement.iter().next().unwrap();
     eprintln!("stage tip {d:?} vs {expect}");
     assert!((d[2] / expect - 1.0).abs() < 0.03, "{d:?} vs {expect}");
-    assert!(ron::from_str::<StructureParams>("(thicknes: 0.004)").is_err(), "unknown fields are rejected");
+    assert!(
+        ron::from_str::<StructureParams>("(thicknes: 0.004)").is_err(),
+        "unknown fields are rejected"
+    );
 }

@@ -11,24 +11,37 @@ fn bin() -> Command {
 }
 
 fn scene_text() -> String {
-    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/fe/cantilever.k")).unwrap()
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/fe/cantilever.k"))
+        .unwrap()
 }
 
 #[test]
 fn runs_a_deck_and_writes_every_output() {
     let dir = tempfile::tempdir().unwrap();
     let deck = dir.path().join("c.k");
-    std::fs::write(&deck, scene_text().replace("       1.0         0\n", "      0.02         0\n")).unwrap();
+    std::fs::write(
+        &deck,
+        scene_text().replace("       1.0         0\n", "      0.02         0\n"),
+    )
+    .unwrap();
     let out = dir.path().join("out");
-    let st = bin().args(["fe", deck.to_str().unwrap(), "--out", out.to_str().unwrap()]).output().unwrap();
-    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let st = bin()
+        .args(["fe", deck.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
     let nodout = std::fs::read_to_string(out.join("nodout.csv")).unwrap();
     assert!(nodout.starts_with("time,node,ux,uy,uz\n"));
     assert!(nodout.lines().count() > 3);
     let glstat = std::fs::read_to_string(out.join("glstat.csv")).unwrap();
     assert!(glstat.starts_with("time,kinetic,internal,hourglass,external_work,time_step"));
     assert!(out.join("fe.pvd").exists() && out.join("fe_00000.vtu").exists());
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let fe = &s["fe"];
     for k in [
         "nodes",
@@ -64,8 +77,12 @@ fn outputs_are_identical_for_one_and_two_threads() {
     });
     let mut m = fe_common::base(nodes, shells, 1950.0, 1.3e10, 0.284, 0.004);
     fe_common::fix(&mut m, (0..=n).map(|i| fe_common::grid_id(n, i, 0)), 0b111);
-    m.curves.push(deep_trails::fe::loads::LoadCurve::new(1, vec![(0.0, 0.0), (0.01, 1.0)]));
-    m.body_loads.push(deep_trails::fe::loads::BodyLoad::gravity(2, 9.81, 1));
+    m.curves.push(deep_trails::fe::loads::LoadCurve::new(
+        1,
+        vec![(0.0, 0.0), (0.01, 1.0)],
+    ));
+    m.body_loads
+        .push(deep_trails::fe::loads::BodyLoad::gravity(2, 9.81, 1));
     m.history_nodes = vec![fe_common::grid_id(n, n, n)];
     m.control.end_time = 0.004;
     m.control.output_dt = 0.001;
@@ -74,11 +91,28 @@ fn outputs_are_identical_for_one_and_two_threads() {
     let mut outs = Vec::new();
     for t in ["1", "2"] {
         let out = dir.path().join(format!("t{t}"));
-        let st = bin().args(["--threads", t, "fe", deck.to_str().unwrap(), "--out", out.to_str().unwrap()]).output().unwrap();
-        assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+        let st = bin()
+            .args([
+                "--threads",
+                t,
+                "fe",
+                deck.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            st.status.success(),
+            "{}",
+            String::from_utf8_lossy(&st.stderr)
+        );
         outs.push(out);
     }
-    let mut names: Vec<_> = std::fs::read_dir(&outs[0]).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let mut names: Vec<_> = std::fs::read_dir(&outs[0])
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     names.sort();
     assert!(names.len() > 4);
     for name in names {
@@ -88,7 +122,10 @@ fn outputs_are_identical_for_one_and_two_threads() {
             // Wall-clock speed differs; everything else must match.
             let strip = |v: &[u8]| {
                 let mut j: serde_json::Value = serde_json::from_slice(v).unwrap();
-                j["fe"].as_object_mut().unwrap().remove("element_cycles_per_second");
+                j["fe"]
+                    .as_object_mut()
+                    .unwrap()
+                    .remove("element_cycles_per_second");
                 j
             };
             assert_eq!(strip(&a), strip(&b));
@@ -104,12 +141,36 @@ fn malformed_decks_exit_2_with_file_and_line_and_write_nothing() {
     let line_of = |needle: &str| base.lines().position(|l| l.contains(needle)).unwrap() + 1;
     let cases = [
         // (replace, with, expected line)
-        ("       1.0         0\n", "       abc         0\n", line_of("       1.0         0")),
-        ("         1    1950.0   1.30E10", "         1    1950.0   1.30X10", line_of("1950.0   1.30E10")),
-        ("      21      0.50000000", "      21      0.5000000q", line_of("      21      0.50000000")),
-        ("         1      9.81", "         1      9.8.1", line_of("         1      9.81")),
-        ("         0      84.0", "         0     -84.0", line_of("         0      84.0")),
-        ("         1         2  0.833333         2", "         1         2  0.833333         9", line_of("  0.833333         2")),
+        (
+            "       1.0         0\n",
+            "       abc         0\n",
+            line_of("       1.0         0"),
+        ),
+        (
+            "         1    1950.0   1.30E10",
+            "         1    1950.0   1.30X10",
+            line_of("1950.0   1.30E10"),
+        ),
+        (
+            "      21      0.50000000",
+            "      21      0.5000000q",
+            line_of("      21      0.50000000"),
+        ),
+        (
+            "         1      9.81",
+            "         1      9.8.1",
+            line_of("         1      9.81"),
+        ),
+        (
+            "         0      84.0",
+            "         0     -84.0",
+            line_of("         0      84.0"),
+        ),
+        (
+            "         1         2  0.833333         2",
+            "         1         2  0.833333         9",
+            line_of("  0.833333         2"),
+        ),
     ];
     let dir = tempfile::tempdir().unwrap();
     for (k, (from, to, line)) in cases.iter().enumerate() {
@@ -117,18 +178,40 @@ fn malformed_decks_exit_2_with_file_and_line_and_write_nothing() {
         let deck = dir.path().join(format!("bad{k}.k"));
         std::fs::write(&deck, base.replacen(from, to, 1)).unwrap();
         let out = dir.path().join(format!("out{k}"));
-        let st = bin().args(["fe", deck.to_str().unwrap(), "--out", out.to_str().unwrap()]).output().unwrap();
+        let st = bin()
+            .args(["fe", deck.to_str().unwrap(), "--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
         let err = String::from_utf8_lossy(&st.stderr);
         assert_eq!(st.status.code(), Some(2), "case {k}: {err}");
-        assert!(err.contains(&format!("bad{k}.k:{line}:")), "case {k}: expected line {line}: {err}");
+        assert!(
+            err.contains(&format!("bad{k}.k:{line}:")),
+            "case {k}: expected line {line}: {err}"
+        );
         assert!(!out.exists(), "case {k}: output written for a bad deck");
     }
     // A missing node reference is a model error: exit 2, no output.
     let deck = dir.path().join("missing.k");
-    std::fs::write(&deck, base.replacen("       1       1       1       2      23      22", "       1       1       1       2      23     999", 1)).unwrap();
+    std::fs::write(
+        &deck,
+        base.replacen(
+            "       1       1       1       2      23      22",
+            "       1       1       1       2      23     999",
+            1,
+        ),
+    )
+    .unwrap();
     let out = dir.path().join("outm");
-    let st = bin().args(["fe", deck.to_str().unwrap(), "--out", out.to_str().unwrap()]).output().unwrap();
-    assert_eq!(st.status.code(), Some(2), "{}", String::from_utf8_lossy(&st.stderr));
+    let st = bin()
+        .args(["fe", deck.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(
+        st.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
     assert!(String::from_utf8_lossy(&st.stderr).contains("999"));
     assert!(!out.exists());
 }

@@ -19,11 +19,33 @@ const PATCH_NODES: [[f64; 2]; 8] = [
     [0.16, 0.08],
     [0.08, 0.08],
 ];
-const PATCH_ELEMS: [[usize; 4]; 5] = [[0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7], [4, 5, 6, 7]];
+const PATCH_ELEMS: [[usize; 4]; 5] = [
+    [0, 1, 5, 4],
+    [1, 2, 6, 5],
+    [2, 3, 7, 6],
+    [3, 0, 4, 7],
+    [4, 5, 6, 7],
+];
 
 fn props(e: f64, pr: f64, t: f64, qm: f64) -> ShellProps {
-    let m = Material::Elastic(Elastic { id: 1, ro: 1000.0, e, pr });
-    ShellProps::new(m, t, 2, 5.0 / 6.0, HourglassProps { form: HourglassForm::Stiffness, qm }, true, 0)
+    let m = Material::Elastic(Elastic {
+        id: 1,
+        ro: 1000.0,
+        e,
+        pr,
+    });
+    ShellProps::new(
+        m,
+        t,
+        2,
+        5.0 / 6.0,
+        HourglassProps {
+            form: HourglassForm::Stiffness,
+            qm,
+        },
+        true,
+        0,
+    )
 }
 
 fn pt(i: usize) -> DVec3 {
@@ -52,7 +74,19 @@ fn membrane_patch_is_exact_and_interior_nodes_balance() {
         let mut ips = [IpState::default(); 2];
         let mut st = ElementState::default();
         let mut out = [DVec3::ZERO; 8];
-        shell::element_forces(&x, &v, &[DVec3::ZERO; 4], &p, 1000.0, 1.0, false, &mut ips, &mut st, &mut out).unwrap();
+        shell::element_forces(
+            &x,
+            &v,
+            &[DVec3::ZERO; 4],
+            &p,
+            1000.0,
+            1.0,
+            false,
+            &mut ips,
+            &mut st,
+            &mut out,
+        )
+        .unwrap();
         let g = shell::local_geometry(&x).unwrap();
         for ip in &ips {
             let s = to_global([ip.sigma[0], ip.sigma[1], ip.sigma[2]], g.r[0]);
@@ -61,7 +95,11 @@ fn membrane_patch_is_exact_and_interior_nodes_balance() {
             assert!((s[1] - 4000.0 / 3.0).abs() < 1e-9, "{s:?}");
             assert!((s[2] - 400.0).abs() < 1e-9, "{s:?}");
         }
-        assert!(st.hg.iter().all(|q| q.abs() < 1e-14), "hourglass stress {:?}", st.hg);
+        assert!(
+            st.hg.iter().all(|q| q.abs() < 1e-14),
+            "hourglass stress {:?}",
+            st.hg
+        );
         for k in 0..4 {
             force[el[k]] += out[k];
         }
@@ -92,23 +130,41 @@ fn bending_patch_curvature_is_exact() {
         }
         let r = shell::strain_rates(&g, &v, &om);
         // Curvature tensor [k_xx, k_yy, k_xy] = -[w_xx, w_yy, w_xy] = -1e-3 [1, 1, 0.5].
-        let k = to_global([r.curvature[0], r.curvature[1], 0.5 * r.curvature[2]], g.r[0]);
-        assert!((k[0] + 1e-3).abs() < 1e-15 && (k[1] + 1e-3).abs() < 1e-15 && (k[2] + 0.5e-3).abs() < 1e-15, "{k:?}");
+        let k = to_global(
+            [r.curvature[0], r.curvature[1], 0.5 * r.curvature[2]],
+            g.r[0],
+        );
+        assert!(
+            (k[0] + 1e-3).abs() < 1e-15
+                && (k[1] + 1e-3).abs() < 1e-15
+                && (k[2] + 0.5e-3).abs() < 1e-15,
+            "{k:?}"
+        );
         // Moments from the two Gauss points equal D (k_xx + nu k_yy) exactly (2 points integrate z^2).
         let vel = x.map(|q| DVec3::new(0.0, 0.0, w(q)));
         let omg = x.map(rot);
         let mut ips = [IpState::default(); 2];
         let mut st = ElementState::default();
         let mut out = [DVec3::ZERO; 8];
-        shell::element_forces(&x, &vel, &omg, &p, 1000.0, 1.0, false, &mut ips, &mut st, &mut out).unwrap();
+        shell::element_forces(
+            &x, &vel, &omg, &p, 1000.0, 1.0, false, &mut ips, &mut st, &mut out,
+        )
+        .unwrap();
         let mxx: f64 = (0..2).map(|k| p.w[k] * p.z[k] * ips[k].sigma[0]).sum();
         let myy: f64 = (0..2).map(|k| p.w[k] * p.z[k] * ips[k].sigma[1]).sum();
         let mxy: f64 = (0..2).map(|k| p.w[k] * p.z[k] * ips[k].sigma[2]).sum();
         let m = to_global([mxx, myy, mxy], g.r[0]);
         let d = e * t * t * t / (12.0 * (1.0 - pr * pr));
-        let expect = [d * (-1e-3 - pr * 1e-3), d * (-1e-3 - pr * 1e-3), d * (1.0 - pr) * -0.5e-3];
+        let expect = [
+            d * (-1e-3 - pr * 1e-3),
+            d * (-1e-3 - pr * 1e-3),
+            d * (1.0 - pr) * -0.5e-3,
+        ];
         for c in 0..3 {
-            assert!((m[c] - expect[c]).abs() < 1e-12 * d, "moment {m:?} vs {expect:?}");
+            assert!(
+                (m[c] - expect[c]).abs() < 1e-12 * d,
+                "moment {m:?} vs {expect:?}"
+            );
         }
     }
 }
@@ -118,7 +174,12 @@ fn hourglass_rates_vanish_for_linear_fields() {
     let x: [DVec3; 4] = PATCH_ELEMS[1].map(pt);
     let g = shell::local_geometry(&x).unwrap();
     let gamma = hourglass::gamma(&g.x, &g.y, &g.b1, &g.b2);
-    for field in [|_x: f64, _y: f64| 1.0, |x: f64, _y: f64| x, |_x: f64, y: f64| y, |x: f64, y: f64| 3.0 - 2.0 * x + 5.0 * y] {
+    for field in [
+        |_x: f64, _y: f64| 1.0,
+        |x: f64, _y: f64| x,
+        |_x: f64, y: f64| y,
+        |x: f64, y: f64| 3.0 - 2.0 * x + 5.0 * y,
+    ] {
         let q: f64 = (0..4).map(|i| gamma[i] * field(g.x[i], g.y[i])).sum();
         assert!(q.abs() < 1e-15, "gamma . linear = {q}");
     }
@@ -127,7 +188,9 @@ fn hourglass_rates_vanish_for_linear_fields() {
 }
 
 fn lcg(seed: &mut u64) -> f64 {
-    *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    *seed = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
     ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
 }
 
@@ -136,10 +199,17 @@ fn internal_power_equals_f_dot_v() {
     // A warped quad with random velocities, a random stress state and random hourglass stresses:
     // sum f.v + m.w must equal A sum_g w_g sigma_g : d_g + Q . qdot (fe.md §1.5).
     let mut seed = 7u64;
-    let x = [DVec3::new(0.0, 0.0, 0.0), DVec3::new(1.0, 0.1, 0.05), DVec3::new(1.1, 0.9, -0.04), DVec3::new(-0.1, 1.0, 0.06)];
+    let x = [
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(1.0, 0.1, 0.05),
+        DVec3::new(1.1, 0.9, -0.04),
+        DVec3::new(-0.1, 1.0, 0.06),
+    ];
     let p = props(2e9, 0.3, 0.02, 0.1);
-    let v: [DVec3; 4] = std::array::from_fn(|_| DVec3::new(lcg(&mut seed), lcg(&mut seed), lcg(&mut seed)));
-    let om: [DVec3; 4] = std::array::from_fn(|_| DVec3::new(lcg(&mut seed), lcg(&mut seed), lcg(&mut seed)));
+    let v: [DVec3; 4] =
+        std::array::from_fn(|_| DVec3::new(lcg(&mut seed), lcg(&mut seed), lcg(&mut seed)));
+    let om: [DVec3; 4] =
+        std::array::from_fn(|_| DVec3::new(lcg(&mut seed), lcg(&mut seed), lcg(&mut seed)));
     let mut ips = [IpState::default(); 2];
     for ip in &mut ips {
         for s in &mut ip.sigma {
@@ -152,8 +222,13 @@ fn internal_power_equals_f_dot_v() {
     }
     let (ips0, hg0) = (ips, st.hg);
     let mut out = [DVec3::ZERO; 8];
-    shell::element_forces(&x, &v, &om, &p, 1000.0, 0.0, false, &mut ips, &mut st, &mut out).unwrap();
-    let fv: f64 = (0..4).map(|i| out[i].dot(v[i]) + out[4 + i].dot(om[i])).sum();
+    shell::element_forces(
+        &x, &v, &om, &p, 1000.0, 0.0, false, &mut ips, &mut st, &mut out,
+    )
+    .unwrap();
+    let fv: f64 = (0..4)
+        .map(|i| out[i].dot(v[i]) + out[4 + i].dot(om[i]))
+        .sum();
     // Independent evaluation of the stress power.
     let g = shell::local_geometry(&x).unwrap();
     let mut vl = [[0.0; 4]; 3];
@@ -180,9 +255,18 @@ fn internal_power_equals_f_dot_v() {
     power *= g.area;
     let gamma = hourglass::gamma(&g.x, &g.y, &g.b1, &g.b2);
     let dot = |a: &[f64; 4]| (0..4).map(|i| gamma[i] * a[i]).sum::<f64>();
-    let qdot = [dot(&vl[0]), dot(&vl[1]), dot(&vl[2]), dot(&wl[0]), dot(&wl[1])];
+    let qdot = [
+        dot(&vl[0]),
+        dot(&vl[1]),
+        dot(&vl[2]),
+        dot(&wl[0]),
+        dot(&wl[1]),
+    ];
     power += (0..5).map(|i| hg0[i] * qdot[i]).sum::<f64>();
-    assert!((fv - power).abs() < 1e-12 * power.abs().max(1.0), "f.v = {fv}, power = {power}");
+    assert!(
+        (fv - power).abs() < 1e-12 * power.abs().max(1.0),
+        "f.v = {fv}, power = {power}"
+    );
 }
 
 #[test]
@@ -191,42 +275,80 @@ fn square_element_critical_step_matches_its_highest_frequency() {
     // inertia); the analytic limit 2 / omega_max equals h / c for nu = 0 (uniform dilatation
     // mode: omega^2 = 4 E / (rho (1 - nu) h^2)). Our step L_s / c must be within 1 % of it.
     for pr in [0.0, 0.284] {
-    let (h, t, e, ro) = (0.1, 0.004, 1.3e10, 1950.0);
-    let p = {
-        let m = Material::Elastic(Elastic { id: 1, ro, e, pr });
-        ShellProps::new(m, t, 2, 5.0 / 6.0, HourglassProps { form: HourglassForm::Stiffness, qm: 0.1 }, false, 0)
-    };
-    let x = [DVec3::new(0.0, 0.0, 0.0), DVec3::new(h, 0.0, 0.0), DVec3::new(h, h, 0.0), DVec3::new(0.0, h, 0.0)];
-    let m = ro * t * h * h / 4.0;
-    let inertia = deep_trails::fe::mass::rotary_inertia(m, h * h, t, deep_trails::fe::mass::rotary_inertia_factor(pr, 5.0 / 6.0));
-    let apply = |u: &[f64; 24]| -> [f64; 24] {
-        let v: [DVec3; 4] = std::array::from_fn(|i| DVec3::new(u[6 * i], u[6 * i + 1], u[6 * i + 2]));
-        let w: [DVec3; 4] = std::array::from_fn(|i| DVec3::new(u[6 * i + 3], u[6 * i + 4], u[6 * i + 5]));
-        let mut ips = [IpState::default(); 2];
-        let mut st = ElementState::default();
-        let mut out = [DVec3::ZERO; 8];
-        shell::element_forces(&x, &v, &w, &p, ro, 1.0, false, &mut ips, &mut st, &mut out).unwrap();
-        std::array::from_fn(|k| {
-            let (i, c) = (k / 6, k % 6);
-            if c < 3 { out[i][c] / m } else { out[4 + i][c - 3] / inertia }
-        })
-    };
-    let mut seed = 3u64;
-    let mut u: [f64; 24] = std::array::from_fn(|_| lcg(&mut seed));
-    let mut lambda = 0.0;
-    for _ in 0..3000 {
-        let y = apply(&u);
-        let n = y.iter().map(|a| a * a).sum::<f64>().sqrt();
-        lambda = y.iter().zip(&u).map(|(a, b)| a * b).sum::<f64>() / u.iter().map(|a| a * a).sum::<f64>();
-        u = y.map(|a| a / n);
-    }
-    let dt_exact = 2.0 / lambda.sqrt();
-    let g = shell::local_geometry(&x).unwrap();
-    let c = deep_trails::fe::mass::element_wave_speed(ro, e, pr);
-    let ours = deep_trails::fe::timestep::element_step(shell::characteristic_length(&x, g.area, false, 0), c);
-    assert!((ours / dt_exact - 1.0).abs() < 0.01, "nu {pr}: L_s/c = {ours:e}, 2/omega_max = {dt_exact:e}");
-    // Analytic: the uniform dilatation, 2 / omega = h sqrt(rho (1 - nu) / E).
-    let analytic = h * (ro * (1.0 - pr) / e).sqrt();
-    assert!((dt_exact / analytic - 1.0).abs() < 0.01, "nu {pr}: 2/omega_max = {dt_exact:e}, analytic {analytic:e}");
+        let (h, t, e, ro) = (0.1, 0.004, 1.3e10, 1950.0);
+        let p = {
+            let m = Material::Elastic(Elastic { id: 1, ro, e, pr });
+            ShellProps::new(
+                m,
+                t,
+                2,
+                5.0 / 6.0,
+                HourglassProps {
+                    form: HourglassForm::Stiffness,
+                    qm: 0.1,
+                },
+                false,
+                0,
+            )
+        };
+        let x = [
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(h, 0.0, 0.0),
+            DVec3::new(h, h, 0.0),
+            DVec3::new(0.0, h, 0.0),
+        ];
+        let m = ro * t * h * h / 4.0;
+        let inertia = deep_trails::fe::mass::rotary_inertia(
+            m,
+            h * h,
+            t,
+            deep_trails::fe::mass::rotary_inertia_factor(pr, 5.0 / 6.0),
+        );
+        let apply = |u: &[f64; 24]| -> [f64; 24] {
+            let v: [DVec3; 4] =
+                std::array::from_fn(|i| DVec3::new(u[6 * i], u[6 * i + 1], u[6 * i + 2]));
+            let w: [DVec3; 4] =
+                std::array::from_fn(|i| DVec3::new(u[6 * i + 3], u[6 * i + 4], u[6 * i + 5]));
+            let mut ips = [IpState::default(); 2];
+            let mut st = ElementState::default();
+            let mut out = [DVec3::ZERO; 8];
+            shell::element_forces(&x, &v, &w, &p, ro, 1.0, false, &mut ips, &mut st, &mut out)
+                .unwrap();
+            std::array::from_fn(|k| {
+                let (i, c) = (k / 6, k % 6);
+                if c < 3 {
+                    out[i][c] / m
+                } else {
+                    out[4 + i][c - 3] / inertia
+                }
+            })
+        };
+        let mut seed = 3u64;
+        let mut u: [f64; 24] = std::array::from_fn(|_| lcg(&mut seed));
+        let mut lambda = 0.0;
+        for _ in 0..3000 {
+            let y = apply(&u);
+            let n = y.iter().map(|a| a * a).sum::<f64>().sqrt();
+            lambda = y.iter().zip(&u).map(|(a, b)| a * b).sum::<f64>()
+                / u.iter().map(|a| a * a).sum::<f64>();
+            u = y.map(|a| a / n);
+        }
+        let dt_exact = 2.0 / lambda.sqrt();
+        let g = shell::local_geometry(&x).unwrap();
+        let c = deep_trails::fe::mass::element_wave_speed(ro, e, pr);
+        let ours = deep_trails::fe::timestep::element_step(
+            shell::characteristic_length(&x, g.area, false, 0),
+            c,
+        );
+        assert!(
+            (ours / dt_exact - 1.0).abs() < 0.01,
+            "nu {pr}: L_s/c = {ours:e}, 2/omega_max = {dt_exact:e}"
+        );
+        // Analytic: the uniform dilatation, 2 / omega = h sqrt(rho (1 - nu) / E).
+        let analytic = h * (ro * (1.0 - pr) / e).sqrt();
+        assert!(
+            (dt_exact / analytic - 1.0).abs() < 0.01,
+            "nu {pr}: 2/omega_max = {dt_exact:e}, analytic {analytic:e}"
+        );
     }
 }

@@ -17,7 +17,10 @@ pub const CLAMPED: u8 = 0b111_111;
 
 /// Mask from the six LS-DYNA DOF flags (DOFX, DOFY, DOFZ, DOFRX, DOFRY, DOFRZ; nonzero = fixed).
 pub fn from_flags(flags: [bool; 6]) -> u8 {
-    flags.iter().enumerate().fold(0, |m, (i, &f)| if f { m | (1 << i) } else { m })
+    flags
+        .iter()
+        .enumerate()
+        .fold(0, |m, (i, &f)| if f { m | (1 << i) } else { m })
 }
 
 /// Mask from `*NODE` TC (0 free, 1 x, 2 y, 3 z, 4 xy, 5 yz, 6 zx, 7 xyz) and RC (same for rotations).

@@ -38,7 +38,9 @@ pub enum ModelError {
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum RunError {
     /// A non-finite value appeared in an element.
-    #[error("non-finite {quantity} in shell element {element} (nodes {nodes:?}) at cycle {cycle}, t = {time:e}")]
+    #[error(
+        "non-finite {quantity} in shell element {element} (nodes {nodes:?}) at cycle {cycle}, t = {time:e}"
+    )]
     NonFiniteElement {
         /// What went non-finite.
         quantity: &'static str,
@@ -52,7 +54,9 @@ pub enum RunError {
         time: f64,
     },
     /// An element turned inside out or collapsed (zero or negative area).
-    #[error("shell element {element} (nodes {nodes:?}) collapsed or inverted at cycle {cycle}, t = {time:e}: the step is unstable")]
+    #[error(
+        "shell element {element} (nodes {nodes:?}) collapsed or inverted at cycle {cycle}, t = {time:e}: the step is unstable"
+    )]
     Inverted {
         /// Element id.
         element: u32,
@@ -64,7 +68,9 @@ pub enum RunError {
         time: f64,
     },
     /// A node's motion went non-finite.
-    #[error("non-finite motion of node {node} at cycle {cycle}, t = {time:e}: the step is unstable")]
+    #[error(
+        "non-finite motion of node {node} at cycle {cycle}, t = {time:e}: the step is unstable"
+    )]
     NonFiniteNode {
         /// Node id.
         node: u32,

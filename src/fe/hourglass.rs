@@ -76,7 +76,13 @@ pub fn add_forces(
     let g = inp.gamma;
     let dot = |a: &[f64; 4]| g[0] * a[0] + g[1] * a[1] + g[2] * a[2] + g[3] * a[3];
     // Rates: membrane x, y; w; rotation x, y.
-    let qdot = [dot(&inp.v[0]), dot(&inp.v[1]), dot(&inp.v[2]), dot(&inp.w[0]), dot(&inp.w[1])];
+    let qdot = [
+        dot(&inp.v[0]),
+        dot(&inp.v[1]),
+        dot(&inp.v[2]),
+        dot(&inp.w[0]),
+        dot(&inp.w[1]),
+    ];
     let t = mat.t;
     let km = mat.e * t * inp.area / 8.0 * inp.bb;
     let kw = mat.shrf * mat.g * t * t * t / 12.0 * inp.bb;

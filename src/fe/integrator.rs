@@ -38,7 +38,12 @@ fn element_chunk(
     out: &mut [[DVec3; 8]],
     dt: f64,
 ) -> Result<ElementPass, ElementError> {
-    let mut pass = ElementPass { internal_work: 0.0, hourglass_work: 0.0, min_step: (f64::INFINITY, first), eroded: 0 };
+    let mut pass = ElementPass {
+        internal_work: 0.0,
+        hourglass_work: 0.0,
+        min_step: (f64::INFINITY, first),
+        eroded: 0,
+    };
     let stride = s.nip_stride;
     for (k, st) in elem.iter_mut().enumerate() {
         let e = first + k;
@@ -107,7 +112,11 @@ pub fn element_pass(s: &mut FeState, dt: f64) -> Result<ElementPass, ElementErro
     let merge = |a: ElementPass, b: ElementPass| ElementPass {
         internal_work: a.internal_work + b.internal_work,
         hourglass_work: a.hourglass_work + b.hourglass_work,
-        min_step: if b.min_step.0 < a.min_step.0 { b.min_step } else { a.min_step },
+        min_step: if b.min_step.0 < a.min_step.0 {
+            b.min_step
+        } else {
+            a.min_step
+        },
         eroded: a.eroded + b.eroded,
     };
     let ne = s.elem.len();
@@ -173,7 +182,11 @@ pub fn external_forces(s: &mut FeState, loads: &FeLoads, t: f64, dr: bool) {
     }
     s.m_ext.fill(DVec3::ZERO);
     for &(node, is_m, axis, curve, sf) in &loads.point {
-        let active = if dr { loads.curves.iter().any(|c| c.id == curve && c.sidr >= 1) || curve == 0 } else { true };
+        let active = if dr {
+            loads.curves.iter().any(|c| c.id == curve && c.sidr >= 1) || curve == 0
+        } else {
+            true
+        };
         if !active {
             continue;
         }
@@ -197,6 +210,10 @@ pub struct NodeUpdate {
     pub damping: Option<(f64, [f64; 6])>,
     /// Velocity scale applied after the update (dynamic relaxation factor; 1 otherwise).
     pub velocity_scale: f64,
+    /// Start this update from rest (kinetic-energy damping reset, end of relaxation). The
+    /// velocities are zeroed here, after the element pass has turned them into the strain
+    /// increment of the step they moved the nodes over, so geometry and stress stay consistent.
+    pub from_rest: bool,
 }
 
 /// Energy sums of one nodal update.
@@ -227,7 +244,12 @@ fn node_chunk(
         let (m, inertia) = (ro.mass[i], ro.inertia[i]);
         let a = (ro.f_ext[i] - ro.f_int[i]) / m;
         let al = (ro.m_ext[i] - ro.m_int[i]) / inertia;
-        let (v0, w0) = (v[k], w[k]);
+        let (mut v0, mut w0) = (v[k], w[k]);
+        if u.from_rest {
+            p.damping_work += 0.5 * (m * v0.length_squared() + inertia * w0.length_squared());
+            v0 = DVec3::ZERO;
+            w0 = DVec3::ZERO;
+        }
         let (mut v1, mut w1) = match u.damping {
             None => (v0 + dt_avg * a, w0 + dt_avg * al),
             Some((d, sc)) => (
@@ -251,9 +273,18 @@ fn node_chunk(
         p.external_work += 0.5 * (ro.f_ext[i].dot(dx) + ro.m_ext[i].dot(dr));
         p.kinetic += 0.5 * (m * vm.length_squared() + inertia * wm.length_squared());
         if let Some((d, sc)) = u.damping {
-            let dv = DVec3::new(sc[0] * vm.x * vm.x, sc[1] * vm.y * vm.y, sc[2] * vm.z * vm.z);
-            let dw = DVec3::new(sc[3] * wm.x * wm.x, sc[4] * wm.y * wm.y, sc[5] * wm.z * wm.z);
-            p.damping_work += d * dt_avg * (m * (dv.x + dv.y + dv.z) + inertia * (dw.x + dw.y + dw.z));
+            let dv = DVec3::new(
+                sc[0] * vm.x * vm.x,
+                sc[1] * vm.y * vm.y,
+                sc[2] * vm.z * vm.z,
+            );
+            let dw = DVec3::new(
+                sc[3] * wm.x * wm.x,
+                sc[4] * wm.y * wm.y,
+                sc[5] * wm.z * wm.z,
+            );
+            p.damping_work +=
+                d * dt_avg * (m * (dv.x + dv.y + dv.z) + inertia * (dw.x + dw.y + dw.z));
         }
         if u.velocity_scale != 1.0 {
             let ke1 = 0.5 * (m * v1.length_squared() + inertia * w1.length_squared());
@@ -299,20 +330,21 @@ pub fn update_nodes(s: &mut FeState, u: &NodeUpdate) -> NodePass {
     if n <= block {
         return node_chunk(0, u, &mut s.x, &mut s.v, &mut s.w, &ro);
     }
-    let parts: Vec<NodePass> = s
-        .x
-        .par_chunks_mut(block)
-        .zip(s.v.par_chunks_mut(block))
-        .zip(s.w.par_chunks_mut(block))
-        .enumerate()
-        .map(|(ci, ((x, v), w))| node_chunk(ci * block, u, x, v, w, &ro))
-        .collect();
-    parts.into_iter().fold(NodePass::default(), |a, b| NodePass {
-        kinetic: a.kinetic + b.kinetic,
-        external_work: a.external_work + b.external_work,
-        damping_work: a.damping_work + b.damping_work,
-        bad_node: a.bad_node.or(b.bad_node),
-    })
+    let parts: Vec<NodePass> =
+        s.x.par_chunks_mut(block)
+            .zip(s.v.par_chunks_mut(block))
+            .zip(s.w.par_chunks_mut(block))
+            .enumerate()
+            .map(|(ci, ((x, v), w))| node_chunk(ci * block, u, x, v, w, &ro))
+            .collect();
+    parts
+        .into_iter()
+        .fold(NodePass::default(), |a, b| NodePass {
+            kinetic: a.kinetic + b.kinetic,
+            external_work: a.external_work + b.external_work,
+            damping_work: a.damping_work + b.damping_work,
+            bad_node: a.bad_node.or(b.bad_node),
+        })
 }
 
 /// Zero all velocities (kinetic-energy damping reset); returns the kinetic energy removed in J.

@@ -30,7 +30,15 @@ pub struct LoadCurve {
 impl LoadCurve {
     /// A plain curve through `points` (SIDR 0, no scaling).
     pub fn new(id: u32, points: Vec<(f64, f64)>) -> Self {
-        Self { id, sidr: 0, sfa: 1.0, sfo: 1.0, offa: 0.0, offo: 0.0, points }
+        Self {
+            id,
+            sidr: 0,
+            sfa: 1.0,
+            sfo: 1.0,
+            offa: 0.0,
+            offo: 0.0,
+            points,
+        }
     }
 
     /// Value at time `t`: SFO f((t - OFFA) / SFA) + OFFO, linear between points and held constant
@@ -57,14 +65,22 @@ impl LoadCurve {
     }
 
     pub(crate) fn validate(&self) -> Result<(), ModelError> {
-        let bad = |m: &str| ModelError::Invalid { what: format!("load curve {}", self.id), message: m.into() };
+        let bad = |m: &str| ModelError::Invalid {
+            what: format!("load curve {}", self.id),
+            message: m.into(),
+        };
         if self.points.is_empty() {
             return Err(bad("needs at least one point"));
         }
         if self.points.windows(2).any(|w| w[1].0 <= w[0].0) {
             return Err(bad("abscissae must increase strictly"));
         }
-        if self.points.iter().any(|p| !p.0.is_finite() || !p.1.is_finite()) || !(self.sfa > 0.0) {
+        if self
+            .points
+            .iter()
+            .any(|p| !p.0.is_finite() || !p.1.is_finite())
+            || !(self.sfa > 0.0)
+        {
             return Err(bad("points must be finite and SFA positive"));
         }
         Ok(())
@@ -76,7 +92,10 @@ pub fn curve_value(curves: &[LoadCurve], id: u32, t: f64) -> f64 {
     if id == 0 {
         return 1.0;
     }
-    curves.iter().find(|c| c.id == id).map_or(1.0, |c| c.value(t))
+    curves
+        .iter()
+        .find(|c| c.id == id)
+        .map_or(1.0, |c| c.value(t))
 }
 
 /// A body load: every node pulled with `accel * curve(t)` (m/s^2).
@@ -95,7 +114,12 @@ pub struct BodyLoad {
 impl BodyLoad {
     /// Gravity of magnitude `g` pulling along -axis, scaled by `curve`.
     pub fn gravity(axis: usize, g: f64, curve: u32) -> Self {
-        Self { axis, sf: g, curve, curve_dr: 0 }
+        Self {
+            axis,
+            sf: g,
+            curve,
+            curve_dr: 0,
+        }
     }
 
     /// The pulling acceleration vector at curve value 1 (LS-DYNA sign: -SF along the axis).

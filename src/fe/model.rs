@@ -240,7 +240,11 @@ pub struct Model {
     pub history_nodes: Vec<u32>,
 }
 
-fn index_of<T>(items: &[T], id: impl Fn(&T) -> u32, what: &'static str) -> Result<BTreeMap<u32, usize>, ModelError> {
+fn index_of<T>(
+    items: &[T],
+    id: impl Fn(&T) -> u32,
+    what: &'static str,
+) -> Result<BTreeMap<u32, usize>, ModelError> {
     let mut map = BTreeMap::new();
     for (i, item) in items.iter().enumerate() {
         if map.insert(id(item), i).is_some() {
@@ -277,17 +281,27 @@ impl Model {
         index_of(&self.shells, |s| s.id, "shell element")?;
         for n in &self.nodes {
             if n.x.iter().any(|c| !c.is_finite()) {
-                return Err(invalid(format!("node {}", n.id), "coordinates must be finite"));
+                return Err(invalid(
+                    format!("node {}", n.id),
+                    "coordinates must be finite",
+                ));
             }
         }
         for s in &self.shells {
             for &n in &s.nodes {
                 if !nodes.contains_key(&n) {
-                    return Err(ModelError::Missing { what: "node", id: n, by: format!("shell {}", s.id) });
+                    return Err(ModelError::Missing {
+                        what: "node",
+                        id: n,
+                        by: format!("shell {}", s.id),
+                    });
                 }
             }
-            let distinct = (0..4).filter(|&i| !s.nodes[..i].contains(&s.nodes[i])).count();
-            let degenerate_ok = s.nodes[0] != s.nodes[1] && s.nodes[1] != s.nodes[2] && s.nodes[0] != s.nodes[2];
+            let distinct = (0..4)
+                .filter(|&i| !s.nodes[..i].contains(&s.nodes[i]))
+                .count();
+            let degenerate_ok =
+                s.nodes[0] != s.nodes[1] && s.nodes[1] != s.nodes[2] && s.nodes[0] != s.nodes[2];
             if distinct < 3 || !degenerate_ok || (distinct == 3 && !s.is_triangle()) {
                 return Err(invalid(
                     format!("shell {}", s.id),
@@ -295,19 +309,35 @@ impl Model {
                 ));
             }
             if !parts.contains_key(&s.part) {
-                return Err(ModelError::Missing { what: "part", id: s.part, by: format!("shell {}", s.id) });
+                return Err(ModelError::Missing {
+                    what: "part",
+                    id: s.part,
+                    by: format!("shell {}", s.id),
+                });
             }
         }
         for p in &self.parts {
             let by = || format!("part {}", p.id);
             if !sections.contains_key(&p.section) {
-                return Err(ModelError::Missing { what: "section", id: p.section, by: by() });
+                return Err(ModelError::Missing {
+                    what: "section",
+                    id: p.section,
+                    by: by(),
+                });
             }
             if !materials.contains_key(&p.material) {
-                return Err(ModelError::Missing { what: "material", id: p.material, by: by() });
+                return Err(ModelError::Missing {
+                    what: "material",
+                    id: p.material,
+                    by: by(),
+                });
             }
             if p.hourglass != 0 && !hgs.contains_key(&p.hourglass) {
-                return Err(ModelError::Missing { what: "hourglass", id: p.hourglass, by: by() });
+                return Err(ModelError::Missing {
+                    what: "hourglass",
+                    id: p.hourglass,
+                    by: by(),
+                });
             }
         }
         for s in &self.sections {
@@ -316,7 +346,10 @@ impl Model {
                 return Err(invalid(what(), "thickness T1 must be positive"));
             }
             if !(1..=5).contains(&s.nip) {
-                return Err(invalid(what(), format!("NIP = {} is not supported (1..=5)", s.nip)));
+                return Err(invalid(
+                    what(),
+                    format!("NIP = {} is not supported (1..=5)", s.nip),
+                ));
             }
             if !(s.shear_factor > 0.0 && s.shear_factor <= 1.0) {
                 return Err(invalid(what(), "SHRF must be in (0, 1]"));
@@ -325,9 +358,16 @@ impl Model {
         for m in &self.materials {
             m.validate()?;
         }
-        for h in self.hourglasses.iter().chain(std::iter::once(&self.control.hourglass)) {
+        for h in self
+            .hourglasses
+            .iter()
+            .chain(std::iter::once(&self.control.hourglass))
+        {
             if !(1..=5).contains(&h.ihq) || !(h.qm >= 0.0 && h.qm <= 1.0) {
-                return Err(invalid(format!("hourglass {}", h.id), "IHQ must be 1..=5 and QM in [0, 1]"));
+                return Err(invalid(
+                    format!("hourglass {}", h.id),
+                    "IHQ must be 1..=5 and QM in [0, 1]",
+                ));
             }
         }
         for c in &self.curves {
@@ -335,7 +375,11 @@ impl Model {
         }
         let curve_ref = |id: u32, by: String| {
             if id != 0 && !curves.contains_key(&id) {
-                Err(ModelError::Missing { what: "load curve", id, by })
+                Err(ModelError::Missing {
+                    what: "load curve",
+                    id,
+                    by,
+                })
             } else {
                 Ok(())
             }
@@ -347,7 +391,11 @@ impl Model {
         for p in &self.point_loads {
             curve_ref(p.curve, format!("the point load on node {}", p.node))?;
             if !nodes.contains_key(&p.node) {
-                return Err(ModelError::Missing { what: "node", id: p.node, by: "a point load".into() });
+                return Err(ModelError::Missing {
+                    what: "node",
+                    id: p.node,
+                    by: "a point load".into(),
+                });
             }
         }
         if let Some(d) = &self.damping {
@@ -359,35 +407,57 @@ impl Model {
         for (sid, ids) in &self.node_sets {
             for n in ids {
                 if !nodes.contains_key(n) {
-                    return Err(ModelError::Missing { what: "node", id: *n, by: format!("node set {sid}") });
+                    return Err(ModelError::Missing {
+                        what: "node",
+                        id: *n,
+                        by: format!("node set {sid}"),
+                    });
                 }
             }
         }
         for spc in &self.spcs {
             match spc.target {
                 SpcTarget::Node(n) if !nodes.contains_key(&n) => {
-                    return Err(ModelError::Missing { what: "node", id: n, by: "*BOUNDARY_SPC_NODE".into() });
+                    return Err(ModelError::Missing {
+                        what: "node",
+                        id: n,
+                        by: "*BOUNDARY_SPC_NODE".into(),
+                    });
                 }
                 SpcTarget::Set(s) if !self.node_sets.contains_key(&s) => {
-                    return Err(ModelError::Missing { what: "node set", id: s, by: "*BOUNDARY_SPC_SET".into() });
+                    return Err(ModelError::Missing {
+                        what: "node set",
+                        id: s,
+                        by: "*BOUNDARY_SPC_SET".into(),
+                    });
                 }
                 _ => {}
             }
         }
         for n in &self.history_nodes {
             if !nodes.contains_key(n) {
-                return Err(ModelError::Missing { what: "node", id: *n, by: "*DATABASE_HISTORY_NODE".into() });
+                return Err(ModelError::Missing {
+                    what: "node",
+                    id: *n,
+                    by: "*DATABASE_HISTORY_NODE".into(),
+                });
             }
         }
         let c = &self.control;
         if !(c.end_time > 0.0 && c.end_time.is_finite()) && c.end_cycle == 0 {
-            return Err(invalid("*CONTROL_TERMINATION", "ENDTIM must be positive (or ENDCYC set)"));
+            return Err(invalid(
+                "*CONTROL_TERMINATION",
+                "ENDTIM must be positive (or ENDCYC set)",
+            ));
         }
         if !(c.tssfac > 0.0 && c.tssfac <= 1.0) {
             return Err(invalid("*CONTROL_TIMESTEP", "TSSFAC must be in (0, 1]"));
         }
         if !c.dt2ms.is_finite() || !(0..=1).contains(&c.isdo) {
-            return Err(invalid("*CONTROL_TIMESTEP", "DT2MS must be finite and ISDO 0 or 1"));
+            return Err(invalid(
+                "*CONTROL_TIMESTEP",
+                "DT2MS must be finite and ISDO 0 or 1",
+            ));
         }
         if !(c.output_dt >= 0.0 && c.output_dt.is_finite()) {
             return Err(invalid("*DATABASE_GLSTAT", "DT must be >= 0"));
@@ -395,7 +465,10 @@ impl Model {
         if let Some(dr) = &c.dynamic_relaxation
             && !(dr.drfctr > 0.0 && dr.drfctr <= 1.0 && dr.drtol > 0.0 && dr.nrcyck > 0)
         {
-            return Err(invalid("*CONTROL_DYNAMIC_RELAXATION", "needs NRCYCK > 0, DRTOL > 0, 0 < DRFCTR <= 1"));
+            return Err(invalid(
+                "*CONTROL_DYNAMIC_RELAXATION",
+                "needs NRCYCK > 0, DRTOL > 0, 0 < DRFCTR <= 1",
+            ));
         }
         Ok(())
     }

@@ -99,7 +99,9 @@ fn num(x: f64) -> std::io::Result<String> {
     if x.is_finite() {
         Ok(format!("{x:e}"))
     } else {
-        Err(std::io::Error::other("refusing to write a non-finite value"))
+        Err(std::io::Error::other(
+            "refusing to write a non-finite value",
+        ))
     }
 }
 
@@ -115,7 +117,14 @@ impl FeResults {
         write_atomic_with(path, |w| {
             writeln!(w, "time,node,ux,uy,uz")?;
             for (t, n, d) in &self.nodout {
-                writeln!(w, "{},{n},{},{},{}", num(*t)?, num(d[0])?, num(d[1])?, num(d[2])?)?;
+                writeln!(
+                    w,
+                    "{},{n},{},{},{}",
+                    num(*t)?,
+                    num(d[0])?,
+                    num(d[1])?,
+                    num(d[2])?
+                )?;
             }
             Ok(())
         })
@@ -124,9 +133,20 @@ impl FeResults {
     /// Write `glstat.csv`: `time,kinetic,internal,hourglass,external_work,time_step,damping`.
     pub fn write_glstat(&self, path: &Path) -> Result<(), WriteError> {
         write_atomic_with(path, |w| {
-            writeln!(w, "time,kinetic,internal,hourglass,external_work,time_step,damping")?;
+            writeln!(
+                w,
+                "time,kinetic,internal,hourglass,external_work,time_step,damping"
+            )?;
             for r in &self.glstat {
-                let v = [r.time, r.kinetic, r.internal, r.hourglass, r.external_work, r.dt, r.damping];
+                let v = [
+                    r.time,
+                    r.kinetic,
+                    r.internal,
+                    r.hourglass,
+                    r.external_work,
+                    r.dt,
+                    r.damping,
+                ];
                 let s: Vec<String> = v.iter().map(|x| num(*x)).collect::<Result<_, _>>()?;
                 writeln!(w, "{}", s.join(","))?;
             }
@@ -142,7 +162,10 @@ impl FeResults {
         for (k, f) in self.frames.iter().enumerate() {
             let name = format!("{stem}_{k:05}.vtu");
             write_atomic_with(&dir.join(&name), |w| self.write_vtu(w, f))?;
-            pvd.push_str(&format!("<DataSet timestep=\"{:e}\" group=\"\" part=\"0\" file=\"{name}\"/>\n", f.time));
+            pvd.push_str(&format!(
+                "<DataSet timestep=\"{:e}\" group=\"\" part=\"0\" file=\"{name}\"/>\n",
+                f.time
+            ));
         }
         pvd.push_str("</Collection>\n</VTKFile>\n");
         write_atomic(&dir.join(format!("{stem}.pvd")), pvd.as_bytes())
@@ -152,14 +175,32 @@ impl FeResults {
         let n = self.positions.len();
         let ne = self.connectivity.len();
         writeln!(w, "<?xml version=\"1.0\"?>")?;
-        writeln!(w, "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">")?;
-        writeln!(w, "<UnstructuredGrid>\n<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{ne}\">")?;
-        writeln!(w, "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">")?;
+        writeln!(
+            w,
+            "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">"
+        )?;
+        writeln!(
+            w,
+            "<UnstructuredGrid>\n<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{ne}\">"
+        )?;
+        writeln!(
+            w,
+            "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">"
+        )?;
         for (p, d) in self.positions.iter().zip(&f.displacement) {
-            writeln!(w, "{} {} {}", num(p[0] + d[0])?, num(p[1] + d[1])?, num(p[2] + d[2])?)?;
+            writeln!(
+                w,
+                "{} {} {}",
+                num(p[0] + d[0])?,
+                num(p[1] + d[1])?,
+                num(p[2] + d[2])?
+            )?;
         }
         writeln!(w, "</DataArray>\n</Points>\n<Cells>")?;
-        writeln!(w, "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">")?;
+        writeln!(
+            w,
+            "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">"
+        )?;
         let mut offsets = Vec::with_capacity(ne);
         let mut off = 0;
         for c in &self.connectivity {
@@ -172,32 +213,60 @@ impl FeResults {
             }
             offsets.push(off);
         }
-        writeln!(w, "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">")?;
+        writeln!(
+            w,
+            "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">"
+        )?;
         for o in offsets {
             writeln!(w, "{o}")?;
         }
-        writeln!(w, "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">")?;
+        writeln!(
+            w,
+            "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">"
+        )?;
         for c in &self.connectivity {
             writeln!(w, "{}", if c[2] == c[3] { 5 } else { 9 })?;
         }
-        writeln!(w, "</DataArray>\n</Cells>\n<PointData Vectors=\"displacement\">")?;
-        writeln!(w, "<DataArray type=\"Float64\" Name=\"displacement\" NumberOfComponents=\"3\" format=\"ascii\">")?;
+        writeln!(
+            w,
+            "</DataArray>\n</Cells>\n<PointData Vectors=\"displacement\">"
+        )?;
+        writeln!(
+            w,
+            "<DataArray type=\"Float64\" Name=\"displacement\" NumberOfComponents=\"3\" format=\"ascii\">"
+        )?;
         for d in &f.displacement {
             writeln!(w, "{} {} {}", num(d[0])?, num(d[1])?, num(d[2])?)?;
         }
-        writeln!(w, "</DataArray>\n</PointData>\n<CellData Scalars=\"von_mises_top\">")?;
-        for (name, vals) in [("von_mises_top", &f.vm_top), ("von_mises_bottom", &f.vm_bottom), ("plastic_strain", &f.plastic_strain)] {
-            writeln!(w, "<DataArray type=\"Float64\" Name=\"{name}\" format=\"ascii\">")?;
+        writeln!(
+            w,
+            "</DataArray>\n</PointData>\n<CellData Scalars=\"von_mises_top\">"
+        )?;
+        for (name, vals) in [
+            ("von_mises_top", &f.vm_top),
+            ("von_mises_bottom", &f.vm_bottom),
+            ("plastic_strain", &f.plastic_strain),
+        ] {
+            writeln!(
+                w,
+                "<DataArray type=\"Float64\" Name=\"{name}\" format=\"ascii\">"
+            )?;
             for v in vals {
                 writeln!(w, "{}", num(*v)?)?;
             }
             writeln!(w, "</DataArray>")?;
         }
-        writeln!(w, "<DataArray type=\"UInt8\" Name=\"eroded\" format=\"ascii\">")?;
+        writeln!(
+            w,
+            "<DataArray type=\"UInt8\" Name=\"eroded\" format=\"ascii\">"
+        )?;
         for e in &f.eroded {
             writeln!(w, "{}", u8::from(*e))?;
         }
-        writeln!(w, "</DataArray>\n</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>")?;
+        writeln!(
+            w,
+            "</DataArray>\n</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>"
+        )?;
         Ok(())
     }
 

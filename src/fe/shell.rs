@@ -21,11 +21,37 @@ fn gauss(n: usize) -> (&'static [f64], &'static [f64]) {
     const P2: [f64; 2] = [-0.577_350_269_189_625_8, 0.577_350_269_189_625_8];
     const W2: [f64; 2] = [1.0, 1.0];
     const P3: [f64; 3] = [-0.774_596_669_241_483_4, 0.0, 0.774_596_669_241_483_4];
-    const W3: [f64; 3] = [0.555_555_555_555_555_6, 0.888_888_888_888_888_9, 0.555_555_555_555_555_6];
-    const P4: [f64; 4] = [-0.861_136_311_594_052_6, -0.339_981_043_584_856_3, 0.339_981_043_584_856_3, 0.861_136_311_594_052_6];
-    const W4: [f64; 4] = [0.347_854_845_137_453_9, 0.652_145_154_862_546_1, 0.652_145_154_862_546_1, 0.347_854_845_137_453_9];
-    const P5: [f64; 5] = [-0.906_179_845_938_664, -0.538_469_310_105_683_1, 0.0, 0.538_469_310_105_683_1, 0.906_179_845_938_664];
-    const W5: [f64; 5] = [0.236_926_885_056_189_1, 0.478_628_670_499_366_5, 0.568_888_888_888_888_9, 0.478_628_670_499_366_5, 0.236_926_885_056_189_1];
+    const W3: [f64; 3] = [
+        0.555_555_555_555_555_6,
+        0.888_888_888_888_888_9,
+        0.555_555_555_555_555_6,
+    ];
+    const P4: [f64; 4] = [
+        -0.861_136_311_594_052_6,
+        -0.339_981_043_584_856_3,
+        0.339_981_043_584_856_3,
+        0.861_136_311_594_052_6,
+    ];
+    const W4: [f64; 4] = [
+        0.347_854_845_137_453_9,
+        0.652_145_154_862_546_1,
+        0.652_145_154_862_546_1,
+        0.347_854_845_137_453_9,
+    ];
+    const P5: [f64; 5] = [
+        -0.906_179_845_938_664,
+        -0.538_469_310_105_683_1,
+        0.0,
+        0.538_469_310_105_683_1,
+        0.906_179_845_938_664,
+    ];
+    const W5: [f64; 5] = [
+        0.236_926_885_056_189_1,
+        0.478_628_670_499_366_5,
+        0.568_888_888_888_888_9,
+        0.478_628_670_499_366_5,
+        0.236_926_885_056_189_1,
+    ];
     match n {
         1 => (&P1, &W1),
         2 => (&P2, &W2),
@@ -64,7 +90,15 @@ pub struct ShellProps {
 
 impl ShellProps {
     /// Gauss rule through the thickness `t` with `nip` points (LS-DYNA QR/IRID = 0, fe.md §1.4).
-    pub fn new(material: Material, t: f64, nip: usize, shrf: f64, hourglass: HourglassProps, bwc: bool, isdo: i32) -> Self {
+    pub fn new(
+        material: Material,
+        t: f64,
+        nip: usize,
+        shrf: f64,
+        hourglass: HourglassProps,
+        bwc: bool,
+        isdo: i32,
+    ) -> Self {
         let (p, wt) = gauss(nip);
         let mut z = [0.0; MAX_NIP];
         let mut w = [0.0; MAX_NIP];
@@ -74,7 +108,19 @@ impl ShellProps {
         }
         let (_, e, _) = material.elastic_constants();
         let g = material.shear_modulus();
-        Self { material, thickness: t, nip, z, w, shrf, e, g, hourglass, bwc, isdo }
+        Self {
+            material,
+            thickness: t,
+            nip,
+            z,
+            w,
+            shrf,
+            e,
+            g,
+            hourglass,
+            bwc,
+            isdo,
+        }
     }
 }
 
@@ -139,9 +185,27 @@ pub fn local_geometry(x: &[DVec3; 4]) -> Option<LocalGeometry> {
         return None;
     }
     let s = 0.5 / area;
-    let b1 = [s * (ly[1] - ly[3]), s * (ly[2] - ly[0]), s * (ly[3] - ly[1]), s * (ly[0] - ly[2])];
-    let b2 = [s * (lx[3] - lx[1]), s * (lx[0] - lx[2]), s * (lx[1] - lx[3]), s * (lx[2] - lx[0])];
-    Some(LocalGeometry { r: [e1, e2, e3], x: lx, y: ly, z: lz, area, b1, b2 })
+    let b1 = [
+        s * (ly[1] - ly[3]),
+        s * (ly[2] - ly[0]),
+        s * (ly[3] - ly[1]),
+        s * (ly[0] - ly[2]),
+    ];
+    let b2 = [
+        s * (lx[3] - lx[1]),
+        s * (lx[0] - lx[2]),
+        s * (lx[1] - lx[3]),
+        s * (lx[2] - lx[0]),
+    ];
+    Some(LocalGeometry {
+        r: [e1, e2, e3],
+        x: lx,
+        y: ly,
+        z: lz,
+        area,
+        b1,
+        b2,
+    })
 }
 
 /// Strain rates at the element centre (fe.md §1.3).
@@ -172,7 +236,12 @@ pub fn strain_rates(g: &LocalGeometry, v: &[[f64; 4]; 3], w: &[[f64; 4]; 3]) -> 
 /// as A Bᵀ sigma): `n` = [N_xx, N_yy, N_xy], `mm` = [M_xx, M_yy, M_xy] with M = ∫ z sigma dz,
 /// `q` = [Q_yz, Q_xz].
 #[inline]
-pub fn resultant_forces(g: &LocalGeometry, n: &[f64; 3], mm: &[f64; 3], q: &[f64; 2]) -> ([[f64; 4]; 3], [[f64; 4]; 3]) {
+pub fn resultant_forces(
+    g: &LocalGeometry,
+    n: &[f64; 3],
+    mm: &[f64; 3],
+    q: &[f64; 2],
+) -> ([[f64; 4]; 3], [[f64; 4]; 3]) {
     let a = g.area;
     let mut f = [[0.0; 4]; 3];
     let mut m = [[0.0; 4]; 3];
@@ -213,7 +282,9 @@ pub enum ElementFailure {
 pub fn characteristic_length(x: &[DVec3; 4], area: f64, triangle: bool, isdo: i32) -> f64 {
     let beta = if triangle { 1.0 } else { 0.0 };
     let l2 = if isdo == 1 && !triangle {
-        (x[2] - x[0]).length_squared().max((x[3] - x[1]).length_squared())
+        (x[2] - x[0])
+            .length_squared()
+            .max((x[3] - x[1]).length_squared())
     } else {
         let mut m: f64 = 0.0;
         for i in 0..4 {
@@ -243,7 +314,10 @@ pub fn element_forces(
     let length = characteristic_length(x, g.area, triangle, p.isdo);
     if st.eroded {
         *out = [DVec3::ZERO; 8];
-        return Ok(ElementStep { length, ..Default::default() });
+        return Ok(ElementStep {
+            length,
+            ..Default::default()
+        });
     }
     let mut v = [[0.0; 4]; 3];
     let mut w = [[0.0; 4]; 3];
@@ -308,8 +382,20 @@ pub fn element_forces(
     if !triangle && p.hourglass.qm > 0.0 && !st.eroded {
         let gamma = hourglass::gamma(&g.x, &g.y, &g.b1, &g.b2);
         let bb: f64 = (0..4).map(|i| g.b1[i] * g.b1[i] + g.b2[i] * g.b2[i]).sum();
-        let inp = HourglassInput { gamma: &gamma, v: &v, w: &w, bb, area: g.area };
-        let mat = HourglassMaterial { e: p.e, g: p.g, rho, t: p.thickness, shrf: p.shrf };
+        let inp = HourglassInput {
+            gamma: &gamma,
+            v: &v,
+            w: &w,
+            bb,
+            area: g.area,
+        };
+        let mat = HourglassMaterial {
+            e: p.e,
+            g: p.g,
+            rho,
+            t: p.thickness,
+            shrf: p.shrf,
+        };
         hg_work = hourglass::add_forces(&inp, &mat, &p.hourglass, dt, &mut st.hg, &mut f, &mut m);
     }
     if warp {
@@ -320,7 +406,11 @@ pub fn element_forces(
         out[i] = e1 * f[0][i] + e2 * f[1][i] + e3 * f[2][i];
         out[4 + i] = e1 * m[0][i] + e2 * m[1][i];
     }
-    let step = ElementStep { internal_work: dt * g.area * power, hourglass_work: hg_work, length };
+    let step = ElementStep {
+        internal_work: dt * g.area * power,
+        hourglass_work: hg_work,
+        length,
+    };
     if !(step.internal_work.is_finite() && out.iter().all(|f| f.is_finite())) {
         return Err(ElementFailure::NonFinite);
     }

@@ -47,7 +47,14 @@ impl Solver {
         world.insert_resource(FeEnergy::default());
         world.insert_resource(FeStatus::default());
         world.insert_resource(LastPass::default());
-        Ok(Self { world, step: world::step_schedule(), sync: world::sync_schedule(), model: model.clone(), history, constant_after })
+        Ok(Self {
+            world,
+            step: world::step_schedule(),
+            sync: world::sync_schedule(),
+            model: model.clone(),
+            history,
+            constant_after,
+        })
     }
 
     /// The ECS world (entities and resources).
@@ -95,7 +102,9 @@ impl Solver {
     }
 
     fn relax(&mut self) -> Result<u64, RunError> {
-        let Some(dr) = self.model.control.dynamic_relaxation else { return Ok(0) };
+        let Some(dr) = self.model.control.dynamic_relaxation else {
+            return Ok(0);
+        };
         {
             let mut c = self.world.resource_mut::<FeClock>();
             c.phase = Phase::Relaxation;
@@ -116,16 +125,16 @@ impl Solver {
                 break;
             }
             if cycles >= MAX_RELAXATION_CYCLES {
-                tracing::warn!("dynamic relaxation did not converge in {cycles} cycles; starting the transient anyway");
+                tracing::warn!(
+                    "dynamic relaxation did not converge in {cycles} cycles; starting the transient anyway"
+                );
                 break;
             }
         }
-        let mut s = self.world.resource_mut::<FeState>();
-        super::integrator::zero_velocities(&mut s);
+        self.world.resource_mut::<FeEnergy>().reset_pending = true;
         let mut c = self.world.resource_mut::<FeClock>();
         c.phase = Phase::Transient;
         c.time = 0.0;
-        c.dt_old = 0.0;
         c.dr_factor = 1.0;
         tracing::info!("dynamic relaxation converged after {cycles} cycles");
         Ok(cycles)
@@ -137,7 +146,11 @@ impl Solver {
         let started = std::time::Instant::now();
         let relax_cycles = self.relax()?;
         let ctl = self.model.control.clone();
-        let end_time = if ctl.end_time > 0.0 { ctl.end_time } else { f64::INFINITY };
+        let end_time = if ctl.end_time > 0.0 {
+            ctl.end_time
+        } else {
+            f64::INFINITY
+        };
         let out_dt = if ctl.output_dt > 0.0 {
             ctl.output_dt
         } else if end_time.is_finite() {
@@ -146,7 +159,13 @@ impl Solver {
             f64::INFINITY
         };
         let e0 = self.energy();
-        let base = (e0.kinetic, e0.internal, e0.hourglass, e0.external_work, e0.damping);
+        let base = (
+            e0.kinetic,
+            e0.internal,
+            e0.hourglass,
+            e0.external_work,
+            e0.damping,
+        );
         let mut rec = Recorder::default();
         self.sample(&mut rec, base);
         let mut next_out = out_dt;
@@ -154,7 +173,9 @@ impl Solver {
         let start_cycle = self.clock().cycle;
         loop {
             let c = self.clock();
-            if c.time >= end_time * (1.0 - 1e-12) || (ctl.end_cycle > 0 && c.cycle - start_cycle >= ctl.end_cycle) {
+            if c.time >= end_time * (1.0 - 1e-12)
+                || (ctl.end_cycle > 0 && c.cycle - start_cycle >= ctl.end_cycle)
+            {
                 break;
             }
             self.cycle()?;
@@ -162,8 +183,15 @@ impl Solver {
             let e = self.energy();
             window_peak = window_peak.max(e.kinetic);
             if ctl.static_tolerance > 0.0 && (c.cycle - start_cycle) % 200 == 0 {
-                if c.time > self.constant_after && e.internal > 0.0 && window_peak / e.internal < ctl.static_tolerance {
-                    tracing::info!("static state reached at t = {:e} s (cycle {})", c.time, c.cycle);
+                if c.time > self.constant_after
+                    && e.internal > 0.0
+                    && window_peak / e.internal < ctl.static_tolerance
+                {
+                    tracing::info!(
+                        "static state reached at t = {:e} s (cycle {})",
+                        c.time,
+                        c.cycle
+                    );
                     break;
                 }
                 window_peak = 0.0;
@@ -215,10 +243,23 @@ impl Solver {
             dt: c.dt_new,
             damping: e.damping - base.4,
         });
-        rec.frames.push(Frame { time: c.time, displacement: disp, vm_bottom, vm_top, plastic_strain: eps, eroded });
+        rec.frames.push(Frame {
+            time: c.time,
+            displacement: disp,
+            vm_bottom,
+            vm_top,
+            plastic_strain: eps,
+            eroded,
+        });
     }
 
-    fn finish(self, rec: Recorder, base: (f64, f64, f64, f64, f64), relax_cycles: u64, wall: f64) -> FeResults {
+    fn finish(
+        self,
+        rec: Recorder,
+        base: (f64, f64, f64, f64, f64),
+        relax_cycles: u64,
+        wall: f64,
+    ) -> FeResults {
         let s = self.world.resource::<FeState>();
         let c = self.clock();
         let e = self.energy();
@@ -236,7 +277,11 @@ impl Solver {
             .copied()
             .fold(0.0, f64::max);
         let w_ext = e.external_work - base.3;
-        let balance = (e.kinetic - base.0) + (e.internal - base.1) + (e.hourglass - base.2) + (e.damping - base.4) - w_ext;
+        let balance = (e.kinetic - base.0)
+            + (e.internal - base.1)
+            + (e.hourglass - base.2)
+            + (e.damping - base.4)
+            - w_ext;
         let scale = w_ext.abs().max(e.kinetic.max(e.internal).max(1e-300));
         let mut final_displacement = BTreeMap::new();
         for &h in &self.history {
@@ -252,7 +297,11 @@ impl Solver {
             end_time: c.time,
             max_displacement: max_disp,
             max_von_mises: max_vm,
-            element_cycles_per_second: if wall > 0.0 { (cycles as f64 * s.elem_ids.len() as f64) / wall } else { 0.0 },
+            element_cycles_per_second: if wall > 0.0 {
+                (cycles as f64 * s.elem_ids.len() as f64) / wall
+            } else {
+                0.0
+            },
             added_mass_fraction: s.added_mass / s.total_mass,
             eroded: s.elem.iter().filter(|e| e.eroded).count(),
             energy_balance_error: (balance / scale).abs(),
@@ -283,4 +332,3 @@ pub fn run_model(model: &Model) -> Result<FeResults, super::FeError> {
     let solver = Solver::new(model)?;
     Ok(solver.run(|_| {})?)
 }
-

@@ -8,7 +8,10 @@
 use super::FeError;
 use super::loads::{BodyLoad, LoadCurve};
 use super::material::{Material, PlasticKinematic};
-use super::model::{Control, DynamicRelaxation, GlobalDamping, Hourglass, Model, Node, Part, Section, Shell, Spc, SpcTarget};
+use super::model::{
+    Control, DynamicRelaxation, GlobalDamping, Hourglass, Model, Node, Part, Section, Shell, Spc,
+    SpcTarget,
+};
 use super::output::FeResults;
 use super::{constraints, solver};
 use serde::Deserialize;
@@ -226,18 +229,32 @@ fn boundary_nodes(quads: &[[u32; 4]]) -> Vec<bool> {
 }
 
 /// Build the FE model of a shell mesh (node id = index + 1, element id = index + 1).
-pub fn build_model<P: Point3>(positions: &[P], quads: &[[u32; 4]], p: &StructureParams) -> Result<Model, StageError> {
+pub fn build_model<P: Point3>(
+    positions: &[P],
+    quads: &[[u32; 4]],
+    p: &StructureParams,
+) -> Result<Model, StageError> {
     let bad = |m: String| StageError::Invalid(m);
-    let gl = p.gravity_direction.iter().map(|c| c * c).sum::<f64>().sqrt();
+    let gl = p
+        .gravity_direction
+        .iter()
+        .map(|c| c * c)
+        .sum::<f64>()
+        .sqrt();
     if !(gl > 0.0) || !gl.is_finite() {
         return Err(bad("gravity_direction must be a non-zero vector".into()));
     }
     if !(p.ramp_time >= 0.0 && p.end_time > 0.0 && p.output_interval > 0.0) {
-        return Err(bad("ramp_time must be >= 0, end_time and output_interval > 0".into()));
+        return Err(bad(
+            "ramp_time must be >= 0, end_time and output_interval > 0".into(),
+        ));
     }
     for (i, q) in quads.iter().enumerate() {
         if q.iter().any(|&n| n as usize >= positions.len()) {
-            return Err(bad(format!("face {i} refers to a node beyond the {} positions", positions.len())));
+            return Err(bad(format!(
+                "face {i} refers to a node beyond the {} positions",
+                positions.len()
+            )));
         }
     }
     let up: [f64; 3] = std::array::from_fn(|i| -p.gravity_direction[i] / gl);
@@ -246,13 +263,26 @@ pub fn build_model<P: Point3>(positions: &[P], quads: &[[u32; 4]], p: &Structure
     let support: Vec<u32> = match &p.supports {
         SupportSelection::LowestBoundary { tolerance } => {
             let b = boundary_nodes(quads);
-            let lowest = (0..pts.len()).filter(|&i| b.get(i) == Some(&true)).map(|i| height(pts[i])).fold(f64::INFINITY, f64::min);
-            (0..pts.len() as u32).filter(|&i| b.get(i as usize) == Some(&true) && height(pts[i as usize]) <= lowest + tolerance).collect()
+            let lowest = (0..pts.len())
+                .filter(|&i| b.get(i) == Some(&true))
+                .map(|i| height(pts[i]))
+                .fold(f64::INFINITY, f64::min);
+            (0..pts.len() as u32)
+                .filter(|&i| {
+                    b.get(i as usize) == Some(&true)
+                        && height(pts[i as usize]) <= lowest + tolerance
+                })
+                .collect()
         }
-        SupportSelection::Below { height: h } => (0..pts.len() as u32).filter(|&i| height(pts[i as usize]) < *h).collect(),
+        SupportSelection::Below { height: h } => (0..pts.len() as u32)
+            .filter(|&i| height(pts[i as usize]) < *h)
+            .collect(),
         SupportSelection::Nodes(ids) => {
             if let Some(i) = ids.iter().find(|&&i| i as usize >= pts.len()) {
-                return Err(bad(format!("support node {i} is beyond the {} positions", pts.len())));
+                return Err(bad(format!(
+                    "support node {i} is beyond the {} positions",
+                    pts.len()
+                )));
             }
             ids.clone()
         }
@@ -266,7 +296,11 @@ pub fn build_model<P: Point3>(positions: &[P], quads: &[[u32; 4]], p: &Structure
             .map(|i| {
                 let d = support
                     .iter()
-                    .map(|&s| (0..3).map(|k| (pts[i][k] - pts[s as usize][k]).powi(2)).sum::<f64>())
+                    .map(|&s| {
+                        (0..3)
+                            .map(|k| (pts[i][k] - pts[s as usize][k]).powi(2))
+                            .sum::<f64>()
+                    })
                     .fold(f64::INFINITY, f64::min);
                 (d, i)
             })
@@ -294,7 +328,12 @@ pub fn build_model<P: Point3>(positions: &[P], quads: &[[u32; 4]], p: &Structure
     for (axis, c) in p.gravity_direction.iter().enumerate() {
         if *c != 0.0 {
             // LS-DYNA base-acceleration sign: SF > 0 pulls toward -axis.
-            body_loads.push(BodyLoad { axis, sf: -c * axis_pull, curve: 1, curve_dr: 1 });
+            body_loads.push(BodyLoad {
+                axis,
+                sf: -c * axis_pull,
+                curve: 1,
+                curve_dr: 1,
+            });
         }
     }
     let curve = if p.ramp_time > 0.0 {
@@ -306,7 +345,11 @@ pub fn build_model<P: Point3>(positions: &[P], quads: &[[u32; 4]], p: &Structure
         end_time: p.end_time,
         tssfac: p.tssfac,
         dt2ms: p.dt2ms,
-        hourglass: Hourglass { id: 0, ihq: p.hourglass_type, qm: p.hourglass_coefficient },
+        hourglass: Hourglass {
+            id: 0,
+            ihq: p.hourglass_type,
+            qm: p.hourglass_coefficient,
+        },
         bwc: p.warping_correction,
         static_tolerance: p.static_tolerance,
         output_dt: p.output_interval,
@@ -315,23 +358,67 @@ pub fn build_model<P: Point3>(positions: &[P], quads: &[[u32; 4]], p: &Structure
     let mut damping = None;
     match &p.damping {
         StageDamping::None => {}
-        StageDamping::Global(d) => damping = Some(GlobalDamping { curve: 0, value: *d, scale: [1.0; 6] }),
+        StageDamping::Global(d) => {
+            damping = Some(GlobalDamping {
+                curve: 0,
+                value: *d,
+                scale: [1.0; 6],
+            })
+        }
         StageDamping::KineticEnergy => control.kinetic_energy_damping = true,
         StageDamping::DynamicRelaxation { factor, tolerance } => {
-            control.dynamic_relaxation = Some(DynamicRelaxation { drfctr: *factor, drtol: *tolerance, ..Default::default() });
+            control.dynamic_relaxation = Some(DynamicRelaxation {
+                drfctr: *factor,
+                drtol: *tolerance,
+                ..Default::default()
+            });
         }
     }
-    let dofs = if p.clamped { constraints::CLAMPED } else { constraints::PINNED };
+    let dofs = if p.clamped {
+        constraints::CLAMPED
+    } else {
+        constraints::PINNED
+    };
     Ok(Model {
         title: "deep trails structure stage".into(),
-        nodes: pts.iter().enumerate().map(|(i, x)| Node { id: i as u32 + 1, x: *x }).collect(),
-        shells: quads.iter().enumerate().map(|(i, q)| Shell { id: i as u32 + 1, part: 1, nodes: q.map(|n| n + 1) }).collect(),
-        parts: vec![Part { id: 1, heading: "shell".into(), section: 1, material: 1, hourglass: 0 }],
-        sections: vec![Section { id: 1, elform: 2, shear_factor: p.shear_factor, nip: p.integration_points, thickness: p.thickness }],
+        nodes: pts
+            .iter()
+            .enumerate()
+            .map(|(i, x)| Node {
+                id: i as u32 + 1,
+                x: *x,
+            })
+            .collect(),
+        shells: quads
+            .iter()
+            .enumerate()
+            .map(|(i, q)| Shell {
+                id: i as u32 + 1,
+                part: 1,
+                nodes: q.map(|n| n + 1),
+            })
+            .collect(),
+        parts: vec![Part {
+            id: 1,
+            heading: "shell".into(),
+            section: 1,
+            material: 1,
+            hourglass: 0,
+        }],
+        sections: vec![Section {
+            id: 1,
+            elform: 2,
+            shear_factor: p.shear_factor,
+            nip: p.integration_points,
+            thickness: p.thickness,
+        }],
         materials: vec![material],
         hourglasses: Vec::new(),
         node_sets: BTreeMap::from([(1, support.iter().map(|i| i + 1).collect())]),
-        spcs: vec![Spc { target: SpcTarget::Set(1), dofs }],
+        spcs: vec![Spc {
+            target: SpcTarget::Set(1),
+            dofs,
+        }],
         curves: vec![curve],
         body_loads,
         point_loads: Vec::new(),
@@ -342,7 +429,11 @@ pub fn build_model<P: Point3>(positions: &[P], quads: &[[u32; 4]], p: &Structure
 }
 
 /// Build and run the structure stage on a shell mesh (a triangle repeats its last node).
-pub fn run_structure<P: Point3>(positions: &[P], quads: &[[u32; 4]], p: &StructureParams) -> Result<FeResults, StageError> {
+pub fn run_structure<P: Point3>(
+    positions: &[P],
+    quads: &[[u32; 4]],
+    p: &StructureParams,
+) -> Result<FeResults, StageError> {
     let model = build_model(positions, quads, p)?;
     Ok(solver::run_model(&model)?)
 }

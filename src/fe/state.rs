@@ -113,14 +113,22 @@ impl FeLoads {
     /// Damping coefficient D at time `t` and its per-DOF scales.
     pub fn damping_at(&self, t: f64) -> Option<(f64, [f64; 6])> {
         let d = self.damping?;
-        let value = if d.curve != 0 { curve_value(&self.curves, d.curve, t) } else { d.value };
+        let value = if d.curve != 0 {
+            curve_value(&self.curves, d.curve, t)
+        } else {
+            d.value
+        };
         Some((value, d.scale))
     }
 
     /// Time after which every transient load is constant.
     pub fn constant_after(&self) -> f64 {
         let mut t: f64 = 0.0;
-        let used = self.body.iter().map(|b| b.1).chain(self.point.iter().map(|p| p.3));
+        let used = self
+            .body
+            .iter()
+            .map(|b| b.1)
+            .chain(self.point.iter().map(|p| p.3));
         for id in used {
             if let Some(c) = self.curves.iter().find(|c| c.id == id) {
                 t = t.max(c.last_time());
@@ -137,19 +145,38 @@ impl FeState {
         let index = model.node_index()?;
         let n = model.nodes.len();
         let x0: Vec<DVec3> = model.nodes.iter().map(|nd| DVec3::from(nd.x)).collect();
-        let part_index: std::collections::BTreeMap<u32, usize> =
-            model.parts.iter().enumerate().map(|(i, p)| (p.id, i)).collect();
+        let part_index: std::collections::BTreeMap<u32, usize> = model
+            .parts
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (p.id, i))
+            .collect();
         let mut parts = Vec::with_capacity(model.parts.len());
         let mut nip_stride = 1;
         for p in &model.parts {
-            let sec = model.sections.iter().find(|s| s.id == p.section).expect("validated");
-            let mat = model.materials.iter().find(|m| m.id() == p.material).expect("validated");
+            let sec = model
+                .sections
+                .iter()
+                .find(|s| s.id == p.section)
+                .expect("validated");
+            let mat = model
+                .materials
+                .iter()
+                .find(|m| m.id() == p.material)
+                .expect("validated");
             let hg = if p.hourglass == 0 {
                 model.control.hourglass
             } else {
-                *model.hourglasses.iter().find(|h| h.id == p.hourglass).expect("validated")
+                *model
+                    .hourglasses
+                    .iter()
+                    .find(|h| h.id == p.hourglass)
+                    .expect("validated")
             };
-            let props = HourglassProps { form: hg.form(), qm: hg.qm };
+            let props = HourglassProps {
+                form: hg.form(),
+                qm: hg.qm,
+            };
             nip_stride = nip_stride.max(sec.nip as usize);
             parts.push(ShellProps::new(
                 mat.clone(),
@@ -191,7 +218,12 @@ impl FeState {
                 let ni = c[k] as usize;
                 mass[ni] += me[k];
                 physical_mass[ni] += mp[k];
-                inertia[ni] += mass::rotary_inertia(me[k], g.area, p.thickness, mass::rotary_inertia_factor(pr, p.shrf));
+                inertia[ni] += mass::rotary_inertia(
+                    me[k],
+                    g.area,
+                    p.thickness,
+                    mass::rotary_inertia_factor(pr, p.shrf),
+                );
             }
             added_mass += (r - ro) * p.thickness * g.area;
             total_mass += ro * p.thickness * g.area;
@@ -227,7 +259,11 @@ impl FeState {
             }
         }
         let masks = model.constraint_masks();
-        let fixed = model.nodes.iter().map(|nd| masks.get(&nd.id).copied().unwrap_or(0)).collect();
+        let fixed = model
+            .nodes
+            .iter()
+            .map(|nd| masks.get(&nd.id).copied().unwrap_or(0))
+            .collect();
         let loads = FeLoads {
             curves: model.curves.clone(),
             body: model

@@ -138,6 +138,8 @@ pub struct FeEnergy {
     pub previous_kinetic: f64,
     /// Kinetic-energy damping resets.
     pub resets: u64,
+    /// The next nodal update starts from rest.
+    pub reset_pending: bool,
 }
 
 /// Run status: the first error stops the remaining systems.
@@ -204,10 +206,26 @@ fn element_forces(
             pass.hourglass_work = p.hourglass_work;
         }
         Err((e, why)) => {
-            let (element, nodes, cycle, time) = (s.elem_ids[e], s.element_node_ids(e), clock.cycle, clock.time);
+            let (element, nodes, cycle, time) = (
+                s.elem_ids[e],
+                s.element_node_ids(e),
+                clock.cycle,
+                clock.time,
+            );
             status.error = Some(match why {
-                ElementFailure::Inverted => RunError::Inverted { element, nodes, cycle, time },
-                ElementFailure::NonFinite => RunError::NonFiniteElement { quantity: "force", element, nodes, cycle, time },
+                ElementFailure::Inverted => RunError::Inverted {
+                    element,
+                    nodes,
+                    cycle,
+                    time,
+                },
+                ElementFailure::NonFinite => RunError::NonFiniteElement {
+                    quantity: "force",
+                    element,
+                    nodes,
+                    cycle,
+                    time,
+                },
             });
         }
     }
@@ -219,7 +237,12 @@ fn gather_forces(mut s: ResMut<FeState>, status: Res<FeStatus>) {
     }
 }
 
-fn external_loads(mut s: ResMut<FeState>, loads: Res<FeLoads>, clock: Res<FeClock>, status: Res<FeStatus>) {
+fn external_loads(
+    mut s: ResMut<FeState>,
+    loads: Res<FeLoads>,
+    clock: Res<FeClock>,
+    status: Res<FeStatus>,
+) {
     if status.error.is_none() {
         integrator::external_forces(&mut s, &loads, clock.time, clock.phase == Phase::Relaxation);
     }
@@ -242,12 +265,22 @@ fn integrate(
     let u = NodeUpdate {
         dt_old: clock.dt_old,
         dt_new: clock.dt_new,
-        damping: if relax { None } else { loads.damping_at(clock.time) },
+        damping: if relax {
+            None
+        } else {
+            loads.damping_at(clock.time)
+        },
         velocity_scale: if relax { clock.dr_factor } else { 1.0 },
+        from_rest: energy.reset_pending,
     };
+    energy.reset_pending = false;
     let p = integrator::update_nodes(&mut s, &u);
     if let Some(i) = p.bad_node {
-        status.error = Some(RunError::NonFiniteNode { node: s.node_ids[i], cycle: clock.cycle, time: clock.time });
+        status.error = Some(RunError::NonFiniteNode {
+            node: s.node_ids[i],
+            cycle: clock.cycle,
+            time: clock.time,
+        });
         return;
     }
     energy.kinetic = p.kinetic;
@@ -255,7 +288,7 @@ fn integrate(
     energy.damping += p.damping_work;
     if clock.ke_damping {
         if p.kinetic < energy.previous_kinetic {
-            energy.damping += integrator::zero_velocities(&mut s);
+            energy.reset_pending = true;
             energy.previous_kinetic = 0.0;
             energy.resets += 1;
         } else {
@@ -285,7 +318,12 @@ fn sync_shells(s: Res<FeState>, mut q: Query<(&ShellElement, &mut ShellResult)>)
     for (e, mut r) in &mut q {
         let i = e.index as usize;
         let (bottom, top, eps) = s.element_results(i);
-        *r = ShellResult { von_mises_bottom: bottom, von_mises_top: top, plastic_strain: eps, eroded: s.elem[i].eroded };
+        *r = ShellResult {
+            von_mises_bottom: bottom,
+            von_mises_top: top,
+            plastic_strain: eps,
+            eroded: s.elem[i].eroded,
+        };
     }
 }
 
@@ -294,10 +332,19 @@ pub fn spawn_entities(world: &mut World, s: &FeState, part_ids: &[u32]) -> Vec<E
     let nodes: Vec<Entity> = world
         .spawn_batch((0..s.node_ids.len()).map(|i| {
             (
-                FeNode { id: s.node_ids[i], index: i as u32 },
-                NodeMass { mass: s.mass[i], rotary_inertia: s.inertia[i] },
+                FeNode {
+                    id: s.node_ids[i],
+                    index: i as u32,
+                },
+                NodeMass {
+                    mass: s.mass[i],
+                    rotary_inertia: s.inertia[i],
+                },
                 NodeConstraint { dofs: s.fixed[i] },
-                NodeMotion { position: s.x0[i], ..Default::default() },
+                NodeMotion {
+                    position: s.x0[i],
+                    ..Default::default()
+                },
             )
         }))
         .collect();
@@ -323,7 +370,13 @@ pub fn step_schedule() -> Schedule {
     let mut s = Schedule::new(FeStep);
     s.set_executor(SingleThreadedExecutor::new());
     s.configure_sets(
-        (FeStepSystems::Elements, FeStepSystems::Gather, FeStepSystems::Loads, FeStepSystems::Integrate).chain(),
+        (
+            FeStepSystems::Elements,
+            FeStepSystems::Gather,
+            FeStepSystems::Loads,
+            FeStepSystems::Integrate,
+        )
+            .chain(),
     );
     s.add_systems((
         element_forces.in_set(FeStepSystems::Elements),

@@ -3,17 +3,26 @@
 
 use deep_trails::fe::loads::{BodyLoad, LoadCurve, PointLoad};
 use deep_trails::fe::material::{Elastic, Material};
-use deep_trails::fe::model::{Control, Hourglass, Model, Node, Part, Section, Shell, Spc, SpcTarget};
+use deep_trails::fe::model::{
+    Control, Hourglass, Model, Node, Part, Section, Shell, Spc, SpcTarget,
+};
 use std::collections::BTreeMap;
 
 /// A structured grid of nodes `pos(i, j)` for i in 0..=nx, j in 0..=ny and its quads; node id
 /// = 1 + i + j (nx + 1).
-pub fn grid(nx: usize, ny: usize, pos: impl Fn(usize, usize) -> [f64; 3]) -> (Vec<Node>, Vec<Shell>) {
+pub fn grid(
+    nx: usize,
+    ny: usize,
+    pos: impl Fn(usize, usize) -> [f64; 3],
+) -> (Vec<Node>, Vec<Shell>) {
     let id = |i: usize, j: usize| (1 + i + j * (nx + 1)) as u32;
     let mut nodes = Vec::new();
     for j in 0..=ny {
         for i in 0..=nx {
-            nodes.push(Node { id: id(i, j), x: pos(i, j) });
+            nodes.push(Node {
+                id: id(i, j),
+                x: pos(i, j),
+            });
         }
     }
     let mut shells = Vec::new();
@@ -39,12 +48,28 @@ pub fn base(nodes: Vec<Node>, shells: Vec<Shell>, ro: f64, e: f64, pr: f64, t: f
         title: "test".into(),
         nodes,
         shells,
-        parts: vec![Part { id: 1, heading: "p".into(), section: 1, material: 1, hourglass: 0 }],
-        sections: vec![Section { id: 1, elform: 2, shear_factor: 5.0 / 6.0, nip: 2, thickness: t }],
+        parts: vec![Part {
+            id: 1,
+            heading: "p".into(),
+            section: 1,
+            material: 1,
+            hourglass: 0,
+        }],
+        sections: vec![Section {
+            id: 1,
+            elform: 2,
+            shear_factor: 5.0 / 6.0,
+            nip: 2,
+            thickness: t,
+        }],
         materials: vec![Material::Elastic(Elastic { id: 1, ro, e, pr })],
         control: Control {
             end_time: 1.0,
-            hourglass: Hourglass { id: 0, ihq: 4, qm: 0.1 },
+            hourglass: Hourglass {
+                id: 0,
+                ihq: 4,
+                qm: 0.1,
+            },
             bwc: true,
             ..Control::default()
         },
@@ -55,7 +80,10 @@ pub fn base(nodes: Vec<Node>, shells: Vec<Shell>, ro: f64, e: f64, pr: f64, t: f
 
 pub fn fix(model: &mut Model, ids: impl IntoIterator<Item = u32>, dofs: u8) {
     for n in ids {
-        model.spcs.push(Spc { target: SpcTarget::Node(n), dofs });
+        model.spcs.push(Spc {
+            target: SpcTarget::Node(n),
+            dofs,
+        });
     }
 }
 
@@ -63,7 +91,9 @@ pub fn fix(model: &mut Model, ids: impl IntoIterator<Item = u32>, dofs: u8) {
 /// gravity 9.81 toward -z through curve 1 (fe.md §5 #5).
 pub fn cantilever(nx: usize, ny: usize, pr: f64) -> Model {
     let (l, b) = (0.5, 0.05);
-    let (nodes, shells) = grid(nx, ny, |i, j| [l * i as f64 / nx as f64, b * j as f64 / ny as f64, 0.0]);
+    let (nodes, shells) = grid(nx, ny, |i, j| {
+        [l * i as f64 / nx as f64, b * j as f64 / ny as f64, 0.0]
+    });
     let mut m = base(nodes, shells, 1950.0, 1.3e10, pr, 0.004);
     fix(&mut m, (0..=ny).map(|j| grid_id(nx, 0, j)), 0b111_111);
     m.curves.push(LoadCurve::new(1, vec![(0.0, 1.0)]));
@@ -114,7 +144,12 @@ pub fn pinched_cylinder(n: usize, load_fraction: f64) -> (Model, u32) {
     fix(&mut m, (0..=n).map(|i| grid_id(n, i, n)), 0b011_100);
     let probe = grid_id(n, n, 0);
     m.curves.push(LoadCurve::new(1, vec![(0.0, 1.0)]));
-    m.point_loads.push(PointLoad { node: probe, dof: 3, curve: 1, sf: -0.25 * load_fraction });
+    m.point_loads.push(PointLoad {
+        node: probe,
+        dof: 3,
+        curve: 1,
+        sf: -0.25 * load_fraction,
+    });
     m.history_nodes = vec![probe];
     (m, probe)
 }

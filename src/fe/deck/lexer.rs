@@ -33,15 +33,29 @@ pub fn blocks<'a>(file: &str, text: &'a str) -> Result<Vec<Block<'a>>, DeckError
             continue;
         }
         if let Some(k) = line.strip_prefix('*') {
-            let keyword = k.split_whitespace().next().unwrap_or("").to_ascii_uppercase();
-            out.push(Block { keyword, line: number, cards: Vec::new() });
+            let keyword = k
+                .split_whitespace()
+                .next()
+                .unwrap_or("")
+                .to_ascii_uppercase();
+            out.push(Block {
+                keyword,
+                line: number,
+                cards: Vec::new(),
+            });
             continue;
         }
         match out.last_mut() {
             Some(b) => b.cards.push(Line { number, text: line }),
             None if line.trim().is_empty() => {}
             None => {
-                return Err(DeckError::at(file, number, 1, "", "a keyword line starting with '*' before any data"));
+                return Err(DeckError::at(
+                    file,
+                    number,
+                    1,
+                    "",
+                    "a keyword line starting with '*' before any data",
+                ));
             }
         }
     }
@@ -65,20 +79,33 @@ pub fn fields<'a>(line: &'a str, widths: &[usize]) -> Vec<Field<'a>> {
         let mut col = 1;
         for part in line.split(',') {
             let lead = part.len() - part.trim_start().len();
-            out.push(Field { text: part.trim(), column: col + lead });
+            out.push(Field {
+                text: part.trim(),
+                column: col + lead,
+            });
             col += part.len() + 1;
         }
     } else {
         let mut start = 0;
         for &w in widths {
             let end = (start + w).min(line.len());
-            let text = if start < line.len() { line.get(start..end).unwrap_or("").trim() } else { "" };
-            out.push(Field { text, column: start + 1 });
+            let text = if start < line.len() {
+                line.get(start..end).unwrap_or("").trim()
+            } else {
+                ""
+            };
+            out.push(Field {
+                text,
+                column: start + 1,
+            });
             start += w;
         }
     }
     while out.len() < widths.len() {
-        out.push(Field { text: "", column: line.len() + 1 });
+        out.push(Field {
+            text: "",
+            column: line.len() + 1,
+        });
     }
     out
 }
@@ -95,7 +122,10 @@ mod tests {
         assert_eq!(f[1].column, 11);
         assert_eq!(f[2].text, "");
         let g = fields("1, 2.5 ,,4", &[10, 10, 10, 10]);
-        assert_eq!(g.iter().map(|f| f.text).collect::<Vec<_>>(), ["1", "2.5", "", "4"]);
+        assert_eq!(
+            g.iter().map(|f| f.text).collect::<Vec<_>>(),
+            ["1", "2.5", "", "4"]
+        );
         assert_eq!(g[1].column, 4);
     }
 

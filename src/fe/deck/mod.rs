@@ -32,8 +32,20 @@ pub struct DeckError {
 
 impl DeckError {
     /// Build an error.
-    pub fn at(file: &str, line: usize, column: usize, field: &str, message: impl Into<String>) -> Self {
-        Self { file: file.into(), line, column, field: field.into(), message: message.into() }
+    pub fn at(
+        file: &str,
+        line: usize,
+        column: usize,
+        field: &str,
+        message: impl Into<String>,
+    ) -> Self {
+        Self {
+            file: file.into(),
+            line,
+            column,
+            field: field.into(),
+            message: message.into(),
+        }
     }
 }
 

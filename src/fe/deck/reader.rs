@@ -6,7 +6,9 @@ use super::{DeckError, DeckWarning};
 use crate::fe::constraints;
 use crate::fe::loads::{BodyLoad, LoadCurve, PointLoad};
 use crate::fe::material::{Elastic, Material, PlasticKinematic};
-use crate::fe::model::{DynamicRelaxation, GlobalDamping, Hourglass, Model, Node, Part, Section, Shell, Spc, SpcTarget};
+use crate::fe::model::{
+    DynamicRelaxation, GlobalDamping, Hourglass, Model, Node, Part, Section, Shell, Spc, SpcTarget,
+};
 use std::path::Path;
 
 /// A deck read into a model, with the warnings found on the way.
@@ -26,13 +28,21 @@ const POINT_W: [usize; 2] = [20, 20];
 /// Read a deck file. `strict` turns warnings into errors.
 pub fn read_deck_file(path: &Path, strict: bool) -> Result<Deck, DeckError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| DeckError::at(&name, 0, 0, "", format!("cannot read the deck: {e}")))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| DeckError::at(&name, 0, 0, "", format!("cannot read the deck: {e}")))?;
     read_deck(&name, &text, strict)
 }
 
 /// Read a deck from text; `file` names it in messages. `strict` turns warnings into errors.
 pub fn read_deck(file: &str, text: &str, strict: bool) -> Result<Deck, DeckError> {
-    let mut r = Reader { file, strict, warnings: Vec::new(), model: Model::default(), dr: None, ended: false };
+    let mut r = Reader {
+        file,
+        strict,
+        warnings: Vec::new(),
+        model: Model::default(),
+        dr: None,
+        ended: false,
+    };
     let blocks = lexer::blocks(file, text)?;
     for b in &blocks {
         if r.ended {
@@ -54,7 +64,13 @@ struct Card<'a> {
 impl<'a> Card<'a> {
     fn err(&self, i: usize, msg: impl Into<String>) -> DeckError {
         let f = &self.fields[i.min(self.fields.len() - 1)];
-        DeckError::at(self.file, self.line, f.column, &format!("{} of *{}", self.names[i], self.keyword), msg)
+        DeckError::at(
+            self.file,
+            self.line,
+            f.column,
+            &format!("{} of *{}", self.names[i], self.keyword),
+            msg,
+        )
     }
     fn present(&self, i: usize) -> bool {
         self.fields.get(i).is_some_and(|f| !f.text.is_empty())
@@ -64,7 +80,9 @@ impl<'a> Card<'a> {
         if t.is_empty() {
             return Ok(None);
         }
-        t.parse::<i64>().map(Some).map_err(|_| self.err(i, format!("expected an integer, found '{t}'")))
+        t.parse::<i64>()
+            .map(Some)
+            .map_err(|_| self.err(i, format!("expected an integer, found '{t}'")))
     }
     fn int_or(&self, i: usize, d: i64) -> Result<i64, DeckError> {
         Ok(self.int(i)?.unwrap_or(d))
@@ -74,7 +92,10 @@ impl<'a> Card<'a> {
         if t.is_empty() {
             return Ok(None);
         }
-        let v = t.replace(['d', 'D'], "e").parse::<f64>().map_err(|_| self.err(i, format!("expected a number, found '{t}'")))?;
+        let v = t
+            .replace(['d', 'D'], "e")
+            .parse::<f64>()
+            .map_err(|_| self.err(i, format!("expected a number, found '{t}'")))?;
         if !v.is_finite() {
             return Err(self.err(i, format!("expected a finite number, found '{t}'")));
         }
@@ -116,23 +137,48 @@ struct Reader<'a> {
 }
 
 impl<'a> Reader<'a> {
-    fn card<'c>(&self, b: &'c Block<'a>, l: &Line<'a>, widths: &[usize], names: &'static [&'static str]) -> Card<'c>
+    fn card<'c>(
+        &self,
+        b: &'c Block<'a>,
+        l: &Line<'a>,
+        widths: &[usize],
+        names: &'static [&'static str],
+    ) -> Card<'c>
     where
         'a: 'c,
     {
         let mut fields = lexer::fields(l.text, widths);
         fields.truncate(names.len().max(1));
         while fields.len() < names.len() {
-            fields.push(Field { text: "", column: l.text.len() + 1 });
+            fields.push(Field {
+                text: "",
+                column: l.text.len() + 1,
+            });
         }
-        Card { file: self.file, line: l.number, keyword: &b.keyword, fields, names }
+        Card {
+            file: self.file,
+            line: l.number,
+            keyword: &b.keyword,
+            fields,
+            names,
+        }
     }
 
     fn warn(&mut self, line: usize, message: String) -> Result<(), DeckError> {
         if self.strict {
-            return Err(DeckError::at(self.file, line, 1, "", format!("{message} (--strict)")));
+            return Err(DeckError::at(
+                self.file,
+                line,
+                1,
+                "",
+                format!("{message} (--strict)"),
+            ));
         }
-        self.warnings.push(DeckWarning { file: self.file.into(), line, message });
+        self.warnings.push(DeckWarning {
+            file: self.file.into(),
+            line,
+            message,
+        });
         Ok(())
     }
 
@@ -141,7 +187,10 @@ impl<'a> Reader<'a> {
         if c.present(i) {
             let v = c.float(i)?.unwrap_or(default);
             if v != default {
-                let msg = format!("*{} field {} = {} is read but not honoured", c.keyword, c.names[i], c.fields[i].text);
+                let msg = format!(
+                    "*{} field {} = {} is read but not honoured",
+                    c.keyword, c.names[i], c.fields[i].text
+                );
                 self.warn(c.line, msg)?;
             }
         }
@@ -151,7 +200,14 @@ impl<'a> Reader<'a> {
     fn extra_cards(&mut self, b: &Block, from: usize) -> Result<(), DeckError> {
         for l in b.cards.iter().skip(from) {
             if !l.text.trim().is_empty() {
-                self.warn(l.number, format!("card of *{} is read but not honoured: '{}'", b.keyword, l.text.trim()))?;
+                self.warn(
+                    l.number,
+                    format!(
+                        "card of *{} is read but not honoured: '{}'",
+                        b.keyword,
+                        l.text.trim()
+                    ),
+                )?;
             }
         }
         Ok(())
@@ -160,7 +216,17 @@ impl<'a> Reader<'a> {
     fn need(&self, b: &Block, n: usize) -> Result<(), DeckError> {
         if b.cards.len() < n {
             let line = b.cards.last().map_or(b.line, |l| l.number);
-            return Err(DeckError::at(self.file, line, 1, "", format!("*{} needs {n} data card(s), found {}", b.keyword, b.cards.len())));
+            return Err(DeckError::at(
+                self.file,
+                line,
+                1,
+                "",
+                format!(
+                    "*{} needs {n} data card(s), found {}",
+                    b.keyword,
+                    b.cards.len()
+                ),
+            ));
         }
         Ok(())
     }
@@ -177,7 +243,10 @@ impl<'a> Reader<'a> {
                 Ok(())
             }
             "TITLE" => {
-                self.model.title = b.cards.first().map_or(String::new(), |l| l.text.trim().to_string());
+                self.model.title = b
+                    .cards
+                    .first()
+                    .map_or(String::new(), |l| l.text.trim().to_string());
                 Ok(())
             }
             "CONTROL_TERMINATION" => self.termination(b),
@@ -186,7 +255,11 @@ impl<'a> Reader<'a> {
             "CONTROL_HOURGLASS" => {
                 self.need(b, 1)?;
                 let c = self.card(b, &b.cards[0], &W10, &["IHQ", "QH"]);
-                self.model.control.hourglass = Hourglass { id: 0, ihq: c.int_or(0, 1)?.max(1) as i32, qm: c.float_or(1, 0.1)? };
+                self.model.control.hourglass = Hourglass {
+                    id: 0,
+                    ihq: c.int_or(0, 1)?.max(1) as i32,
+                    qm: c.float_or(1, 0.1)?,
+                };
                 self.extra_cards(b, 1)
             }
             "CONTROL_DYNAMIC_RELAXATION" => self.relaxation(b),
@@ -208,7 +281,14 @@ impl<'a> Reader<'a> {
             "DAMPING_GLOBAL" => self.damping(b),
             "DATABASE_HISTORY_NODE" => {
                 for l in Self::data(b) {
-                    let c = self.card(b, l, &W10, &["NID1", "NID2", "NID3", "NID4", "NID5", "NID6", "NID7", "NID8"]);
+                    let c = self.card(
+                        b,
+                        l,
+                        &W10,
+                        &[
+                            "NID1", "NID2", "NID3", "NID4", "NID5", "NID6", "NID7", "NID8",
+                        ],
+                    );
                     for i in 0..8 {
                         if c.present(i) {
                             let id = c.id(i)?;
@@ -237,7 +317,12 @@ impl<'a> Reader<'a> {
 
     fn termination(&mut self, b: &Block<'a>) -> Result<(), DeckError> {
         self.need(b, 1)?;
-        let c = self.card(b, &b.cards[0], &W10, &["ENDTIM", "ENDCYC", "DTMIN", "ENDENG", "ENDMAS", "NOSOL"]);
+        let c = self.card(
+            b,
+            &b.cards[0],
+            &W10,
+            &["ENDTIM", "ENDCYC", "DTMIN", "ENDENG", "ENDMAS", "NOSOL"],
+        );
         let t = c.float_or(0, 0.0)?;
         if t < 0.0 {
             return Err(c.err(0, "expected an end time >= 0"));
@@ -256,7 +341,14 @@ impl<'a> Reader<'a> {
 
     fn timestep(&mut self, b: &Block<'a>) -> Result<(), DeckError> {
         self.need(b, 1)?;
-        let c = self.card(b, &b.cards[0], &W10, &["DTINIT", "TSSFAC", "ISDO", "TSLIMT", "DT2MS", "LCTM", "ERODE", "MS1ST"]);
+        let c = self.card(
+            b,
+            &b.cards[0],
+            &W10,
+            &[
+                "DTINIT", "TSSFAC", "ISDO", "TSLIMT", "DT2MS", "LCTM", "ERODE", "MS1ST",
+            ],
+        );
         let ctl = &mut self.model.control;
         ctl.tssfac = match c.float(1)? {
             None => 0.9,
@@ -270,7 +362,10 @@ impl<'a> Reader<'a> {
         };
         ctl.dt2ms = c.float_or(4, 0.0)?;
         if ctl.dt2ms > 0.0 {
-            return Err(c.err(4, "DT2MS > 0 (uniform scaling) is not supported; use DT2MS < 0"));
+            return Err(c.err(
+                4,
+                "DT2MS > 0 (uniform scaling) is not supported; use DT2MS < 0",
+            ));
         }
         for (i, d) in [(0, 0.0), (3, 0.0), (5, 0.0), (6, 0.0), (7, 0.0)] {
             self.unhonoured(&c, i, d)?;
@@ -280,13 +375,28 @@ impl<'a> Reader<'a> {
 
     fn control_shell(&mut self, b: &Block<'a>) -> Result<(), DeckError> {
         self.need(b, 1)?;
-        let c = self.card(b, &b.cards[0], &W10, &["WRPANG", "ESORT", "IRNXX", "ISTUPD", "THEORY", "BWC", "MITER", "PROJ"]);
+        let c = self.card(
+            b,
+            &b.cards[0],
+            &W10,
+            &[
+                "WRPANG", "ESORT", "IRNXX", "ISTUPD", "THEORY", "BWC", "MITER", "PROJ",
+            ],
+        );
         self.model.control.bwc = match c.int_or(5, 2)? {
             1 => true,
             2 => false,
             v => return Err(c.err(5, format!("expected 1 (on) or 2 (off), found {v}"))),
         };
-        for (i, d) in [(0, 20.0), (1, 0.0), (2, -1.0), (3, 0.0), (4, 2.0), (6, 1.0), (7, 0.0)] {
+        for (i, d) in [
+            (0, 20.0),
+            (1, 0.0),
+            (2, -1.0),
+            (3, 0.0),
+            (4, 2.0),
+            (6, 1.0),
+            (7, 0.0),
+        ] {
             self.unhonoured(&c, i, d)?;
         }
         self.extra_cards(b, 1)
@@ -294,7 +404,14 @@ impl<'a> Reader<'a> {
 
     fn relaxation(&mut self, b: &Block<'a>) -> Result<(), DeckError> {
         self.need(b, 1)?;
-        let c = self.card(b, &b.cards[0], &W10, &["NRCYCK", "DRTOL", "DRFCTR", "DRTERM", "TSSFDR", "IRELAL", "EDTTL", "IDRFLG"]);
+        let c = self.card(
+            b,
+            &b.cards[0],
+            &W10,
+            &[
+                "NRCYCK", "DRTOL", "DRFCTR", "DRTERM", "TSSFDR", "IRELAL", "EDTTL", "IDRFLG",
+            ],
+        );
         let d = DynamicRelaxation::default();
         let n = c.int_or(0, d.nrcyck as i64)?;
         if n <= 0 {
@@ -302,8 +419,12 @@ impl<'a> Reader<'a> {
         }
         let dr = DynamicRelaxation {
             nrcyck: n as u32,
-            drtol: Some(c.float_or(1, d.drtol)?).filter(|&v| v != 0.0).unwrap_or(d.drtol),
-            drfctr: Some(c.float_or(2, d.drfctr)?).filter(|&v| v != 0.0).unwrap_or(d.drfctr),
+            drtol: Some(c.float_or(1, d.drtol)?)
+                .filter(|&v| v != 0.0)
+                .unwrap_or(d.drtol),
+            drfctr: Some(c.float_or(2, d.drfctr)?)
+                .filter(|&v| v != 0.0)
+                .unwrap_or(d.drfctr),
             drterm: c.float_or(3, 0.0)?,
         };
         let idrflg = c.int_or(7, 0)?;
@@ -316,8 +437,17 @@ impl<'a> Reader<'a> {
 
     fn hourglass(&mut self, b: &Block<'a>) -> Result<(), DeckError> {
         for l in Self::data(b) {
-            let c = self.card(b, l, &W10, &["HGID", "IHQ", "QM", "IBQ", "Q1", "Q2", "QB", "QW"]);
-            let h = Hourglass { id: c.id(0)?, ihq: c.int_or(1, 1)?.max(1) as i32, qm: c.float_or(2, 0.1)? };
+            let c = self.card(
+                b,
+                l,
+                &W10,
+                &["HGID", "IHQ", "QM", "IBQ", "Q1", "Q2", "QB", "QW"],
+            );
+            let h = Hourglass {
+                id: c.id(0)?,
+                ihq: c.int_or(1, 1)?.max(1) as i32,
+                qm: c.float_or(2, 0.1)?,
+            };
             for (i, d) in [(3, 0.0), (4, 1.5), (5, 0.06), (6, 0.1), (7, 0.1)] {
                 if c.present(i) && c.float(i)? != Some(h.qm) {
                     self.unhonoured(&c, i, d)?;
@@ -335,10 +465,29 @@ impl<'a> Reader<'a> {
                 if pair[0].text.trim().is_empty() {
                     continue;
                 }
-                return Err(DeckError::at(self.file, pair[0].number, 1, "", "*PART needs a heading card and a PID card"));
+                return Err(DeckError::at(
+                    self.file,
+                    pair[0].number,
+                    1,
+                    "",
+                    "*PART needs a heading card and a PID card",
+                ));
             }
-            let c = self.card(b, &pair[1], &W10, &["PID", "SECID", "MID", "EOSID", "HGID", "GRAV", "ADPOPT", "TMID"]);
-            let p = Part { id: c.id(0)?, heading: pair[0].text.trim().into(), section: c.id(1)?, material: c.id(2)?, hourglass: c.id_or_zero(4)? };
+            let c = self.card(
+                b,
+                &pair[1],
+                &W10,
+                &[
+                    "PID", "SECID", "MID", "EOSID", "HGID", "GRAV", "ADPOPT", "TMID",
+                ],
+            );
+            let p = Part {
+                id: c.id(0)?,
+                heading: pair[0].text.trim().into(),
+                section: c.id(1)?,
+                material: c.id(2)?,
+                hourglass: c.id_or_zero(4)?,
+            };
             for i in [3, 5, 6, 7] {
                 self.unhonoured(&c, i, 0.0)?;
             }
@@ -352,10 +501,28 @@ impl<'a> Reader<'a> {
         let cards: Vec<&Line> = Self::data(b).collect();
         for pair in cards.chunks(2) {
             if pair.len() < 2 {
-                return Err(DeckError::at(self.file, pair[0].number, 1, "", "*SECTION_SHELL needs two cards per section"));
+                return Err(DeckError::at(
+                    self.file,
+                    pair[0].number,
+                    1,
+                    "",
+                    "*SECTION_SHELL needs two cards per section",
+                ));
             }
-            let c = self.card(b, pair[0], &W10, &["SECID", "ELFORM", "SHRF", "NIP", "PROPT", "QR/IRID", "ICOMP", "SETYP"]);
-            let t = self.card(b, pair[1], &W10, &["T1", "T2", "T3", "T4", "NLOC", "MAREA", "IDOF", "EDGSET"]);
+            let c = self.card(
+                b,
+                pair[0],
+                &W10,
+                &[
+                    "SECID", "ELFORM", "SHRF", "NIP", "PROPT", "QR/IRID", "ICOMP", "SETYP",
+                ],
+            );
+            let t = self.card(
+                b,
+                pair[1],
+                &W10,
+                &["T1", "T2", "T3", "T4", "NLOC", "MAREA", "IDOF", "EDGSET"],
+            );
             let elform = c.int_or(1, 2)? as i32;
             if elform != 2 && elform != 0 {
                 self.warn(c.line, format!("*SECTION_SHELL ELFORM = {elform} is read but not honoured: every shell runs as Belytschko-Tsay (ELFORM 2)"))?;
@@ -370,7 +537,9 @@ impl<'a> Reader<'a> {
                 v if (1..=5).contains(&v) => v as u32,
                 v => return Err(c.err(3, format!("NIP = {v} is not supported (1..=5)"))),
             };
-            let t1 = t.float(0)?.ok_or_else(|| t.err(0, "expected the shell thickness"))?;
+            let t1 = t
+                .float(0)?
+                .ok_or_else(|| t.err(0, "expected the shell thickness"))?;
             if t1 <= 0.0 {
                 return Err(t.err(0, "expected a positive thickness"));
             }
@@ -389,15 +558,31 @@ impl<'a> Reader<'a> {
             for i in 4..8 {
                 self.unhonoured(&t, i, 0.0)?;
             }
-            self.model.sections.push(Section { id: c.id(0)?, elform, shear_factor: shrf, nip, thickness: t1 });
+            self.model.sections.push(Section {
+                id: c.id(0)?,
+                elform,
+                shear_factor: shrf,
+                nip,
+                thickness: t1,
+            });
         }
         Ok(())
     }
 
     fn mat_elastic(&mut self, b: &Block<'a>) -> Result<(), DeckError> {
         self.need(b, 1)?;
-        let c = self.card(b, &b.cards[0], &W10, &["MID", "RO", "E", "PR", "DA", "DB", "K"]);
-        let m = Elastic { id: c.id(0)?, ro: req(&c, 1)?, e: req(&c, 2)?, pr: c.float_or(3, 0.0)? };
+        let c = self.card(
+            b,
+            &b.cards[0],
+            &W10,
+            &["MID", "RO", "E", "PR", "DA", "DB", "K"],
+        );
+        let m = Elastic {
+            id: c.id(0)?,
+            ro: req(&c, 1)?,
+            e: req(&c, 2)?,
+            pr: c.float_or(3, 0.0)?,
+        };
         for i in 4..7 {
             self.unhonoured(&c, i, 0.0)?;
         }
@@ -407,7 +592,12 @@ impl<'a> Reader<'a> {
 
     fn mat_pk(&mut self, b: &Block<'a>) -> Result<(), DeckError> {
         self.need(b, 1)?;
-        let c = self.card(b, &b.cards[0], &W10, &["MID", "RO", "E", "PR", "SIGY", "ETAN", "BETA"]);
+        let c = self.card(
+            b,
+            &b.cards[0],
+            &W10,
+            &["MID", "RO", "E", "PR", "SIGY", "ETAN", "BETA"],
+        );
         let mut m = PlasticKinematic {
             id: c.id(0)?,
             ro: req(&c, 1)?,
@@ -439,16 +629,28 @@ impl<'a> Reader<'a> {
         for l in Self::data(b) {
             let c = self.card(b, l, &NODE_W, &["NID", "X", "Y", "Z", "TC", "RC"]);
             let id = c.id(0)?;
-            let x = [c.float_or(1, 0.0)?, c.float_or(2, 0.0)?, c.float_or(3, 0.0)?];
+            let x = [
+                c.float_or(1, 0.0)?,
+                c.float_or(2, 0.0)?,
+                c.float_or(3, 0.0)?,
+            ];
             let tc = c.int_or(4, 0)?;
             let rc = c.int_or(5, 0)?;
             let mask = u32::try_from(tc)
                 .ok()
                 .zip(u32::try_from(rc).ok())
                 .and_then(|(t, r)| constraints::from_node_codes(t, r))
-                .ok_or_else(|| c.err(if (0..=7).contains(&tc) { 5 } else { 4 }, "expected a constraint code 0..=7"))?;
+                .ok_or_else(|| {
+                    c.err(
+                        if (0..=7).contains(&tc) { 5 } else { 4 },
+                        "expected a constraint code 0..=7",
+                    )
+                })?;
             if mask != 0 {
-                self.model.spcs.push(Spc { target: SpcTarget::Node(id), dofs: mask });
+                self.model.spcs.push(Spc {
+                    target: SpcTarget::Node(id),
+                    dofs: mask,
+                });
             }
             self.model.nodes.push(Node { id, x });
         }
@@ -457,7 +659,12 @@ impl<'a> Reader<'a> {
 
     fn elements(&mut self, b: &Block<'a>) -> Result<(), DeckError> {
         for l in Self::data(b) {
-            let c = self.card(b, l, &ELEM_W, &["EID", "PID", "N1", "N2", "N3", "N4", "N5", "N6", "N7", "N8"]);
+            let c = self.card(
+                b,
+                l,
+                &ELEM_W,
+                &["EID", "PID", "N1", "N2", "N3", "N4", "N5", "N6", "N7", "N8"],
+            );
             let mut nodes = [c.id(2)?, c.id(3)?, c.id(4)?, 0];
             nodes[3] = if c.present(5) { c.id(5)? } else { nodes[2] };
             for i in 6..10 {
@@ -465,21 +672,37 @@ impl<'a> Reader<'a> {
                     return Err(c.err(i, "8-node shells are not supported"));
                 }
             }
-            self.model.shells.push(Shell { id: c.id(0)?, part: c.id(1)?, nodes });
+            self.model.shells.push(Shell {
+                id: c.id(0)?,
+                part: c.id(1)?,
+                nodes,
+            });
         }
         Ok(())
     }
 
     fn node_set(&mut self, b: &Block<'a>) -> Result<(), DeckError> {
         self.need(b, 1)?;
-        let c = self.card(b, &b.cards[0], &W10, &["SID", "DA1", "DA2", "DA3", "DA4", "SOLVER"]);
+        let c = self.card(
+            b,
+            &b.cards[0],
+            &W10,
+            &["SID", "DA1", "DA2", "DA3", "DA4", "SOLVER"],
+        );
         let sid = c.id(0)?;
         for i in 1..5 {
             self.unhonoured(&c, i, 0.0)?;
         }
         let mut ids = Vec::new();
         for l in b.cards.iter().skip(1).filter(|l| !l.text.trim().is_empty()) {
-            let c = self.card(b, l, &W10, &["NID1", "NID2", "NID3", "NID4", "NID5", "NID6", "NID7", "NID8"]);
+            let c = self.card(
+                b,
+                l,
+                &W10,
+                &[
+                    "NID1", "NID2", "NID3", "NID4", "NID5", "NID6", "NID7", "NID8",
+                ],
+            );
             for i in 0..8 {
                 if c.present(i) && c.int(i)? != Some(0) {
                     ids.push(c.id(i)?);
@@ -495,28 +718,49 @@ impl<'a> Reader<'a> {
     fn spc(&mut self, b: &Block<'a>, set: bool) -> Result<(), DeckError> {
         for l in Self::data(b) {
             let names: &'static [&'static str] = if set {
-                &["NSID", "CID", "DOFX", "DOFY", "DOFZ", "DOFRX", "DOFRY", "DOFRZ"]
+                &[
+                    "NSID", "CID", "DOFX", "DOFY", "DOFZ", "DOFRX", "DOFRY", "DOFRZ",
+                ]
             } else {
-                &["NID", "CID", "DOFX", "DOFY", "DOFZ", "DOFRX", "DOFRY", "DOFRZ"]
+                &[
+                    "NID", "CID", "DOFX", "DOFY", "DOFZ", "DOFRX", "DOFRY", "DOFRZ",
+                ]
             };
             let c = self.card(b, l, &W10, names);
             let id = c.id(0)?;
             if c.int_or(1, 0)? != 0 {
-                return Err(c.err(1, "local coordinate systems are not supported (expected CID = 0)"));
+                return Err(c.err(
+                    1,
+                    "local coordinate systems are not supported (expected CID = 0)",
+                ));
             }
             let mut flags = [false; 6];
             for (k, f) in flags.iter_mut().enumerate() {
                 *f = c.flag(2 + k)?;
             }
-            let target = if set { SpcTarget::Set(id) } else { SpcTarget::Node(id) };
-            self.model.spcs.push(Spc { target, dofs: constraints::from_flags(flags) });
+            let target = if set {
+                SpcTarget::Set(id)
+            } else {
+                SpcTarget::Node(id)
+            };
+            self.model.spcs.push(Spc {
+                target,
+                dofs: constraints::from_flags(flags),
+            });
         }
         Ok(())
     }
 
     fn curve(&mut self, b: &Block<'a>) -> Result<(), DeckError> {
         self.need(b, 2)?;
-        let c = self.card(b, &b.cards[0], &W10, &["LCID", "SIDR", "SFA", "SFO", "OFFA", "OFFO", "DATTYP", "LCINT"]);
+        let c = self.card(
+            b,
+            &b.cards[0],
+            &W10,
+            &[
+                "LCID", "SIDR", "SFA", "SFO", "OFFA", "OFFO", "DATTYP", "LCINT",
+            ],
+        );
         let sidr = c.int_or(1, 0)?;
         if !(0..=2).contains(&sidr) {
             return Err(c.err(1, "expected 0, 1 or 2"));
@@ -538,12 +782,17 @@ impl<'a> Reader<'a> {
         self.unhonoured(&c, 7, 0.0)?;
         for l in b.cards.iter().skip(1).filter(|l| !l.text.trim().is_empty()) {
             let p = self.card(b, l, &POINT_W, &["A1", "O1"]);
-            let a = p.float(0)?.ok_or_else(|| p.err(0, "expected an abscissa"))?;
+            let a = p
+                .float(0)?
+                .ok_or_else(|| p.err(0, "expected an abscissa"))?;
             let o = p.float_or(1, 0.0)?;
             if let Some(&(prev, _)) = curve.points.last()
                 && a <= prev
             {
-                return Err(p.err(0, format!("abscissa {a} must be greater than the previous {prev}")));
+                return Err(p.err(
+                    0,
+                    format!("abscissa {a} must be greater than the previous {prev}"),
+                ));
             }
             curve.points.push((a, o));
         }
@@ -556,13 +805,26 @@ impl<'a> Reader<'a> {
 
     fn body(&mut self, b: &Block<'a>, axis: usize) -> Result<(), DeckError> {
         self.need(b, 1)?;
-        let c = self.card(b, &b.cards[0], &W10, &["LCID", "SF", "LCIDDR", "XC", "YC", "ZC", "CID"]);
-        let load = BodyLoad { axis, curve: c.id(0)?, sf: c.float_or(1, 1.0)?, curve_dr: c.id_or_zero(2)? };
+        let c = self.card(
+            b,
+            &b.cards[0],
+            &W10,
+            &["LCID", "SF", "LCIDDR", "XC", "YC", "ZC", "CID"],
+        );
+        let load = BodyLoad {
+            axis,
+            curve: c.id(0)?,
+            sf: c.float_or(1, 1.0)?,
+            curve_dr: c.id_or_zero(2)?,
+        };
         for i in 3..6 {
             self.unhonoured(&c, i, 0.0)?;
         }
         if c.int_or(6, 0)? != 0 {
-            return Err(c.err(6, "local coordinate systems are not supported (expected CID = 0)"));
+            return Err(c.err(
+                6,
+                "local coordinate systems are not supported (expected CID = 0)",
+            ));
         }
         self.model.body_loads.push(load);
         self.extra_cards(b, 1)
@@ -570,13 +832,29 @@ impl<'a> Reader<'a> {
 
     fn point_loads(&mut self, b: &Block<'a>) -> Result<(), DeckError> {
         for l in Self::data(b) {
-            let c = self.card(b, l, &W10, &["NID", "DOF", "LCID", "SF", "CID", "M1", "M2", "M3"]);
-            let p = PointLoad { node: c.id(0)?, dof: c.id(1)?, curve: c.id_or_zero(2)?, sf: c.float_or(3, 1.0)? };
+            let c = self.card(
+                b,
+                l,
+                &W10,
+                &["NID", "DOF", "LCID", "SF", "CID", "M1", "M2", "M3"],
+            );
+            let p = PointLoad {
+                node: c.id(0)?,
+                dof: c.id(1)?,
+                curve: c.id_or_zero(2)?,
+                sf: c.float_or(3, 1.0)?,
+            };
             if p.component().is_none() {
-                return Err(c.err(1, format!("DOF {} is not supported (1-3 forces, 5-7 moments)", p.dof)));
+                return Err(c.err(
+                    1,
+                    format!("DOF {} is not supported (1-3 forces, 5-7 moments)", p.dof),
+                ));
             }
             if c.int_or(4, 0)? != 0 {
-                return Err(c.err(4, "local coordinate systems are not supported (expected CID = 0)"));
+                return Err(c.err(
+                    4,
+                    "local coordinate systems are not supported (expected CID = 0)",
+                ));
             }
             for i in 5..8 {
                 self.unhonoured(&c, i, 0.0)?;
@@ -588,13 +866,22 @@ impl<'a> Reader<'a> {
 
     fn damping(&mut self, b: &Block<'a>) -> Result<(), DeckError> {
         self.need(b, 1)?;
-        let c = self.card(b, &b.cards[0], &W10, &["LCID", "VALDMP", "STX", "STY", "STZ", "SRX", "SRY", "SRZ"]);
+        let c = self.card(
+            b,
+            &b.cards[0],
+            &W10,
+            &["LCID", "VALDMP", "STX", "STY", "STZ", "SRX", "SRY", "SRZ"],
+        );
         let mut scale = [1.0; 6];
         for (k, s) in scale.iter_mut().enumerate() {
             let v = c.float_or(2 + k, 0.0)?;
             *s = if v == 0.0 { 1.0 } else { v };
         }
-        let d = GlobalDamping { curve: c.id_or_zero(0)?, value: c.float_or(1, 0.0)?, scale };
+        let d = GlobalDamping {
+            curve: c.id_or_zero(0)?,
+            value: c.float_or(1, 0.0)?,
+            scale,
+        };
         if d.value < 0.0 {
             return Err(c.err(1, "expected a damping value >= 0"));
         }
@@ -604,7 +891,8 @@ impl<'a> Reader<'a> {
 
     fn finish(mut self) -> Result<Deck, DeckError> {
         if let Some((dr, idrflg, line)) = self.dr {
-            let curves_ask = self.model.curves.iter().any(|c| c.sidr >= 1) || self.model.body_loads.iter().any(|b| b.curve_dr != 0);
+            let curves_ask = self.model.curves.iter().any(|c| c.sidr >= 1)
+                || self.model.body_loads.iter().any(|b| b.curve_dr != 0);
             let on = idrflg == 1 || (idrflg != -999 && curves_ask);
             if !on && idrflg != -999 {
                 self.warn(line, "*CONTROL_DYNAMIC_RELAXATION has no effect: no curve has SIDR 1 or 2 and IDRFLG is not 1".into())?;
@@ -613,10 +901,14 @@ impl<'a> Reader<'a> {
                 self.model.control.dynamic_relaxation = Some(dr);
             }
         }
-        Ok(Deck { model: self.model, warnings: self.warnings })
+        Ok(Deck {
+            model: self.model,
+            warnings: self.warnings,
+        })
     }
 }
 
 fn req(c: &Card, i: usize) -> Result<f64, DeckError> {
-    c.float(i)?.ok_or_else(|| c.err(i, "expected a number, found an empty field"))
+    c.float(i)?
+        .ok_or_else(|| c.err(i, "expected a number, found an empty field"))
 }

@@ -22,19 +22,54 @@ fn f(v: f64) -> String {
 pub fn write_deck(m: &Model) -> String {
     let mut o = String::new();
     let c = &m.control;
-    o.push_str("$ written by deep-trails (free format: comma-separated fields)\n*KEYWORD\n*TITLE\n");
-    let _ = writeln!(o, "{}", if m.title.is_empty() { "deep trails" } else { &m.title });
+    o.push_str(
+        "$ written by deep-trails (free format: comma-separated fields)\n*KEYWORD\n*TITLE\n",
+    );
+    let _ = writeln!(
+        o,
+        "{}",
+        if m.title.is_empty() {
+            "deep trails"
+        } else {
+            &m.title
+        }
+    );
     o.push_str("*CONTROL_TERMINATION\n$ ENDTIM,ENDCYC\n");
     row(&mut o, &[f(c.end_time), c.end_cycle.to_string()]);
     o.push_str("*CONTROL_TIMESTEP\n$ DTINIT,TSSFAC,ISDO,TSLIMT,DT2MS\n");
-    row(&mut o, &[f(0.0), f(c.tssfac), c.isdo.to_string(), f(0.0), f(c.dt2ms)]);
+    row(
+        &mut o,
+        &[f(0.0), f(c.tssfac), c.isdo.to_string(), f(0.0), f(c.dt2ms)],
+    );
     o.push_str("*CONTROL_SHELL\n$ WRPANG,ESORT,IRNXX,ISTUPD,THEORY,BWC\n");
-    row(&mut o, &["20.0".into(), "0".into(), "-1".into(), "0".into(), "2".into(), if c.bwc { "1" } else { "2" }.into()]);
+    row(
+        &mut o,
+        &[
+            "20.0".into(),
+            "0".into(),
+            "-1".into(),
+            "0".into(),
+            "2".into(),
+            if c.bwc { "1" } else { "2" }.into(),
+        ],
+    );
     o.push_str("*CONTROL_HOURGLASS\n$ IHQ,QH\n");
     row(&mut o, &[c.hourglass.ihq.to_string(), f(c.hourglass.qm)]);
     if let Some(dr) = &c.dynamic_relaxation {
         o.push_str("*CONTROL_DYNAMIC_RELAXATION\n$ NRCYCK,DRTOL,DRFCTR,DRTERM,TSSFDR,IRELAL,EDTTL,IDRFLG\n");
-        row(&mut o, &[dr.nrcyck.to_string(), f(dr.drtol), f(dr.drfctr), f(dr.drterm), "0.0".into(), "0".into(), "0.0".into(), "1".into()]);
+        row(
+            &mut o,
+            &[
+                dr.nrcyck.to_string(),
+                f(dr.drtol),
+                f(dr.drfctr),
+                f(dr.drterm),
+                "0.0".into(),
+                "0".into(),
+                "0.0".into(),
+                "1".into(),
+            ],
+        );
     }
     if c.kinetic_energy_damping || c.static_tolerance > 0.0 {
         let _ = writeln!(
@@ -49,15 +84,43 @@ pub fn write_deck(m: &Model) -> String {
     }
     for p in &m.parts {
         o.push_str("*PART\n");
-        let _ = writeln!(o, "{}", if p.heading.is_empty() { "part" } else { &p.heading });
+        let _ = writeln!(
+            o,
+            "{}",
+            if p.heading.is_empty() {
+                "part"
+            } else {
+                &p.heading
+            }
+        );
         o.push_str("$ PID,SECID,MID,EOSID,HGID\n");
-        row(&mut o, &[p.id.to_string(), p.section.to_string(), p.material.to_string(), "0".into(), p.hourglass.to_string()]);
+        row(
+            &mut o,
+            &[
+                p.id.to_string(),
+                p.section.to_string(),
+                p.material.to_string(),
+                "0".into(),
+                p.hourglass.to_string(),
+            ],
+        );
     }
     for s in &m.sections {
         o.push_str("*SECTION_SHELL\n$ SECID,ELFORM,SHRF,NIP\n");
-        row(&mut o, &[s.id.to_string(), s.elform.to_string(), f(s.shear_factor), s.nip.to_string()]);
+        row(
+            &mut o,
+            &[
+                s.id.to_string(),
+                s.elform.to_string(),
+                f(s.shear_factor),
+                s.nip.to_string(),
+            ],
+        );
         o.push_str("$ T1,T2,T3,T4\n");
-        row(&mut o, &std::array::from_fn::<String, 4, _>(|_| f(s.thickness)));
+        row(
+            &mut o,
+            &std::array::from_fn::<String, 4, _>(|_| f(s.thickness)),
+        );
     }
     for mat in &m.materials {
         match mat {
@@ -67,7 +130,18 @@ pub fn write_deck(m: &Model) -> String {
             }
             Material::PlasticKinematic(p) => {
                 o.push_str("*MAT_PLASTIC_KINEMATIC\n$ MID,RO,E,PR,SIGY,ETAN,BETA\n");
-                row(&mut o, &[p.id.to_string(), f(p.ro), f(p.e), f(p.pr), f(p.sigy), f(p.etan), f(p.beta)]);
+                row(
+                    &mut o,
+                    &[
+                        p.id.to_string(),
+                        f(p.ro),
+                        f(p.e),
+                        f(p.pr),
+                        f(p.sigy),
+                        f(p.etan),
+                        f(p.beta),
+                    ],
+                );
                 o.push_str("$ SRC,SRP,FS,VP\n");
                 row(&mut o, &[f(p.src), f(p.srp), f(p.fs), f(p.vp)]);
             }
@@ -87,13 +161,22 @@ pub fn write_deck(m: &Model) -> String {
         o.push_str("*SET_NODE_LIST\n$ SID\n");
         let _ = writeln!(o, "{sid}");
         for chunk in ids.chunks(8) {
-            row(&mut o, &chunk.iter().map(|n| n.to_string()).collect::<Vec<_>>());
+            row(
+                &mut o,
+                &chunk.iter().map(|n| n.to_string()).collect::<Vec<_>>(),
+            );
         }
     }
     for spc in &m.spcs {
         let (kw, id) = match spc.target {
-            SpcTarget::Node(n) => ("*BOUNDARY_SPC_NODE\n$ NID,CID,DOFX,DOFY,DOFZ,DOFRX,DOFRY,DOFRZ\n", n),
-            SpcTarget::Set(s) => ("*BOUNDARY_SPC_SET\n$ NSID,CID,DOFX,DOFY,DOFZ,DOFRX,DOFRY,DOFRZ\n", s),
+            SpcTarget::Node(n) => (
+                "*BOUNDARY_SPC_NODE\n$ NID,CID,DOFX,DOFY,DOFZ,DOFRX,DOFRY,DOFRZ\n",
+                n,
+            ),
+            SpcTarget::Set(s) => (
+                "*BOUNDARY_SPC_SET\n$ NSID,CID,DOFX,DOFY,DOFZ,DOFRX,DOFRY,DOFRZ\n",
+                s,
+            ),
         };
         o.push_str(kw);
         let mut v = vec![id.to_string(), "0".into()];
@@ -107,20 +190,45 @@ pub fn write_deck(m: &Model) -> String {
     }
     for cv in &m.curves {
         o.push_str("*DEFINE_CURVE\n$ LCID,SIDR,SFA,SFO,OFFA,OFFO\n");
-        row(&mut o, &[cv.id.to_string(), cv.sidr.to_string(), f(cv.sfa), f(cv.sfo), f(cv.offa), f(cv.offo)]);
+        row(
+            &mut o,
+            &[
+                cv.id.to_string(),
+                cv.sidr.to_string(),
+                f(cv.sfa),
+                f(cv.sfo),
+                f(cv.offa),
+                f(cv.offo),
+            ],
+        );
         o.push_str("$ A1,O1\n");
         for (a, v) in &cv.points {
             row(&mut o, &[f(*a), f(*v)]);
         }
     }
     for b in &m.body_loads {
-        let _ = writeln!(o, "*LOAD_BODY_{}\n$ LCID,SF,LCIDDR (SF > 0 pulls toward -axis)", ["X", "Y", "Z"][b.axis]);
-        row(&mut o, &[b.curve.to_string(), f(b.sf), b.curve_dr.to_string()]);
+        let _ = writeln!(
+            o,
+            "*LOAD_BODY_{}\n$ LCID,SF,LCIDDR (SF > 0 pulls toward -axis)",
+            ["X", "Y", "Z"][b.axis]
+        );
+        row(
+            &mut o,
+            &[b.curve.to_string(), f(b.sf), b.curve_dr.to_string()],
+        );
     }
     if !m.point_loads.is_empty() {
         o.push_str("*LOAD_NODE_POINT\n$ NID,DOF,LCID,SF\n");
         for p in &m.point_loads {
-            row(&mut o, &[p.node.to_string(), p.dof.to_string(), p.curve.to_string(), f(p.sf)]);
+            row(
+                &mut o,
+                &[
+                    p.node.to_string(),
+                    p.dof.to_string(),
+                    p.curve.to_string(),
+                    f(p.sf),
+                ],
+            );
         }
     }
     if let Some(d) = &m.damping {
@@ -132,7 +240,10 @@ pub fn write_deck(m: &Model) -> String {
     if !m.history_nodes.is_empty() {
         o.push_str("*DATABASE_HISTORY_NODE\n");
         for chunk in m.history_nodes.chunks(8) {
-            row(&mut o, &chunk.iter().map(|n| n.to_string()).collect::<Vec<_>>());
+            row(
+                &mut o,
+                &chunk.iter().map(|n| n.to_string()).collect::<Vec<_>>(),
+            );
         }
     }
     o.push_str("*DATABASE_GLSTAT\n$ DT\n");

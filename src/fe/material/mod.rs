@@ -57,7 +57,10 @@ impl Material {
 
     pub(crate) fn validate(&self) -> Result<(), ModelError> {
         let (ro, e, pr) = self.elastic_constants();
-        let bad = |m: &str| ModelError::Invalid { what: format!("material {}", self.id()), message: m.into() };
+        let bad = |m: &str| ModelError::Invalid {
+            what: format!("material {}", self.id()),
+            message: m.into(),
+        };
         if !(ro > 0.0 && ro.is_finite()) || !(e > 0.0 && e.is_finite()) {
             return Err(bad("RO and E must be positive"));
         }
@@ -114,5 +117,7 @@ pub(crate) fn plane_stress_increment(e: f64, pr: f64, d: [f64; 3], dt: f64) -> [
 /// Von Mises equivalent of a plane-stress state [xx, yy, xy] (transverse shear ignored).
 #[inline]
 pub fn von_mises(s: &[f64]) -> f64 {
-    (s[0] * s[0] - s[0] * s[1] + s[1] * s[1] + 3.0 * s[2] * s[2]).max(0.0).sqrt()
+    (s[0] * s[0] - s[0] * s[1] + s[1] * s[1] + 3.0 * s[2] * s[2])
+        .max(0.0)
+        .sqrt()
 }

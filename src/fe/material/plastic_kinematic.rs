@@ -78,7 +78,11 @@ impl PlasticKinematic {
             return;
         }
         let ds = plane_stress_increment(self.e, self.pr, d, dt);
-        let trial = [ip.sigma[0] + ds[0], ip.sigma[1] + ds[1], ip.sigma[2] + ds[2]];
+        let trial = [
+            ip.sigma[0] + ds[0],
+            ip.sigma[1] + ds[1],
+            ip.sigma[2] + ds[2],
+        ];
         let s = trial[0] - ip.alpha[0] + trial[1] - ip.alpha[1];
         let dd = trial[0] - ip.alpha[0] - (trial[1] - ip.alpha[1]);
         let t = trial[2] - ip.alpha[2];
@@ -94,7 +98,11 @@ impl PlasticKinematic {
             self.rate_factor((d[0] * d[0] + d[1] * d[1] + 0.5 * d[2] * d[2]).sqrt())
         };
         let radius = |deps: f64| {
-            let r = if viscoplastic && dt > 0.0 { self.rate_factor(deps / dt) } else { r0 };
+            let r = if viscoplastic && dt > 0.0 {
+                self.rate_factor(deps / dt)
+            } else {
+                r0
+            };
             r * (self.sigy + hi * (ip.eps_p + deps))
         };
         if eq <= radius(0.0) {
