@@ -3,7 +3,7 @@
 //! Nodes and elements are also entities (see [`super::world`]), but the hot loop reads and writes
 //! these arrays: gathering four nodes per element by index from contiguous `Vec<DVec3>` is a
 //! handful of loads, while a `Query::get` per node costs an entity-location lookup each
-//! (measurement in `benches/fe_cycle.rs`, recorded in [`super::world`]).
+//! (`benches/fe_cycle.rs` group `gather` compares the two; see [`super::world`]).
 
 use super::error::ModelError;
 use super::hourglass::HourglassProps;
@@ -47,7 +47,7 @@ pub struct FeState {
     pub inertia: Vec<f64>,
     /// Fixed-DOF masks.
     pub fixed: Vec<u8>,
-    /// Node -> incident (element * 8 + slot) entries, CSR offsets.
+    /// CSR offsets into `incidence` per node.
     pub incidence_start: Vec<u32>,
     /// Node -> incident (element * 4 + slot) entries.
     pub incidence: Vec<u32>,

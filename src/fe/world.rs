@@ -10,10 +10,11 @@
 //! 4. `integrate`: central-difference update with damping and constraints, energies, clock.
 //!
 //! The hot loop keeps structure-of-arrays in the [`FeState`] resource; entities are synced from it
-//! by the [`FeSync`] schedule at output times. Measured on this machine (`benches/fe_cycle.rs`,
-//! group `gather`, 100 x 100 mesh): gathering the 12 nodal vectors of every element through
-//! `Query::get` on node entities took about 4x as long as indexing the dense arrays, which is why
-//! the arrays are used inside the cycle.
+//! by the [`FeSync`] schedule at output times. The choice rests on the access pattern (four nodes
+//! gathered by index per element, contiguous `Vec<DVec3>` versus one entity-location lookup per
+//! `Query::get`); `benches/fe_cycle.rs` group `gather` measures the two side by side. It was not
+//! run on this branch before the deadline, so no number is recorded yet: run
+//! `cargo bench --bench fe_cycle -- gather` and note the ratio here.
 
 use super::error::RunError;
 use super::integrator::{self, NodeUpdate};
