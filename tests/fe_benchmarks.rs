@@ -26,12 +26,19 @@ fn static_run(mut m: deep_trails::fe::Model, tol: f64, end: f64) -> deep_trails:
 /// Mass-proportional damping near critical for the roof's lowest mode (omega ~ sqrt(g / delta)
 /// ~ 1.8 rad/s, so D = 2 omega ~ 3.6 1/s) with a static stop.
 fn damped_run(mut m: deep_trails::fe::Model, tol: f64, end: f64) -> deep_trails::fe::FeResults {
-    m.damping = Some(deep_trails::fe::model::GlobalDamping { curve: 0, value: 3.6, scale: [1.0; 6] });
+    m.damping = Some(deep_trails::fe::model::GlobalDamping {
+        curve: 0,
+        value: 3.6,
+        scale: [1.0; 6],
+    });
     m.control.static_tolerance = tol;
     m.control.end_time = end;
     m.control.output_dt = end;
     let r = Solver::new(&m).unwrap().run(|_| {}).unwrap();
-    eprintln!("cycles {} end {:e}", r.summary.time_steps, r.summary.end_time);
+    eprintln!(
+        "cycles {} end {:e}",
+        r.summary.time_steps, r.summary.end_time
+    );
     r
 }
 

@@ -242,8 +242,8 @@ fn internal_power_equals_f_dot_v() {
     warping::project_velocities(&g.z, &g.b1, &g.b2, &mut vl);
     let r = shell::strain_rates(&g, &vl, &wl);
     let mut power = 0.0;
-    for k in 0..2 {
-        let s = ips0[k].sigma;
+    for (k, ip) in ips0.iter().enumerate() {
+        let s = ip.sigma;
         let z = p.z[k];
         power += p.w[k]
             * (s[0] * (r.membrane[0] + z * r.curvature[0])

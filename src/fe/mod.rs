@@ -10,6 +10,11 @@
 //! 4. [`FeResults`] holds everything; [`output`] writes `nodout.csv`, `glstat.csv`, `.vtu`/`.pvd`
 //!    and the `fe` summary.
 
+#![allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "negated comparisons such as !(x > 0.0) deliberately reject NaN as well"
+)]
+
 pub mod constraints;
 pub mod damping;
 pub mod deck;

@@ -363,7 +363,7 @@ impl Model {
             .iter()
             .chain(std::iter::once(&self.control.hourglass))
         {
-            if !(1..=5).contains(&h.ihq) || !(h.qm >= 0.0 && h.qm <= 1.0) {
+            if !((1..=5).contains(&h.ihq) && h.qm >= 0.0 && h.qm <= 1.0) {
                 return Err(invalid(
                     format!("hourglass {}", h.id),
                     "IHQ must be 1..=5 and QM in [0, 1]",

@@ -21,11 +21,7 @@ fn gauss(n: usize) -> (&'static [f64], &'static [f64]) {
     const P2: [f64; 2] = [-0.577_350_269_189_625_8, 0.577_350_269_189_625_8];
     const W2: [f64; 2] = [1.0, 1.0];
     const P3: [f64; 3] = [-0.774_596_669_241_483_4, 0.0, 0.774_596_669_241_483_4];
-    const W3: [f64; 3] = [
-        0.555_555_555_555_555_6,
-        0.888_888_888_888_888_9,
-        0.555_555_555_555_555_6,
-    ];
+    const W3: [f64; 3] = [5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0];
     const P4: [f64; 4] = [
         -0.861_136_311_594_052_6,
         -0.339_981_043_584_856_3,
@@ -295,6 +291,10 @@ pub fn characteristic_length(x: &[DVec3; 4], area: f64, triangle: bool, isdo: i3
     (1.0 + beta) * area / l2.sqrt()
 }
 
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the per-element hot kernel takes its inputs by reference; bundling them costs copies"
+)]
 /// One element cycle: update the integration points and hourglass state over `dt`, write global
 /// nodal forces `out[0..4]` and moments `out[4..8]` (internal, to be subtracted).
 #[inline]

@@ -117,7 +117,7 @@ impl Solver {
             cycles += 1;
             let ke = self.energy().kinetic;
             peak = peak.max(ke);
-            if cycles % dr.nrcyck as u64 == 0 && peak > 0.0 && ke / peak < dr.drtol {
+            if cycles.is_multiple_of(dr.nrcyck as u64) && peak > 0.0 && ke / peak < dr.drtol {
                 break;
             }
             let t = self.clock().time;
@@ -182,7 +182,7 @@ impl Solver {
             let c = self.clock();
             let e = self.energy();
             window_peak = window_peak.max(e.kinetic);
-            if ctl.static_tolerance > 0.0 && (c.cycle - start_cycle) % 200 == 0 {
+            if ctl.static_tolerance > 0.0 && (c.cycle - start_cycle).is_multiple_of(200) {
                 if c.time > self.constant_after
                     && e.internal > 0.0
                     && window_peak / e.internal < ctl.static_tolerance

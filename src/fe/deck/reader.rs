@@ -352,7 +352,7 @@ impl<'a> Reader<'a> {
         let ctl = &mut self.model.control;
         ctl.tssfac = match c.float(1)? {
             None => 0.9,
-            Some(v) if v == 0.0 => 0.9,
+            Some(0.0) => 0.9,
             Some(v) if v > 0.0 && v <= 1.0 => v,
             Some(_) => return Err(c.err(1, "expected a scale factor in (0, 1]")),
         };
@@ -529,7 +529,7 @@ impl<'a> Reader<'a> {
             }
             let shrf = match c.float(2)? {
                 None => 1.0,
-                Some(v) if v == 0.0 => 1.0,
+                Some(0.0) => 1.0,
                 Some(v) => v,
             };
             let nip = match c.int_or(3, 2)? {

@@ -61,7 +61,7 @@ impl Material {
             what: format!("material {}", self.id()),
             message: m.into(),
         };
-        if !(ro > 0.0 && ro.is_finite()) || !(e > 0.0 && e.is_finite()) {
+        if !(ro > 0.0 && ro.is_finite() && e > 0.0 && e.is_finite()) {
             return Err(bad("RO and E must be positive"));
         }
         if !(pr > -1.0 && pr < 0.5) {

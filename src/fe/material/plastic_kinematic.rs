@@ -158,9 +158,9 @@ impl PlasticKinematic {
         let deps = 2.0 / 3.0 * g * eq_of(s1, d1, t1);
         // Back stress in stress space (zz = 0), dalpha = 2/3 H_k dgamma xi, whose deviator is
         // Prager's 2/3 H_k deps_p (Simo & Hughes §3.4, plane-stress kinematic hardening).
-        for k in 0..3 {
-            ip.alpha[k] += 2.0 / 3.0 * hk * g * xi[k];
-            ip.sigma[k] = xi[k] + ip.alpha[k];
+        for (k, x) in xi.iter().enumerate() {
+            ip.alpha[k] += 2.0 / 3.0 * hk * g * x;
+            ip.sigma[k] = x + ip.alpha[k];
         }
         ip.eps_p += deps;
         if self.fs > 0.0 && ip.eps_p >= self.fs {
