@@ -111,14 +111,21 @@ impl Solver {
             c.dr_factor = dr.drfctr;
         }
         let mut peak: f64 = 0.0;
+        let mut window: f64 = 0.0;
         let mut cycles = 0u64;
         loop {
             self.cycle()?;
             cycles += 1;
             let ke = self.energy().kinetic;
             peak = peak.max(ke);
-            if cycles.is_multiple_of(dr.nrcyck as u64) && peak > 0.0 && ke / peak < dr.drtol {
-                break;
+            window = window.max(ke);
+            // The largest KE of the last NRCYCK cycles, not the instantaneous one, which passes
+            // near zero at every turning point of the oscillation.
+            if cycles.is_multiple_of(dr.nrcyck as u64) {
+                if peak > 0.0 && window / peak < dr.drtol {
+                    break;
+                }
+                window = 0.0;
             }
             let t = self.clock().time;
             if dr.drterm > 0.0 && t >= dr.drterm {
