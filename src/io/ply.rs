@@ -621,37 +621,37 @@ pub fn write_mesh_ply(path: &Path, mesh: &PolyMesh, format: PlyFormat) -> Result
 
 /// Encode a triangle/quad mesh as PLY into `w`; non-finite vertices are refused.
 pub fn encode_mesh(w: &mut dyn Write, mesh: &PolyMesh, format: PlyFormat) -> std::io::Result<()> {
-        if let Some(i) = mesh.positions.iter().position(|p| !p.is_finite()) {
-            return Err(nan_error("vertex", i));
-        }
-        header(
-            w,
-            format,
-            mesh.positions.len(),
-            false,
-            Some(mesh.face_count()),
-        )?;
-        for p in &mesh.positions {
-            vertex(w, format, *p, None)?;
-        }
-        for f in mesh.faces() {
-            match format {
-                PlyFormat::Binary => {
-                    w.write_all(&[f.len() as u8])?;
-                    for &v in f {
-                        w.write_all(&(v as i32).to_le_bytes())?;
-                    }
-                }
-                PlyFormat::Ascii => {
-                    write!(w, "{}", f.len())?;
-                    for &v in f {
-                        write!(w, " {v}")?;
-                    }
-                    writeln!(w)?;
+    if let Some(i) = mesh.positions.iter().position(|p| !p.is_finite()) {
+        return Err(nan_error("vertex", i));
+    }
+    header(
+        w,
+        format,
+        mesh.positions.len(),
+        false,
+        Some(mesh.face_count()),
+    )?;
+    for p in &mesh.positions {
+        vertex(w, format, *p, None)?;
+    }
+    for f in mesh.faces() {
+        match format {
+            PlyFormat::Binary => {
+                w.write_all(&[f.len() as u8])?;
+                for &v in f {
+                    w.write_all(&(v as i32).to_le_bytes())?;
                 }
             }
+            PlyFormat::Ascii => {
+                write!(w, "{}", f.len())?;
+                for &v in f {
+                    write!(w, " {v}")?;
+                }
+                writeln!(w)?;
+            }
         }
-        Ok(())
+    }
+    Ok(())
 }
 
 fn header(

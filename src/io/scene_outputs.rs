@@ -72,8 +72,13 @@ pub fn collect(world: &World, threads: usize, wall_seconds: f64) -> Result<Files
         let points: Vec<_> = cloud.points.iter().map(|p| p.as_dvec3()).collect();
         let normals: Vec<_> = cloud.normals.iter().map(|n| n.as_dvec3()).collect();
         let mut bytes = Vec::new();
-        super::ply::encode_point_cloud(&mut bytes, &points, &normals, super::ply::PlyFormat::Binary)
-            .map_err(|e| format!("planes.ply: {e}"))?;
+        super::ply::encode_point_cloud(
+            &mut bytes,
+            &points,
+            &normals,
+            super::ply::PlyFormat::Binary,
+        )
+        .map_err(|e| format!("planes.ply: {e}"))?;
         files.push(("planes.ply".into(), bytes));
     }
     if let Some(png) = crate::planes::planes_png(world) {

@@ -19,20 +19,29 @@ pub struct ShellMesh {
 
 const PARAMS: &[ParamDoc] = &[
     param("radii", "m", "Auto or Fixed([r1, r2, ...]) ball radii"),
-    param("radius_factors", "x spacing", "multiples of the point spacing for Auto radii"),
+    param(
+        "radius_factors",
+        "x spacing",
+        "multiples of the point spacing for Auto radii",
+    ),
     param("normals", "-", "Auto (repair signs), Keep or Estimate"),
     param("quads", "bool", "remesh to an all-quad shell mesh"),
     param("clean", "-", "cleaning thresholds"),
     param("max_hole_edges", "edges", "largest hole filled (0 = none)"),
     param("quad", "-", "quad remeshing settings"),
     param("quality", "-", "element quality thresholds"),
-    param("horizontality", "-", "horizontality angle and elevation band"),
+    param(
+        "horizontality",
+        "-",
+        "horizontality angle and elevation band",
+    ),
 ];
 
 impl SimSystem for MeshParams {
     const NAME: &'static str = "ReconstructMesh";
     const PHASE: Phase = Phase::Finish;
-    const DOC: &'static str = "Ball pivoting, cleaning and optional quad remeshing of the planes' point cloud.";
+    const DOC: &'static str =
+        "Ball pivoting, cleaning and optional quad remeshing of the planes' point cloud.";
     const PARAMS: &'static [ParamDoc] = PARAMS;
     fn validate(&self) -> Result<(), String> {
         super::stage::validate_params(self).map_err(|e| e.to_string())
@@ -40,7 +49,9 @@ impl SimSystem for MeshParams {
     fn build(&self, _world: &mut World) -> Result<SystemConfig, String> {
         let p = self.clone();
         Ok(system(
-            move |mut commands: Commands, cloud: Option<Res<PointCloud>>, mut fault: ResMut<Fault>| {
+            move |mut commands: Commands,
+                  cloud: Option<Res<PointCloud>>,
+                  mut fault: ResMut<Fault>| {
                 let Some(cloud) = cloud else {
                     fault.raise("ReconstructMesh needs the point cloud of a planes stage (PlaneCloud) before it");
                     return;

@@ -4,7 +4,7 @@ use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 /// A region of space in world coordinates (metres).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub enum Region {
     /// Axis-aligned box between two corners, metres.
     Box {
@@ -21,13 +21,8 @@ pub enum Region {
         radius: f32,
     },
     /// The whole voxel field.
+    #[default]
     Field,
-}
-
-impl Default for Region {
-    fn default() -> Self {
-        Region::Field
-    }
 }
 
 impl Region {

@@ -7,7 +7,6 @@ use crate::field::VoxelField;
 use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
 use crate::sim::{Fault, Phase, StableId};
 use bevy_ecs::prelude::*;
-use glam::DVec3;
 
 /// The analysed network of the last `AnalyseNetwork` run.
 #[derive(Resource, Debug, Clone)]
@@ -92,7 +91,7 @@ impl SimSystem for NetworkParams {
                 match analyse(
                     field.values(),
                     field.dims(),
-                    DVec3::from(field.origin().as_dvec3()),
+                    field.origin().as_dvec3(),
                     field.voxel_size() as f64,
                     &sites,
                     &p,

@@ -81,7 +81,7 @@ impl SimSystem for RecordTrails {
                   field: Res<VoxelField>,
                   mut trails: ResMut<Trails>,
                   agents: Query<(&StableId, &Position), With<Agent>>| {
-                if (clock.stage_step - 1) % p.every != 0 {
+                if !(clock.stage_step - 1).is_multiple_of(p.every) {
                     return;
                 }
                 let n = agents.iter().len().max(1);

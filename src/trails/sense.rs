@@ -61,7 +61,7 @@ impl SimSystem for Sense {
     const DOC: &'static str = "Agents sample the field with a cone of sensors and turn toward the strongest (Jones 2010).";
     const PARAMS: &'static [ParamDoc] = PARAMS;
     fn validate(&self) -> Result<(), String> {
-        if self.sensors == 0 || (self.sensors - 1) % 8 != 0 {
+        if self.sensors == 0 || !(self.sensors - 1).is_multiple_of(8) {
             return Err(format!(
                 "sensors must be 1 + 8 x rings (1, 9, 17, 25...), got {}",
                 self.sensors
@@ -99,7 +99,11 @@ impl SimSystem for Sense {
                 scratch.extend(agents.iter().map(|(p, h)| (p.0, h.0)));
                 let n = scratch.len();
                 let resort = order.len() != n
-                    || (sort_every > 0 && clock.stage_step.saturating_sub(1) % sort_every == 0);
+                    || (sort_every > 0
+                        && clock
+                            .stage_step
+                            .saturating_sub(1)
+                            .is_multiple_of(sort_every));
                 if resort {
                     order = (0..n as u32).collect();
                     order.sort_by_key(|&i| {

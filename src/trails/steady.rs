@@ -35,7 +35,7 @@ impl SimSystem for FieldSteady {
         param("window", "steps", "comparison window"),
     ];
     fn validate(&self) -> Result<(), String> {
-        if !(self.tolerance > 0.0) || self.window == 0 {
+        if self.tolerance.is_nan() || self.tolerance <= 0.0 || self.window == 0 {
             return Err("tolerance > 0 and window >= 1 are needed".into());
         }
         Ok(())
@@ -49,7 +49,7 @@ impl SimSystem for FieldSteady {
                 if clock.stage_step == 1 {
                     last = None;
                 }
-                if clock.stage_step % p.window != 0 {
+                if !clock.stage_step.is_multiple_of(p.window) {
                     return;
                 }
                 let t = field.total();
