@@ -58,8 +58,9 @@ fn cantilever_static_tip_deflection() {
     }
 }
 
+/// Was 0.4612 (+52 %) before the drilling stiffness (shell::DRILL_STIFFNESS): the free drill
+/// rotation acted as a hinge between the facets. Now 0.3046 (+0.7 %).
 #[test]
-#[ignore = "misses: measured 0.4612 at 1 % load scaled back (+52 % over 0.3024); the same value with kinetic-energy and global damping, so it is the solver's static state, not convergence"]
 fn scordelis_lo_roof_small_load() {
     let (m, probe) = scordelis_lo(16, 0.01);
     let r = damped_run(m, 1e-9, 60.0);
@@ -69,10 +70,11 @@ fn scordelis_lo_roof_small_load() {
 }
 
 #[test]
-#[ignore = "misses: measured 0.3426 at full load vs 0.254 non-linear (CalculiX NLGEOM); same cause as the small-load roof"]
 fn scordelis_lo_roof_full_load_is_nonlinear() {
     // Full self weight: the co-rotational solver lands on the geometrically non-linear state,
     // CalculiX NLGEOM 0.2531 (S4) / 0.2540 (S8R) at N = 16 (fe.md §5, "Linear references").
+    // Measured 0.2566 (was 0.3426 without drilling stiffness). 3 % covers the 0.7 % this mesh
+    // sits above the linear reference at small load plus the S4/S8R spread.
     let (m, probe) = scordelis_lo(16, 1.0);
     let r = damped_run(m, 1e-9, 60.0);
     let uz = -r.final_displacement_of(probe).unwrap()[2];

@@ -220,7 +220,10 @@ fn internal_power_equals_f_dot_v() {
     for q in &mut st.hg {
         *q = 10.0 * lcg(&mut seed);
     }
-    let (ips0, hg0) = (ips, st.hg);
+    for q in &mut st.drill {
+        *q = 10.0 * lcg(&mut seed);
+    }
+    let (ips0, hg0, drill0) = (ips, st.hg, st.drill);
     let mut out = [DVec3::ZERO; 8];
     shell::element_forces(
         &x, &v, &om, &p, 1000.0, 0.0, false, &mut ips, &mut st, &mut out,
@@ -263,6 +266,12 @@ fn internal_power_equals_f_dot_v() {
         dot(&wl[1]),
     ];
     power += (0..5).map(|i| hg0[i] * qdot[i]).sum::<f64>();
+    // Drilling penalty: moments on the drill rotation relative to the in-plane spin.
+    let spin = 0.5
+        * (0..4)
+            .map(|i| g.b1[i] * vl[1][i] - g.b2[i] * vl[0][i])
+            .sum::<f64>();
+    power += (0..4).map(|i| drill0[i] * (wl[2][i] - spin)).sum::<f64>();
     assert!(
         (fv - power).abs() < 1e-12 * power.abs().max(1.0),
         "f.v = {fv}, power = {power}"
@@ -350,5 +359,34 @@ fn square_element_critical_step_matches_its_highest_frequency() {
             (dt_exact / analytic - 1.0).abs() < 0.01,
             "nu {pr}: 2/omega_max = {dt_exact:e}, analytic {analytic:e}"
         );
+    }
+}
+
+#[test]
+fn drilling_penalty_vanishes_for_a_rigid_spin() {
+    // A flat quad spinning about its normal with the nodes' drill rotations equal to the spin:
+    // no drilling moment and no force may appear.
+    let x = [
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(1.0, 0.1, 0.0),
+        DVec3::new(1.1, 0.9, 0.0),
+        DVec3::new(-0.1, 1.0, 0.0),
+    ];
+    let p = props(2e9, 0.3, 0.02, 0.1);
+    assert!(p.drill > 0.0);
+    let om = DVec3::new(0.0, 0.0, 3.0);
+    let v: [DVec3; 4] = std::array::from_fn(|i| om.cross(x[i]));
+    let mut ips = [IpState::default(); 2];
+    let mut st = ElementState::default();
+    let mut out = [DVec3::ZERO; 8];
+    shell::element_forces(
+        &x, &v, &[om; 4], &p, 1000.0, 1e-4, false, &mut ips, &mut st, &mut out,
+    )
+    .unwrap();
+    for q in st.drill {
+        assert!(q.abs() < 1e-6, "{:?}", st.drill);
+    }
+    for f in out {
+        assert!(f.length() < 1e-6, "{out:?}");
     }
 }

@@ -82,7 +82,25 @@ pub struct ShellProps {
     pub bwc: bool,
     /// Characteristic-length rule ISDO (0 sides, 1 diagonals).
     pub isdo: i32,
+    /// Drilling stiffness factor: k = drill E t A per node on the rotation about e3 relative
+    /// to the element's in-plane spin (see [`DRILL_STIFFNESS`]); 0 turns it off.
+    pub drill: f64,
 }
+
+/// Default drilling stiffness factor of [`ShellProps::drill`].
+///
+/// The BT element has no stiffness on the nodal rotation about its normal (fe.md §1.5, m̂z = 0).
+/// On a flat mesh that rotation is simply idle, but on a faceted curved mesh the global drill
+/// rotation of a node projects with opposite signs onto the in-plane rotations of the facets on
+/// either side of a fold, so it acts as a free hinge that lets those rotations jump between
+/// neighbouring elements. The Scordelis-Lo roof came out 52 % too flexible at every mesh
+/// (0.567, 0.481, 0.461 at N = 4, 8, 16, converging to about 0.45 instead of 0.3024). A small
+/// penalty tying each node's drill rotation to the element's in-plane spin
+/// ½(∂v̂y/∂x̂ − ∂v̂x/∂ŷ) removes the hinge: 0.3057 at 1e-4, 0.3039 at 1e-2 (N = 16). It vanishes
+/// for rigid motion and for constant strain; its rotational frequency stays at about 5 x the
+/// factor times the membrane one (rotary inertia with alpha >= 1/9), so it does not limit the
+/// time step.
+pub const DRILL_STIFFNESS: f64 = 1e-3;
 
 impl ShellProps {
     /// Gauss rule through the thickness `t` with `nip` points (LS-DYNA QR/IRID = 0, fe.md §1.4).
@@ -116,6 +134,7 @@ impl ShellProps {
             hourglass,
             bwc,
             isdo,
+            drill: DRILL_STIFFNESS,
         }
     }
 }
@@ -125,6 +144,8 @@ impl ShellProps {
 pub struct ElementState {
     /// Hourglass stresses [membrane x, membrane y, w, rotation x, rotation y].
     pub hg: [f64; 5],
+    /// Drilling moments (node rotation about e3 relative to the element's in-plane spin).
+    pub drill: [f64; 4],
     /// All integration points failed: the element is deleted.
     pub eroded: bool,
 }
@@ -398,13 +419,35 @@ pub fn element_forces(
         };
         hg_work = hourglass::add_forces(&inp, &mat, &p.hourglass, dt, &mut st.hg, &mut f, &mut m);
     }
+    // Drilling penalty (see DRILL_STIFFNESS), incremental like the stiffness hourglass; its work
+    // is booked as hourglass energy.
+    if p.drill > 0.0 && !triangle && !st.eroded {
+        let spin = 0.5
+            * (0..4)
+                .map(|i| g.b1[i] * v[1][i] - g.b2[i] * v[0][i])
+                .sum::<f64>();
+        let k = p.drill * p.e * p.thickness * g.area;
+        let mut sum = 0.0;
+        for i in 0..4 {
+            let rate = w[2][i] - spin;
+            let old = st.drill[i];
+            st.drill[i] += dt * k * rate;
+            hg_work += dt * 0.5 * (old + st.drill[i]) * rate;
+            m[2][i] += st.drill[i];
+            sum += st.drill[i];
+        }
+        for (j, (b1, b2)) in g.b1.iter().zip(&g.b2).enumerate() {
+            f[0][j] += 0.5 * b2 * sum;
+            f[1][j] -= 0.5 * b1 * sum;
+        }
+    }
     if warp {
         warping::project_forces(&g.z, &g.b1, &g.b2, &mut f);
     }
     let [e1, e2, e3] = g.r;
     for i in 0..4 {
         out[i] = e1 * f[0][i] + e2 * f[1][i] + e3 * f[2][i];
-        out[4 + i] = e1 * m[0][i] + e2 * m[1][i];
+        out[4 + i] = e1 * m[0][i] + e2 * m[1][i] + e3 * m[2][i];
     }
     let step = ElementStep {
         internal_work: dt * g.area * power,
