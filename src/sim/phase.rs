@@ -34,20 +34,3 @@ pub enum Phase {
     /// Runs once when the stage ends, not every step.
     Finish,
 }
-
-impl Phase {
-    /// All per-step phases in execution order (without [`Phase::Finish`]).
-    pub const STEP: [Phase; 11] = [
-        Phase::Begin,
-        Phase::Spatial,
-        Phase::Emit,
-        Phase::Sense,
-        Phase::Steer,
-        Phase::Integrate,
-        Phase::Deposit,
-        Phase::Field,
-        Phase::Record,
-        Phase::Check,
-        Phase::End,
-    ];
-}
