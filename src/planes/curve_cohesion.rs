@@ -1,11 +1,9 @@
 //! `CurveCohesion(...)`: planes move toward the closest point on the nearest trajectory within
 //! a radius (paper: "curve cohesion", adapting Reynolds' seek/arrival).
 
-use super::curve_hits::CurveHits;
-use super::plane::{PlaneState, Steering, add_steering};
-use super::trajectories::Trajectories;
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
-use crate::sim::{Clock, Phase};
+use super::curve_hits::curve_steering_system;
+use crate::sim::Phase;
+use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -47,24 +45,10 @@ impl SimSystem for CurveCohesion {
         Ok(())
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
-        world.init_resource::<CurveHits>();
-        world.init_resource::<Steering>();
         let p = self.clone();
-        Ok(system(
-            move |clock: Res<Clock>,
-                  state: Option<Res<PlaneState>>,
-                  trajectories: Option<Res<Trajectories>>,
-                  mut hits: ResMut<CurveHits>,
-                  mut steering: ResMut<Steering>| {
-                let (Some(state), Some(tr)) = (state, trajectories) else {
-                    return;
-                };
-                let hits = hits.for_step(clock.step, &state, &tr);
-                add_steering::<()>(&mut steering, |i, _| {
-                    (cohesion(&p, state.origins[i], hits[i].as_ref()), Vec3::ZERO)
-                });
-            },
-        ))
+        Ok(curve_steering_system(world, move |state, i, hit| {
+            (cohesion(&p, state.origins[i], hit), Vec3::ZERO)
+        }))
     }
 }
 

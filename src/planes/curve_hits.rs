@@ -41,3 +41,30 @@ impl CurveHits {
         &self.hits
     }
 }
+
+/// The system shared by the curve behaviours: every plane's steering gains `f(state, i, hit)`
+/// = (acceleration, spin), where `hit` is its closest trajectory point this step (computed once
+/// per step for all curve behaviours). Does nothing before planes and trajectories exist.
+pub fn curve_steering_system(
+    world: &mut World,
+    f: impl Fn(&PlaneState, usize, Option<&CurveHit>) -> (glam::Vec3, glam::Vec3)
+    + Send
+    + Sync
+    + 'static,
+) -> crate::sim::SystemConfig {
+    world.init_resource::<CurveHits>();
+    world.init_resource::<super::plane::Steering>();
+    crate::sim::system(
+        move |clock: Res<crate::sim::Clock>,
+              state: Option<Res<PlaneState>>,
+              trajectories: Option<Res<Trajectories>>,
+              mut hits: ResMut<CurveHits>,
+              mut steering: ResMut<super::plane::Steering>| {
+            let (Some(state), Some(tr)) = (state, trajectories) else {
+                return;
+            };
+            let hits = hits.for_step(clock.step, &state, &tr);
+            super::plane::add_steering::<()>(&mut steering, |i, _| f(&state, i, hits[i].as_ref()));
+        },
+    )
+}

@@ -2,11 +2,11 @@
 //! point of the nearest trajectory (paper: "frame alignment", adapting Reynolds' alignment).
 
 use super::axis::Axis;
-use super::curve_hits::CurveHits;
-use super::plane::{PlaneState, Steering, add_steering, turn_toward};
-use super::trajectories::{CurveHit, Trajectories};
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
-use crate::sim::{Clock, Phase};
+use super::curve_hits::curve_steering_system;
+use super::plane::turn_toward;
+use super::trajectories::CurveHit;
+use crate::sim::Phase;
+use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param};
 use bevy_ecs::prelude::*;
 use glam::{Mat3, Quat, Vec3};
 use serde::{Deserialize, Serialize};
@@ -72,25 +72,14 @@ impl SimSystem for FrameAlignment {
         Ok(())
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
-        world.init_resource::<CurveHits>();
-        world.init_resource::<Steering>();
         let p = self.clone();
-        Ok(system(
-            move |clock: Res<Clock>,
-                  state: Option<Res<PlaneState>>,
-                  trajectories: Option<Res<Trajectories>>,
-                  mut hits: ResMut<CurveHits>,
-                  mut steering: ResMut<Steering>| {
-                let (Some(state), Some(tr)) = (state, trajectories) else {
-                    return;
-                };
-                let hits = hits.for_step(clock.step, &state, &tr);
-                add_steering::<()>(&mut steering, |i, _| match &hits[i] {
-                    Some(h) if h.distance <= p.radius => {
-                        (Vec3::ZERO, alignment_spin(&p, state.rotations[i], h))
-                    }
-                    _ => (Vec3::ZERO, Vec3::ZERO),
-                });
+        Ok(curve_steering_system(
+            world,
+            move |state, i, hit| match hit {
+                Some(h) if h.distance <= p.radius => {
+                    (Vec3::ZERO, alignment_spin(&p, state.rotations[i], h))
+                }
+                _ => (Vec3::ZERO, Vec3::ZERO),
             },
         ))
     }
