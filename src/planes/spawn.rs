@@ -21,7 +21,7 @@ pub enum TrajectorySource {
     #[default]
     Trails,
     /// Polylines (`l` elements) of a Wavefront OBJ file, metres; a relative path is taken from
-    /// the working directory.
+    /// the scene file's folder.
     Obj(PathBuf),
 }
 
@@ -47,7 +47,8 @@ impl Default for LoadTrajectories {
 impl LoadTrajectories {
     fn load(&self, world: &World) -> Result<Trajectories, String> {
         let polylines = match &self.source {
-            TrajectorySource::Obj(path) => read_obj_polylines(path).map_err(|e| e.to_string())?,
+            TrajectorySource::Obj(path) => read_obj_polylines(&crate::sim::scene_path(world, path))
+                .map_err(|e| e.to_string())?,
             TrajectorySource::Trails => {
                 let trails = world.get_resource::<Trails>().ok_or(
                     "source `Trails` needs `RecordTrails` in an earlier stage (or use `Obj(\"curves.obj\")`)",

@@ -25,7 +25,7 @@ pub use registry::{
     ParamDoc, RegisterSim, SimSpawner, SimSystem, SystemConfig, SystemRegistry, param, system,
 };
 pub use rng::{Seed, StreamRng};
-pub use simulation::{SceneInfo, Simulation, SimulationBuilder, StageStat, StageStats};
+pub use simulation::{SceneInfo, Simulation, SimulationBuilder, StageStat, StageStats, scene_path};
 
 use bevy_ecs::prelude::*;
 

@@ -11,7 +11,7 @@ use crate::scene::{DEFAULT_MEMORY_BUDGET, RunSpec, Scene, SceneError, parse_scen
 use bevy_app::{App, Plugin};
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::{IntoScheduleConfigs, ScheduleLabel, SingleThreadedExecutor};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Label of a stage's schedules (index, and whether it is the finish schedule).
@@ -42,6 +42,27 @@ pub struct SceneInfo {
     pub name: String,
     /// Stage names in order.
     pub stages: Vec<String>,
+    /// Folder of the scene file, against which relative input paths in the scene resolve
+    /// (`None` for scenes built from a string: the working directory).
+    pub dir: Option<PathBuf>,
+}
+
+impl SceneInfo {
+    /// `path` as the scene means it: absolute paths as they are, relative ones from the scene
+    /// file's folder.
+    pub fn resolve(&self, path: &Path) -> PathBuf {
+        match &self.dir {
+            Some(d) if path.is_relative() => d.join(path),
+            _ => path.to_path_buf(),
+        }
+    }
+}
+
+/// Resolve an input path named in the scene (see [`SceneInfo::resolve`]).
+pub fn scene_path(world: &World, path: &Path) -> PathBuf {
+    world
+        .get_resource::<SceneInfo>()
+        .map_or_else(|| path.to_path_buf(), |i| i.resolve(path))
 }
 
 struct Stage {
@@ -57,6 +78,7 @@ pub struct SimulationBuilder {
     app: App,
     seed: Option<u64>,
     memory_budget: u64,
+    dir: Option<PathBuf>,
 }
 
 impl Default for SimulationBuilder {
@@ -75,6 +97,7 @@ impl SimulationBuilder {
             app,
             seed: None,
             memory_budget: DEFAULT_MEMORY_BUDGET,
+            dir: None,
         }
     }
     /// Add a plugin that registers more behaviours (see [`RegisterSim`](super::RegisterSim)).
@@ -96,8 +119,17 @@ impl SimulationBuilder {
     pub fn registry(&self) -> &SystemRegistry {
         self.app.world().resource::<SystemRegistry>()
     }
-    /// Parse and build a scene from a file.
-    pub fn build_path(self, path: &Path) -> Result<Simulation, SceneError> {
+    /// Folder that relative input paths in the scene resolve from (default: the scene file's
+    /// folder for [`build_path`](Self::build_path), the working directory otherwise).
+    pub fn base_dir(mut self, dir: impl Into<PathBuf>) -> Self {
+        self.dir = Some(dir.into());
+        self
+    }
+    /// Parse and build a scene from a file; relative paths in it resolve from its folder.
+    pub fn build_path(mut self, path: &Path) -> Result<Simulation, SceneError> {
+        if self.dir.is_none() {
+            self.dir = Some(path.parent().map(Path::to_path_buf).unwrap_or_default());
+        }
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path)
             .map_err(|e| SceneError::whole(&file, format!("cannot read the scene: {e}")))?;
@@ -118,6 +150,7 @@ impl SimulationBuilder {
         world.insert_resource(SceneInfo {
             name: scene.name.clone(),
             stages: scene.stages.iter().map(|s| s.name.clone()).collect(),
+            dir: self.dir.clone(),
         });
         if let Some(spec) = &scene.field {
             world.insert_resource(VoxelField::from_spec(spec));

@@ -1,0 +1,274 @@
+//! Reader of Wavefront OBJ text: vertices, polylines (`l`) and faces (`f`), for the inputs
+//! designers bring from Rhino, Blender and others (curves that drive the planes, shell meshes for
+//! the structure stage).
+//!
+//! Every problem is reported with the file and the 1-based line: a missing file, a file that
+//! is not OBJ text, a malformed or non-finite vertex, a bad index. Format: Wavefront
+//! Technologies, "Object Files (.obj)", Appendix B1 of the Advanced Visualizer manual.
+
+use glam::DVec3;
+use std::path::{Path, PathBuf};
+
+/// What is wrong with an OBJ file.
+#[derive(Debug, thiserror::Error)]
+pub enum ObjError {
+    /// The file cannot be read.
+    #[error("{}: cannot read: {source}", path.display())]
+    Read {
+        /// File.
+        path: PathBuf,
+        /// Cause.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The bytes are not text, or a line is not an OBJ statement.
+    #[error("{}:{line}: not an OBJ file: {what}", path.display())]
+    NotObj {
+        /// File.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// What was found instead of an OBJ statement.
+        what: String,
+    },
+    /// A vertex coordinate is missing, malformed, NaN or infinite.
+    #[error("{}:{line}: vertex coordinate {field} `{text}`: expected a finite number", path.display())]
+    BadCoordinate {
+        /// File.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// Which coordinate (x, y, z).
+        field: char,
+        /// The text found.
+        text: String,
+    },
+    /// An `l` or `f` element is malformed: bad index, index out of range, too few points.
+    #[error("{}:{line}: {element}: {what}", path.display())]
+    BadElement {
+        /// File.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// `polyline \`l\`` or `face \`f\``.
+        element: &'static str,
+        /// What was wrong.
+        what: String,
+    },
+    /// The file holds none of the elements the caller needs.
+    #[error("{}: no {what}: the file has {vertices} vertices but no `{key}` elements{hint}", path.display())]
+    Missing {
+        /// File.
+        path: PathBuf,
+        /// What is missing (`polylines`, `faces`).
+        what: &'static str,
+        /// The OBJ statement (`l`, `f`).
+        key: &'static str,
+        /// Vertices read.
+        vertices: usize,
+        /// Advice for the user (may be empty).
+        hint: &'static str,
+    },
+}
+
+/// Statements of the OBJ format that carry no vertex, polyline or face data and are skipped.
+const SKIPPED: &[&str] = &[
+    "vt",
+    "vn",
+    "vp",
+    "p",
+    "o",
+    "g",
+    "s",
+    "mg",
+    "usemtl",
+    "mtllib",
+    "cstype",
+    "deg",
+    "bmat",
+    "step",
+    "curv",
+    "curv2",
+    "surf",
+    "parm",
+    "trim",
+    "hole",
+    "scrv",
+    "sp",
+    "end",
+    "con",
+    "lod",
+    "usemap",
+    "maplib",
+    "shadow_obj",
+    "trace_obj",
+    "ctech",
+    "stech",
+    "bevel",
+    "c_interp",
+    "d_interp",
+];
+
+/// Vertices, polylines and faces of an OBJ file, indices 0-based and checked.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ObjData {
+    /// Vertex positions as written.
+    pub vertices: Vec<DVec3>,
+    /// Polylines (`l`), at least 2 vertices each.
+    pub polylines: Vec<Vec<u32>>,
+    /// Faces (`f`), at least 3 vertices each.
+    pub faces: Vec<Vec<u32>>,
+}
+
+/// Read an OBJ file.
+pub fn read_obj(path: &Path) -> Result<ObjData, ObjError> {
+    let bytes = std::fs::read(path).map_err(|source| ObjError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_obj(&bytes, path)
+}
+
+/// Parse OBJ bytes; `path` names the file in errors.
+pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
+    let p = || path.to_path_buf();
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        let line = bytes[..e.valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+            + 1;
+        ObjError::NotObj {
+            path: p(),
+            line,
+            what: "the bytes are not UTF-8 text".into(),
+        }
+    })?;
+    let mut vertices: Vec<DVec3> = Vec::new();
+    // (line number, is a face, raw index tokens), resolved once all vertices are known.
+    let mut elements: Vec<(usize, bool, Vec<i64>)> = Vec::new();
+    let mut lines = text.lines().enumerate().peekable();
+    while let Some((k, raw)) = lines.next() {
+        let line_no = k + 1;
+        let mut full = raw.trim_end().to_string();
+        // A trailing backslash continues the statement on the next line.
+        while full.ends_with('\\') {
+            full.pop();
+            match lines.next() {
+                Some((_, more)) => full.push_str(more.trim_end()),
+                None => break,
+            }
+        }
+        let content = full.split('#').next().unwrap_or("").trim();
+        if content.is_empty() {
+            continue;
+        }
+        if content.contains('\0') {
+            return Err(ObjError::NotObj {
+                path: p(),
+                line: line_no,
+                what: "binary data".into(),
+            });
+        }
+        let mut tok = content.split_whitespace();
+        let key = tok.next().unwrap_or("");
+        match key {
+            "v" => {
+                let mut xyz = [0.0f64; 3];
+                for (a, field) in ['x', 'y', 'z'].into_iter().enumerate() {
+                    let t = tok.next().unwrap_or("");
+                    let v = t.parse::<f64>().ok().filter(|v| v.is_finite());
+                    xyz[a] = v.ok_or_else(|| ObjError::BadCoordinate {
+                        path: p(),
+                        line: line_no,
+                        field,
+                        text: if t.is_empty() {
+                            "(missing)".into()
+                        } else {
+                            t.into()
+                        },
+                    })?;
+                }
+                vertices.push(DVec3::from(xyz));
+            }
+            "l" | "f" => {
+                let face = key == "f";
+                let element = element_name(face);
+                let bad = |what: String| ObjError::BadElement {
+                    path: p(),
+                    line: line_no,
+                    element,
+                    what,
+                };
+                let mut idx = Vec::new();
+                for t in tok {
+                    // `v/vt/vn` forms: the vertex index comes first.
+                    let first = t.split('/').next().unwrap_or("");
+                    let i: i64 = first
+                        .parse()
+                        .map_err(|_| bad(format!("`{t}` is not a vertex index")))?;
+                    if i == 0 {
+                        return Err(bad("index 0 (OBJ indices start at 1)".into()));
+                    }
+                    // Negative indices count back from the vertices read so far.
+                    idx.push(if i < 0 {
+                        vertices.len() as i64 + i + 1
+                    } else {
+                        i
+                    });
+                }
+                let least = if face { 3 } else { 2 };
+                if idx.len() < least {
+                    return Err(bad(format!(
+                        "{} vertex index(es); at least {least} needed",
+                        idx.len()
+                    )));
+                }
+                elements.push((line_no, face, idx));
+            }
+            k if SKIPPED.contains(&k) => {}
+            other => {
+                let shown: String = other.chars().take(24).collect();
+                return Err(ObjError::NotObj {
+                    path: p(),
+                    line: line_no,
+                    what: format!(
+                        "`{shown}` is not an OBJ statement (expected v, l, f, o, g, # ...)"
+                    ),
+                });
+            }
+        }
+    }
+    let mut data = ObjData {
+        vertices,
+        ..ObjData::default()
+    };
+    for (line, face, idx) in elements {
+        let n = data.vertices.len();
+        let resolved = idx
+            .iter()
+            .map(|&i| {
+                (i >= 1 && i as usize <= n)
+                    .then(|| i as u32 - 1)
+                    .ok_or_else(|| ObjError::BadElement {
+                        path: p(),
+                        line,
+                        element: element_name(face),
+                        what: format!(
+                            "vertex index {i} is out of range (the file has {n} vertices)"
+                        ),
+                    })
+            })
+            .collect::<Result<Vec<u32>, _>>()?;
+        if face {
+            data.faces.push(resolved);
+        } else {
+            data.polylines.push(resolved);
+        }
+    }
+    Ok(data)
+}
+
+fn element_name(face: bool) -> &'static str {
+    if face { "face `f`" } else { "polyline `l`" }
+}
