@@ -7,5 +7,6 @@ pub fn add_builtin_plugins(app: &mut bevy_app::App) {
         crate::trails::TrailsPlugin,
         crate::planes::PlanesPlugin,
         crate::mesh::MeshPlugin,
+        crate::fe::FePlugin,
     ));
 }

@@ -9,6 +9,9 @@
 //!    central-difference scheme and samples histories and frames;
 //! 4. [`FeResults`] holds everything; [`output`] writes `nodout.csv`, `glstat.csv`, `.vtu`/`.pvd`
 //!    and the `fe` summary.
+//!
+//! In a scene, the `Structure(...)` system ([`system`]) does the same on the shell mesh of a
+//! mesh stage and leaves the FE node and shell entities, with their results, in the scene world.
 
 #![allow(
     clippy::neg_cmp_op_on_partial_ord,
@@ -30,6 +33,7 @@ pub mod shell;
 pub mod solver;
 pub mod stage;
 pub mod state;
+pub mod system;
 pub mod timestep;
 pub mod warping;
 pub mod world;
@@ -38,6 +42,17 @@ pub use error::{ModelError, RunError};
 pub use model::Model;
 pub use output::{FeResults, FeSummary};
 pub use solver::{Solver, run_model};
+pub use system::StructureResults;
+
+/// Registers the `Structure` stage system.
+pub struct FePlugin;
+
+impl bevy_app::Plugin for FePlugin {
+    fn build(&self, app: &mut bevy_app::App) {
+        use crate::sim::RegisterSim;
+        app.add_sim_system::<stage::StructureParams>();
+    }
+}
 
 /// Any failure of an FE run (model or run).
 #[derive(Debug, thiserror::Error)]

@@ -114,61 +114,94 @@ impl FeResults {
 
     /// Write `nodout.csv`: `time,node,ux,uy,uz`.
     pub fn write_nodout(&self, path: &Path) -> Result<(), WriteError> {
-        write_atomic_with(path, |w| {
-            writeln!(w, "time,node,ux,uy,uz")?;
-            for (t, n, d) in &self.nodout {
-                writeln!(
-                    w,
-                    "{},{n},{},{},{}",
-                    num(*t)?,
-                    num(d[0])?,
-                    num(d[1])?,
-                    num(d[2])?
-                )?;
-            }
-            Ok(())
-        })
+        write_atomic_with(path, |w| self.nodout_to(w))
     }
 
     /// Write `glstat.csv`: `time,kinetic,internal,hourglass,external_work,time_step,damping`.
     pub fn write_glstat(&self, path: &Path) -> Result<(), WriteError> {
-        write_atomic_with(path, |w| {
-            writeln!(
-                w,
-                "time,kinetic,internal,hourglass,external_work,time_step,damping"
-            )?;
-            for r in &self.glstat {
-                let v = [
-                    r.time,
-                    r.kinetic,
-                    r.internal,
-                    r.hourglass,
-                    r.external_work,
-                    r.dt,
-                    r.damping,
-                ];
-                let s: Vec<String> = v.iter().map(|x| num(*x)).collect::<Result<_, _>>()?;
-                writeln!(w, "{}", s.join(","))?;
-            }
-            Ok(())
-        })
+        write_atomic_with(path, |w| self.glstat_to(w))
     }
 
     /// Write one `.vtu` per frame into `dir` and the `.pvd` collection `dir/<stem>.pvd`.
     pub fn write_vtk_series(&self, dir: &Path, stem: &str) -> Result<(), WriteError> {
+        for (k, f) in self.frames.iter().enumerate() {
+            write_atomic_with(&dir.join(Self::frame_name(stem, k)), |w| {
+                self.write_vtu(w, f)
+            })?;
+        }
+        write_atomic(&dir.join(format!("{stem}.pvd")), self.pvd(stem).as_bytes())
+    }
+
+    /// The same files in memory, as (name, bytes): `nodout.csv`, `glstat.csv`, `<stem>.pvd`
+    /// and its `.vtu` frames (for callers that write everything at once, such as scene runs).
+    pub fn files(&self, stem: &str) -> std::io::Result<Vec<(String, Vec<u8>)>> {
+        let mut out = Vec::with_capacity(self.frames.len() + 3);
+        let mut buf = Vec::new();
+        self.nodout_to(&mut buf)?;
+        out.push(("nodout.csv".to_string(), std::mem::take(&mut buf)));
+        self.glstat_to(&mut buf)?;
+        out.push(("glstat.csv".to_string(), std::mem::take(&mut buf)));
+        for (k, f) in self.frames.iter().enumerate() {
+            self.write_vtu(&mut buf, f)?;
+            out.push((Self::frame_name(stem, k), std::mem::take(&mut buf)));
+        }
+        out.push((format!("{stem}.pvd"), self.pvd(stem).into_bytes()));
+        Ok(out)
+    }
+
+    fn nodout_to(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        writeln!(w, "time,node,ux,uy,uz")?;
+        for (t, n, d) in &self.nodout {
+            writeln!(
+                w,
+                "{},{n},{},{},{}",
+                num(*t)?,
+                num(d[0])?,
+                num(d[1])?,
+                num(d[2])?
+            )?;
+        }
+        Ok(())
+    }
+
+    fn glstat_to(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        writeln!(
+            w,
+            "time,kinetic,internal,hourglass,external_work,time_step,damping"
+        )?;
+        for r in &self.glstat {
+            let v = [
+                r.time,
+                r.kinetic,
+                r.internal,
+                r.hourglass,
+                r.external_work,
+                r.dt,
+                r.damping,
+            ];
+            let s: Vec<String> = v.iter().map(|x| num(*x)).collect::<Result<_, _>>()?;
+            writeln!(w, "{}", s.join(","))?;
+        }
+        Ok(())
+    }
+
+    fn frame_name(stem: &str, k: usize) -> String {
+        format!("{stem}_{k:05}.vtu")
+    }
+
+    fn pvd(&self, stem: &str) -> String {
         let mut pvd = String::from(
             "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n",
         );
         for (k, f) in self.frames.iter().enumerate() {
-            let name = format!("{stem}_{k:05}.vtu");
-            write_atomic_with(&dir.join(&name), |w| self.write_vtu(w, f))?;
             pvd.push_str(&format!(
-                "<DataSet timestep=\"{:e}\" group=\"\" part=\"0\" file=\"{name}\"/>\n",
-                f.time
+                "<DataSet timestep=\"{:e}\" group=\"\" part=\"0\" file=\"{}\"/>\n",
+                f.time,
+                Self::frame_name(stem, k)
             ));
         }
         pvd.push_str("</Collection>\n</VTKFile>\n");
-        write_atomic(&dir.join(format!("{stem}.pvd")), pvd.as_bytes())
+        pvd
     }
 
     fn write_vtu(&self, w: &mut dyn Write, f: &Frame) -> std::io::Result<()> {

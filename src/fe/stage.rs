@@ -14,11 +14,11 @@ use super::model::{
 };
 use super::output::FeResults;
 use super::{constraints, solver};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// Material of the stage (`*MAT_PLASTIC_KINEMATIC` fields); defaults are the paper's Table 1.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StageMaterial {
     /// Density in kg/m^3 (default 1950).
@@ -62,7 +62,7 @@ impl Default for StageMaterial {
 }
 
 /// How the static gravity state is reached.
-#[derive(Debug, Clone, PartialEq, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub enum StageDamping {
     /// No damping (a dynamic response).
@@ -83,12 +83,18 @@ pub enum StageDamping {
 }
 
 /// Which nodes are supported.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub enum SupportSelection {
     /// Boundary nodes whose height (along -gravity) is within `tolerance` (m) of the lowest
     /// boundary node: the paper's "coplanar lowest boundary points".
     LowestBoundary {
+        /// Height tolerance in m.
+        tolerance: f64,
+    },
+    /// Every node whose height (along -gravity) is within `tolerance` (m) of the lowest node,
+    /// for closed meshes (which have no boundary) standing on their lowest points.
+    Lowest {
         /// Height tolerance in m.
         tolerance: f64,
     },
@@ -108,7 +114,7 @@ impl Default for SupportSelection {
 }
 
 /// Structure-stage parameters (all have defaults).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StructureParams {
     /// Shell thickness in m (default 0.004).
@@ -263,6 +269,11 @@ pub fn build_model<P: Point3>(
     let support: Vec<u32> = match &p.supports {
         SupportSelection::LowestBoundary { tolerance } => {
             let b = boundary_nodes(quads);
+            if !b.iter().any(|&x| x) {
+                return Err(bad(
+                    "supports LowestBoundary: the mesh has no boundary (it is closed); use Lowest(tolerance: ..) or Below(height: ..)".into(),
+                ));
+            }
             let lowest = (0..pts.len())
                 .filter(|&i| b.get(i) == Some(&true))
                 .map(|i| height(pts[i]))
@@ -272,6 +283,12 @@ pub fn build_model<P: Point3>(
                     b.get(i as usize) == Some(&true)
                         && height(pts[i as usize]) <= lowest + tolerance
                 })
+                .collect()
+        }
+        SupportSelection::Lowest { tolerance } => {
+            let lowest = pts.iter().map(|&x| height(x)).fold(f64::INFINITY, f64::min);
+            (0..pts.len() as u32)
+                .filter(|&i| height(pts[i as usize]) <= lowest + tolerance)
                 .collect()
         }
         SupportSelection::Below { height: h } => (0..pts.len() as u32)

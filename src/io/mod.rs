@@ -1,6 +1,8 @@
 //! Writers and readers: atomic output, OBJ, PLY, STL, glTF, VTK, CSV/JSON.
 pub mod atomic;
+pub mod mesh_read;
 pub mod obj;
+pub mod obj_read;
 pub mod ply;
 pub mod stl;
 pub use atomic::{WriteError, write_atomic, write_atomic_with};

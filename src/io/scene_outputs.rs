@@ -90,6 +90,17 @@ pub fn collect(world: &World, threads: usize, wall_seconds: f64) -> Result<Files
             .map_err(|e| format!("mesh.ply: {e}"))?;
         files.push(("mesh.ply".into(), bytes));
     }
+    if let Some(st) = world.get_resource::<crate::fe::StructureResults>() {
+        let fe_files = st
+            .results
+            .files("fe")
+            .map_err(|e| format!("fe outputs: {e}"))?;
+        files.extend(fe_files.into_iter().map(|(n, b)| (format!("fe/{n}"), b)));
+        files.push((
+            "fe/structure.k".into(),
+            crate::fe::deck::write_deck(&st.model).into_bytes(),
+        ));
+    }
     let summary = super::summary::summary(world, threads, wall_seconds, &[]);
     let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
     files.push(("summary.json".into(), text.into_bytes()));

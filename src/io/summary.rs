@@ -15,6 +15,7 @@ pub const SECTIONS: &[Section] = &[
     ("network", network_section),
     ("planes", crate::planes::planes_section),
     ("mesh", mesh_section),
+    ("fe", fe_section),
 ];
 
 /// Build the summary of a finished run. `extra` sections (e.g. `network`) are added after the
@@ -73,4 +74,12 @@ fn network_section(world: &World) -> Option<Value> {
 fn mesh_section(world: &World) -> Option<Value> {
     let m = world.get_resource::<crate::mesh::ShellMesh>()?;
     serde_json::to_value(&m.report).ok()
+}
+
+fn fe_section(world: &World) -> Option<Value> {
+    Some(
+        world
+            .get_resource::<crate::fe::StructureResults>()?
+            .section(),
+    )
 }

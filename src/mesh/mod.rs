@@ -10,6 +10,7 @@ pub mod cloud;
 pub mod edges;
 pub mod error;
 pub mod holes;
+pub mod load;
 pub mod metrics;
 pub mod normals;
 pub mod quad;
@@ -36,5 +37,6 @@ impl bevy_app::Plugin for MeshPlugin {
     fn build(&self, app: &mut bevy_app::App) {
         use crate::sim::RegisterSim;
         app.add_sim_system::<MeshParams>();
+        app.add_sim_system::<load::LoadMesh>();
     }
 }

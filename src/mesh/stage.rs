@@ -8,12 +8,12 @@
 use super::ball_pivot::{PivotStats, ball_pivot};
 use super::clean::{CleanParams, CleanReport, clean};
 use super::holes::fill_holes;
-use super::metrics::{Horizontality, HorizontalitySettings, area, horizontality, topology};
+use super::metrics::{Horizontality, HorizontalitySettings};
 use super::normals::{
     INCONSISTENT_SHARE, NORMAL_NEIGHBOURS, estimate_normals, inconsistent_share, orient_normals,
 };
 use super::quad::{QuadParams, QuadStats, remesh_quads};
-use super::quality::{QualityReport, QualityThresholds, quality_report};
+use super::quality::{QualityReport, QualityThresholds};
 use super::radius::{DENSITY_NEIGHBOURS, auto_radii_from_knn};
 use super::spatial::PointIndex;
 use super::{MeshError, OrientedCloud, PolyMesh};
@@ -245,22 +245,9 @@ pub fn reconstruct(
         });
     }
     lap("quads");
-    let t = topology(&mesh);
-    lap("topology");
+    let measured = super::load::measure(&mesh, p);
+    lap("measures");
     let report = MeshReport {
-        vertices: t.vertices,
-        triangles: mesh.triangles.len(),
-        quads: mesh.quads.len(),
-        boundary_edges: t.boundary_edges,
-        boundary_loops: t.boundary_loops,
-        nonmanifold_edges: t.nonmanifold_edges,
-        nonmanifold_vertices: t.nonmanifold_vertices,
-        components: t.components,
-        euler: t.euler,
-        genus: t.genus,
-        area: area(&mesh),
-        horizontality: horizontality(&mesh, &p.horizontality),
-        quality: quality_report(&mesh, &p.quality),
         seconds: start.elapsed().as_secs_f64(),
         radii,
         normals_repaired,
@@ -269,6 +256,7 @@ pub fn reconstruct(
         holes_filled,
         hole_triangles_added,
         quad_remeshing: quad_stats,
+        ..measured
     };
     Ok((mesh, report))
 }

@@ -52,27 +52,6 @@ pub(crate) struct SkeletonGraph {
     pub branches: Vec<Branch>,
 }
 
-/// Union-find with path halving; the smaller root wins, so results do not depend on order.
-pub(crate) struct UnionFind(Vec<usize>);
-
-impl UnionFind {
-    pub fn new(n: usize) -> Self {
-        Self((0..n).collect())
-    }
-    pub fn find(&mut self, mut i: usize) -> usize {
-        while self.0[i] != i {
-            self.0[i] = self.0[self.0[i]];
-            i = self.0[i];
-        }
-        i
-    }
-    pub fn union(&mut self, a: usize, b: usize) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        let (lo, hi) = (ra.min(rb), ra.max(rb));
-        self.0[hi] = lo;
-    }
-}
-
 /// Walks chains of degree-2 skeleton voxels between nodes.
 struct ChainTracer<'a> {
     neighbours: &'a [Vec<usize>],
@@ -135,12 +114,12 @@ impl SkeletonGraph {
         let is_node = |k: usize| neighbours[k].len() != 2;
 
         // Cluster 26-adjacent junction voxels (degree >= 3) into one node each.
-        let mut uf = UnionFind::new(voxels.len());
+        let mut uf = crate::mesh::edges::UnionFind::new(voxels.len());
         for k in 0..voxels.len() {
             if neighbours[k].len() >= 3 {
                 for &m in &neighbours[k] {
                     if neighbours[m].len() >= 3 {
-                        uf.union(k, m);
+                        uf.union(k as u32, m as u32);
                     }
                 }
             }
@@ -151,7 +130,7 @@ impl SkeletonGraph {
             if !is_node(k) || neighbours[k].is_empty() {
                 continue; // degree 0: an isolated voxel carries no branch
             }
-            let root = uf.find(k);
+            let root = uf.find(k as u32) as usize;
             if node_of[root] == usize::MAX {
                 node_of[root] = graph.nodes.len();
                 graph.nodes.push(Node {

@@ -4,10 +4,11 @@ use glam::DVec3;
 use serde::Serialize;
 
 use super::angles::{branch_direction, junction_angles};
-use super::graph::{SkeletonGraph, UnionFind};
+use super::graph::SkeletonGraph;
 use super::grid::Grid;
 use super::prune::VoxelCue;
 use super::simplify::{Measure, polyline_length, smooth};
+use crate::mesh::edges::UnionFind;
 
 /// A node of the analysed network.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -136,7 +137,7 @@ pub(crate) fn measure(
     // that of any node or branch point within its reach.
     let mut uf = UnionFind::new(g.nodes.len());
     for b in &alive {
-        uf.union(b.a, b.b);
+        uf.union(b.a as u32, b.b as u32);
     }
     let mut cue_component = Vec::with_capacity(cues.len());
     for (c, cue) in cues.iter().enumerate() {
@@ -151,13 +152,13 @@ pub(crate) fn measure(
             }
         }
         for w in touching.windows(2) {
-            uf.union(w[0], w[1]);
+            uf.union(w[0] as u32, w[1] as u32);
         }
         cue_component.push(touching.first().copied());
     }
     let roots: Vec<Option<usize>> = cue_component
         .iter()
-        .map(|c| c.map(|n| uf.find(n)))
+        .map(|c| c.map(|n| uf.find(n as u32) as usize))
         .collect();
     let cues_connected = roots.iter().all(|r| r.is_some() && *r == roots[0]);
 

@@ -1,0 +1,314 @@
+//! `Structure(...)`: the scene stage after the mesh. Once, when its stage ends, the
+//! [`ShellMesh`] of a `ReconstructMesh` stage becomes an FE model (the paper's Table 1
+//! fibreglass by default, gravity ramped by a load curve, supports from a node selection), the
+//! explicit solver runs it to the static gravity state, and the results land in the scene world:
+//! - the [`StructureResults`] resource (histories, frames, the `fe` summary section, the model,
+//!   which the scene outputs write as `fe/` files);
+//! - one [`FeNode`](super::world::FeNode) entity per mesh vertex used, with its mass, constraint
+//!   and final [`NodeMotion`](super::world::NodeMotion), and one
+//!   [`ShellElement`](super::world::ShellElement) per face with its final
+//!   [`ShellResult`](super::world::ShellResult) (von Mises top and bottom, plastic strain), so
+//!   later stages and tests query the stressed shell as components.
+//!
+//! Faces in a connected piece of the mesh that holds no support would fall freely; they are left
+//! out of the model with a warning and counted in the summary (`dropped_elements`).
+
+use super::model::Model;
+use super::output::FeResults;
+use super::stage::{StructureParams, SupportSelection, build_model};
+use super::state::FeState;
+use super::world::{NodeMotion, ShellElement, ShellResult, spawn_entities};
+use crate::mesh::edges::UnionFind;
+use crate::mesh::{PolyMesh, ShellMesh};
+use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::{Fault, Phase};
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+
+/// What the structure stage produced.
+#[derive(Resource, Debug, Clone)]
+pub struct StructureResults {
+    /// The model that ran (write it with [`crate::fe::deck::write_deck`]).
+    pub model: Model,
+    /// Histories, frames and the summary.
+    pub results: FeResults,
+    /// Mesh faces left out because their connected piece held no support.
+    pub dropped_elements: usize,
+    /// Supported nodes.
+    pub supported_nodes: usize,
+}
+
+impl StructureResults {
+    /// The `fe` section of `summary.json`: the solver's summary plus the stage's own counts.
+    pub fn section(&self) -> serde_json::Value {
+        let mut v = serde_json::to_value(&self.results.summary).unwrap_or_default();
+        if let Some(m) = v.as_object_mut() {
+            m.insert("dropped_elements".into(), self.dropped_elements.into());
+            m.insert("supported_nodes".into(), self.supported_nodes.into());
+        }
+        v
+    }
+}
+
+const PARAMS: &[ParamDoc] = &[
+    param("thickness", "m", "shell thickness"),
+    param(
+        "material",
+        "-",
+        "*MAT_PLASTIC_KINEMATIC fields (density kg/m^3, moduli and stresses Pa, C 1/s)",
+    ),
+    param("integration_points", "-", "through-thickness Gauss points"),
+    param("shear_factor", "-", "transverse shear factor"),
+    param("gravity", "m/s^2", "gravity magnitude"),
+    param("gravity_direction", "-", "direction gravity pulls toward"),
+    param("ramp_time", "s", "load-curve ramp from 0 to full gravity"),
+    param("end_time", "s", "end time (earlier at the static state)"),
+    param(
+        "static_tolerance",
+        "-",
+        "stop when max KE / IE over 200 cycles is below (0 = off)",
+    ),
+    param(
+        "damping",
+        "-",
+        "None, Global(1/s), KineticEnergy or DynamicRelaxation(factor, tolerance)",
+    ),
+    param(
+        "supports",
+        "m",
+        "LowestBoundary(tolerance), Lowest(tolerance), Below(height) or Nodes([...])",
+    ),
+    param("clamped", "bool", "fix rotations at supports too"),
+    param("output_interval", "s", "time between output frames"),
+    param("hourglass_type", "-", "IHQ: 1-3 viscous, 4-5 stiffness"),
+    param("hourglass_coefficient", "-", "QM"),
+    param(
+        "warping_correction",
+        "bool",
+        "Belytschko-Wong-Chiang warping",
+    ),
+    param("tssfac", "-", "time-step scale factor"),
+    param(
+        "dt2ms",
+        "s",
+        "mass scaling target step (negative: add mass)",
+    ),
+    param(
+        "history_nodes",
+        "-",
+        "0-based mesh vertices written to nodout",
+    ),
+];
+
+/// Range checks that need no mesh. The material, section and control checks are the model's
+/// own ([`Model::validate`]), run here on a one-element probe so that a bad value is reported
+/// when the scene loads, not after the trails, planes and mesh stages have run.
+fn validate_params(p: &StructureParams) -> Result<(), String> {
+    if !(p.thickness.is_finite() && p.thickness > 0.0) {
+        return Err(format!("thickness: expected > 0 m, got {}", p.thickness));
+    }
+    if !(p.gravity.is_finite() && p.gravity >= 0.0) {
+        return Err(format!("gravity: expected >= 0 m/s^2, got {}", p.gravity));
+    }
+    if !(p.tssfac > 0.0 && p.tssfac <= 1.0) {
+        return Err(format!("tssfac: expected in (0, 1], got {}", p.tssfac));
+    }
+    if !(p.end_time.is_finite() && p.static_tolerance >= 0.0) {
+        return Err("end_time must be finite and static_tolerance >= 0".into());
+    }
+    match &p.supports {
+        SupportSelection::LowestBoundary { tolerance } | SupportSelection::Lowest { tolerance }
+            if !(tolerance.is_finite() && *tolerance >= 0.0) =>
+        {
+            return Err(format!(
+                "supports: tolerance expected >= 0 m, got {tolerance}"
+            ));
+        }
+        SupportSelection::Below { height } if !height.is_finite() => {
+            return Err("supports: height must be finite".into());
+        }
+        _ => {}
+    }
+    let square = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+    ];
+    let probe = StructureParams {
+        supports: SupportSelection::Nodes(vec![0]),
+        history_nodes: Vec::new(),
+        ..p.clone()
+    };
+    let model = build_model(&square, &[[0, 1, 2, 3]], &probe).map_err(|e| e.to_string())?;
+    model.validate().map_err(|e| e.to_string())
+}
+
+impl SimSystem for StructureParams {
+    const NAME: &'static str = "Structure";
+    const PHASE: Phase = Phase::Finish;
+    const DOC: &'static str =
+        "Explicit Belytschko-Tsay shell analysis of the shell mesh under ramped gravity (NLTH).";
+    const PARAMS: &'static [ParamDoc] = PARAMS;
+    fn validate(&self) -> Result<(), String> {
+        validate_params(self)
+    }
+    fn build(&self, _world: &mut World) -> Result<SystemConfig, String> {
+        let p = self.clone();
+        Ok(system(move |world: &mut World| {
+            if let Err(e) = run_stage(world, &p) {
+                world.resource_mut::<Fault>().raise(e);
+            }
+        }))
+    }
+}
+
+/// The mesh reduced to the faces the model keeps: positions of used vertices, faces as quads
+/// (a triangle repeats its last node), and the map from model node index to mesh vertex.
+struct Structure {
+    positions: Vec<DVec3>,
+    faces: Vec<[u32; 4]>,
+    vertex_of: Vec<u32>,
+    dropped: usize,
+}
+
+/// Faces of `mesh` whose connected piece holds a support, renumbered compactly.
+fn supported_part(mesh: &PolyMesh, p: &StructureParams) -> Result<Structure, String> {
+    let faces: Vec<[u32; 4]> = mesh
+        .triangles
+        .iter()
+        .map(|t| [t[0], t[1], t[2], t[2]])
+        .chain(mesh.quads.iter().copied())
+        .collect();
+    if faces.is_empty() {
+        return Err("the shell mesh has no faces".into());
+    }
+    // Supports picked on the whole mesh, so that "lowest" means lowest of the structure.
+    let all = build_model(&mesh.positions, &faces, p).map_err(|e| e.to_string())?;
+    let mut supported = vec![false; mesh.positions.len()];
+    for &id in all.node_sets.values().flatten() {
+        supported[id as usize - 1] = true;
+    }
+    let mut uf = UnionFind::new(mesh.positions.len());
+    for f in &faces {
+        for k in 1..4 {
+            uf.union(f[0], f[k]);
+        }
+    }
+    let mut root_supported = vec![false; mesh.positions.len()];
+    for (v, &s) in supported.iter().enumerate() {
+        if s {
+            root_supported[uf.find(v as u32) as usize] = true;
+        }
+    }
+    let mut index = vec![u32::MAX; mesh.positions.len()];
+    let mut out = Structure {
+        positions: Vec::new(),
+        faces: Vec::new(),
+        vertex_of: Vec::new(),
+        dropped: 0,
+    };
+    for f in &faces {
+        if !root_supported[uf.find(f[0]) as usize] {
+            out.dropped += 1;
+            continue;
+        }
+        out.faces.push(f.map(|v| {
+            let v = v as usize;
+            if index[v] == u32::MAX {
+                index[v] = out.positions.len() as u32;
+                out.positions.push(mesh.positions[v]);
+                out.vertex_of.push(v as u32);
+            }
+            index[v]
+        }));
+    }
+    if out.dropped > 0 {
+        tracing::warn!(
+            "structure: {} of {} faces lie in pieces of the mesh with no support and are left out",
+            out.dropped,
+            faces.len()
+        );
+    }
+    Ok(out)
+}
+
+/// Remap the mesh-vertex selections of `p` (supports, history nodes) to model node indices.
+fn remapped(p: &StructureParams, s: &Structure) -> StructureParams {
+    let mut index = std::collections::BTreeMap::new();
+    for (i, &v) in s.vertex_of.iter().enumerate() {
+        index.insert(v, i as u32);
+    }
+    let map =
+        |ids: &[u32]| -> Vec<u32> { ids.iter().filter_map(|v| index.get(v).copied()).collect() };
+    let mut q = p.clone();
+    if let SupportSelection::Nodes(ids) = &p.supports {
+        q.supports = SupportSelection::Nodes(map(ids));
+    }
+    q.history_nodes = map(&p.history_nodes);
+    q
+}
+
+fn run_stage(world: &mut World, p: &StructureParams) -> Result<(), String> {
+    let Some(shell) = world.get_resource::<ShellMesh>() else {
+        return Err(
+            "Structure needs the shell mesh of a mesh stage (ReconstructMesh) before it".into(),
+        );
+    };
+    let structure = supported_part(&shell.mesh, p)?;
+    let q = remapped(p, &structure);
+    let model =
+        build_model(&structure.positions, &structure.faces, &q).map_err(|e| e.to_string())?;
+    let solver = super::Solver::new(&model).map_err(|e| format!("structure: {e}"))?;
+    tracing::info!(
+        "structure: {} nodes, {} shells",
+        model.nodes.len(),
+        model.shells.len()
+    );
+    let bar = crate::cli::progress::bar(1000, "structure");
+    let results = solver
+        .run(|f| bar.set_position((f * 1000.0) as u64))
+        .map_err(|e| format!("structure: {e}"))?;
+    bar.finish_and_clear();
+    spawn_results(world, &model, &results)?;
+    let supported_nodes = model.node_sets.values().map(Vec::len).sum();
+    world.insert_resource(StructureResults {
+        model,
+        results,
+        dropped_elements: structure.dropped,
+        supported_nodes,
+    });
+    Ok(())
+}
+
+/// FE node and shell entities in the scene world, carrying the final frame's results.
+fn spawn_results(world: &mut World, model: &Model, r: &FeResults) -> Result<(), String> {
+    let (state, _) = FeState::build(model).map_err(|e| e.to_string())?;
+    let parts: Vec<u32> = model.parts.iter().map(|p| p.id).collect();
+    let nodes = spawn_entities(world, &state, &parts);
+    let Some(last) = r.frames.last() else {
+        return Ok(());
+    };
+    for (i, &e) in nodes.iter().enumerate() {
+        let x0 = DVec3::from(model.nodes[i].x);
+        let d = DVec3::from(last.displacement[i]);
+        if let Some(mut m) = world.get_mut::<NodeMotion>(e) {
+            *m = NodeMotion {
+                position: x0 + d,
+                displacement: d,
+                ..Default::default()
+            };
+        }
+    }
+    let mut q = world.query::<(&ShellElement, &mut ShellResult)>();
+    for (el, mut res) in q.iter_mut(world) {
+        let i = el.index as usize;
+        *res = ShellResult {
+            von_mises_bottom: last.vm_bottom[i],
+            von_mises_top: last.vm_top[i],
+            plastic_strain: last.plastic_strain[i],
+            eroded: last.eroded[i],
+        };
+    }
+    Ok(())
+}

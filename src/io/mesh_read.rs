@@ -1,0 +1,93 @@
+//! Reader of shell meshes from `.ply` (ASCII or binary, [`super::ply`]) and `.obj`
+//! ([`super::obj_read`]) files: triangles and quads, so that a mesh modelled elsewhere (Rhino,
+//! Blender) can go straight to the structure stage.
+
+use super::obj_read::{ObjError, read_obj};
+use super::ply::{PlyError, read_ply};
+use crate::mesh::PolyMesh;
+use std::path::{Path, PathBuf};
+
+/// Why a mesh file could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum MeshReadError {
+    /// A PLY problem (file, line, field).
+    #[error(transparent)]
+    Ply(#[from] PlyError),
+    /// An OBJ problem (file, line).
+    #[error(transparent)]
+    Obj(#[from] ObjError),
+    /// The extension is neither `.ply` nor `.obj`.
+    #[error("{}: unknown mesh format (expected a .ply or .obj file)", path.display())]
+    Format {
+        /// File.
+        path: PathBuf,
+    },
+    /// The content is readable but not a shell mesh.
+    #[error("{}: {what}", path.display())]
+    Content {
+        /// File.
+        path: PathBuf,
+        /// What was wrong and what was expected.
+        what: String,
+    },
+}
+
+/// Read a triangle/quad mesh; positions are multiplied by `scale` (e.g. 0.001 for millimetres).
+pub fn read_mesh(path: &Path, scale: f64) -> Result<PolyMesh, MeshReadError> {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let (positions, faces) = match ext.as_deref() {
+        Some("ply") => {
+            let d = read_ply(path)?;
+            (d.points, d.faces)
+        }
+        Some("obj") => {
+            let d = read_obj(path)?;
+            (d.vertices, d.faces)
+        }
+        _ => {
+            return Err(MeshReadError::Format {
+                path: path.to_path_buf(),
+            });
+        }
+    };
+    let bad = |what: String| MeshReadError::Content {
+        path: path.to_path_buf(),
+        what,
+    };
+    if faces.is_empty() {
+        return Err(bad(format!(
+            "no faces: the file has {} vertices but no triangles or quads",
+            positions.len()
+        )));
+    }
+    let mut mesh = PolyMesh {
+        positions: positions.iter().map(|&p| p * scale).collect(),
+        ..PolyMesh::default()
+    };
+    if let Some(i) = mesh.positions.iter().position(|p| !p.is_finite()) {
+        return Err(bad(format!("vertex {} is not finite", i + 1)));
+    }
+    for (k, f) in faces.iter().enumerate() {
+        if let Some(&v) = f.iter().find(|&&v| v as usize >= positions.len()) {
+            return Err(bad(format!(
+                "face {} uses vertex {v} of {}",
+                k + 1,
+                positions.len()
+            )));
+        }
+        match f.as_slice() {
+            &[a, b, c] => mesh.triangles.push([a, b, c]),
+            &[a, b, c, d] => mesh.quads.push([a, b, c, d]),
+            _ => {
+                return Err(bad(format!(
+                    "face {} has {} vertices; shells need triangles and quads (split larger polygons before export)",
+                    k + 1,
+                    f.len()
+                )));
+            }
+        }
+    }
+    Ok(mesh)
+}

@@ -1,0 +1,97 @@
+//! `LoadMesh(path: "shell.obj")`: a shell mesh from a file instead of from ball pivoting, so the
+//! structure stage can analyse a mesh modelled elsewhere (Rhino, Blender) or a mesh kept from
+//! an earlier run. The file is read and checked when the scene loads; when the stage ends the
+//! mesh becomes the [`ShellMesh`] resource with its measured [`MeshReport`].
+
+use super::metrics::{area, horizontality, topology};
+use super::quality::quality_report;
+use super::{MeshParams, MeshReport, PolyMesh, ShellMesh};
+use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::{Phase, scene_path};
+use bevy_ecs::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// Parameters of `LoadMesh`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LoadMesh {
+    /// A `.ply` or `.obj` file of triangles and quads; relative paths resolve from the scene
+    /// file's folder (default empty: required).
+    pub path: PathBuf,
+    /// Factor from file units to metres (default 1; 0.001 for millimetres).
+    pub scale: f64,
+}
+
+impl Default for LoadMesh {
+    fn default() -> Self {
+        Self {
+            path: PathBuf::new(),
+            scale: 1.0,
+        }
+    }
+}
+
+/// The report of a mesh that did not come from ball pivoting: topology, area, horizontality
+/// and quality measured on it with the thresholds of `p`; the reconstruction counts stay zero.
+pub fn measure(mesh: &PolyMesh, p: &MeshParams) -> MeshReport {
+    let t = topology(mesh);
+    MeshReport {
+        vertices: t.vertices,
+        triangles: mesh.triangles.len(),
+        quads: mesh.quads.len(),
+        boundary_edges: t.boundary_edges,
+        boundary_loops: t.boundary_loops,
+        nonmanifold_edges: t.nonmanifold_edges,
+        nonmanifold_vertices: t.nonmanifold_vertices,
+        components: t.components,
+        euler: t.euler,
+        genus: t.genus,
+        area: area(mesh),
+        horizontality: horizontality(mesh, &p.horizontality),
+        quality: quality_report(mesh, &p.quality),
+        seconds: 0.0,
+        radii: Vec::new(),
+        normals_repaired: 0,
+        ball_pivoting: Default::default(),
+        cleaning: Default::default(),
+        holes_filled: 0,
+        hole_triangles_added: 0,
+        quad_remeshing: None,
+    }
+}
+
+impl SimSystem for LoadMesh {
+    const NAME: &'static str = "LoadMesh";
+    const PHASE: Phase = Phase::Finish;
+    const DOC: &'static str =
+        "A shell mesh (triangles and quads) from a .ply or .obj file, for the structure stage.";
+    const PARAMS: &'static [ParamDoc] = &[
+        param("path", "-", ".ply or .obj file, relative to the scene file"),
+        param(
+            "scale",
+            "m per file unit",
+            "factor from file units to metres",
+        ),
+    ];
+    fn validate(&self) -> Result<(), String> {
+        if self.path.as_os_str().is_empty() {
+            return Err("path: expected the mesh file, e.g. path: \"shell.obj\"".into());
+        }
+        if !(self.scale.is_finite() && self.scale > 0.0) {
+            return Err(format!("scale: expected > 0, got {}", self.scale));
+        }
+        Ok(())
+    }
+    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+        let path = scene_path(world, &self.path);
+        let mesh = crate::io::mesh_read::read_mesh(&path, self.scale).map_err(|e| e.to_string())?;
+        let shell = ShellMesh {
+            report: measure(&mesh, &MeshParams::default()),
+            mesh,
+        };
+        Ok(system(move |mut commands: Commands| {
+            commands.insert_resource(shell.clone());
+        }))
+    }
+}
