@@ -201,28 +201,34 @@ fn supported_part(mesh: &PolyMesh, p: &StructureParams) -> Result<Structure, Str
             root_supported[uf.find(v as u32) as usize] = true;
         }
     }
+    // Kept vertices in mesh order, so that node id = vertex index + 1 whenever every vertex is
+    // used (outputs then name nodes as the mesh file does).
+    let keep: Vec<bool> = faces
+        .iter()
+        .map(|f| root_supported[uf.find(f[0]) as usize])
+        .collect();
+    let mut used = vec![false; mesh.positions.len()];
+    for (f, _) in faces.iter().zip(&keep).filter(|(_, k)| **k) {
+        f.iter().for_each(|&v| used[v as usize] = true);
+    }
     let mut index = vec![u32::MAX; mesh.positions.len()];
     let mut out = Structure {
         positions: Vec::new(),
         faces: Vec::new(),
         vertex_of: Vec::new(),
-        dropped: 0,
+        dropped: keep.iter().filter(|k| !**k).count(),
     };
-    for f in &faces {
-        if !root_supported[uf.find(f[0]) as usize] {
-            out.dropped += 1;
-            continue;
-        }
-        out.faces.push(f.map(|v| {
-            let v = v as usize;
-            if index[v] == u32::MAX {
-                index[v] = out.positions.len() as u32;
-                out.positions.push(mesh.positions[v]);
-                out.vertex_of.push(v as u32);
-            }
-            index[v]
-        }));
+    for (v, _) in used.iter().enumerate().filter(|(_, u)| **u) {
+        index[v] = out.positions.len() as u32;
+        out.positions.push(mesh.positions[v]);
+        out.vertex_of.push(v as u32);
     }
+    out.faces = faces
+        .iter()
+        .zip(&keep)
+        .filter(|(_, k)| **k)
+        .map(|(f, _)| f.map(|v| index[v as usize]))
+        .collect();
     if out.dropped > 0 {
         tracing::warn!(
             "structure: {} of {} faces lie in pieces of the mesh with no support and are left out",
