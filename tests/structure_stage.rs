@@ -122,7 +122,7 @@ fn cantilever_strip_sags_as_euler_bernoulli() {
         let (Some(el), Some(r)) = (e.get::<ShellElement>(), e.get::<ShellResult>()) else {
             continue;
         };
-        if (el.index as usize) % nx == 0 {
+        if (el.index as usize).is_multiple_of(nx) {
             root += 1;
             for vm in [r.von_mises_top, r.von_mises_bottom] {
                 let err = (vm - expected).abs() / expected;
@@ -206,7 +206,9 @@ fn lowest_boundary_supports_a_flat_plate_and_closed_meshes_are_refused() {
             [1, 3, 7, 5],
         ],
     };
-    let err = run(cube.clone(), "").err().expect("closed mesh refused");
+    let Err(err) = run(cube.clone(), "") else {
+        panic!("closed mesh accepted with LowestBoundary supports");
+    };
     assert!(
         err.contains("no boundary") && err.contains("Lowest"),
         "{err}"

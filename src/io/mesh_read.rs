@@ -77,9 +77,9 @@ pub fn read_mesh(path: &Path, scale: f64) -> Result<PolyMesh, MeshReadError> {
                 positions.len()
             )));
         }
-        match f.as_slice() {
-            &[a, b, c] => mesh.triangles.push([a, b, c]),
-            &[a, b, c, d] => mesh.quads.push([a, b, c, d]),
+        match *f.as_slice() {
+            [a, b, c] => mesh.triangles.push([a, b, c]),
+            [a, b, c, d] => mesh.quads.push([a, b, c, d]),
             _ => {
                 return Err(bad(format!(
                     "face {} has {} vertices; shells need triangles and quads (split larger polygons before export)",
