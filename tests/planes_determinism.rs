@@ -82,16 +82,10 @@ fn cloud_with_threads(threads: usize) -> (PointCloud, u64) {
         .num_threads(threads)
         .build()
         .unwrap();
-    let scene = std::fs::read_to_string(repo().join("scenes/planes_saddle.ron")).unwrap();
-    let scene = scene.replace(
-        "scenes/curves/saddle.obj",
-        &repo()
-            .join("scenes/curves/saddle.obj")
-            .display()
-            .to_string(),
-    );
+    // The scene names its curves relative to its own folder.
+    let scene = repo().join("scenes/planes_saddle.ron");
     pool.install(move || {
-        let mut sim = Simulation::from_scene_str(&scene).unwrap();
+        let mut sim = Simulation::from_scene_path(&scene).unwrap();
         sim.run(|_, _, _| {}).unwrap();
         let stats = sim
             .world()
