@@ -1,5 +1,5 @@
 //! Shell benchmarks against published references (reference fe.md §5): cantilever strip under
-//! gravity (static and free vibration), Scordelis-Lo roof, pinched cylinder.
+//! gravity (static and free vibration), Scordelis-Lo roof, pinched hemisphere, pinched cylinder.
 
 mod fe_common;
 
@@ -80,6 +80,48 @@ fn scordelis_lo_roof_full_load_is_nonlinear() {
     let uz = -r.final_displacement_of(probe).unwrap()[2];
     eprintln!("roof full load {uz} vs 0.254");
     assert!((uz / 0.254 - 1.0).abs() < 0.03, "{uz}");
+}
+
+/// Hourglass energy over internal energy at the end of a run (rule of thumb: below 10 %,
+/// fe.md §1.7).
+fn hourglass_ratio(r: &deep_trails::fe::FeResults) -> f64 {
+    let last = r.glstat.last().unwrap();
+    last.hourglass / last.internal
+}
+
+#[test]
+fn pinched_hemisphere_small_load() {
+    // MacNeal-Harder pinched hemisphere with an 18 degree hole, 16 x 16 per quarter (the mesh the
+    // CalculiX comparison in fe.md §7.1 uses). F = +-2 moves the load points by 0.094, 2.35
+    // thicknesses: geometrically non-linear, so 1 % of the load is applied and the result scaled
+    // back (fe.md §5, "Linear references"). The static state comes from kinetic-energy damping;
+    // mass does not enter it, so the density is 1.
+    let (m, a, b) = pinched_hemisphere(16, 0.01);
+    let r = static_run(m, 1e-9, 100.0);
+    let ua = r.final_displacement_of(a).unwrap()[0] / 0.01;
+    let ub = -r.final_displacement_of(b).unwrap()[1] / 0.01;
+    eprintln!("hemisphere {ua} (outward) {ub} (inward) vs 0.094");
+    for u in [ua, ub] {
+        assert!((u / 0.094 - 1.0).abs() < 0.05, "{u} vs 0.094");
+    }
+    // The two load points move alike (the load is antisymmetric, the mesh symmetric).
+    assert!((ua / ub - 1.0).abs() < 1e-3, "{ua} {ub}");
+    assert!(r.summary.end_time < 100.0, "did not reach the static stop");
+    assert!(hourglass_ratio(&r) < 0.1, "{}", hourglass_ratio(&r));
+}
+
+#[test]
+fn pinched_cylinder_32_small_load() {
+    // Pinched cylinder with rigid end diaphragms, 32 x 32 per octant (the mesh the issue fixes),
+    // P/4 = 0.25 on the octant. u / t is 6e-6 at the full load, so it is linear already; 1 % of
+    // the load is applied and scaled back as for the other linear references (fe.md §5 #2).
+    let (m, p) = pinched_cylinder(32, 0.01);
+    let r = static_run(m, 1e-9, 1e4);
+    let u = -r.final_displacement_of(p).unwrap()[2] / 0.01;
+    eprintln!("pinched cylinder {u:e} vs 1.8248e-5");
+    assert!((u / 1.8248e-5 - 1.0).abs() < 0.1, "{u:e}");
+    assert!(r.summary.end_time < 1e4, "did not reach the static stop");
+    assert!(hourglass_ratio(&r) < 0.1, "{}", hourglass_ratio(&r));
 }
 
 #[test]

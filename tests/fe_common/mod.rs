@@ -153,3 +153,46 @@ pub fn pinched_cylinder(n: usize, load_fraction: f64) -> (Model, u32) {
     m.history_nodes = vec![probe];
     (m, probe)
 }
+
+/// Pinched hemisphere with an 18 degree hole, quarter model, N x N (N along the longitude
+/// 0..90 deg, N along the latitude from the equator to the hole at 72 deg): R 10, t 0.04,
+/// E 6.825e7, nu 0.3, radial loads +1 (outward, at (R, 0, 0)) and -1 (inward, at (0, R, 0)) times
+/// `load_fraction` (fe.md §5 #3, MacNeal-Harder). Symmetry on the planes y = 0 and x = 0; u_z = 0
+/// at the 45 degree equator node, where it vanishes by the antisymmetry of the load (N even).
+/// Returns the model and the two loaded nodes (x-axis, y-axis).
+pub fn pinched_hemisphere(n: usize, load_fraction: f64) -> (Model, u32, u32) {
+    assert!(n.is_multiple_of(2), "N must be even (u_z support at 45 degrees)");
+    let r = 10.0;
+    let lat_max = 72f64.to_radians();
+    let (nodes, shells) = grid(n, n, |i, j| {
+        let lon = std::f64::consts::FRAC_PI_2 * i as f64 / n as f64;
+        let lat = lat_max * j as f64 / n as f64;
+        [
+            r * lat.cos() * lon.cos(),
+            r * lat.cos() * lon.sin(),
+            r * lat.sin(),
+        ]
+    });
+    let mut m = base(nodes, shells, 1.0, 6.825e7, 0.3, 0.04);
+    // Plane y = 0 (i = 0): u_y = 0, theta_x = theta_z = 0.
+    fix(&mut m, (0..=n).map(|j| grid_id(n, 0, j)), 0b101_010);
+    // Plane x = 0 (i = n): u_x = 0, theta_y = theta_z = 0.
+    fix(&mut m, (0..=n).map(|j| grid_id(n, n, j)), 0b110_001);
+    fix(&mut m, [grid_id(n, n / 2, 0)], 0b000_100);
+    let (a, b) = (grid_id(n, 0, 0), grid_id(n, n, 0));
+    m.curves.push(LoadCurve::new(1, vec![(0.0, 1.0)]));
+    m.point_loads.push(PointLoad {
+        node: a,
+        dof: 1,
+        curve: 1,
+        sf: load_fraction,
+    });
+    m.point_loads.push(PointLoad {
+        node: b,
+        dof: 2,
+        curve: 1,
+        sf: -load_fraction,
+    });
+    m.history_nodes = vec![a, b];
+    (m, a, b)
+}
