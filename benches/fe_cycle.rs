@@ -3,7 +3,7 @@
 //! element-cycle). Group `gather` compares reading the element nodes through `Query::get` on the
 //! node entities with indexing the dense arrays (the measurement behind `fe::world`).
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use deep_trails::fe::Solver;
 use deep_trails::fe::loads::{BodyLoad, LoadCurve};
 use deep_trails::fe::material::{Material, PlasticKinematic};
@@ -141,4 +141,39 @@ fn gather(c: &mut Criterion) {
 }
 
 criterion_group!(benches, cycle, gather);
-criterion_main!(benches);
+
+/// `FE_CYCLE_PROFILE=CYCLES [FE_CYCLE_THREADS=N]` runs that many cycles of the 100 x 100 model
+/// outside criterion and prints the time per element-cycle, for `valgrind --tool=callgrind` or
+/// `perf stat` instruction counts (repeatable on a shared machine, unlike wall time).
+fn profile(cycles: usize) {
+    let threads = std::env::var("FE_CYCLE_THREADS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let model = plate(100);
+    let mut solver = Solver::new(&model).unwrap();
+    let t0 = std::time::Instant::now();
+    pool.install(|| {
+        for _ in 0..cycles {
+            solver.cycle().unwrap();
+        }
+    });
+    let ns = t0.elapsed().as_secs_f64() * 1e9 / (cycles as f64 * 1e4);
+    println!("{cycles} cycles, {threads} threads: {ns:.1} ns per element-cycle");
+}
+
+fn main() {
+    if let Some(n) = std::env::var("FE_CYCLE_PROFILE")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        profile(n);
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

@@ -390,3 +390,89 @@ fn drilling_penalty_vanishes_for_a_rigid_spin() {
         assert!(f.length() < 1e-6, "{out:?}");
     }
 }
+
+#[test]
+fn four_element_lane_kernel_is_bit_identical_to_the_scalar_one() {
+    // The batched kernel (fe::lanes) promises the scalar kernel's exact arithmetic. Four warped,
+    // distorted quads with random velocities, both hourglass forms, over several cycles so that
+    // the stored stresses, hourglass and drilling states feed back; one element is driven past
+    // yield of a plastic material so a lane takes the return map.
+    use deep_trails::fe::lanes;
+    use deep_trails::fe::material::PlasticKinematic;
+    let mut seed = 7u64;
+    for form in [HourglassForm::Stiffness, HourglassForm::Viscous] {
+        let mut p = props(1e6, 0.25, 0.01, 0.1);
+        p.hourglass.form = form;
+        p.material = Material::PlasticKinematic(PlasticKinematic {
+            id: 1,
+            ro: 1000.0,
+            e: 1e6,
+            pr: 0.25,
+            sigy: 2e3,
+            etan: 1e5,
+            beta: 0.5,
+            src: 0.0,
+            srp: 0.0,
+            fs: 0.0,
+            vp: 0.0,
+        });
+        let x: [[DVec3; 4]; 4] = std::array::from_fn(|_| {
+            let base = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+            std::array::from_fn(|i| {
+                DVec3::new(
+                    base[i][0] + 0.2 * lcg(&mut seed),
+                    base[i][1] + 0.2 * lcg(&mut seed),
+                    0.1 * lcg(&mut seed),
+                )
+            })
+        });
+        let mut ips_s = vec![IpState::default(); 8];
+        let mut ips_l = ips_s.clone();
+        let mut st_s = [ElementState::default(); 4];
+        let mut st_l = st_s;
+        let rho = [1000.0, 1100.0, 900.0, 1000.0];
+        for cycle in 0..6 {
+            let amp = if cycle == 3 { 50.0 } else { 0.5 };
+            let v: [[DVec3; 4]; 4] = std::array::from_fn(|l| {
+                std::array::from_fn(|_| {
+                    let s = if l == 2 { amp } else { 0.5 };
+                    s * DVec3::new(lcg(&mut seed), lcg(&mut seed), lcg(&mut seed))
+                })
+            });
+            let w: [[DVec3; 4]; 4] = std::array::from_fn(|_| {
+                std::array::from_fn(|_| DVec3::new(lcg(&mut seed), lcg(&mut seed), lcg(&mut seed)))
+            });
+            let dt = 1e-3;
+            let mut out_s = [[DVec3::ZERO; 8]; 4];
+            let mut steps_s = Vec::new();
+            for l in 0..4 {
+                steps_s.push(
+                    shell::element_forces(
+                        &x[l],
+                        &v[l],
+                        &w[l],
+                        &p,
+                        rho[l],
+                        dt,
+                        false,
+                        &mut ips_s[2 * l..2 * l + 2],
+                        &mut st_s[l],
+                        &mut out_s[l],
+                    )
+                    .unwrap(),
+                );
+            }
+            let g = lanes::geometry(&x, p.isdo).unwrap();
+            let mut out_l = [[DVec3::ZERO; 8]; 4];
+            let steps_l = lanes::element_forces(
+                &g, &v, &w, &p, &rho, dt, &mut ips_l, 2, &mut st_l, &mut out_l,
+            )
+            .unwrap();
+            assert_eq!(steps_s, steps_l.to_vec(), "cycle {cycle}");
+            assert_eq!(out_s, out_l, "cycle {cycle}");
+            assert_eq!(st_s, st_l, "cycle {cycle}");
+            assert_eq!(ips_s, ips_l, "cycle {cycle}");
+        }
+        assert!(ips_s[4].eps_p > 0.0, "the plastic lane never yielded");
+    }
+}

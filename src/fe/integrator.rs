@@ -9,6 +9,7 @@
 
 use super::constraints;
 use super::damping::damped_velocity;
+use super::lanes::{self, LANES};
 use super::shell::{self, ElementFailure};
 use super::state::{CHUNK, FeLoads, FeState};
 use glam::DVec3;
@@ -45,8 +46,59 @@ fn element_chunk(
         eroded: 0,
     };
     let stride = s.nip_stride;
-    for (k, st) in elem.iter_mut().enumerate() {
+    let book = |pass: &mut ElementPass, e: usize, was: bool, now: bool, r: &shell::ElementStep| {
+        if now && !was {
+            pass.eroded += 1;
+        }
+        pass.internal_work += r.internal_work;
+        pass.hourglass_work += r.hourglass_work;
+        let step = r.length / s.wave_speed[e];
+        if !was && step < pass.min_step.0 {
+            pass.min_step = (step, e);
+        }
+    };
+    let n = elem.len();
+    let mut k = 0;
+    while k < n {
+        // Four quads of one part that are not eroded go through the lane kernel; the sums are
+        // booked in element order either way, so the result does not depend on the batching.
+        if k + LANES <= n {
+            let e0 = first + k;
+            let part = s.elem_part[e0];
+            let batch = (e0..e0 + LANES).all(|e| s.elem_part[e] == part && !s.triangle[e])
+                && elem[k..k + LANES].iter().all(|st| !st.eroded);
+            let conn: [[u32; 4]; LANES] = std::array::from_fn(|l| s.conn[e0 + l]);
+            let x: [[DVec3; 4]; LANES] =
+                std::array::from_fn(|l| std::array::from_fn(|i| s.x[conn[l][i] as usize]));
+            let p = &s.parts[part as usize];
+            if let Some(g) = batch.then(|| lanes::geometry(&x, p.isdo)).flatten() {
+                let v: [[DVec3; 4]; LANES] =
+                    std::array::from_fn(|l| std::array::from_fn(|i| s.v[conn[l][i] as usize]));
+                let w: [[DVec3; 4]; LANES] =
+                    std::array::from_fn(|l| std::array::from_fn(|i| s.w[conn[l][i] as usize]));
+                let rho = std::array::from_fn(|l| s.rho[e0 + l]);
+                let steps = lanes::element_forces(
+                    &g,
+                    &v,
+                    &w,
+                    p,
+                    &rho,
+                    dt,
+                    &mut ips[k * stride..(k + LANES) * stride],
+                    stride,
+                    &mut elem[k..k + LANES],
+                    &mut out[k..k + LANES],
+                )
+                .map_err(|(l, f)| (e0 + l, f))?;
+                for (l, r) in steps.iter().enumerate() {
+                    book(&mut pass, e0 + l, false, elem[k + l].eroded, r);
+                }
+                k += LANES;
+                continue;
+            }
+        }
         let e = first + k;
+        let st = &mut elem[k];
         let c = s.conn[e];
         let x: [DVec3; 4] = std::array::from_fn(|i| s.x[c[i] as usize]);
         let v: [DVec3; 4] = std::array::from_fn(|i| s.v[c[i] as usize]);
@@ -66,15 +118,9 @@ fn element_chunk(
             &mut out[k],
         )
         .map_err(|f| (e, f))?;
-        if st.eroded && !was {
-            pass.eroded += 1;
-        }
-        pass.internal_work += r.internal_work;
-        pass.hourglass_work += r.hourglass_work;
-        let step = r.length / s.wave_speed[e];
-        if !was && step < pass.min_step.0 {
-            pass.min_step = (step, e);
-        }
+        let now = st.eroded;
+        book(&mut pass, e, was, now, &r);
+        k += 1;
     }
     Ok(pass)
 }

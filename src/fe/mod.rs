@@ -21,6 +21,7 @@ pub mod deck;
 pub mod error;
 pub mod hourglass;
 pub mod integrator;
+pub mod lanes;
 pub mod loads;
 pub mod mass;
 pub mod material;

@@ -161,7 +161,10 @@ pub fn pinched_cylinder(n: usize, load_fraction: f64) -> (Model, u32) {
 /// at the 45 degree equator node, where it vanishes by the antisymmetry of the load (N even).
 /// Returns the model and the two loaded nodes (x-axis, y-axis).
 pub fn pinched_hemisphere(n: usize, load_fraction: f64) -> (Model, u32, u32) {
-    assert!(n.is_multiple_of(2), "N must be even (u_z support at 45 degrees)");
+    assert!(
+        n.is_multiple_of(2),
+        "N must be even (u_z support at 45 degrees)"
+    );
     let r = 10.0;
     let lat_max = 72f64.to_radians();
     let (nodes, shells) = grid(n, n, |i, j| {

@@ -1,0 +1,515 @@
+//! The Belytschko-Tsay element cycle of [`super::shell::element_forces`] for four elements at
+//! once, laid out lane-wise (structure of arrays over the four elements) so that the compiler
+//! turns the geometry, kinematics, resultants, hourglass, drilling and rotation arithmetic into
+//! 4-wide SIMD (AVX2 when the CPU has it, chosen at run time; SSE2 otherwise).
+//!
+//! The formulas are those of `shell.rs` (reference fe.md §1.1-§1.8, Belytschko, Lin & Tsay,
+//! CMAME 42 (1984)), evaluated in the same order with the same operations. Rust does not contract
+//! `a * b + c` into fused multiply-adds and IEEE square root and division are correctly rounded,
+//! so every lane is bit-identical to the scalar kernel (tested in `tests/fe_patch.rs`); the
+//! integration-point material update stays scalar per lane. Four elements go through here only
+//! when they are all quads, not eroded and of one part; the caller falls back to the scalar kernel
+//! otherwise and whenever [`geometry`] refuses a collapsed element.
+
+use super::hourglass::H;
+use super::material::IpState;
+use super::model::HourglassForm;
+use super::shell::{ElementFailure, ElementState, ElementStep, ShellProps};
+use glam::DVec3;
+use std::array::from_fn;
+
+/// Elements per batch.
+pub const LANES: usize = 4;
+
+type L = [f64; LANES];
+
+/// Three lane vectors: one 3-vector per element.
+#[derive(Clone, Copy)]
+struct V {
+    x: L,
+    y: L,
+    z: L,
+}
+
+#[inline(always)]
+fn zip(a: L, b: L, f: impl Fn(f64, f64) -> f64) -> L {
+    from_fn(|l| f(a[l], b[l]))
+}
+
+impl V {
+    #[inline(always)]
+    fn load(p: &[[DVec3; 4]; LANES], i: usize) -> V {
+        V {
+            x: from_fn(|l| p[l][i].x),
+            y: from_fn(|l| p[l][i].y),
+            z: from_fn(|l| p[l][i].z),
+        }
+    }
+    #[inline(always)]
+    fn sub(self, o: V) -> V {
+        V {
+            x: zip(self.x, o.x, |a, b| a - b),
+            y: zip(self.y, o.y, |a, b| a - b),
+            z: zip(self.z, o.z, |a, b| a - b),
+        }
+    }
+    #[inline(always)]
+    fn add(self, o: V) -> V {
+        V {
+            x: zip(self.x, o.x, |a, b| a + b),
+            y: zip(self.y, o.y, |a, b| a + b),
+            z: zip(self.z, o.z, |a, b| a + b),
+        }
+    }
+    /// glam `dot`: (x x') + (y y') + (z z').
+    #[inline(always)]
+    fn dot(self, o: V) -> L {
+        from_fn(|l| self.x[l] * o.x[l] + self.y[l] * o.y[l] + self.z[l] * o.z[l])
+    }
+    /// glam `cross`.
+    #[inline(always)]
+    fn cross(self, o: V) -> V {
+        V {
+            x: from_fn(|l| self.y[l] * o.z[l] - o.y[l] * self.z[l]),
+            y: from_fn(|l| self.z[l] * o.x[l] - o.z[l] * self.x[l]),
+            z: from_fn(|l| self.x[l] * o.y[l] - o.x[l] * self.y[l]),
+        }
+    }
+    /// s * v, component-wise as glam's `f64 * DVec3`.
+    #[inline(always)]
+    fn scale(self, s: L) -> V {
+        V {
+            x: zip(s, self.x, |a, b| a * b),
+            y: zip(s, self.y, |a, b| a * b),
+            z: zip(s, self.z, |a, b| a * b),
+        }
+    }
+    /// v / s, component-wise as glam's `DVec3 / f64`.
+    #[inline(always)]
+    fn div(self, s: L) -> V {
+        V {
+            x: zip(self.x, s, |a, b| a / b),
+            y: zip(self.y, s, |a, b| a / b),
+            z: zip(self.z, s, |a, b| a / b),
+        }
+    }
+}
+
+/// Co-rotational frame, local coordinates, B operators and characteristic length of four
+/// elements (fe.md §1.1, §1.3, §3.2).
+pub struct Geometry {
+    r: [V; 3],
+    x: [L; 4],
+    y: [L; 4],
+    z: [L; 4],
+    area: L,
+    b1: [L; 4],
+    b2: [L; 4],
+    length: L,
+}
+
+/// Frames and B operators of four quads as [`super::shell::local_geometry`] and
+/// [`super::shell::characteristic_length`] compute them; `None` when any of them is collapsed
+/// or inverted.
+#[inline(always)]
+pub fn geometry(x: &[[DVec3; 4]; LANES], isdo: i32) -> Option<Geometry> {
+    let p: [V; 4] = from_fn(|i| V::load(x, i));
+    let n = p[2].sub(p[0]).cross(p[3].sub(p[1]));
+    let nl: L = n.dot(n).map(f64::sqrt);
+    let e3 = n.div(nl);
+    let r21 = p[1].sub(p[0]);
+    let e1 = r21.sub(e3.scale(r21.dot(e3)));
+    let l1: L = e1.dot(e1).map(f64::sqrt);
+    let e1 = e1.div(l1);
+    let e2 = e3.cross(e1);
+    let quarter = [0.25; LANES];
+    let c = p[0].add(p[1]).add(p[2]).add(p[3]).scale(quarter);
+    let d: [V; 4] = from_fn(|i| p[i].sub(c));
+    let lx: [L; 4] = from_fn(|i| e1.dot(d[i]));
+    let ly: [L; 4] = from_fn(|i| e2.dot(d[i]));
+    let lz: [L; 4] = from_fn(|i| e3.dot(d[i]));
+    let area: L = from_fn(|l| {
+        0.5 * ((lx[2][l] - lx[0][l]) * (ly[3][l] - ly[1][l])
+            + (lx[1][l] - lx[3][l]) * (ly[2][l] - ly[0][l]))
+    });
+    let mut ok = true;
+    for l in 0..LANES {
+        ok &= nl[l] > 0.0 && l1[l] > 0.0 && area[l] > 0.0;
+    }
+    if !ok {
+        return None;
+    }
+    let s: L = area.map(|a| 0.5 / a);
+    let b1 = [
+        from_fn(|l| s[l] * (ly[1][l] - ly[3][l])),
+        from_fn(|l| s[l] * (ly[2][l] - ly[0][l])),
+        from_fn(|l| s[l] * (ly[3][l] - ly[1][l])),
+        from_fn(|l| s[l] * (ly[0][l] - ly[2][l])),
+    ];
+    let b2 = [
+        from_fn(|l| s[l] * (lx[3][l] - lx[1][l])),
+        from_fn(|l| s[l] * (lx[0][l] - lx[2][l])),
+        from_fn(|l| s[l] * (lx[1][l] - lx[3][l])),
+        from_fn(|l| s[l] * (lx[2][l] - lx[0][l])),
+    ];
+    // L_s = A / max(side) (ISDO 0) or A / max(diagonal) (ISDO 1), quads (fe.md §3.2).
+    let l2: L = if isdo == 1 {
+        let d1 = p[2].sub(p[0]);
+        let d2 = p[3].sub(p[1]);
+        zip(d1.dot(d1), d2.dot(d2), f64::max)
+    } else {
+        let mut m: L = [0.0; LANES];
+        for i in 0..4 {
+            let e = p[(i + 1) % 4].sub(p[i]);
+            m = zip(m, e.dot(e), f64::max);
+        }
+        m
+    };
+    let length = from_fn(|l| 1.0 * area[l] / l2[l].sqrt());
+    Some(Geometry {
+        r: [e1, e2, e3],
+        x: lx,
+        y: ly,
+        z: lz,
+        area,
+        b1,
+        b2,
+        length,
+    })
+}
+
+/// Dot product of a B (or gamma) row with a nodal row, summed in node order.
+#[inline(always)]
+fn row(b: &[L; 4], a: &[L; 4]) -> L {
+    from_fn(|l| b[0][l] * a[0][l] + b[1][l] * a[1][l] + b[2][l] * a[2][l] + b[3][l] * a[3][l])
+}
+
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the batched hot kernel takes its inputs by reference, as the scalar one"
+)]
+/// One cycle of four elements: the lane-wise [`super::shell::element_forces`] for quads that
+/// are not eroded, of one part `p`. `ips` holds `stride` points per element, `st` and `out` one
+/// entry per element. On a non-finite force the lane index is returned with the failure.
+#[inline]
+pub fn element_forces(
+    g: &Geometry,
+    vel: &[[DVec3; 4]; LANES],
+    omega: &[[DVec3; 4]; LANES],
+    p: &ShellProps,
+    rho: &L,
+    dt: f64,
+    ips: &mut [IpState],
+    stride: usize,
+    st: &mut [ElementState],
+    out: &mut [[DVec3; 8]],
+) -> Result<[ElementStep; LANES], (usize, ElementFailure)> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { forces_avx2(g, vel, omega, p, rho, dt, ips, stride, st, out) };
+        }
+    }
+    forces(g, vel, omega, p, rho, dt, ips, stride, st, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments, reason = "see element_forces")]
+unsafe fn forces_avx2(
+    g: &Geometry,
+    vel: &[[DVec3; 4]; LANES],
+    omega: &[[DVec3; 4]; LANES],
+    p: &ShellProps,
+    rho: &L,
+    dt: f64,
+    ips: &mut [IpState],
+    stride: usize,
+    st: &mut [ElementState],
+    out: &mut [[DVec3; 8]],
+) -> Result<[ElementStep; LANES], (usize, ElementFailure)> {
+    forces(g, vel, omega, p, rho, dt, ips, stride, st, out)
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments, reason = "see element_forces")]
+fn forces(
+    g: &Geometry,
+    vel: &[[DVec3; 4]; LANES],
+    omega: &[[DVec3; 4]; LANES],
+    p: &ShellProps,
+    rho: &L,
+    dt: f64,
+    ips: &mut [IpState],
+    stride: usize,
+    st: &mut [ElementState],
+    out: &mut [[DVec3; 8]],
+) -> Result<[ElementStep; LANES], (usize, ElementFailure)> {
+    // Local velocities v[c][node] and angular velocities (fe.md §1.1).
+    let mut v: [[L; 4]; 3] = [[[0.0; LANES]; 4]; 3];
+    let mut w: [[L; 4]; 3] = [[[0.0; LANES]; 4]; 3];
+    for i in 0..4 {
+        let vi = V::load(vel, i);
+        let wi = V::load(omega, i);
+        for c in 0..3 {
+            v[c][i] = g.r[c].dot(vi);
+            w[c][i] = g.r[c].dot(wi);
+        }
+    }
+    let warp = p.bwc;
+    if warp {
+        // warping::project_velocities
+        let a = row(&g.b1, &v[2]);
+        let b = row(&g.b2, &v[2]);
+        for i in 0..4 {
+            v[0][i] = from_fn(|l| v[0][i][l] + g.z[i][l] * a[l]);
+            v[1][i] = from_fn(|l| v[1][i][l] + g.z[i][l] * b[l]);
+        }
+    }
+    // shell::strain_rates
+    let mean = |a: &[L; 4]| -> L { from_fn(|l| 0.25 * (a[0][l] + a[1][l] + a[2][l] + a[3][l])) };
+    let b1v0 = row(&g.b1, &v[0]);
+    let b2v1 = row(&g.b2, &v[1]);
+    let b2v0 = row(&g.b2, &v[0]);
+    let b1v1 = row(&g.b1, &v[1]);
+    let membrane: [L; 3] = [b1v0, b2v1, zip(b2v0, b1v1, |a, b| a + b)];
+    let b1w1 = row(&g.b1, &w[1]);
+    let b2w0 = row(&g.b2, &w[0]);
+    let b2w1 = row(&g.b2, &w[1]);
+    let b1w0 = row(&g.b1, &w[0]);
+    let curvature: [L; 3] = [b1w1, b2w0.map(|a| -a), zip(b2w1, b1w0, |a, b| a - b)];
+    let mw0 = mean(&w[0]);
+    let mw1 = mean(&w[1]);
+    let shear: [L; 2] = [
+        zip(row(&g.b2, &v[2]), mw0, |a, b| a - b),
+        zip(row(&g.b1, &v[2]), mw1, |a, b| a + b),
+    ];
+    // Integration points: scalar material update per lane (fe.md §1.4, §1.6).
+    let mut n: [L; 3] = [[0.0; LANES]; 3];
+    let mut mm: [L; 3] = [[0.0; LANES]; 3];
+    let mut q: [L; 2] = [[0.0; LANES]; 2];
+    let mut power: L = [0.0; LANES];
+    let kg = p.shrf * p.g * dt;
+    let mut active = [true; LANES];
+    for l in 0..LANES {
+        let mut alive = 0;
+        let eips = &mut ips[l * stride..(l + 1) * stride];
+        for (k, ip) in eips.iter_mut().enumerate().take(p.nip) {
+            let z = p.z[k];
+            let wt = p.w[k];
+            let d = [
+                membrane[0][l] + z * curvature[0][l],
+                membrane[1][l] + z * curvature[1][l],
+                membrane[2][l] + z * curvature[2][l],
+            ];
+            let old = ip.sigma;
+            if ip.failed {
+                ip.sigma = [0.0; 5];
+            } else {
+                p.material.update(ip, d, dt);
+                if ip.failed {
+                    ip.sigma = [0.0; 5];
+                } else {
+                    ip.sigma[3] += kg * shear[0][l];
+                    ip.sigma[4] += kg * shear[1][l];
+                    alive += 1;
+                }
+            }
+            let s = &ip.sigma;
+            power[l] += wt
+                * 0.5
+                * ((old[0] + s[0]) * d[0]
+                    + (old[1] + s[1]) * d[1]
+                    + (old[2] + s[2]) * d[2]
+                    + (old[3] + s[3]) * shear[0][l]
+                    + (old[4] + s[4]) * shear[1][l]);
+            for c in 0..3 {
+                n[c][l] += wt * s[c];
+                mm[c][l] += wt * z * s[c];
+            }
+            q[0][l] += wt * s[3];
+            q[1][l] += wt * s[4];
+        }
+        if alive == 0 {
+            st[l].eroded = true;
+            active[l] = false;
+        }
+    }
+    // shell::resultant_forces
+    let a = g.area;
+    let mut f: [[L; 4]; 3] = [[[0.0; LANES]; 4]; 3];
+    let mut m: [[L; 4]; 3] = [[[0.0; LANES]; 4]; 3];
+    for i in 0..4 {
+        let (b1, b2) = (g.b1[i], g.b2[i]);
+        f[0][i] = from_fn(|l| a[l] * (b1[l] * n[0][l] + b2[l] * n[2][l]));
+        f[1][i] = from_fn(|l| a[l] * (b2[l] * n[1][l] + b1[l] * n[2][l]));
+        f[2][i] = from_fn(|l| a[l] * (b1[l] * q[1][l] + b2[l] * q[0][l]));
+        m[0][i] = from_fn(|l| a[l] * (-b2[l] * mm[1][l] - b1[l] * mm[2][l] - 0.25 * q[0][l]));
+        m[1][i] = from_fn(|l| a[l] * (b1[l] * mm[0][l] + b2[l] * mm[2][l] + 0.25 * q[1][l]));
+    }
+    let mut hg_work: L = [0.0; LANES];
+    if p.hourglass.qm > 0.0 {
+        // hourglass::gamma and hourglass::add_forces (fe.md §1.7).
+        let hx: L =
+            from_fn(|l| H[0] * g.x[0][l] + H[1] * g.x[1][l] + H[2] * g.x[2][l] + H[3] * g.x[3][l]);
+        let hy: L =
+            from_fn(|l| H[0] * g.y[0][l] + H[1] * g.y[1][l] + H[2] * g.y[2][l] + H[3] * g.y[3][l]);
+        let gamma: [L; 4] =
+            from_fn(|i| from_fn(|l| 0.25 * (H[i] - hx[l] * g.b1[i][l] - hy[l] * g.b2[i][l])));
+        let bb: L = from_fn(|l| {
+            let t = |i: usize| g.b1[i][l] * g.b1[i][l] + g.b2[i][l] * g.b2[i][l];
+            t(0) + t(1) + t(2) + t(3)
+        });
+        let qdot = [
+            row(&gamma, &v[0]),
+            row(&gamma, &v[1]),
+            row(&gamma, &v[2]),
+            row(&gamma, &w[0]),
+            row(&gamma, &w[1]),
+        ];
+        let t = p.thickness;
+        let km: L = from_fn(|l| p.e * t * a[l] / 8.0 * bb[l]);
+        let kw: L = from_fn(|l| p.shrf * p.g * t * t * t / 12.0 * bb[l]);
+        let kr: L = from_fn(|l| p.e * t * t * t * a[l] / 192.0 * bb[l]);
+        let k = [km, km, kw, kr, kr];
+        let mut qh: [L; 5] = from_fn(|i| from_fn(|l| st[l].hg[i]));
+        match p.hourglass.form {
+            HourglassForm::Stiffness => {
+                for i in 0..5 {
+                    for l in 0..LANES {
+                        let old = qh[i][l];
+                        let new = old + dt * p.hourglass.qm * k[i][l] * qdot[i][l];
+                        let dw = dt * 0.5 * (old + new) * qdot[i][l];
+                        qh[i][l] = if active[l] { new } else { old };
+                        hg_work[l] = if active[l] {
+                            hg_work[l] + dw
+                        } else {
+                            hg_work[l]
+                        };
+                    }
+                }
+            }
+            HourglassForm::Viscous => {
+                let mass: L = from_fn(|l| rho[l] * t * a[l] / 4.0);
+                let inertia: L =
+                    from_fn(|l| crate::fe::mass::rotary_inertia(mass[l], a[l], t, 1.0 / 9.0));
+                let mmv = [mass, mass, mass, inertia, inertia];
+                for i in 0..5 {
+                    for l in 0..LANES {
+                        let new = 2.0 * p.hourglass.qm * (k[i][l] * mmv[i][l]).sqrt() * qdot[i][l];
+                        let dw = dt * new * qdot[i][l];
+                        qh[i][l] = if active[l] { new } else { qh[i][l] };
+                        hg_work[l] = if active[l] {
+                            hg_work[l] + dw
+                        } else {
+                            hg_work[l]
+                        };
+                    }
+                }
+            }
+        }
+        for nd in 0..4 {
+            for l in 0..LANES {
+                let gm = gamma[nd][l];
+                let on = active[l];
+                f[0][nd][l] = if on {
+                    f[0][nd][l] + gm * qh[0][l]
+                } else {
+                    f[0][nd][l]
+                };
+                f[1][nd][l] = if on {
+                    f[1][nd][l] + gm * qh[1][l]
+                } else {
+                    f[1][nd][l]
+                };
+                f[2][nd][l] = if on {
+                    f[2][nd][l] + gm * qh[2][l]
+                } else {
+                    f[2][nd][l]
+                };
+                m[0][nd][l] = if on {
+                    m[0][nd][l] + gm * qh[3][l]
+                } else {
+                    m[0][nd][l]
+                };
+                m[1][nd][l] = if on {
+                    m[1][nd][l] + gm * qh[4][l]
+                } else {
+                    m[1][nd][l]
+                };
+            }
+        }
+        for (l, s) in st.iter_mut().enumerate().take(LANES) {
+            s.hg = from_fn(|i| qh[i][l]);
+        }
+    }
+    if p.drill > 0.0 {
+        // Drilling penalty of shell::element_forces (see shell::DRILL_STIFFNESS).
+        let spin: L = from_fn(|l| {
+            let t = |i: usize| g.b1[i][l] * v[1][i][l] - g.b2[i][l] * v[0][i][l];
+            0.5 * (t(0) + t(1) + t(2) + t(3))
+        });
+        let kd: L = from_fn(|l| p.drill * p.e * p.thickness * a[l]);
+        let mut dr: [L; 4] = from_fn(|i| from_fn(|l| st[l].drill[i]));
+        let mut sum: L = [0.0; LANES];
+        for i in 0..4 {
+            for l in 0..LANES {
+                let rate = w[2][i][l] - spin[l];
+                let old = dr[i][l];
+                let new = old + dt * kd[l] * rate;
+                let dw = dt * 0.5 * (old + new) * rate;
+                let on = active[l];
+                dr[i][l] = if on { new } else { old };
+                hg_work[l] = if on { hg_work[l] + dw } else { hg_work[l] };
+                m[2][i][l] = if on { m[2][i][l] + new } else { m[2][i][l] };
+                sum[l] = if on { sum[l] + new } else { sum[l] };
+            }
+        }
+        for j in 0..4 {
+            for l in 0..LANES {
+                let on = active[l];
+                let fx = f[0][j][l] + 0.5 * g.b2[j][l] * sum[l];
+                let fy = f[1][j][l] - 0.5 * g.b1[j][l] * sum[l];
+                f[0][j][l] = if on { fx } else { f[0][j][l] };
+                f[1][j][l] = if on { fy } else { f[1][j][l] };
+            }
+        }
+        for (l, s) in st.iter_mut().enumerate().take(LANES) {
+            s.drill = from_fn(|i| dr[i][l]);
+        }
+    }
+    if warp {
+        // warping::project_forces
+        let sx = row(&g.z, &f[0]);
+        let sy = row(&g.z, &f[1]);
+        for j in 0..4 {
+            f[2][j] = from_fn(|l| f[2][j][l] + (g.b1[j][l] * sx[l] + g.b2[j][l] * sy[l]));
+        }
+    }
+    // Back to global: e1 f_x + e2 f_y + e3 f_z (glam order).
+    let [e1, e2, e3] = g.r;
+    let back = |a: &[L; 4], b: &[L; 4], c: &[L; 4], i: usize, l: usize| {
+        DVec3::new(
+            e1.x[l] * a[i][l] + e2.x[l] * b[i][l] + e3.x[l] * c[i][l],
+            e1.y[l] * a[i][l] + e2.y[l] * b[i][l] + e3.y[l] * c[i][l],
+            e1.z[l] * a[i][l] + e2.z[l] * b[i][l] + e3.z[l] * c[i][l],
+        )
+    };
+    let mut steps = [ElementStep::default(); LANES];
+    for l in 0..LANES {
+        for i in 0..4 {
+            out[l][i] = back(&f[0], &f[1], &f[2], i, l);
+            out[l][4 + i] = back(&m[0], &m[1], &m[2], i, l);
+        }
+        steps[l] = ElementStep {
+            internal_work: dt * a[l] * power[l],
+            hourglass_work: hg_work[l],
+            length: g.length[l],
+        };
+        if !(steps[l].internal_work.is_finite() && out[l].iter().all(|f| f.is_finite())) {
+            return Err((l, ElementFailure::NonFinite));
+        }
+    }
+    Ok(steps)
+}
