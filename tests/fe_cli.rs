@@ -40,6 +40,10 @@ fn runs_a_deck_and_writes_every_output() {
     let glstat = std::fs::read_to_string(out.join("glstat.csv")).unwrap();
     assert!(glstat.starts_with("time,kinetic,internal,hourglass,external_work,time_step"));
     assert!(out.join("fe.pvd").exists() && out.join("fe_00000.vtu").exists());
+    for png in ["deformed.png", "history.png"] {
+        let bytes = std::fs::read(out.join(png)).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG"), "{png}");
+    }
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let fe = &s["fe"];

@@ -1,12 +1,14 @@
 //! `deep-trails fe`: run an LS-DYNA keyword deck with the explicit shell solver.
 //!
-//! Writes into `--out DIR`: `nodout.csv`, `glstat.csv`, `fe.pvd` with `fe_NNNNN.vtu` frames and
-//! `summary.json` (`{"fe": {...}}`). The deck is read and the model validated before anything
+//! Writes into `--out DIR`: `nodout.csv`, `glstat.csv`, `fe.pvd` with `fe_NNNNN.vtu` frames,
+//! `deformed.png` (deformed shape coloured by von Mises), `history.png` (history-node
+//! displacements; only when the deck has `*DATABASE_HISTORY_NODE` nodes) and `summary.json`
+//! (`{"fe": {...}}`). The deck is read and the model validated before anything
 //! is written; bad input exits with code 2 naming file, line and field.
 
 use super::CliError;
-use crate::fe::deck;
 use crate::fe::{ModelError, Solver};
+use crate::fe::{deck, render};
 use std::path::PathBuf;
 
 /// Arguments of `deep-trails fe`.
@@ -47,6 +49,23 @@ pub fn run(args: FeArgs, threads: usize) -> Result<(), CliError> {
     results.write_nodout(&out.join("nodout.csv"))?;
     results.write_glstat(&out.join("glstat.csv"))?;
     results.write_vtk_series(out, "fe")?;
+    let picture_err = |e: render::RenderError| CliError::runtime(format!("{name}: {e}"));
+    render::write_deformed(
+        &results,
+        &out.join("deformed.png"),
+        &render::DeformedOptions::default(),
+    )
+    .map_err(picture_err)?;
+    match render::write_history(
+        &results,
+        &out.join("history.png"),
+        &render::HistoryOptions::default(),
+    ) {
+        Err(render::RenderError::NoHistory) => {
+            tracing::warn!("{name}: no *DATABASE_HISTORY_NODE nodes, so no history.png");
+        }
+        r => r.map_err(picture_err)?,
+    }
     let json = serde_json::to_string_pretty(&results.summary_json()).map_err(CliError::runtime)?;
     crate::io::write_atomic(&out.join("summary.json"), json.as_bytes())?;
     Ok(())

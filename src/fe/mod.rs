@@ -8,7 +8,7 @@
 //! 3. [`Solver::run`] optionally relaxes (dynamic relaxation), then steps the transient with the
 //!    central-difference scheme and samples histories and frames;
 //! 4. [`FeResults`] holds everything; [`output`] writes `nodout.csv`, `glstat.csv`, `.vtu`/`.pvd`
-//!    and the `fe` summary.
+//!    and the `fe` summary; [`render`] draws `deformed.png` and `history.png`.
 
 #![allow(
     clippy::neg_cmp_op_on_partial_ord,
@@ -27,6 +27,7 @@ pub mod mass;
 pub mod material;
 pub mod model;
 pub mod output;
+pub mod render;
 pub mod shell;
 pub mod solver;
 pub mod stage;
