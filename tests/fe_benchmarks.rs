@@ -169,7 +169,7 @@ fn cantilever_free_vibration_frequency_and_energy_balance() {
 #[test]
 fn static_state_does_not_depend_on_the_damping() {
     // Same cantilever, three ways to the static state: kinetic-energy damping, global damping
-    // 2 omega_1 and dynamic relaxation; all within 0.2 % of each other and 1 % of E-B.
+    // 2 omega_1 and dynamic relaxation; all within 0.05 % of each other and 1 % of E-B.
     let tip_of = |m: deep_trails::fe::Model| {
         let tip = m.history_nodes[0];
         Solver::new(&m)
@@ -202,9 +202,14 @@ fn static_state_does_not_depend_on_the_damping() {
     dr.control.end_time = 1e-4;
     let (a, b, c) = (tip_of(ke), tip_of(gd), tip_of(dr));
     eprintln!("KE damping {a}, global {b}, DR {c}");
-    // Kinetic-energy and global damping agree to 0.2 %; dynamic relaxation lands 0.29 % short of
-    // them (an open point, see the branch report), still within the 1 % of Euler-Bernoulli.
-    assert!((b / a - 1.0).abs() < 2e-3, "{a} {b}");
+    // Dynamic relaxation used to stop 0.29 % short of the others: its kinetic-energy test alone
+    // passed at a turning point of the first mode (see Solver::relax); with the out-of-balance
+    // force test as well it lands 1.2e-5 from the globally damped run. Largest measured spread:
+    // 2.9e-4, kinetic-energy damping against the other two (its stop, KE / IE < 1e-8, is the
+    // loosest).
+    for (x, y) in [(a, b), (a, c), (b, c)] {
+        assert!((x / y - 1.0).abs() < 5e-4, "{a} {b} {c}");
+    }
     for v in [a, b, c] {
         assert!((v / -8.622e-3 - 1.0).abs() < 0.01, "{v}");
     }

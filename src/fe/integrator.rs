@@ -393,6 +393,30 @@ pub fn update_nodes(s: &mut FeState, u: &NodeUpdate) -> NodePass {
         })
 }
 
+/// Out-of-balance force ratio |f_ext - f_int| / |f_ext| over the free translational DOFs (the
+/// residual-force convergence measure of dynamic relaxation, Underwood, "Dynamic relaxation", in
+/// *Computational Methods for Transient Analysis*, 1983). Summed in node order. When there is no
+/// external force the internal force norm is the scale; 0 when both vanish.
+pub fn residual_ratio(s: &FeState) -> f64 {
+    let (mut r2, mut f2, mut i2) = (0.0, 0.0, 0.0);
+    for i in 0..s.x.len() {
+        let (fe, fi) = (s.f_ext[i], s.f_int[i]);
+        for c in 0..3 {
+            if s.fixed[i] & (1 << c) == 0 {
+                r2 += (fe[c] - fi[c]) * (fe[c] - fi[c]);
+                f2 += fe[c] * fe[c];
+                i2 += fi[c] * fi[c];
+            }
+        }
+    }
+    let scale = if f2 > 0.0 { f2 } else { i2 };
+    if scale > 0.0 {
+        (r2 / scale).sqrt()
+    } else {
+        0.0
+    }
+}
+
 /// Zero all velocities (kinetic-energy damping reset); returns the kinetic energy removed in J.
 pub fn zero_velocities(s: &mut FeState) -> f64 {
     let mut ke = 0.0;

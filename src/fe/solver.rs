@@ -2,6 +2,7 @@
 //! the transient cycle by cycle, samples outputs, and returns [`FeResults`].
 
 use super::error::{ModelError, RunError};
+use super::integrator;
 use super::model::Model;
 use super::output::{FeResults, FeSummary, Frame, GlstatRow};
 use super::state::FeState;
@@ -119,10 +120,19 @@ impl Solver {
             let ke = self.energy().kinetic;
             peak = peak.max(ke);
             window = window.max(ke);
-            // The largest KE of the last NRCYCK cycles, not the instantaneous one, which passes
-            // near zero at every turning point of the oscillation.
+            // LS-DYNA's test is the kinetic energy against its peak, here the largest KE of the
+            // last NRCYCK cycles rather than the instantaneous one. On its own it passes near a
+            // turning point of the lowest mode whenever NRCYCK cycles are a small part of that
+            // mode's period (250 of about 17 000 on the cantilever strip, which stopped 0.29 %
+            // short of the static tip deflection at DRTOL 1e-6): the velocity vanishes there but
+            // the displacement error does not. The out-of-balance force peaks exactly there, so
+            // it must also have dropped, to sqrt(DRTOL) of the external force: both measures
+            // then stand for the same relative amplitude (KE goes with its square).
             if cycles.is_multiple_of(dr.nrcyck as u64) {
-                if peak > 0.0 && window / peak < dr.drtol {
+                if peak > 0.0
+                    && window / peak < dr.drtol
+                    && integrator::residual_ratio(self.state()) < dr.drtol.sqrt()
+                {
                     break;
                 }
                 window = 0.0;
