@@ -169,7 +169,7 @@ fn cantilever_free_vibration_frequency_and_energy_balance() {
 #[test]
 fn static_state_does_not_depend_on_the_damping() {
     // Same cantilever, three ways to the static state: kinetic-energy damping, global damping
-    // 2 omega_1 and dynamic relaxation; all within 0.05 % of each other and 1 % of E-B.
+    // 2 omega_1 and dynamic relaxation; all within 1e-4 of each other and 1 % of E-B.
     let tip_of = |m: deep_trails::fe::Model| {
         let tip = m.history_nodes[0];
         Solver::new(&m)
@@ -179,10 +179,12 @@ fn static_state_does_not_depend_on_the_damping() {
             .final_displacement_of(tip)
             .unwrap()[2]
     };
+    // Kinetic-energy damping without a static stop, run four times past the static state
+    // (reached by t = 0.15 s): near rest it resets every other cycle, which blew the strip up
+    // at t = 0.138 s before the reset restarted with a half step (integrator::node_chunk).
     let mut ke = cantilever(20, 2, 0.0);
     ke.control.kinetic_energy_damping = true;
-    ke.control.static_tolerance = 1e-8;
-    ke.control.end_time = 5.0;
+    ke.control.end_time = 0.6;
     let mut gd = cantilever(20, 2, 0.0);
     gd.damping = Some(deep_trails::fe::model::GlobalDamping {
         curve: 0,
@@ -190,7 +192,7 @@ fn static_state_does_not_depend_on_the_damping() {
         scale: [1.0; 6],
     });
     gd.curves[0] = deep_trails::fe::loads::LoadCurve::new(1, vec![(0.0, 0.0), (0.3, 1.0)]);
-    gd.control.static_tolerance = 1e-8;
+    gd.control.static_tolerance = 1e-10;
     gd.control.end_time = 5.0;
     let mut dr = cantilever(20, 2, 0.0);
     dr.curves[0].sidr = 2;
@@ -204,11 +206,9 @@ fn static_state_does_not_depend_on_the_damping() {
     eprintln!("KE damping {a}, global {b}, DR {c}");
     // Dynamic relaxation used to stop 0.29 % short of the others: its kinetic-energy test alone
     // passed at a turning point of the first mode (see Solver::relax); with the out-of-balance
-    // force test as well it lands 1.2e-5 from the globally damped run. Largest measured spread:
-    // 2.9e-4, kinetic-energy damping against the other two (its stop, KE / IE < 1e-8, is the
-    // loosest).
+    // force test as well it lands within 1e-4.
     for (x, y) in [(a, b), (a, c), (b, c)] {
-        assert!((x / y - 1.0).abs() < 5e-4, "{a} {b} {c}");
+        assert!((x / y - 1.0).abs() < 1e-4, "{a} {b} {c}");
     }
     for v in [a, b, c] {
         assert!((v / -8.622e-3 - 1.0).abs() < 0.01, "{v}");

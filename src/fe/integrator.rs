@@ -284,7 +284,19 @@ fn node_chunk(
     ro: &NodeRo,
 ) -> NodePass {
     let mut p = NodePass::default();
-    let dt_avg = 0.5 * (u.dt_old + u.dt_new);
+    // From rest the first half step is dt/2 (the central-difference start v(1/2) = v(0) +
+    // dt/2 a(0), Belytschko, Liu & Moran, *Nonlinear Finite Elements*, §6.2.1), so that the
+    // velocity at the whole step is zero. A full dt_avg here, as before, left the whole-step
+    // velocity at dt a / 2, and kinetic-energy damping resetting every other cycle near the
+    // static state then amplified every mode with 1 < omega dt < sqrt(2) (per two cycles
+    // x -> ((1 - h^2)^2 - h^2) x, h = omega dt): the cantilever strip blew up at t = 0.138 s.
+    // With dt/2 the two-cycle factor is h^4/2 - 2 h^2 + 1, bounded by 1 up to omega dt = 2 like
+    // the undamped scheme.
+    let dt_avg = if u.from_rest {
+        0.5 * u.dt_new
+    } else {
+        0.5 * (u.dt_old + u.dt_new)
+    };
     for k in 0..x.len() {
         let i = first + k;
         let (m, inertia) = (ro.mass[i], ro.inertia[i]);
