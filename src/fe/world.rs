@@ -140,7 +140,19 @@ pub struct FeEnergy {
     pub resets: u64,
     /// The next nodal update starts from rest.
     pub reset_pending: bool,
+    /// Cycles since the last kinetic-energy damping reset.
+    pub since_reset: u64,
 }
+
+/// Fewest cycles between two kinetic-energy damping resets (fe.md §3.5c).
+///
+/// Near the static state the kinetic energy is carried by a high-frequency mode; resetting at
+/// each of its maxima (every 6 cycles on the pinched hemisphere) restarts the slow bending mode
+/// from rest so often that it stalls: the hemisphere stopped at 0.0913 of a static 0.0938 (global
+/// damping agrees with 0.0938). Measured with 20: hemisphere 0.09379 in 57 400 cycles, pinched
+/// cylinder and cantilever unchanged (1.8362e-5 in 30 000 cycles, -8.6221e-3 in 11 000). The
+/// restart from rest is stable for any spacing (see `integrator::node_chunk`).
+pub const KE_RESET_MIN_CYCLES: u64 = 20;
 
 /// Run status: the first error stops the remaining systems.
 #[derive(Debug, Resource, Clone, Default, PartialEq)]
@@ -286,8 +298,10 @@ fn integrate(
     energy.kinetic = p.kinetic;
     energy.external_work += p.external_work;
     energy.damping += p.damping_work;
+    energy.since_reset += 1;
     if clock.ke_damping {
-        if p.kinetic < energy.previous_kinetic {
+        if p.kinetic < energy.previous_kinetic && energy.since_reset >= KE_RESET_MIN_CYCLES {
+            energy.since_reset = 0;
             energy.reset_pending = true;
             energy.previous_kinetic = 0.0;
             energy.resets += 1;
