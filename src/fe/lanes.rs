@@ -11,6 +11,11 @@
 //! when they are all quads, not eroded and of one part; the caller falls back to the scalar kernel
 //! otherwise and whenever [`geometry`] refuses a collapsed element.
 
+#![allow(
+    clippy::needless_range_loop,
+    reason = "node and lane indices address several arrays at once, as in the formulas"
+)]
+
 use super::hourglass::H;
 use super::material::IpState;
 use super::model::HourglassForm;
