@@ -2,6 +2,9 @@
 //! per-cycle kernels the ECS systems run: the element loop, the nodal gather, external loads and
 //! the nodal update.
 //!
+//! Inside a chunk, runs of four quads of one part go through the lane kernel [`super::lanes`]
+//! (bit-identical to [`super::shell::element_forces`], which takes the rest).
+//!
 //! Parallelism is data parallelism inside each kernel (rayon) over fixed-size chunks; per-element
 //! results do not depend on the chunking, nodal forces are gathered per node in element order, and
 //! energy sums are formed per chunk and added in chunk order. Results are therefore bit-identical
