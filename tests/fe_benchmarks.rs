@@ -1,5 +1,5 @@
 //! Shell benchmarks against published references (reference fe.md §5): cantilever strip under
-//! gravity (static and free vibration), Scordelis-Lo roof, pinched cylinder.
+//! gravity (static and free vibration), Scordelis-Lo roof, pinched hemisphere, pinched cylinder.
 
 mod fe_common;
 
@@ -82,6 +82,48 @@ fn scordelis_lo_roof_full_load_is_nonlinear() {
     assert!((uz / 0.254 - 1.0).abs() < 0.03, "{uz}");
 }
 
+/// Hourglass energy over internal energy at the end of a run (rule of thumb: below 10 %,
+/// fe.md §1.7).
+fn hourglass_ratio(r: &deep_trails::fe::FeResults) -> f64 {
+    let last = r.glstat.last().unwrap();
+    last.hourglass / last.internal
+}
+
+#[test]
+fn pinched_hemisphere_small_load() {
+    // MacNeal-Harder pinched hemisphere with an 18 degree hole, 16 x 16 per quarter (the mesh the
+    // CalculiX comparison in fe.md §7.1 uses). F = +-2 moves the load points by 0.094, 2.35
+    // thicknesses: geometrically non-linear, so 1 % of the load is applied and the result scaled
+    // back (fe.md §5, "Linear references"). The static state comes from kinetic-energy damping;
+    // mass does not enter it, so the density is 1.
+    let (m, a, b) = pinched_hemisphere(16, 0.01);
+    let r = static_run(m, 1e-9, 100.0);
+    let ua = r.final_displacement_of(a).unwrap()[0] / 0.01;
+    let ub = -r.final_displacement_of(b).unwrap()[1] / 0.01;
+    eprintln!("hemisphere {ua} (outward) {ub} (inward) vs 0.094");
+    for u in [ua, ub] {
+        assert!((u / 0.094 - 1.0).abs() < 0.05, "{u} vs 0.094");
+    }
+    // The two load points move alike (the load is antisymmetric, the mesh symmetric).
+    assert!((ua / ub - 1.0).abs() < 1e-3, "{ua} {ub}");
+    assert!(r.summary.end_time < 100.0, "did not reach the static stop");
+    assert!(hourglass_ratio(&r) < 0.1, "{}", hourglass_ratio(&r));
+}
+
+#[test]
+fn pinched_cylinder_32_small_load() {
+    // Pinched cylinder with rigid end diaphragms, 32 x 32 per octant (the mesh the issue fixes),
+    // P/4 = 0.25 on the octant. u / t is 6e-6 at the full load, so it is linear already; 1 % of
+    // the load is applied and scaled back as for the other linear references (fe.md §5 #2).
+    let (m, p) = pinched_cylinder(32, 0.01);
+    let r = static_run(m, 1e-9, 1e4);
+    let u = -r.final_displacement_of(p).unwrap()[2] / 0.01;
+    eprintln!("pinched cylinder {u:e} vs 1.8248e-5");
+    assert!((u / 1.8248e-5 - 1.0).abs() < 0.1, "{u:e}");
+    assert!(r.summary.end_time < 1e4, "did not reach the static stop");
+    assert!(hourglass_ratio(&r) < 0.1, "{}", hourglass_ratio(&r));
+}
+
 #[test]
 fn cantilever_free_vibration_frequency_and_energy_balance() {
     // Gravity applied as a step with no damping (fe.md §5 #6): f1 = 6.674 Hz, peak ~ 2 delta_static.
@@ -127,7 +169,7 @@ fn cantilever_free_vibration_frequency_and_energy_balance() {
 #[test]
 fn static_state_does_not_depend_on_the_damping() {
     // Same cantilever, three ways to the static state: kinetic-energy damping, global damping
-    // 2 omega_1 and dynamic relaxation; all within 0.2 % of each other and 1 % of E-B.
+    // 2 omega_1 and dynamic relaxation; all within 1e-4 of each other and 1 % of E-B.
     let tip_of = |m: deep_trails::fe::Model| {
         let tip = m.history_nodes[0];
         Solver::new(&m)
@@ -137,10 +179,12 @@ fn static_state_does_not_depend_on_the_damping() {
             .final_displacement_of(tip)
             .unwrap()[2]
     };
+    // Kinetic-energy damping without a static stop, run four times past the static state
+    // (reached by t = 0.15 s): near rest it resets every other cycle, which blew the strip up
+    // at t = 0.138 s before the reset restarted with a half step (integrator::node_chunk).
     let mut ke = cantilever(20, 2, 0.0);
     ke.control.kinetic_energy_damping = true;
-    ke.control.static_tolerance = 1e-8;
-    ke.control.end_time = 5.0;
+    ke.control.end_time = 0.6;
     let mut gd = cantilever(20, 2, 0.0);
     gd.damping = Some(deep_trails::fe::model::GlobalDamping {
         curve: 0,
@@ -148,7 +192,7 @@ fn static_state_does_not_depend_on_the_damping() {
         scale: [1.0; 6],
     });
     gd.curves[0] = deep_trails::fe::loads::LoadCurve::new(1, vec![(0.0, 0.0), (0.3, 1.0)]);
-    gd.control.static_tolerance = 1e-8;
+    gd.control.static_tolerance = 1e-10;
     gd.control.end_time = 5.0;
     let mut dr = cantilever(20, 2, 0.0);
     dr.curves[0].sidr = 2;
@@ -160,9 +204,12 @@ fn static_state_does_not_depend_on_the_damping() {
     dr.control.end_time = 1e-4;
     let (a, b, c) = (tip_of(ke), tip_of(gd), tip_of(dr));
     eprintln!("KE damping {a}, global {b}, DR {c}");
-    // Kinetic-energy and global damping agree to 0.2 %; dynamic relaxation lands 0.29 % short of
-    // them (an open point, see the branch report), still within the 1 % of Euler-Bernoulli.
-    assert!((b / a - 1.0).abs() < 2e-3, "{a} {b}");
+    // Dynamic relaxation used to stop 0.29 % short of the others: its kinetic-energy test alone
+    // passed at a turning point of the first mode (see Solver::relax); with the out-of-balance
+    // force test as well it lands within 1e-4.
+    for (x, y) in [(a, b), (a, c), (b, c)] {
+        assert!((x / y - 1.0).abs() < 1e-4, "{a} {b} {c}");
+    }
     for v in [a, b, c] {
         assert!((v / -8.622e-3 - 1.0).abs() < 0.01, "{v}");
     }

@@ -2,6 +2,9 @@
 //! per-cycle kernels the ECS systems run: the element loop, the nodal gather, external loads and
 //! the nodal update.
 //!
+//! Inside a chunk, runs of four quads of one part go through the lane kernel [`super::lanes`]
+//! (bit-identical to [`super::shell::element_forces`], which takes the rest).
+//!
 //! Parallelism is data parallelism inside each kernel (rayon) over fixed-size chunks; per-element
 //! results do not depend on the chunking, nodal forces are gathered per node in element order, and
 //! energy sums are formed per chunk and added in chunk order. Results are therefore bit-identical
@@ -9,6 +12,7 @@
 
 use super::constraints;
 use super::damping::damped_velocity;
+use super::lanes::{self, LANES};
 use super::shell::{self, ElementFailure};
 use super::state::{CHUNK, FeLoads, FeState};
 use glam::DVec3;
@@ -45,8 +49,59 @@ fn element_chunk(
         eroded: 0,
     };
     let stride = s.nip_stride;
-    for (k, st) in elem.iter_mut().enumerate() {
+    let book = |pass: &mut ElementPass, e: usize, was: bool, now: bool, r: &shell::ElementStep| {
+        if now && !was {
+            pass.eroded += 1;
+        }
+        pass.internal_work += r.internal_work;
+        pass.hourglass_work += r.hourglass_work;
+        let step = r.length / s.wave_speed[e];
+        if !was && step < pass.min_step.0 {
+            pass.min_step = (step, e);
+        }
+    };
+    let n = elem.len();
+    let mut k = 0;
+    while k < n {
+        // Four quads of one part that are not eroded go through the lane kernel; the sums are
+        // booked in element order either way, so the result does not depend on the batching.
+        if k + LANES <= n {
+            let e0 = first + k;
+            let part = s.elem_part[e0];
+            let batch = (e0..e0 + LANES).all(|e| s.elem_part[e] == part && !s.triangle[e])
+                && elem[k..k + LANES].iter().all(|st| !st.eroded);
+            let conn: [[u32; 4]; LANES] = std::array::from_fn(|l| s.conn[e0 + l]);
+            let x: [[DVec3; 4]; LANES] =
+                std::array::from_fn(|l| std::array::from_fn(|i| s.x[conn[l][i] as usize]));
+            let p = &s.parts[part as usize];
+            if let Some(g) = batch.then(|| lanes::geometry(&x, p.isdo)).flatten() {
+                let v: [[DVec3; 4]; LANES] =
+                    std::array::from_fn(|l| std::array::from_fn(|i| s.v[conn[l][i] as usize]));
+                let w: [[DVec3; 4]; LANES] =
+                    std::array::from_fn(|l| std::array::from_fn(|i| s.w[conn[l][i] as usize]));
+                let rho = std::array::from_fn(|l| s.rho[e0 + l]);
+                let steps = lanes::element_forces(
+                    &g,
+                    &v,
+                    &w,
+                    p,
+                    &rho,
+                    dt,
+                    &mut ips[k * stride..(k + LANES) * stride],
+                    stride,
+                    &mut elem[k..k + LANES],
+                    &mut out[k..k + LANES],
+                )
+                .map_err(|(l, f)| (e0 + l, f))?;
+                for (l, r) in steps.iter().enumerate() {
+                    book(&mut pass, e0 + l, false, elem[k + l].eroded, r);
+                }
+                k += LANES;
+                continue;
+            }
+        }
         let e = first + k;
+        let st = &mut elem[k];
         let c = s.conn[e];
         let x: [DVec3; 4] = std::array::from_fn(|i| s.x[c[i] as usize]);
         let v: [DVec3; 4] = std::array::from_fn(|i| s.v[c[i] as usize]);
@@ -66,15 +121,9 @@ fn element_chunk(
             &mut out[k],
         )
         .map_err(|f| (e, f))?;
-        if st.eroded && !was {
-            pass.eroded += 1;
-        }
-        pass.internal_work += r.internal_work;
-        pass.hourglass_work += r.hourglass_work;
-        let step = r.length / s.wave_speed[e];
-        if !was && step < pass.min_step.0 {
-            pass.min_step = (step, e);
-        }
+        let now = st.eroded;
+        book(&mut pass, e, was, now, &r);
+        k += 1;
     }
     Ok(pass)
 }
@@ -238,7 +287,19 @@ fn node_chunk(
     ro: &NodeRo,
 ) -> NodePass {
     let mut p = NodePass::default();
-    let dt_avg = 0.5 * (u.dt_old + u.dt_new);
+    // From rest the first half step is dt/2 (the central-difference start v(1/2) = v(0) +
+    // dt/2 a(0), Belytschko, Liu & Moran, *Nonlinear Finite Elements*, §6.2.1), so that the
+    // velocity at the whole step is zero. A full dt_avg here, as before, left the whole-step
+    // velocity at dt a / 2, and kinetic-energy damping resetting every other cycle near the
+    // static state then amplified every mode with 1 < omega dt < sqrt(2) (per two cycles
+    // x -> ((1 - h^2)^2 - h^2) x, h = omega dt): the cantilever strip blew up at t = 0.138 s.
+    // With dt/2 the two-cycle factor is h^4/2 - 2 h^2 + 1, bounded by 1 up to omega dt = 2 like
+    // the undamped scheme.
+    let dt_avg = if u.from_rest {
+        0.5 * u.dt_new
+    } else {
+        0.5 * (u.dt_old + u.dt_new)
+    };
     for k in 0..x.len() {
         let i = first + k;
         let (m, inertia) = (ro.mass[i], ro.inertia[i]);
@@ -345,6 +406,30 @@ pub fn update_nodes(s: &mut FeState, u: &NodeUpdate) -> NodePass {
             damping_work: a.damping_work + b.damping_work,
             bad_node: a.bad_node.or(b.bad_node),
         })
+}
+
+/// Out-of-balance force ratio |f_ext - f_int| / |f_ext| over the free translational DOFs (the
+/// residual-force convergence measure of dynamic relaxation, Underwood, "Dynamic relaxation", in
+/// *Computational Methods for Transient Analysis*, 1983). Summed in node order. When there is no
+/// external force the internal force norm is the scale; 0 when both vanish.
+pub fn residual_ratio(s: &FeState) -> f64 {
+    let (mut r2, mut f2, mut i2) = (0.0, 0.0, 0.0);
+    for i in 0..s.x.len() {
+        let (fe, fi) = (s.f_ext[i], s.f_int[i]);
+        for c in 0..3 {
+            if s.fixed[i] & (1 << c) == 0 {
+                r2 += (fe[c] - fi[c]) * (fe[c] - fi[c]);
+                f2 += fe[c] * fe[c];
+                i2 += fi[c] * fi[c];
+            }
+        }
+    }
+    let scale = if f2 > 0.0 { f2 } else { i2 };
+    if scale > 0.0 {
+        (r2 / scale).sqrt()
+    } else {
+        0.0
+    }
 }
 
 /// Zero all velocities (kinetic-energy damping reset); returns the kinetic energy removed in J.

@@ -8,7 +8,7 @@
 //! 3. [`Solver::run`] optionally relaxes (dynamic relaxation), then steps the transient with the
 //!    central-difference scheme and samples histories and frames;
 //! 4. [`FeResults`] holds everything; [`output`] writes `nodout.csv`, `glstat.csv`, `.vtu`/`.pvd`
-//!    and the `fe` summary.
+//!    and the `fe` summary; [`render`] draws `deformed.png` and `history.png`.
 //!
 //! In a scene, the `Structure(...)` system ([`system`]) does the same on the shell mesh of a
 //! mesh stage and leaves the FE node and shell entities, with their results, in the scene world.
@@ -24,11 +24,13 @@ pub mod deck;
 pub mod error;
 pub mod hourglass;
 pub mod integrator;
+pub mod lanes;
 pub mod loads;
 pub mod mass;
 pub mod material;
 pub mod model;
 pub mod output;
+pub mod render;
 pub mod shell;
 pub mod solver;
 pub mod stage;
