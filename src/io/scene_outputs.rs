@@ -100,6 +100,15 @@ pub fn collect(world: &World, threads: usize, wall_seconds: f64) -> Result<Files
             "fe/structure.k".into(),
             crate::fe::deck::write_deck(&st.model).into_bytes(),
         ));
+        use crate::fe::render::{DeformedOptions, HistoryOptions, deformed_png, history_png};
+        let png = deformed_png(&st.results, &DeformedOptions::default())
+            .map_err(|e| format!("fe/deformed.png: {e}"))?;
+        files.push(("fe/deformed.png".into(), png));
+        if !st.results.nodout.is_empty() {
+            let png = history_png(&st.results, &HistoryOptions::default())
+                .map_err(|e| format!("fe/history.png: {e}"))?;
+            files.push(("fe/history.png".into(), png));
+        }
     }
     let summary = super::summary::summary(world, threads, wall_seconds, &[]);
     let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
