@@ -295,47 +295,24 @@ fn forces(
     let mut mm: [L; 3] = [[0.0; LANES]; 3];
     let mut q: [L; 2] = [[0.0; LANES]; 2];
     let mut power: L = [0.0; LANES];
-    let kg = p.shrf * p.g * dt;
     let mut active = [true; LANES];
     for l in 0..LANES {
-        let mut alive = 0;
-        let eips = &mut ips[l * stride..(l + 1) * stride];
-        for (k, ip) in eips.iter_mut().enumerate().take(p.nip) {
-            let z = p.z[k];
-            let wt = p.w[k];
-            let d = [
-                membrane[0][l] + z * curvature[0][l],
-                membrane[1][l] + z * curvature[1][l],
-                membrane[2][l] + z * curvature[2][l],
-            ];
-            let old = ip.sigma;
-            if ip.failed {
-                ip.sigma = [0.0; 5];
-            } else {
-                p.material.update(ip, d, dt);
-                if ip.failed {
-                    ip.sigma = [0.0; 5];
-                } else {
-                    ip.sigma[3] += kg * shear[0][l];
-                    ip.sigma[4] += kg * shear[1][l];
-                    alive += 1;
-                }
-            }
-            let s = &ip.sigma;
-            power[l] += wt
-                * 0.5
-                * ((old[0] + s[0]) * d[0]
-                    + (old[1] + s[1]) * d[1]
-                    + (old[2] + s[2]) * d[2]
-                    + (old[3] + s[3]) * shear[0][l]
-                    + (old[4] + s[4]) * shear[1][l]);
-            for c in 0..3 {
-                n[c][l] += wt * s[c];
-                mm[c][l] += wt * z * s[c];
-            }
-            q[0][l] += wt * s[3];
-            q[1][l] += wt * s[4];
+        let t = super::shell::integrate_thickness(
+            &mut ips[l * stride..(l + 1) * stride],
+            p,
+            [membrane[0][l], membrane[1][l], membrane[2][l]],
+            [curvature[0][l], curvature[1][l], curvature[2][l]],
+            [shear[0][l], shear[1][l]],
+            dt,
+        );
+        for c in 0..3 {
+            n[c][l] = t.n[c];
+            mm[c][l] = t.m[c];
         }
+        q[0][l] = t.q[0];
+        q[1][l] = t.q[1];
+        power[l] = t.power;
+        let alive = t.alive;
         if alive == 0 {
             st[l].eroded = true;
             active[l] = false;
@@ -418,31 +395,16 @@ fn forces(
             for l in 0..LANES {
                 let gm = gamma[nd][l];
                 let on = active[l];
-                f[0][nd][l] = if on {
-                    f[0][nd][l] + gm * qh[0][l]
-                } else {
-                    f[0][nd][l]
-                };
-                f[1][nd][l] = if on {
-                    f[1][nd][l] + gm * qh[1][l]
-                } else {
-                    f[1][nd][l]
-                };
-                f[2][nd][l] = if on {
-                    f[2][nd][l] + gm * qh[2][l]
-                } else {
-                    f[2][nd][l]
-                };
-                m[0][nd][l] = if on {
-                    m[0][nd][l] + gm * qh[3][l]
-                } else {
-                    m[0][nd][l]
-                };
-                m[1][nd][l] = if on {
-                    m[1][nd][l] + gm * qh[4][l]
-                } else {
-                    m[1][nd][l]
-                };
+                // Forces from q[0..3], moments from q[3..5]; a select, not a branch, so
+                // the lanes stay vectorised.
+                for c in 0..3 {
+                    let v = f[c][nd][l];
+                    f[c][nd][l] = if on { v + gm * qh[c][l] } else { v };
+                }
+                for c in 0..2 {
+                    let v = m[c][nd][l];
+                    m[c][nd][l] = if on { v + gm * qh[3 + c][l] } else { v };
+                }
             }
         }
         for (l, s) in st.iter_mut().enumerate().take(LANES) {

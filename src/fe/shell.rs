@@ -312,6 +312,74 @@ pub fn characteristic_length(x: &[DVec3; 4], area: f64, triangle: bool, isdo: i3
     (1.0 + beta) * area / l2.sqrt()
 }
 
+/// Through-thickness resultants of one element after the stress update.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ThicknessResultants {
+    /// Membrane forces per unit length N_xx, N_yy, N_xy (N/m, before the 1/area scaling).
+    pub n: [f64; 3],
+    /// Bending moments per unit length M_xx, M_yy, M_xy.
+    pub m: [f64; 3],
+    /// Transverse shear forces Q_yz, Q_xz.
+    pub q: [f64; 2],
+    /// Stress power per unit area (midpoint rule, old and new stresses).
+    pub power: f64,
+    /// Integration points that have not failed.
+    pub alive: usize,
+}
+
+/// Stress update at the NIP through-thickness Gauss points of one element and its resultants
+/// N = sum w sigma, M = sum w z sigma, Q = sum w tau (fe.md §1.4, §1.6; Hallquist, BT shell).
+/// Shared by the scalar kernel and each lane of [`super::lanes`], so both stay bit-identical.
+#[inline(always)]
+pub fn integrate_thickness(
+    ips: &mut [IpState],
+    p: &ShellProps,
+    membrane: [f64; 3],
+    curvature: [f64; 3],
+    shear: [f64; 2],
+    dt: f64,
+) -> ThicknessResultants {
+    let mut t = ThicknessResultants::default();
+    let kg = p.shrf * p.g * dt;
+    for (k, ip) in ips.iter_mut().enumerate().take(p.nip) {
+        let z = p.z[k];
+        let wt = p.w[k];
+        let d = [
+            membrane[0] + z * curvature[0],
+            membrane[1] + z * curvature[1],
+            membrane[2] + z * curvature[2],
+        ];
+        let old = ip.sigma;
+        if ip.failed {
+            ip.sigma = [0.0; 5];
+        } else {
+            p.material.update(ip, d, dt);
+            if ip.failed {
+                ip.sigma = [0.0; 5];
+            } else {
+                ip.sigma[3] += kg * shear[0];
+                ip.sigma[4] += kg * shear[1];
+                t.alive += 1;
+            }
+        }
+        let s = &ip.sigma;
+        t.power += wt
+            * 0.5
+            * ((old[0] + s[0]) * d[0]
+                + (old[1] + s[1]) * d[1]
+                + (old[2] + s[2]) * d[2]
+                + (old[3] + s[3]) * shear[0]
+                + (old[4] + s[4]) * shear[1]);
+        for c in 0..3 {
+            t.n[c] += wt * s[c];
+            t.m[c] += wt * z * s[c];
+        }
+        t.q[0] += wt * s[3];
+        t.q[1] += wt * s[4];
+    }
+    t
+}
+
 #[allow(
     clippy::too_many_arguments,
     reason = "the per-element hot kernel takes its inputs by reference; bundling them costs copies"
@@ -353,48 +421,13 @@ pub fn element_forces(
         warping::project_velocities(&g.z, &g.b1, &g.b2, &mut v);
     }
     let r = strain_rates(&g, &v, &w);
-    let mut n = [0.0; 3];
-    let mut mm = [0.0; 3];
-    let mut q = [0.0; 2];
-    let mut power = 0.0;
-    let kg = p.shrf * p.g * dt;
-    let mut alive = 0;
-    for (k, ip) in ips.iter_mut().enumerate().take(p.nip) {
-        let z = p.z[k];
-        let wt = p.w[k];
-        let d = [
-            r.membrane[0] + z * r.curvature[0],
-            r.membrane[1] + z * r.curvature[1],
-            r.membrane[2] + z * r.curvature[2],
-        ];
-        let old = ip.sigma;
-        if ip.failed {
-            ip.sigma = [0.0; 5];
-        } else {
-            p.material.update(ip, d, dt);
-            if ip.failed {
-                ip.sigma = [0.0; 5];
-            } else {
-                ip.sigma[3] += kg * r.shear[0];
-                ip.sigma[4] += kg * r.shear[1];
-                alive += 1;
-            }
-        }
-        let s = &ip.sigma;
-        power += wt
-            * 0.5
-            * ((old[0] + s[0]) * d[0]
-                + (old[1] + s[1]) * d[1]
-                + (old[2] + s[2]) * d[2]
-                + (old[3] + s[3]) * r.shear[0]
-                + (old[4] + s[4]) * r.shear[1]);
-        for c in 0..3 {
-            n[c] += wt * s[c];
-            mm[c] += wt * z * s[c];
-        }
-        q[0] += wt * s[3];
-        q[1] += wt * s[4];
-    }
+    let ThicknessResultants {
+        n,
+        m: mm,
+        q,
+        power,
+        alive,
+    } = integrate_thickness(ips, p, r.membrane, r.curvature, r.shear, dt);
     if alive == 0 {
         st.eroded = true;
     }
