@@ -18,22 +18,6 @@ pub struct PointIndex {
     len: usize,
 }
 
-/// Neighbour lists of every point in compressed-row form.
-#[derive(Debug, Clone, Default)]
-pub struct Neighbours {
-    /// Offsets into `items` per point (`n + 1` entries).
-    pub offsets: Vec<u32>,
-    /// Neighbour indices (the point itself excluded), sorted by index within each list.
-    pub items: Vec<u32>,
-}
-
-impl Neighbours {
-    /// Neighbours of point `i`.
-    pub fn of(&self, i: usize) -> &[u32] {
-        &self.items[self.offsets[i] as usize..self.offsets[i + 1] as usize]
-    }
-}
-
 impl PointIndex {
     /// Build the tree (serial construction: deterministic layout).
     pub fn new(points: &[DVec3]) -> Self {
@@ -85,38 +69,6 @@ impl PointIndex {
             .collect();
         v.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
         v
-    }
-
-    /// For every point, its neighbours within `radius` (itself excluded), computed in parallel
-    /// chunks and merged in point order. (A kiddo dual-tree self-join was measured slower here:
-    /// 2.2 s against 1.5 s CPU for the 11 M pairs of a 200 000-point torus.)
-    pub fn all_within(&self, points: &[DVec3], radius: f64) -> Neighbours {
-        let chunks: Vec<Vec<Vec<u32>>> = points
-            .par_chunks(CHUNK)
-            .enumerate()
-            .map(|(c, chunk)| {
-                chunk
-                    .iter()
-                    .enumerate()
-                    .map(|(k, &p)| {
-                        let me = (c * CHUNK + k) as u32;
-                        let mut v = self.within(p, radius);
-                        v.retain(|&j| j != me);
-                        v
-                    })
-                    .collect()
-            })
-            .collect();
-        let mut out = Neighbours {
-            offsets: Vec::with_capacity(points.len() + 1),
-            items: Vec::new(),
-        };
-        out.offsets.push(0);
-        for list in chunks.into_iter().flatten() {
-            out.items.extend_from_slice(&list);
-            out.offsets.push(out.items.len() as u32);
-        }
-        out
     }
 
     /// For every point, its `k` nearest other points (by distance, then index), in parallel

@@ -9,6 +9,27 @@
 
 use glam::DVec3;
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// Hasher for the directed-edge keys `a << 32 | b`: one multiply by the 64-bit golden-ratio
+/// constant (Fibonacci hashing, Knuth, TAOCP vol. 3, sec. 6.4). Lookup only; the map is never
+/// iterated, so its order cannot reach results.
+#[derive(Default)]
+struct EdgeKeyHasher(u64);
+
+impl Hasher for EdgeKeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        }
+    }
+    fn write_u64(&mut self, k: u64) {
+        self.0 = (k ^ k >> 29).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+}
 
 /// Index of an edge slot.
 pub type EdgeId = u32;
@@ -49,7 +70,10 @@ pub struct FrontEdge {
 pub struct Front {
     edges: Vec<FrontEdge>,
     free: Vec<EdgeId>,
-    lookup: HashMap<u64, EdgeId>,
+    lookup: HashMap<u64, EdgeId, BuildHasherDefault<EdgeKeyHasher>>,
+    /// Batch number in which each slot was last taken by [`Front::pop_active_batch`].
+    taken: Vec<u32>,
+    batches: u32,
     /// Number of front edges incident to each vertex.
     pub count: Vec<u32>,
     active: Vec<EdgeId>,
@@ -91,6 +115,21 @@ impl Front {
             }
         }
         None
+    }
+
+    /// Up to `n` active edges with snapshots, in pop order, into `out` (cleared first).
+    /// Each slot appears at most once.
+    pub fn pop_active_batch(&mut self, n: usize, out: &mut Vec<(EdgeId, FrontEdge)>) {
+        out.clear();
+        self.batches += 1;
+        self.taken.resize(self.edges.len(), 0);
+        while out.len() < n {
+            let Some(e) = self.pop_active() else { break };
+            if self.taken[e as usize] != self.batches {
+                self.taken[e as usize] = self.batches;
+                out.push((e, self.edges[e as usize]));
+            }
+        }
     }
 
     fn alloc(&mut self, edge: FrontEdge) -> EdgeId {

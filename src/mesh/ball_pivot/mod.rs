@@ -2,9 +2,8 @@
 //! "The Ball-Pivoting Algorithm for Surface Reconstruction", IEEE TVCG 5(4), 1999).
 //!
 //! What one run does:
-//! 1. Index the points (kiddo k-d tree) and collect, in parallel and in point order, every
-//!    point's neighbours within 2 r of the first radius (the only points a ball of radius r
-//!    touching that point can touch or contain).
+//! 1. Index the points in a uniform grid of cell side r_0 ([`grid::Grid`], the paper's
+//!    voxel grid): a pivot scans only the cells near its edge, in a fixed order.
 //! 2. For each radius r_0 < r_1 < ...: re-activate every boundary edge whose triangle admits an
 //!    empty ball of the new radius (true radius query), then repeat { pivot active edges until
 //!    none is left; find a new seed triangle among orphan points } until no seed is found.
@@ -15,19 +14,25 @@
 //!    neither new edge already exists with the same direction (this keeps the output
 //!    edge-manifold and consistently oriented); otherwise the edge becomes boundary.
 //!
-//! The sweep is sequential in a fixed order, so the output does not depend on thread count.
+//! Front edges are taken from the active stack in batches of fixed size [`PIVOT_BATCH`]; their
+//! pivots (a pure function of the edge, the radius and the points) are computed in parallel and
+//! committed one by one in stack order, skipping edges an earlier commit of the batch changed.
+//! Batches and commit order do not depend on the thread count, so neither does the output.
 
 pub mod ball;
 pub mod front;
+pub mod grid;
 pub mod pivot;
 pub mod seed;
 
-use super::spatial::{Neighbours, PointIndex};
 use super::{MeshError, TriMesh};
 use ball::{EMPTY_TOL, ball_centre};
 use front::Front;
 use glam::DVec3;
-use std::borrow::Cow;
+use grid::Grid;
+
+/// Front edges pivoted in parallel per batch (fixed, so results do not depend on threads).
+pub const PIVOT_BATCH: usize = 256;
 
 /// Counts from one ball pivoting run.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
@@ -79,21 +84,13 @@ pub fn ball_pivot(
         });
     }
     let t0 = std::time::Instant::now();
-    let index = PointIndex::new(points);
-    let pre_radius = 2.0 * radii[0];
-    let pre = index.all_within(points, pre_radius);
-    tracing::debug!(
-        "neighbour lists: {} entries in {:.3} s (cpu {:.2} s)",
-        pre.items.len(),
-        t0.elapsed().as_secs_f64(),
-        super::stage::cpu_seconds()
-    );
+    let grid = Grid::new(points, radii[0]);
+    tracing::debug!("grid in {:.3} s", t0.elapsed().as_secs_f64());
     let mut run = Pivoter {
         points,
         normals,
-        index: &index,
-        pre,
-        pre_radius,
+        grid: &grid,
+        scratch: Vec::new(),
         used: vec![false; points.len()],
         out: vec![Vec::new(); points.len()],
         triangles: Vec::with_capacity(2 * points.len()),
@@ -108,9 +105,14 @@ pub fn ball_pivot(
             run.reactivate(r);
         }
         let mut cursor = 0;
+        let mut batch = Vec::with_capacity(PIVOT_BATCH);
         loop {
-            while let Some(e) = run.front.pop_active() {
-                run.pivot_edge(e, r);
+            loop {
+                run.front.pop_active_batch(PIVOT_BATCH, &mut batch);
+                if batch.is_empty() {
+                    break;
+                }
+                run.pivot_batch(&batch, r);
             }
             match run.next_seed(r, &mut cursor) {
                 Some((tri, centre)) => run.add_seed(tri, centre),
@@ -142,9 +144,9 @@ pub fn ball_pivot(
 struct Pivoter<'a> {
     points: &'a [DVec3],
     normals: &'a [DVec3],
-    index: &'a PointIndex,
-    pre: Neighbours,
-    pre_radius: f64,
+    grid: &'a Grid,
+    /// Reused neighbour list for seeds and re-activation.
+    scratch: Vec<u32>,
     /// Vertex used by a triangle.
     used: Vec<bool>,
     /// Directed mesh edges leaving each vertex (v -> w for every triangle side).
@@ -155,18 +157,6 @@ struct Pivoter<'a> {
 }
 
 impl Pivoter<'_> {
-    /// Points within `radius` of point `i` (i excluded): the precomputed list if it covers
-    /// the radius, a fresh radius query otherwise.
-    fn near(&self, i: u32, radius: f64) -> Cow<'_, [u32]> {
-        if radius <= self.pre_radius {
-            Cow::Borrowed(self.pre.of(i as usize))
-        } else {
-            let mut v = self.index.within(self.points[i as usize], radius);
-            v.retain(|&x| x != i);
-            Cow::Owned(v)
-        }
-    }
-
     fn has_edge(&self, a: u32, b: u32) -> bool {
         self.out[a as usize].contains(&b)
     }
@@ -185,21 +175,43 @@ impl Pivoter<'_> {
         self.stats.seeds += 1;
     }
 
-    /// Pivot front edge `e` with radius `r`: join (and glue) or mark boundary.
-    fn pivot_edge(&mut self, e: front::EdgeId, r: f64) {
+    /// Pivot a batch of front edges (snapshots taken when popped) with radius `r`: the hits in
+    /// parallel, then the commits in batch order. An edge whose slot no longer holds the same
+    /// active edge (glued away, or freed and reused, by an earlier commit) is skipped; a reused
+    /// slot was pushed onto the active stack again.
+    fn pivot_batch(&mut self, batch: &[(front::EdgeId, front::FrontEdge)], r: f64) {
+        use rayon::prelude::*;
+        let (points, grid) = (self.points, self.grid);
+        let hits: Vec<Option<pivot::Hit>> = batch
+            .par_iter()
+            .with_min_len(16)
+            .map(|(_, edge)| {
+                pivot::pivot(
+                    points[edge.a as usize],
+                    points[edge.b as usize],
+                    edge.centre,
+                    r,
+                    [edge.a, edge.b, edge.opp],
+                    grid,
+                )
+            })
+            .collect();
+        for (&(e, snap), hit) in batch.iter().zip(hits) {
+            let now = self.front.get(e);
+            if now.status != front::EdgeStatus::Active
+                || (now.a, now.b, now.opp) != (snap.a, snap.b, snap.opp)
+                || now.centre != snap.centre
+            {
+                continue;
+            }
+            self.commit(e, hit);
+        }
+    }
+
+    /// Commit the pivot `hit` of active front edge `e`: join (and glue) or mark boundary.
+    fn commit(&mut self, e: front::EdgeId, hit: Option<pivot::Hit>) {
         let edge = *self.front.get(e);
         let (i, j) = (edge.a, edge.b);
-        let near = self.near(i, 2.0 * r);
-        let hit = pivot::pivot(
-            self.points[i as usize],
-            self.points[j as usize],
-            edge.centre,
-            r,
-            [i, j, edge.opp],
-            &near,
-            self.points,
-        );
-        drop(near);
         let Some(hit) = hit else {
             self.front.set_boundary(e);
             return;
@@ -234,15 +246,20 @@ impl Pivoter<'_> {
     }
 
     /// Next orphan point (from `cursor`, in index order) that admits a seed triangle.
-    fn next_seed(&self, r: f64, cursor: &mut usize) -> Option<([u32; 3], DVec3)> {
+    fn next_seed(&mut self, r: f64, cursor: &mut usize) -> Option<([u32; 3], DVec3)> {
         while *cursor < self.points.len() {
             let v = *cursor as u32;
             *cursor += 1;
             if self.used[v as usize] {
                 continue;
             }
-            let near = self.near(v, 2.0 * r);
-            if let Some(s) = seed::find_seed(v, r, &near, self.points, self.normals, &self.used) {
+            let mut near = std::mem::take(&mut self.scratch);
+            self.grid
+                .within_into(self.points[v as usize], 2.0 * r, &mut near);
+            near.retain(|&x| x != v);
+            let found = seed::find_seed(v, r, &near, self.points, self.normals, &self.used);
+            self.scratch = near;
+            if let Some(s) = found {
                 return Some(s);
             }
         }
@@ -257,11 +274,12 @@ impl Pivoter<'_> {
             let Some(c) = ball_centre(pa, pb, po, r) else {
                 continue;
             };
-            let inside = self.index.within(c, r * (1.0 - EMPTY_TOL).sqrt());
-            if inside
-                .iter()
-                .all(|&x| x == edge.a || x == edge.b || x == edge.opp)
-            {
+            let mut empty = true;
+            self.grid
+                .for_each_within(c, r * (1.0 - EMPTY_TOL).sqrt(), |x| {
+                    empty &= x == edge.a || x == edge.b || x == edge.opp;
+                });
+            if empty {
                 self.front.reactivate(e, c);
                 self.stats.reactivated += 1;
             }

@@ -1,0 +1,171 @@
+//! Uniform voxel grid over the points, the spatial index of the paper (Bernardini et al. 1999,
+//! sec. 5: "a regular grid of cubic cells ... so that all candidates for a query lie in nearby
+//! cells": constant work per query on evenly spaced clouds).
+//!
+//! Points are counting-sorted by cell (x fastest, stable, so each cell keeps index order) and
+//! their positions copied into that order, so a query scans one contiguous slice per (y, z)
+//! row of cells. Query results come in that fixed order, independent of threads.
+
+use glam::DVec3;
+
+/// Cells allowed per point before the cell side is enlarged (bounds memory on sparse,
+/// elongated clouds).
+const MAX_CELLS_PER_POINT: f64 = 8.0;
+
+/// A uniform grid over a fixed point set.
+pub struct Grid {
+    origin: DVec3,
+    inv_h: f64,
+    dims: [usize; 3],
+    /// Offset of each cell's first point in `pos` / `ids` (`cells + 1` entries).
+    starts: Vec<u32>,
+    /// Positions in cell order.
+    pos: Vec<DVec3>,
+    /// Original index of each sorted point.
+    ids: Vec<u32>,
+}
+
+impl Grid {
+    /// Index `points` in cells of side `cell` (model units; enlarged if the grid would have
+    /// more than MAX_CELLS_PER_POINT cells per point). Points must be finite.
+    pub fn new(points: &[DVec3], cell: f64) -> Self {
+        let (lo, hi) = points.iter().fold(
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        );
+        let (lo, hi) = if points.is_empty() {
+            (DVec3::ZERO, DVec3::ZERO)
+        } else {
+            (lo, hi)
+        };
+        let extent = hi - lo;
+        let mut h = cell
+            .max(1e-12 * extent.max_element())
+            .max(f64::MIN_POSITIVE);
+        let count = |h: f64| extent.to_array().map(|e| (e / h).floor() as usize + 1);
+        let cap = MAX_CELLS_PER_POINT * points.len().max(1) as f64;
+        let mut dims = count(h);
+        while dims.iter().map(|&d| d as f64).product::<f64>() > cap {
+            h *= 1.25;
+            dims = count(h);
+        }
+        let inv_h = 1.0 / h;
+        let cells = dims[0] * dims[1] * dims[2];
+        let cell_of = |p: DVec3| {
+            let c = ((p - lo) * inv_h).to_array();
+            let at = |k: usize| (c[k] as usize).min(dims[k] - 1);
+            at(0) + dims[0] * (at(1) + dims[1] * at(2))
+        };
+        let keys: Vec<u32> = points.iter().map(|&p| cell_of(p) as u32).collect();
+        let mut starts = vec![0u32; cells + 1];
+        for &k in &keys {
+            starts[k as usize + 1] += 1;
+        }
+        for c in 0..cells {
+            starts[c + 1] += starts[c];
+        }
+        let mut fill = starts.clone();
+        let mut pos = vec![DVec3::ZERO; points.len()];
+        let mut ids = vec![0u32; points.len()];
+        for (i, &k) in keys.iter().enumerate() {
+            let at = fill[k as usize] as usize;
+            fill[k as usize] += 1;
+            pos[at] = points[i];
+            ids[at] = i as u32;
+        }
+        Self {
+            origin: lo,
+            inv_h,
+            dims,
+            starts,
+            pos,
+            ids,
+        }
+    }
+
+    /// Cell coordinate range `[lo, hi]` along axis `k` covering `[a - r, a + r]`.
+    fn span(&self, k: usize, a: f64, r: f64) -> Option<(usize, usize)> {
+        let o = self.origin[k];
+        let hi = ((a + r - o) * self.inv_h).floor();
+        if hi < 0.0 {
+            return None;
+        }
+        let lo = ((a - r - o) * self.inv_h).floor().max(0.0) as usize;
+        let hi = (hi as usize).min(self.dims[k] - 1);
+        (lo <= hi).then_some((lo, hi))
+    }
+
+    /// Call `f(index, position)` for every point in the cells overlapping the cube of
+    /// half-side `radius` about `q` (a superset of the points within `radius`), in the grid's
+    /// fixed order.
+    #[inline]
+    pub fn for_each_near(&self, q: DVec3, radius: f64, mut f: impl FnMut(u32, DVec3)) {
+        let (Some((x0, x1)), Some((y0, y1)), Some((z0, z1))) = (
+            self.span(0, q.x, radius),
+            self.span(1, q.y, radius),
+            self.span(2, q.z, radius),
+        ) else {
+            return;
+        };
+        for z in z0..=z1 {
+            for y in y0..=y1 {
+                let row = self.dims[0] * (y + self.dims[1] * z);
+                let a = self.starts[row + x0] as usize;
+                let b = self.starts[row + x1 + 1] as usize;
+                for (p, &id) in self.pos[a..b].iter().zip(&self.ids[a..b]) {
+                    f(id, *p);
+                }
+            }
+        }
+    }
+
+    /// Call `f(index)` for every point within `radius` of `q` (inclusive), in the grid's
+    /// fixed order.
+    pub fn for_each_within(&self, q: DVec3, radius: f64, mut f: impl FnMut(u32)) {
+        let r2 = radius * radius;
+        self.for_each_near(q, radius, |id, p| {
+            if p.distance_squared(q) <= r2 {
+                f(id);
+            }
+        });
+    }
+
+    /// Indices of all points within `radius` of `q` into `out` (cleared first), sorted by index.
+    pub fn within_into(&self, q: DVec3, radius: f64, out: &mut Vec<u32>) {
+        out.clear();
+        self.for_each_within(q, radius, |i| out.push(i));
+        out.sort_unstable();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_query_matches_brute_force() {
+        // a pseudo-random cloud (SplitMix-like hashing), queried at several radii
+        let h = |i: u64| {
+            let mut z = i.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let pts: Vec<DVec3> = (0..2000u64)
+            .map(|i| DVec3::new(h(3 * i), 0.5 * h(3 * i + 1), 2.0 * h(3 * i + 2)))
+            .collect();
+        let grid = Grid::new(&pts, 0.07);
+        let mut got = Vec::new();
+        for (qi, r) in [(0usize, 0.05), (7, 0.1), (99, 0.3), (1500, 1.0)] {
+            let q = pts[qi] + DVec3::new(0.01, -0.02, 0.005);
+            grid.within_into(q, r, &mut got);
+            let want: Vec<u32> = (0..pts.len() as u32)
+                .filter(|&i| pts[i as usize].distance_squared(q) <= r * r)
+                .collect();
+            assert_eq!(got, want, "query {qi} radius {r}");
+        }
+        // a query far outside the bounds finds nothing
+        grid.within_into(DVec3::splat(-10.0), 1.0, &mut got);
+        assert!(got.is_empty());
+    }
+}
