@@ -1,13 +1,14 @@
 //! `deep-trails mesh`: surface reconstruction of an oriented point cloud.
 //!
 //! Reads a PLY cloud (x y z, and nx ny nz unless `--normals estimate`), runs
-//! [`crate::mesh::reconstruct`] and writes the mesh as PLY, OBJ or STL (by the extension of
-//! `--out`) and optionally a JSON report. All input is checked before any work; on bad input
+//! [`crate::mesh::reconstruct`] and writes the mesh as PLY, OBJ, STL or binary glTF (by the extension of
+//! `--out`) and optionally a JSON report and a PNG picture coloured by element quality. All input is checked before any work; on bad input
 //! nothing is written and the exit code is 2.
 
 use super::CliError;
 use crate::io::ply::{PlyFormat, read_ply, write_mesh_ply};
-use crate::io::{obj::write_mesh_obj, stl::write_mesh_stl, write_atomic};
+use crate::io::{glb::write_mesh_glb, obj::write_mesh_obj, stl::write_mesh_stl, write_atomic};
+use crate::mesh::render::{QualityPicture, quality_png};
 use crate::mesh::stage::{MeshParams, NormalMode, Radii, validate_params};
 use crate::mesh::{MeshError, OrientedCloud, reconstruct};
 use std::path::{Path, PathBuf};
@@ -17,7 +18,7 @@ use std::path::{Path, PathBuf};
 pub struct MeshArgs {
     /// Input point cloud (PLY, ASCII or binary, with x y z and normals nx ny nz).
     pub cloud: PathBuf,
-    /// Output mesh; the format follows the extension: .ply, .obj or .stl.
+    /// Output mesh; the format follows the extension: .ply, .obj, .stl or .glb (binary glTF 2.0).
     #[arg(long, value_name = "MESH")]
     pub out: PathBuf,
     /// Ball radii: `auto` (from the point spacing) or increasing values `r1,r2,...` in model units.
@@ -35,6 +36,9 @@ pub struct MeshArgs {
     /// Write ASCII instead of binary PLY.
     #[arg(long)]
     pub ascii: bool,
+    /// Write a PNG picture of the mesh coloured by element quality (worst threshold ratio).
+    #[arg(long, value_name = "PATH")]
+    pub png: Option<PathBuf>,
     /// Largest hole to fill, in boundary edges (0: none).
     #[arg(long, default_value_t = 30, value_name = "EDGES")]
     pub max_hole_edges: usize,
@@ -45,6 +49,7 @@ enum OutFormat {
     Ply,
     Obj,
     Stl,
+    Glb,
 }
 
 fn parse_radii(s: &str) -> Result<Radii, CliError> {
@@ -74,8 +79,9 @@ fn out_format(p: &Path) -> Result<OutFormat, CliError> {
         Some("ply") => Ok(OutFormat::Ply),
         Some("obj") => Ok(OutFormat::Obj),
         Some("stl") => Ok(OutFormat::Stl),
+        Some("glb") => Ok(OutFormat::Glb),
         _ => Err(CliError::input(format!(
-            "--out {}: unknown mesh format; expected a .ply, .obj or .stl file",
+            "--out {}: unknown mesh format; expected a .ply, .obj, .stl or .glb file",
             p.display()
         ))),
     }
@@ -131,6 +137,11 @@ pub fn run(args: MeshArgs) -> Result<(), CliError> {
         )?,
         OutFormat::Obj => write_mesh_obj(&args.out, &mesh)?,
         OutFormat::Stl => write_mesh_stl(&args.out, &mesh)?,
+        OutFormat::Glb => write_mesh_glb(&args.out, &mesh)?,
+    }
+    if let Some(path) = &args.png {
+        let png = quality_png(&mesh, &params.quality, &QualityPicture::default());
+        write_atomic(path, &png)?;
     }
     if let Some(path) = &args.report {
         let json = serde_json::to_string_pretty(&report)

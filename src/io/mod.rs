@@ -1,5 +1,6 @@
 //! Writers and readers: atomic output, OBJ, PLY, STL, glTF, VTK, CSV/JSON.
 pub mod atomic;
+pub mod glb;
 pub mod obj;
 pub mod ply;
 pub mod stl;

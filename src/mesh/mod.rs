@@ -1,5 +1,5 @@
 //! Surface reconstruction: mesh types, ball pivoting, normal orientation, cleaning, hole
-//! filling, quad remeshing, element quality and mesh metrics.
+//! filling, quad remeshing, element quality, mesh metrics and a quality picture.
 //!
 //! The one call for a pipeline is [`stage::reconstruct`] (oriented cloud + [`stage::MeshParams`]
 //! -> mesh + [`stage::MeshReport`]).
@@ -16,6 +16,7 @@ pub mod quad;
 pub mod quadmesh;
 pub mod quality;
 pub mod radius;
+pub mod render;
 pub mod samples;
 pub mod spatial;
 pub mod stage;
