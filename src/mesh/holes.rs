@@ -1,10 +1,8 @@
-//! Hole filling: boundary loops up to a size are closed with a faired fan patch.
+//! Hole filling: boundary loops up to a size are closed with a refined, faired patch.
 //!
 //! Each loop is traced along boundary half-edges (a loop through a vertex with two boundary
-//! paths is ambiguous and skipped). Loops of 3 edges get one triangle; longer ones a fan around
-//! one new vertex placed at the loop centroid, which is where the umbrella (membrane) fairing
-//! energy sum |p - mean of neighbours|^2 of the patch is minimal (Kobbelt et al. 1998,
-//! "Interactive multi-resolution modeling on arbitrary meshes").
+//! paths is ambiguous and skipped), triangulated with minimum area, refined to the surrounding
+//! edge length and faired with the loop fixed (Liepa 2003; see [`patch`]).
 
 use super::TriMesh;
 use super::edges::EdgeTable;
@@ -57,8 +55,8 @@ pub fn boundary_loops(mesh: &TriMesh) -> Vec<Vec<u32>> {
     loops
 }
 
-/// Fill every hole whose loop has at most `max_edges` edges; returns (holes filled, triangles
-/// added).
+/// Fill every hole whose loop has at most `max_edges` edges with a faired patch; returns
+/// (holes filled, triangles added). See [`patch`].
 pub fn fill_holes(mesh: &mut TriMesh, max_edges: usize) -> (usize, usize) {
     let (mut holes, mut added) = (0, 0);
     for lp in boundary_loops(mesh) {
@@ -66,25 +64,213 @@ pub fn fill_holes(mesh: &mut TriMesh, max_edges: usize) -> (usize, usize) {
             continue;
         }
         holes += 1;
-        let k = lp.len();
-        // loop runs b -> a for face edges a -> b, so (lp[i+1], lp[i]) is a face edge direction
-        // reversed: the patch triangle traverses lp[i] -> lp[i+1].
-        if k == 3 {
-            mesh.triangles.push([lp[0], lp[1], lp[2]]);
-            added += 1;
-            continue;
-        }
-        let c = lp
-            .iter()
-            .map(|&v| mesh.positions[v as usize])
-            .sum::<DVec3>()
-            / k as f64;
-        let ci = mesh.positions.len() as u32;
-        mesh.positions.push(c);
-        for i in 0..k {
-            mesh.triangles.push([lp[i], lp[(i + 1) % k], ci]);
-            added += 1;
-        }
+        let before = mesh.triangles.len();
+        patch(mesh, &lp);
+        added += mesh.triangles.len() - before;
     }
     (holes, added)
+}
+
+/// Ratio of a new vertex's distance to the triangle corners over the local edge length above
+/// which a patch triangle is split (Liepa 2003, sec. 3.2: sqrt 2).
+const DENSITY: f64 = std::f64::consts::SQRT_2;
+/// Refinement rounds (split, then relax by flips).
+const REFINE_ROUNDS: usize = 12;
+/// Gauss-Seidel sweeps of the umbrella fairing.
+const FAIR_SWEEPS: usize = 200;
+
+/// Close one boundary loop (oriented as [`boundary_loops`] gives it) in three steps after
+/// P. Liepa, "Filling holes in meshes", Eurographics SGP 2003:
+/// 1. minimum-area triangulation of the loop by dynamic programming (Barequet & Sharir 1995,
+///    W(i, k) = min over m of W(i, m) + W(m, k) + area(i, m, k));
+/// 2. refinement to the surrounding edge length: a triangle is split at its centroid c when
+///    sqrt 2 |c - v| exceeds both the local edge length at c and at every corner v (Liepa
+///    sec. 3.2; the boundary vertices take the mean length of the loop edges around them,
+///    new vertices the mean of the triangle's corners), each round followed by Delaunay edge
+///    flips inside the patch (flip when the two opposite angles sum to more than pi);
+/// 3. umbrella fairing of the new vertices with the loop fixed, p <- mean of its neighbours
+///    (the discrete membrane energy minimiser, Kobbelt et al. 1998), Gauss-Seidel in vertex
+///    order.
+pub fn patch(mesh: &mut TriMesh, lp: &[u32]) {
+    let k = lp.len();
+    if k < 3 {
+        return;
+    }
+    let pos = |v: u32, m: &TriMesh| m.positions[v as usize];
+    // 1. minimum-area triangulation over loop positions
+    let p: Vec<DVec3> = lp.iter().map(|&v| pos(v, mesh)).collect();
+    let area = |i: usize, m: usize, j: usize| 0.5 * (p[m] - p[i]).cross(p[j] - p[i]).length();
+    let mut w = vec![0.0f64; k * k];
+    let mut arg = vec![0usize; k * k];
+    for span in 2..k {
+        for i in 0..k - span {
+            let j = i + span;
+            let mut best = (f64::INFINITY, i + 1);
+            for m in i + 1..j {
+                let c = w[i * k + m] + w[m * k + j] + area(i, m, j);
+                if c < best.0 {
+                    best = (c, m);
+                }
+            }
+            w[i * k + j] = best.0;
+            arg[i * k + j] = best.1;
+        }
+    }
+    let mut tris: Vec<[u32; 3]> = Vec::with_capacity(k - 2);
+    let mut stack = vec![(0usize, k - 1)];
+    while let Some((i, j)) = stack.pop() {
+        if j < i + 2 {
+            continue;
+        }
+        let m = arg[i * k + j];
+        tris.push([lp[i], lp[m], lp[j]]);
+        stack.push((i, m));
+        stack.push((m, j));
+    }
+    // 2. refinement: local edge length sigma per vertex
+    let first_new = mesh.positions.len() as u32;
+    let mut sigma: std::collections::BTreeMap<u32, f64> = std::collections::BTreeMap::new();
+    for i in 0..k {
+        let (a, b, c) = (p[(i + k - 1) % k], p[i], p[(i + 1) % k]);
+        sigma.insert(lp[i], 0.5 * (a.distance(b) + b.distance(c)));
+    }
+    for _ in 0..REFINE_ROUNDS {
+        let mut split = false;
+        let mut next = Vec::with_capacity(tris.len());
+        for t in tris {
+            let c = t.iter().map(|&v| pos(v, mesh)).sum::<DVec3>() / 3.0;
+            let sc = t.iter().map(|v| sigma[v]).sum::<f64>() / 3.0;
+            let far = t.iter().all(|v| {
+                let d = DENSITY * c.distance(pos(*v, mesh));
+                d > sc && d > sigma[v]
+            });
+            if far {
+                let ci = mesh.positions.len() as u32;
+                mesh.positions.push(c);
+                sigma.insert(ci, sc);
+                let [a, b, d] = t;
+                next.extend([[a, b, ci], [b, d, ci], [d, a, ci]]);
+                split = true;
+            } else {
+                next.push(t);
+            }
+        }
+        tris = next;
+        relax_by_flips(mesh, &mut tris, first_new);
+        if !split {
+            break;
+        }
+    }
+    // 3. umbrella fairing of the new vertices, loop fixed
+    let new = mesh.positions.len() as u32 - first_new;
+    if new > 0 {
+        let mut nb: Vec<Vec<u32>> = vec![Vec::new(); new as usize];
+        for t in &tris {
+            for e in 0..3 {
+                let (a, b) = (t[e], t[(e + 1) % 3]);
+                for (x, y) in [(a, b), (b, a)] {
+                    if x >= first_new && !nb[(x - first_new) as usize].contains(&y) {
+                        nb[(x - first_new) as usize].push(y);
+                    }
+                }
+            }
+        }
+        for _ in 0..FAIR_SWEEPS {
+            for (i, list) in nb.iter().enumerate() {
+                if list.is_empty() {
+                    continue;
+                }
+                let mean = list.iter().map(|&v| pos(v, mesh)).sum::<DVec3>() / list.len() as f64;
+                mesh.positions[first_new as usize + i] = mean;
+            }
+        }
+    }
+    mesh.triangles.extend(tris);
+}
+
+/// Delaunay edge flips inside a patch (Lawson's algorithm, e.g. de Berg et al.,
+/// "Computational Geometry", 2008, sec. 9.1): an edge shared by two patch triangles is flipped
+/// when its two opposite angles sum to more than pi, the flipped pair keeps the orientation,
+/// and the new edge does not join two loop vertices (it could exist outside the patch).
+fn relax_by_flips(mesh: &TriMesh, tris: &mut [[u32; 3]], first_new: u32) {
+    let pos = |v: u32| mesh.positions[v as usize];
+    let angle = |at: u32, a: u32, b: u32| (pos(a) - pos(at)).angle_between(pos(b) - pos(at));
+    for _ in 0..4 * tris.len().max(1) {
+        let mut owner: std::collections::BTreeMap<(u32, u32), usize> = Default::default();
+        for (ti, t) in tris.iter().enumerate() {
+            for e in 0..3 {
+                owner.insert((t[e], t[(e + 1) % 3]), ti);
+            }
+        }
+        let mut flipped = false;
+        'search: for t1 in 0..tris.len() {
+            for e in 0..3 {
+                let [a, b, c] = [tris[t1][e], tris[t1][(e + 1) % 3], tris[t1][(e + 2) % 3]];
+                let Some(&t2) = owner.get(&(b, a)) else {
+                    continue;
+                };
+                let d = *tris[t2]
+                    .iter()
+                    .find(|&&v| v != a && v != b)
+                    .expect("3 vertices");
+                if (c < first_new && d < first_new)
+                    || owner.contains_key(&(c, d))
+                    || owner.contains_key(&(d, c))
+                {
+                    continue;
+                }
+                if angle(c, a, b) + angle(d, b, a) <= std::f64::consts::PI + 1e-12 {
+                    continue;
+                }
+                let n_old = (pos(b) - pos(a)).cross(pos(c) - pos(a))
+                    + (pos(a) - pos(b)).cross(pos(d) - pos(b));
+                let (n1, n2) = (
+                    (pos(d) - pos(a)).cross(pos(c) - pos(a)),
+                    (pos(b) - pos(d)).cross(pos(c) - pos(d)),
+                );
+                if n1.dot(n_old) <= 0.0 || n2.dot(n_old) <= 0.0 {
+                    continue;
+                }
+                tris[t1] = [a, d, c];
+                tris[t2] = [d, b, c];
+                flipped = true;
+                break 'search;
+            }
+        }
+        if !flipped {
+            break;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn planar_hexagon_is_filled_with_its_own_area_and_orientation() {
+        // regular hexagon in z = 0, loop counter-clockwise seen from +z
+        let positions: Vec<DVec3> = (0..6)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / 6.0;
+                DVec3::new(a.cos(), a.sin(), 0.0)
+            })
+            .collect();
+        let mut mesh = TriMesh {
+            positions,
+            triangles: Vec::new(),
+        };
+        patch(&mut mesh, &[0, 1, 2, 3, 4, 5]);
+        let area: f64 = (0..mesh.triangles.len())
+            .map(|t| {
+                let [a, b, c] = mesh.corners(t);
+                let n = (b - a).cross(c - a);
+                assert!(n.z > 0.0, "triangle {t} flipped");
+                0.5 * n.length()
+            })
+            .sum();
+        // hexagon area 3 sqrt(3) / 2; the fairing keeps new vertices in the plane
+        assert!((area - 1.5 * 3f64.sqrt()).abs() < 1e-9, "{area}");
+        assert!(mesh.positions.iter().all(|p| p.z.abs() < 1e-12));
+    }
 }
