@@ -1,6 +1,8 @@
 //! Ball pivoting of a 200 000-point evenly spaced torus (issue 4 "Speed": target <= 0.7 s, one
-//! tenth of Open3D 0.20's 7.25 s), and quad remeshing of the resulting mesh (seconds per
-//! 100 000 triangles).
+//! tenth of Open3D 0.20's 7.25 s), and quad remeshing of the resulting mesh (printed as seconds
+//! per 100 000 triangles). For the ratio against Open3D on the same file in one run, write the
+//! clouds with `DT_CLOUD_DIR=dir cargo test --test mesh_ball_pivot -- --ignored` and run
+//! `../shared/tools/bpa_open3d.py dir/torus_200k.ply out.ply --mult 2` next to this bench.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use deep_trails::mesh::ball_pivot::ball_pivot;
@@ -26,6 +28,16 @@ fn bench(c: &mut Criterion) {
         b.iter(|| remesh_quads(black_box(&tri), &QuadParams::default()))
     });
     g.finish();
+    let t = std::time::Instant::now();
+    let reps = 3;
+    for _ in 0..reps {
+        black_box(remesh_quads(black_box(&tri), &QuadParams::default()));
+    }
+    let per = t.elapsed().as_secs_f64() / reps as f64;
+    println!(
+        "quad remeshing: {:.3} s per 100 000 triangles ({ntri} triangles in {per:.3} s, wall)",
+        per * 1e5 / ntri as f64
+    );
 }
 
 criterion_group!(benches, bench);
