@@ -129,10 +129,10 @@ pub fn encode_glb(mesh: &PolyMesh) -> std::io::Result<Vec<u8>> {
         "accessors": accessors
     });
     let mut json = serde_json::to_vec(&doc).map_err(std::io::Error::other)?;
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let total = 12 + 8 + json.len() + 8 + bin.len();

@@ -4,6 +4,7 @@
 use super::TriMesh;
 use super::edges::{EdgeTable, UnionFind};
 use super::quality::element_quality;
+use super::vertex_faces::VertexFaces;
 use std::collections::HashSet;
 
 /// Cleaning thresholds.
@@ -162,25 +163,9 @@ fn retain(mesh: &mut TriMesh, drop: &[bool]) -> usize {
 fn nonmanifold_vertex_faces(mesh: &TriMesh, table: &EdgeTable) -> Vec<bool> {
     let mut drop = vec![false; mesh.triangles.len()];
     let n = mesh.positions.len();
-    let mut offsets = vec![0u32; n + 1];
-    for tri in &mesh.triangles {
-        for &v in tri {
-            offsets[v as usize + 1] += 1;
-        }
-    }
-    for i in 0..n {
-        offsets[i + 1] += offsets[i];
-    }
-    let mut fill = offsets.clone();
-    let mut around = vec![0u32; offsets[n] as usize];
-    for (t, tri) in mesh.triangles.iter().enumerate() {
-        for &v in tri {
-            around[fill[v as usize] as usize] = t as u32;
-            fill[v as usize] += 1;
-        }
-    }
+    let around = VertexFaces::build(n, || mesh.triangles.iter().map(|t| t.as_slice()));
     for v in 0..n {
-        let faces = &around[offsets[v] as usize..offsets[v + 1] as usize];
+        let faces = around.of(v);
         if faces.len() < 2 {
             continue;
         }

@@ -4,6 +4,7 @@
 
 use super::PolyMesh;
 use super::edges::{EdgeTable, UnionFind};
+use super::vertex_faces::VertexFaces;
 use glam::DVec3;
 
 /// Topology of a polygon mesh.
@@ -98,24 +99,7 @@ fn count_roots(uf: &mut UnionFind, member: &[bool]) -> usize {
 /// group (Open3D `GetNonManifoldVertices`), or that sit on a non-manifold edge.
 fn nonmanifold_vertices(mesh: &PolyMesh, table: &EdgeTable) -> usize {
     let n = mesh.positions.len();
-    // faces around each vertex (CSR)
-    let mut count = vec![0u32; n + 1];
-    for f in mesh.faces() {
-        for &v in f {
-            count[v as usize + 1] += 1;
-        }
-    }
-    for i in 0..n {
-        count[i + 1] += count[i];
-    }
-    let mut fill = count.clone();
-    let mut around = vec![0u32; count[n] as usize];
-    for (fi, f) in mesh.faces().enumerate() {
-        for &v in f {
-            around[fill[v as usize] as usize] = fi as u32;
-            fill[v as usize] += 1;
-        }
-    }
+    let around = VertexFaces::build(n, || mesh.faces());
     // for every vertex: union its faces through edges incident to it
     let mut bad = vec![false; n];
     let mut group: Vec<u32> = Vec::new();
@@ -132,9 +116,9 @@ fn nonmanifold_vertices(mesh: &PolyMesh, table: &EdgeTable) -> usize {
             bad[table.edges[e][1] as usize] = true;
         }
     }
-    for v in 0..n {
-        let faces = &around[count[v] as usize..count[v + 1] as usize];
-        if faces.len() < 2 || bad[v] {
+    for (v, bad_v) in bad.iter_mut().enumerate() {
+        let faces = around.of(v);
+        if faces.len() < 2 || *bad_v {
             continue;
         }
         group.clear();
@@ -162,7 +146,7 @@ fn nonmanifold_vertices(mesh: &PolyMesh, table: &EdgeTable) -> usize {
             .filter(|&g| find(&mut parent, g) == g)
             .count();
         if roots > 1 {
-            bad[v] = true;
+            *bad_v = true;
         }
     }
     bad.iter().filter(|b| **b).count()

@@ -22,6 +22,7 @@ pub mod spatial;
 pub mod stage;
 pub mod system;
 pub mod trimesh;
+pub mod vertex_faces;
 
 pub use cloud::OrientedCloud;
 pub use error::MeshError;

@@ -64,6 +64,21 @@ pub struct FrontEdge {
     pub status: EdgeStatus,
 }
 
+impl FrontEdge {
+    /// A new active edge `a -> b` of triangle (a, b, opp) with ball `centre`, not yet linked.
+    fn active(a: u32, b: u32, opp: u32, centre: DVec3) -> Self {
+        Self {
+            a,
+            b,
+            opp,
+            centre,
+            prev: 0,
+            next: 0,
+            status: EdgeStatus::Active,
+        }
+    }
+}
+
 /// The front: edge slots, a directed-edge lookup, per-vertex front-edge counts and the stack of
 /// active edges (last in, first pivoted).
 #[derive(Debug, Default)]
@@ -164,15 +179,7 @@ impl Front {
 
     /// Start a new loop from a seed triangle (a, b, c), counter-clockwise, with ball `centre`.
     pub fn seed(&mut self, [a, b, c]: [u32; 3], centre: DVec3) {
-        let mk = |a, b, opp| FrontEdge {
-            a,
-            b,
-            opp,
-            centre,
-            prev: 0,
-            next: 0,
-            status: EdgeStatus::Active,
-        };
+        let mk = |a, b, opp| FrontEdge::active(a, b, opp, centre);
         let e0 = self.alloc(mk(a, b, c));
         let e1 = self.alloc(mk(b, c, a));
         let e2 = self.alloc(mk(c, a, b));
@@ -209,15 +216,7 @@ impl Front {
         let (i, j) = (old.a, old.b);
         let (prev, next) = (old.prev, old.next);
         self.release(e);
-        let mk = |a, b, opp| FrontEdge {
-            a,
-            b,
-            opp,
-            centre,
-            prev: 0,
-            next: 0,
-            status: EdgeStatus::Active,
-        };
+        let mk = |a, b, opp| FrontEdge::active(a, b, opp, centre);
         let e1 = self.alloc(mk(i, k, j));
         let e2 = self.alloc(mk(k, j, i));
         // A 1-edge loop cannot exist, so prev/next of `e` are other edges unless the loop was

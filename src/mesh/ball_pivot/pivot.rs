@@ -338,7 +338,7 @@ mod tests {
     fn pivot_over_fold_turns_by_the_dihedral_angle() {
         // Edge along x; old triangle in the z = 0 plane at y < 0, candidate at y = 1, z = -1:
         // the rotation angle is pi/4 relative to flat continuation.
-        let pts = vec![
+        let pts = [
             DVec3::new(-0.5, 0.0, 0.0),
             DVec3::new(0.5, 0.0, 0.0),
             DVec3::new(0.0, -1.0, 0.0),

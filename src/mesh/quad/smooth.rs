@@ -9,6 +9,7 @@
 
 use crate::mesh::edges::EdgeTable;
 use crate::mesh::spatial::PointIndex;
+use crate::mesh::vertex_faces::VertexFaces;
 use crate::mesh::{QuadMesh, TriMesh};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -61,36 +62,18 @@ pub fn closest_point_and_region(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> (DVec
 pub struct Surface<'a> {
     mesh: &'a TriMesh,
     index: PointIndex,
-    offsets: Vec<u32>,
-    faces: Vec<u32>,
+    around: VertexFaces,
 }
 
 impl<'a> Surface<'a> {
     /// Index `mesh` (its vertices and the triangles around each).
     pub fn new(mesh: &'a TriMesh) -> Self {
-        let n = mesh.positions.len();
-        let mut offsets = vec![0u32; n + 1];
-        for t in &mesh.triangles {
-            for &v in t {
-                offsets[v as usize + 1] += 1;
-            }
-        }
-        for i in 0..n {
-            offsets[i + 1] += offsets[i];
-        }
-        let mut fill = offsets.clone();
-        let mut faces = vec![0u32; offsets[n] as usize];
-        for (ti, t) in mesh.triangles.iter().enumerate() {
-            for &v in t {
-                faces[fill[v as usize] as usize] = ti as u32;
-                fill[v as usize] += 1;
-            }
-        }
         Self {
             mesh,
             index: PointIndex::new(&mesh.positions),
-            offsets,
-            faces,
+            around: VertexFaces::build(mesh.positions.len(), || {
+                mesh.triangles.iter().map(|t| t.as_slice())
+            }),
         }
     }
 
@@ -100,7 +83,7 @@ impl<'a> Surface<'a> {
         let mut best = (p, 0, f64::INFINITY);
         for (v, _) in self.index.nearest(p, 3) {
             let v = v as usize;
-            for &t in &self.faces[self.offsets[v] as usize..self.offsets[v + 1] as usize] {
+            for &t in self.around.of(v) {
                 let [a, b, c] = self.mesh.corners(t as usize);
                 let q = closest_point_on_triangle(p, a, b, c);
                 let d = q.distance_squared(p);
@@ -128,7 +111,7 @@ impl<'a> Surface<'a> {
             let mut next = (t, q, d, false);
             for &v in &self.mesh.triangles[t as usize] {
                 let v = v as usize;
-                for &u in &self.faces[self.offsets[v] as usize..self.offsets[v + 1] as usize] {
+                for &u in self.around.of(v) {
                     let [a, b, c] = self.mesh.corners(u as usize);
                     let (qu, inside) = closest_point_and_region(p, a, b, c);
                     let du = qu.distance_squared(p);
@@ -167,23 +150,7 @@ pub fn smooth_on_surface(quads: &mut QuadMesh, reference: &TriMesh, iterations: 
             fixed[table.edges[e][1] as usize] = true;
         }
     }
-    let mut offsets = vec![0u32; n + 1];
-    for q in &quads.quads {
-        for &v in q {
-            offsets[v as usize + 1] += 1;
-        }
-    }
-    for i in 0..n {
-        offsets[i + 1] += offsets[i];
-    }
-    let mut fill = offsets.clone();
-    let mut around = vec![0u32; offsets[n] as usize];
-    for (qi, q) in quads.quads.iter().enumerate() {
-        for &v in q {
-            around[fill[v as usize] as usize] = qi as u32;
-            fill[v as usize] += 1;
-        }
-    }
+    let around = VertexFaces::build(n, || quads.quads.iter().map(|q| q.as_slice()));
     // the initial positions of face centres and midpoints are off the surface: project first
     // (k-d tree), then every smoothing step re-projects by a local walk from the last triangle
     let (first, mut home): (Vec<DVec3>, Vec<u32>) = quads
@@ -205,7 +172,7 @@ pub fn smooth_on_surface(quads: &mut QuadMesh, reference: &TriMesh, iterations: 
             .into_par_iter()
             .map(|v| {
                 let p = old[v];
-                let faces = &around[offsets[v] as usize..offsets[v + 1] as usize];
+                let faces = around.of(v);
                 if fixed[v] || faces.is_empty() {
                     return (p, home[v]);
                 }
