@@ -151,8 +151,15 @@ pub fn smooth_on_surface(quads: &mut QuadMesh, reference: &TriMesh, iterations: 
         }
     }
     let around = VertexFaces::build(n, || quads.quads.iter().map(|q| q.as_slice()));
-    // the initial positions of face centres and midpoints are off the surface: project first
-    // (k-d tree), then every smoothing step re-projects by a local walk from the last triangle
+    // the initial positions of face centres are off the surface: project them first. The
+    // walk starts at a reference triangle around the first corner of the vertex's first quad
+    // (split quads keep a reference vertex there); the k-d tree is the fallback
+    let start = |v: usize| {
+        let q = *around.of(v).first()?;
+        let r = quads.quads[q as usize][0] as usize;
+        (r < reference.positions.len()).then_some(())?;
+        surface.around.of(r).first().copied()
+    };
     let (first, mut home): (Vec<DVec3>, Vec<u32>) = quads
         .positions
         .par_iter()
@@ -160,6 +167,8 @@ pub fn smooth_on_surface(quads: &mut QuadMesh, reference: &TriMesh, iterations: 
         .map(|(v, &p)| {
             if fixed[v] {
                 (p, u32::MAX)
+            } else if let Some(h) = start(v) {
+                surface.project_from(p, h)
             } else {
                 surface.project(p)
             }
