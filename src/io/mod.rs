@@ -1,5 +1,6 @@
 //! Writers and readers: atomic output, OBJ, PLY, STL, glTF, VTK, CSV/JSON.
 pub mod atomic;
+pub mod glb;
 pub mod mesh_read;
 pub mod obj;
 pub mod obj_read;

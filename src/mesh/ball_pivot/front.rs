@@ -9,6 +9,27 @@
 
 use glam::DVec3;
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// Hasher for the directed-edge keys `a << 32 | b`: one multiply by the 64-bit golden-ratio
+/// constant (Fibonacci hashing, Knuth, TAOCP vol. 3, sec. 6.4). Lookup only; the map is never
+/// iterated, so its order cannot reach results.
+#[derive(Default)]
+struct EdgeKeyHasher(u64);
+
+impl Hasher for EdgeKeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        }
+    }
+    fn write_u64(&mut self, k: u64) {
+        self.0 = (k ^ k >> 29).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+}
 
 /// Index of an edge slot.
 pub type EdgeId = u32;
@@ -43,13 +64,31 @@ pub struct FrontEdge {
     pub status: EdgeStatus,
 }
 
+impl FrontEdge {
+    /// A new active edge `a -> b` of triangle (a, b, opp) with ball `centre`, not yet linked.
+    fn active(a: u32, b: u32, opp: u32, centre: DVec3) -> Self {
+        Self {
+            a,
+            b,
+            opp,
+            centre,
+            prev: 0,
+            next: 0,
+            status: EdgeStatus::Active,
+        }
+    }
+}
+
 /// The front: edge slots, a directed-edge lookup, per-vertex front-edge counts and the stack of
 /// active edges (last in, first pivoted).
 #[derive(Debug, Default)]
 pub struct Front {
     edges: Vec<FrontEdge>,
     free: Vec<EdgeId>,
-    lookup: HashMap<u64, EdgeId>,
+    lookup: HashMap<u64, EdgeId, BuildHasherDefault<EdgeKeyHasher>>,
+    /// Batch number in which each slot was last taken by [`Front::pop_active_batch`].
+    taken: Vec<u32>,
+    batches: u32,
     /// Number of front edges incident to each vertex.
     pub count: Vec<u32>,
     active: Vec<EdgeId>,
@@ -93,6 +132,21 @@ impl Front {
         None
     }
 
+    /// Up to `n` active edges with snapshots, in pop order, into `out` (cleared first).
+    /// Each slot appears at most once.
+    pub fn pop_active_batch(&mut self, n: usize, out: &mut Vec<(EdgeId, FrontEdge)>) {
+        out.clear();
+        self.batches += 1;
+        self.taken.resize(self.edges.len(), 0);
+        while out.len() < n {
+            let Some(e) = self.pop_active() else { break };
+            if self.taken[e as usize] != self.batches {
+                self.taken[e as usize] = self.batches;
+                out.push((e, self.edges[e as usize]));
+            }
+        }
+    }
+
     fn alloc(&mut self, edge: FrontEdge) -> EdgeId {
         self.count[edge.a as usize] += 1;
         self.count[edge.b as usize] += 1;
@@ -125,15 +179,7 @@ impl Front {
 
     /// Start a new loop from a seed triangle (a, b, c), counter-clockwise, with ball `centre`.
     pub fn seed(&mut self, [a, b, c]: [u32; 3], centre: DVec3) {
-        let mk = |a, b, opp| FrontEdge {
-            a,
-            b,
-            opp,
-            centre,
-            prev: 0,
-            next: 0,
-            status: EdgeStatus::Active,
-        };
+        let mk = |a, b, opp| FrontEdge::active(a, b, opp, centre);
         let e0 = self.alloc(mk(a, b, c));
         let e1 = self.alloc(mk(b, c, a));
         let e2 = self.alloc(mk(c, a, b));
@@ -170,15 +216,7 @@ impl Front {
         let (i, j) = (old.a, old.b);
         let (prev, next) = (old.prev, old.next);
         self.release(e);
-        let mk = |a, b, opp| FrontEdge {
-            a,
-            b,
-            opp,
-            centre,
-            prev: 0,
-            next: 0,
-            status: EdgeStatus::Active,
-        };
+        let mk = |a, b, opp| FrontEdge::active(a, b, opp, centre);
         let e1 = self.alloc(mk(i, k, j));
         let e2 = self.alloc(mk(k, j, i));
         // A 1-edge loop cannot exist, so prev/next of `e` are other edges unless the loop was
