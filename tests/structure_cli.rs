@@ -92,6 +92,8 @@ fn scene_runs_the_mesh_file_and_its_deck_reproduces_the_run() {
         "fe/structure.k",
         "fe/deformed.png",
         "fe/history.png",
+        "mesh.glb",
+        "mesh.png",
         "summary.json",
     ] {
         assert!(out1.join(f).is_file(), "{f} missing");

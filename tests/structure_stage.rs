@@ -49,9 +49,11 @@ fn run(mesh: PolyMesh, params: &str) -> Result<Simulation, String> {
         "Scene(name: \"structure\", seed: 1, stages: [Stage(name: \"structure\", run: Once, systems: [Structure({params})])])"
     );
     let mut sim = Simulation::from_scene_str(&scene).map_err(|e| e.to_string())?;
+    let p = MeshParams::default();
     sim.world_mut().insert_resource(ShellMesh {
-        report: measure(&mesh, &MeshParams::default()),
+        report: measure(&mesh, &p),
         mesh,
+        quality: p.quality,
     });
     sim.run(|_, _, _| {}).map_err(|e| e.to_string())?;
     Ok(sim)

@@ -370,9 +370,9 @@ pub fn integrate_thickness(
                 + (old[2] + s[2]) * d[2]
                 + (old[3] + s[3]) * shear[0]
                 + (old[4] + s[4]) * shear[1]);
-        for c in 0..3 {
-            t.n[c] += wt * s[c];
-            t.m[c] += wt * z * s[c];
+        for (c, &sc) in s[..3].iter().enumerate() {
+            t.n[c] += wt * sc;
+            t.m[c] += wt * z * sc;
         }
         t.q[0] += wt * s[3];
         t.q[1] += wt * s[4];

@@ -89,6 +89,16 @@ pub fn collect(world: &World, threads: usize, wall_seconds: f64) -> Result<Files
         super::ply::encode_mesh(&mut bytes, &shell.mesh, super::ply::PlyFormat::Binary)
             .map_err(|e| format!("mesh.ply: {e}"))?;
         files.push(("mesh.ply".into(), bytes));
+        let glb = super::glb::encode_glb(&shell.mesh).map_err(|e| format!("mesh.glb: {e}"))?;
+        files.push(("mesh.glb".into(), glb));
+        files.push((
+            "mesh.png".into(),
+            crate::mesh::render::quality_png(
+                &shell.mesh,
+                &shell.quality,
+                &crate::mesh::render::QualityPicture::default(),
+            ),
+        ));
     }
     if let Some(st) = world.get_resource::<crate::fe::StructureResults>() {
         let fe_files = st

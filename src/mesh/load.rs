@@ -86,9 +86,11 @@ impl SimSystem for LoadMesh {
     fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
         let path = scene_path(world, &self.path);
         let mesh = crate::io::mesh_read::read_mesh(&path, self.scale).map_err(|e| e.to_string())?;
+        let p = MeshParams::default();
         let shell = ShellMesh {
-            report: measure(&mesh, &MeshParams::default()),
+            report: measure(&mesh, &p),
             mesh,
+            quality: p.quality,
         };
         Ok(system(move |mut commands: Commands| {
             commands.insert_resource(shell.clone());

@@ -15,6 +15,8 @@ pub struct ShellMesh {
     pub mesh: PolyMesh,
     /// What reconstruction measured.
     pub report: MeshReport,
+    /// The element-quality thresholds the report (and the quality picture) uses.
+    pub quality: super::quality::QualityThresholds,
 }
 
 const PARAMS: &[ParamDoc] = &[
@@ -48,6 +50,7 @@ impl SimSystem for MeshParams {
     }
     fn build(&self, _world: &mut World) -> Result<SystemConfig, String> {
         let p = self.clone();
+        let quality = self.quality;
         Ok(system(
             move |mut commands: Commands,
                   cloud: Option<Res<PointCloud>>,
@@ -61,7 +64,11 @@ impl SimSystem for MeshParams {
                     cloud.normals.iter().map(|n| n.as_dvec3()).collect(),
                 );
                 match reconstruct(oriented, &p) {
-                    Ok((mesh, report)) => commands.insert_resource(ShellMesh { mesh, report }),
+                    Ok((mesh, report)) => commands.insert_resource(ShellMesh {
+                        mesh,
+                        report,
+                        quality,
+                    }),
                     Err(e) => fault.raise(format!("mesh reconstruction: {e}")),
                 }
             },
