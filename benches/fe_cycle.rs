@@ -4,77 +4,33 @@
 //! node entities with indexing the dense arrays (the measurement behind `fe::world`).
 
 use criterion::{Criterion, criterion_group};
+#[path = "../tests/fe_common/mod.rs"]
+mod fe_common;
 use deep_trails::fe::Solver;
 use deep_trails::fe::loads::{BodyLoad, LoadCurve};
 use deep_trails::fe::material::{Material, PlasticKinematic};
-use deep_trails::fe::model::{
-    Control, Hourglass, Model, Node, Part, Section, Shell, Spc, SpcTarget,
-};
+use deep_trails::fe::model::Model;
 use deep_trails::fe::world::{FeNode, NodeMotion};
 use glam::DVec3;
 use std::hint::black_box;
 
+/// The benchmark plate: n x n quads on a unit square with a slight twist (warped elements),
+/// 4 mm fibreglass (MAT_003, NIP 2), clamped at x = 0, gravity along -z.
 fn plate(n: usize) -> Model {
-    let id = |i: usize, j: usize| (1 + i + j * (n + 1)) as u32;
-    let mut nodes = Vec::new();
-    for j in 0..=n {
-        for i in 0..=n {
-            let (x, y) = (i as f64 / n as f64, j as f64 / n as f64);
-            nodes.push(Node {
-                id: id(i, j),
-                x: [x, y, 0.05 * (x - 0.5) * (y - 0.5)],
-            });
-        }
-    }
-    let mut shells = Vec::new();
-    for j in 0..n {
-        for i in 0..n {
-            shells.push(Shell {
-                id: (1 + i + j * n) as u32,
-                part: 1,
-                nodes: [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)],
-            });
-        }
-    }
-    let spcs = (0..=n)
-        .map(|j| Spc {
-            target: SpcTarget::Node(id(0, j)),
-            dofs: 0b111_111,
-        })
-        .collect();
-    Model {
-        nodes,
-        shells,
-        parts: vec![Part {
-            id: 1,
-            heading: "plate".into(),
-            section: 1,
-            material: 1,
-            hourglass: 0,
-        }],
-        sections: vec![Section {
-            id: 1,
-            elform: 2,
-            shear_factor: 5.0 / 6.0,
-            nip: 2,
-            thickness: 0.004,
-        }],
-        materials: vec![Material::PlasticKinematic(PlasticKinematic::fibreglass(1))],
-        spcs,
-        curves: vec![LoadCurve::new(1, vec![(0.0, 1.0)])],
-        body_loads: vec![BodyLoad::gravity(2, 9.81, 1)],
-        control: Control {
-            end_time: 1.0,
-            hourglass: Hourglass {
-                id: 0,
-                ihq: 4,
-                qm: 0.1,
-            },
-            bwc: true,
-            ..Control::default()
-        },
-        ..Model::default()
-    }
+    let (nodes, shells) = fe_common::grid(n, n, |i, j| {
+        let (x, y) = (i as f64 / n as f64, j as f64 / n as f64);
+        [x, y, 0.05 * (x - 0.5) * (y - 0.5)]
+    });
+    let mut m = fe_common::base(nodes, shells, 1950.0, 1.3e10, 0.284, 0.004);
+    m.materials = vec![Material::PlasticKinematic(PlasticKinematic::fibreglass(1))];
+    fe_common::fix(
+        &mut m,
+        (0..=n).map(|j| fe_common::grid_id(n, 0, j)),
+        0b111_111,
+    );
+    m.curves.push(LoadCurve::new(1, vec![(0.0, 1.0)]));
+    m.body_loads.push(BodyLoad::gravity(2, 9.81, 1));
+    m
 }
 
 fn cycle(c: &mut Criterion) {

@@ -234,13 +234,8 @@ fn boundary_nodes(quads: &[[u32; 4]]) -> Vec<bool> {
     out
 }
 
-/// Build the FE model of a shell mesh (node id = index + 1, element id = index + 1).
-pub fn build_model<P: Point3>(
-    positions: &[P],
-    quads: &[[u32; 4]],
-    p: &StructureParams,
-) -> Result<Model, StageError> {
-    let bad = |m: String| StageError::Invalid(m);
+/// Length of `p.gravity_direction`, checked non-zero and finite.
+fn gravity_length(p: &StructureParams) -> Result<f64, StageError> {
     let gl = p
         .gravity_direction
         .iter()
@@ -248,13 +243,21 @@ pub fn build_model<P: Point3>(
         .sum::<f64>()
         .sqrt();
     if !(gl > 0.0) || !gl.is_finite() {
-        return Err(bad("gravity_direction must be a non-zero vector".into()));
-    }
-    if !(p.ramp_time >= 0.0 && p.end_time > 0.0 && p.output_interval > 0.0) {
-        return Err(bad(
-            "ramp_time must be >= 0, end_time and output_interval > 0".into(),
+        return Err(StageError::Invalid(
+            "gravity_direction must be a non-zero vector".into(),
         ));
     }
+    Ok(gl)
+}
+
+/// The 0-based mesh nodes that `p.supports` selects (heights measured against gravity).
+pub fn select_supports<P: Point3>(
+    positions: &[P],
+    quads: &[[u32; 4]],
+    p: &StructureParams,
+) -> Result<Vec<u32>, StageError> {
+    let bad = |m: String| StageError::Invalid(m);
+    let gl = gravity_length(p)?;
     for (i, q) in quads.iter().enumerate() {
         if q.iter().any(|&n| n as usize >= positions.len()) {
             return Err(bad(format!(
@@ -307,6 +310,24 @@ pub fn build_model<P: Point3>(
     if support.is_empty() {
         return Err(bad("the support selection picked no nodes".into()));
     }
+    Ok(support)
+}
+
+/// Build the FE model of a shell mesh (node id = index + 1, element id = index + 1).
+pub fn build_model<P: Point3>(
+    positions: &[P],
+    quads: &[[u32; 4]],
+    p: &StructureParams,
+) -> Result<Model, StageError> {
+    let bad = |m: String| StageError::Invalid(m);
+    let gl = gravity_length(p)?;
+    if !(p.ramp_time >= 0.0 && p.end_time > 0.0 && p.output_interval > 0.0) {
+        return Err(bad(
+            "ramp_time must be >= 0, end_time and output_interval > 0".into(),
+        ));
+    }
+    let support = select_supports(positions, quads, p)?;
+    let pts: Vec<[f64; 3]> = positions.iter().map(|q| q.xyz()).collect();
     let history = if p.history_nodes.is_empty() {
         let far = (0..pts.len())
             .filter(|i| !support.contains(&(*i as u32)))

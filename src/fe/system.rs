@@ -15,8 +15,7 @@
 
 use super::model::Model;
 use super::output::FeResults;
-use super::stage::{StructureParams, SupportSelection, build_model};
-use super::state::FeState;
+use super::stage::{StructureParams, SupportSelection, build_model, select_supports};
 use super::world::{NodeMotion, ShellElement, ShellResult, spawn_entities};
 use crate::mesh::edges::UnionFind;
 use crate::mesh::{PolyMesh, ShellMesh};
@@ -169,6 +168,8 @@ struct Structure {
     positions: Vec<DVec3>,
     faces: Vec<[u32; 4]>,
     vertex_of: Vec<u32>,
+    /// Supported mesh vertices (0-based, mesh numbering).
+    supports: Vec<u32>,
     dropped: usize,
 }
 
@@ -184,10 +185,10 @@ fn supported_part(mesh: &PolyMesh, p: &StructureParams) -> Result<Structure, Str
         return Err("the shell mesh has no faces".into());
     }
     // Supports picked on the whole mesh, so that "lowest" means lowest of the structure.
-    let all = build_model(&mesh.positions, &faces, p).map_err(|e| e.to_string())?;
+    let supports = select_supports(&mesh.positions, &faces, p).map_err(|e| e.to_string())?;
     let mut supported = vec![false; mesh.positions.len()];
-    for &id in all.node_sets.values().flatten() {
-        supported[id as usize - 1] = true;
+    for &v in &supports {
+        supported[v as usize] = true;
     }
     let mut uf = UnionFind::new(mesh.positions.len());
     for f in &faces {
@@ -216,6 +217,7 @@ fn supported_part(mesh: &PolyMesh, p: &StructureParams) -> Result<Structure, Str
         positions: Vec::new(),
         faces: Vec::new(),
         vertex_of: Vec::new(),
+        supports,
         dropped: keep.iter().filter(|k| !**k).count(),
     };
     for (v, _) in used.iter().enumerate().filter(|(_, u)| **u) {
@@ -239,7 +241,7 @@ fn supported_part(mesh: &PolyMesh, p: &StructureParams) -> Result<Structure, Str
     Ok(out)
 }
 
-/// Remap the mesh-vertex selections of `p` (supports, history nodes) to model node indices.
+/// `p` with the selections made on the mesh (supports, history nodes) as model node indices.
 fn remapped(p: &StructureParams, s: &Structure) -> StructureParams {
     let mut index = std::collections::BTreeMap::new();
     for (i, &v) in s.vertex_of.iter().enumerate() {
@@ -247,12 +249,11 @@ fn remapped(p: &StructureParams, s: &Structure) -> StructureParams {
     }
     let map =
         |ids: &[u32]| -> Vec<u32> { ids.iter().filter_map(|v| index.get(v).copied()).collect() };
-    let mut q = p.clone();
-    if let SupportSelection::Nodes(ids) = &p.supports {
-        q.supports = SupportSelection::Nodes(map(ids));
+    StructureParams {
+        supports: SupportSelection::Nodes(map(&s.supports)),
+        history_nodes: map(&p.history_nodes),
+        ..p.clone()
     }
-    q.history_nodes = map(&p.history_nodes);
-    q
 }
 
 fn run_stage(world: &mut World, p: &StructureParams) -> Result<(), String> {
@@ -271,12 +272,15 @@ fn run_stage(world: &mut World, p: &StructureParams) -> Result<(), String> {
         model.nodes.len(),
         model.shells.len()
     );
+    // Entities from the solver's own built state (masses, constraints), results after the run.
+    let parts: Vec<u32> = model.parts.iter().map(|p| p.id).collect();
+    let nodes = spawn_entities(world, solver.state(), &parts);
     let bar = crate::cli::progress::bar(1000, "structure");
     let results = solver
         .run(|f| bar.set_position((f * 1000.0) as u64))
         .map_err(|e| format!("structure: {e}"))?;
     bar.finish_and_clear();
-    spawn_results(world, &model, &results)?;
+    set_results(world, &nodes, &model, &results);
     let supported_nodes = model.node_sets.values().map(Vec::len).sum();
     world.insert_resource(StructureResults {
         model,
@@ -287,13 +291,10 @@ fn run_stage(world: &mut World, p: &StructureParams) -> Result<(), String> {
     Ok(())
 }
 
-/// FE node and shell entities in the scene world, carrying the final frame's results.
-fn spawn_results(world: &mut World, model: &Model, r: &FeResults) -> Result<(), String> {
-    let (state, _) = FeState::build(model).map_err(|e| e.to_string())?;
-    let parts: Vec<u32> = model.parts.iter().map(|p| p.id).collect();
-    let nodes = spawn_entities(world, &state, &parts);
+/// The final frame's results on the FE node and shell entities of the scene world.
+fn set_results(world: &mut World, nodes: &[Entity], model: &Model, r: &FeResults) {
     let Some(last) = r.frames.last() else {
-        return Ok(());
+        return;
     };
     for (i, &e) in nodes.iter().enumerate() {
         let x0 = DVec3::from(model.nodes[i].x);
@@ -306,8 +307,13 @@ fn spawn_results(world: &mut World, model: &Model, r: &FeResults) -> Result<(), 
             };
         }
     }
+    // Only this stage's shells (an earlier structure stage may have left its own).
+    let ours: std::collections::BTreeSet<Entity> = nodes.iter().copied().collect();
     let mut q = world.query::<(&ShellElement, &mut ShellResult)>();
     for (el, mut res) in q.iter_mut(world) {
+        if !ours.contains(&el.nodes[0]) {
+            continue;
+        }
         let i = el.index as usize;
         *res = ShellResult {
             von_mises_bottom: last.vm_bottom[i],
@@ -316,5 +322,4 @@ fn spawn_results(world: &mut World, model: &Model, r: &FeResults) -> Result<(), 
             eroded: last.eroded[i],
         };
     }
-    Ok(())
 }
