@@ -1,10 +1,11 @@
 //! Ball pivoting of a 200 000-point evenly spaced torus (issue 4 "Speed": target <= 0.7 s, one
 //! tenth of Open3D 0.20's 7.25 s), and quad remeshing of the resulting mesh (printed as seconds
 //! per 100 000 triangles). For the ratio against Open3D on the same file in one run, write the
-//! clouds with `DT_CLOUD_DIR=dir cargo test --test mesh_ball_pivot -- --ignored` and run
-//! `../shared/tools/bpa_open3d.py dir/torus_200k.ply out.ply --mult 2` next to this bench.
+//! clouds with `DT_CLOUD_DIR=dir cargo bench --bench ball_pivot` (writes them and exits) and run
+//! `../shared/tools/bpa_open3d.py dir/torus_200k.ply out.ply --mult 2` next to
+//! `deep-trails mesh dir/torus_200k.ply --out ours.ply`.
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use deep_trails::mesh::ball_pivot::ball_pivot;
 use deep_trails::mesh::quad::{QuadParams, remesh_quads};
 use deep_trails::mesh::radius::auto_radii;
@@ -40,5 +41,29 @@ fn bench(c: &mut Criterion) {
     );
 }
 
+/// The sample clouds of the comparison runs, as binary PLY with normals, into `dir`.
+fn write_sample_clouds(dir: &std::path::Path) {
+    use deep_trails::io::ply::{PlyFormat, write_point_cloud_ply};
+    for (name, c) in [
+        ("torus_200k", samples::torus(200_000, 1.0, 0.4)),
+        ("torus_20k", samples::torus(20_000, 1.0, 0.4)),
+        ("sphere_20k", samples::sphere(20_000, 1.0)),
+        ("hemisphere_10k", samples::hemisphere(10_000, 1.0)),
+    ] {
+        let path = dir.join(format!("{name}.ply"));
+        write_point_cloud_ply(&path, &c.points, &c.normals, PlyFormat::Binary)
+            .unwrap_or_else(|e| panic!("{e}"));
+        println!("wrote {}", path.display());
+    }
+}
+
 criterion_group!(benches, bench);
-criterion_main!(benches);
+
+fn main() {
+    if let Some(dir) = std::env::var_os("DT_CLOUD_DIR") {
+        write_sample_clouds(std::path::Path::new(&dir));
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

@@ -68,26 +68,3 @@ fn hemisphere_has_exactly_one_boundary_loop() {
     let a = area(&poly);
     assert!((a / a_ref - 1.0).abs() < 0.01, "area {a} vs {a_ref}");
 }
-
-/// Not a check: writes the sample clouds used for comparisons with Open3D
-/// (`DT_CLOUD_DIR=dir cargo test --test mesh_ball_pivot -- --ignored`).
-#[test]
-#[ignore = "writes files for manual comparison runs"]
-fn write_sample_clouds() {
-    use deep_trails::io::ply::{PlyFormat, write_point_cloud_ply};
-    let dir = std::path::PathBuf::from(std::env::var("DT_CLOUD_DIR").expect("DT_CLOUD_DIR"));
-    for (name, c) in [
-        ("torus_200k", samples::torus(200_000, 1.0, 0.4)),
-        ("torus_20k", samples::torus(20_000, 1.0, 0.4)),
-        ("sphere_20k", samples::sphere(20_000, 1.0)),
-        ("hemisphere_10k", samples::hemisphere(10_000, 1.0)),
-    ] {
-        write_point_cloud_ply(
-            &dir.join(format!("{name}.ply")),
-            &c.points,
-            &c.normals,
-            PlyFormat::Binary,
-        )
-        .unwrap();
-    }
-}
