@@ -9,7 +9,9 @@ use criterion::{Criterion, criterion_group};
 use deep_trails::mesh::ball_pivot::ball_pivot;
 use deep_trails::mesh::quad::{QuadParams, remesh_quads};
 use deep_trails::mesh::radius::auto_radii;
-use deep_trails::mesh::samples;
+#[path = "../tests/support/samples.rs"]
+#[allow(dead_code, reason = "the bench uses a subset of the test helpers")]
+mod samples;
 use deep_trails::mesh::spatial::PointIndex;
 use std::hint::black_box;
 

@@ -4,7 +4,8 @@
 //! node entities with indexing the dense arrays (the measurement behind `fe::world`).
 
 use criterion::{Criterion, criterion_group};
-#[path = "../tests/fe_common/mod.rs"]
+#[path = "../tests/support/fe_models.rs"]
+#[allow(dead_code, reason = "the bench uses a subset of the test helpers")]
 mod fe_common;
 use deep_trails::fe::Solver;
 use deep_trails::fe::loads::{BodyLoad, LoadCurve};

@@ -56,19 +56,3 @@ pub fn auto_radii_from_knn(knn: &[Vec<(u32, f64)>], factors: &[f64]) -> Vec<f64>
     let s = spacing_from_knn(knn);
     factors.iter().map(|f| f * s).collect()
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::mesh::samples;
-
-    #[test]
-    fn spacing_of_even_sphere_matches_hexagonal_spacing() {
-        let n = 5000;
-        let c = samples::sphere(n, 1.0);
-        let idx = PointIndex::new(&c.points);
-        let s = spacing(&c.points, &idx);
-        let hex = samples::hex_spacing(4.0 * std::f64::consts::PI, n);
-        assert!((s / hex - 1.0).abs() < 0.1, "{s} vs {hex}");
-    }
-}

@@ -2,7 +2,7 @@
 //! bad input (exit code 2, no output file).
 
 use deep_trails::io::ply::{PlyFormat, write_point_cloud_ply};
-use deep_trails::mesh::samples;
+use crate::support::samples;
 use std::path::Path;
 use std::process::Command;
 

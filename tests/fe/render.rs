@@ -2,7 +2,7 @@
 //! scale factor, and the history-node plot. Checked for behaviour (size, where colours land,
 //! legend and title pixels), not pixel for pixel.
 
-mod fe_common;
+use crate::support::fe_models as fe_common;
 
 use deep_trails::fe::render::{self, DeformedOptions, HistoryOptions, RenderError};
 use deep_trails::fe::{FeResults, Solver};

@@ -2,7 +2,8 @@
 //! clean clouds; estimated normals (no normals given) too.
 
 use deep_trails::mesh::stage::{MeshParams, NormalMode};
-use deep_trails::mesh::{reconstruct, samples};
+use crate::support::samples;
+use deep_trails::mesh::reconstruct;
 
 #[test]
 fn flipped_normals_on_sphere_and_torus_are_repaired() {

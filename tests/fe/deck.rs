@@ -1,6 +1,6 @@
 //! Keyword-deck reader and writer: fixed and free format, warnings, strictness, round trip.
 
-mod fe_common;
+use crate::support::fe_models as fe_common;
 
 use deep_trails::fe::deck::{read_deck, read_deck_file, write_deck};
 use deep_trails::fe::model::SpcTarget;

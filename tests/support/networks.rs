@@ -1,7 +1,5 @@
 //! Synthetic fields for the network tests: exact Steiner trees rasterised as tubes.
 
-#![allow(dead_code, reason = "each test file uses a subset of the helpers")]
-
 use deep_trails::trails::network::CueSite;
 use glam::{DQuat, DVec3};
 

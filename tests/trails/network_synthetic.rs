@@ -2,7 +2,7 @@
 //! their true length, junctions and 120-degree angles in any orientation; disconnected layouts
 //! and spurs must be recognised.
 
-mod network_support;
+use crate::support::networks as network_support;
 
 use deep_trails::trails::network::{NetworkParams, NetworkReport, analyse};
 use glam::{DQuat, DVec3};

@@ -1,7 +1,7 @@
 //! `deep-trails fe` end to end: outputs, thread-count determinism, bad decks exit 2 with file and
 //! line and write nothing.
 
-mod fe_common;
+use crate::support::fe_models as fe_common;
 
 use std::path::Path;
 use std::process::Command;

@@ -11,7 +11,7 @@
 //! All samplers are deterministic. [`flip_normals`] flips a pseudo-random subset of normals
 //! (SplitMix64 hashing of the index) for orientation-repair tests.
 
-use super::OrientedCloud;
+use deep_trails::mesh::OrientedCloud;
 use glam::DVec3;
 use std::f64::consts::{PI, TAU};
 

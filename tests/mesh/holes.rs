@@ -9,7 +9,8 @@
 use deep_trails::mesh::ball_pivot::ball_pivot;
 use deep_trails::mesh::holes::{boundary_loops, fill_holes};
 use deep_trails::mesh::metrics::{area, topology};
-use deep_trails::mesh::{PolyMesh, samples};
+use crate::support::samples;
+use deep_trails::mesh::PolyMesh;
 use glam::DVec3;
 use std::f64::consts::PI;
 

@@ -1,7 +1,7 @@
 //! Shell benchmarks against published references (reference fe.md §5): cantilever strip under
 //! gravity (static and free vibration), Scordelis-Lo roof, pinched hemisphere, pinched cylinder.
 
-mod fe_common;
+use crate::support::fe_models as fe_common;
 
 use deep_trails::fe::Solver;
 use fe_common::*;

@@ -2,7 +2,8 @@
 //! cylinder (0 %), and the open cylinder's topology (2 rims, chi 0).
 
 use deep_trails::mesh::stage::MeshParams;
-use deep_trails::mesh::{reconstruct, samples};
+use crate::support::samples;
+use deep_trails::mesh::reconstruct;
 use std::f64::consts::PI;
 
 #[test]

@@ -2,7 +2,7 @@
 //! the parallel chunks (fe::state::CHUNK elements) and the four-element lane kernel, with two
 //! parts laid out so that some batches mix them and fall back to the scalar kernel.
 
-mod fe_common;
+use crate::support::fe_models as fe_common;
 
 use deep_trails::fe::Solver;
 use fe_common::*;

@@ -2,7 +2,8 @@
 
 use deep_trails::mesh::ball_pivot::ball_pivot;
 use deep_trails::mesh::metrics::{area, topology};
-use deep_trails::mesh::{PolyMesh, samples};
+use crate::support::samples;
+use deep_trails::mesh::PolyMesh;
 use std::f64::consts::PI;
 
 /// Radius used here: 1.8 x the hexagonal spacing of the sampling (reference: one radius of

@@ -5,7 +5,8 @@
 
 use deep_trails::io::glb::{CHUNK_BIN, CHUNK_JSON, MAGIC, encode_glb};
 use deep_trails::io::ply::{PlyFormat, write_point_cloud_ply};
-use deep_trails::mesh::{PolyMesh, samples};
+use crate::support::samples;
+use deep_trails::mesh::PolyMesh;
 use glam::DVec3;
 use std::process::Command;
 

@@ -2,7 +2,8 @@
 //! threshold, area still within 1 % of 4 pi^2 R r.
 
 use deep_trails::mesh::stage::MeshParams;
-use deep_trails::mesh::{reconstruct, samples};
+use crate::support::samples;
+use deep_trails::mesh::reconstruct;
 use std::f64::consts::PI;
 
 #[test]

@@ -1,0 +1,11 @@
+//! Engine core: scene parsing and errors, custom systems, the CLI contract, determinism across
+//! thread counts, and the rasteriser's pictures.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod custom_system;
+mod determinism;
+mod render_gallery;
+mod scene_errors;
+mod scenes_validate;

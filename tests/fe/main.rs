@@ -1,0 +1,15 @@
+//! Explicit shell solver: patch and material tests, the published benchmarks, decks, pictures,
+//! thread independence, and the structure stage in scenes and on the command line.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod benchmarks;
+mod cli;
+mod deck;
+mod material;
+mod patch;
+mod render;
+mod structure_cli;
+mod structure_stage;
+mod threads;

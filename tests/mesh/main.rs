@@ -1,0 +1,13 @@
+//! Mesh stage: ball pivoting, normals, holes, quads, metrics, the .glb writer and the `mesh` command.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod ball_pivot;
+mod cli;
+mod glb;
+mod holes;
+mod metrics;
+mod normals;
+mod quads;
+mod radius;

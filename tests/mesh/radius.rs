@@ -1,0 +1,15 @@
+//! The automatic ball radius: the k-NN density spacing of an even cloud is its hexagonal spacing.
+
+use crate::support::samples;
+use deep_trails::mesh::radius::spacing;
+use deep_trails::mesh::spatial::PointIndex;
+
+#[test]
+fn spacing_of_even_sphere_matches_hexagonal_spacing() {
+    let n = 5000;
+    let c = samples::sphere(n, 1.0);
+    let idx = PointIndex::new(&c.points);
+    let s = spacing(&c.points, &idx);
+    let hex = samples::hex_spacing(4.0 * std::f64::consts::PI, n);
+    assert!((s / hex - 1.0).abs() < 0.1, "{s} vs {hex}");
+}

@@ -1,0 +1,10 @@
+//! Trails stage: agents, sensing and motion rules, the network analysis on synthetic fields, and
+//! Steiner-tree convergence of whole scenes.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod agents;
+mod network_steiner;
+mod network_synthetic;
+mod steiner;
