@@ -9,6 +9,7 @@
 use super::CliError;
 use crate::fe::{ModelError, Solver};
 use crate::fe::{deck, render};
+use crate::sim::ProgressSink;
 use std::path::PathBuf;
 
 /// Arguments of `deep-trails fe`.
@@ -40,11 +41,12 @@ pub fn run(args: FeArgs, threads: usize) -> Result<(), CliError> {
         deck.model.nodes.len(),
         deck.model.shells.len()
     );
-    let bar = super::progress::bar(1000, "fe");
+    let progress = super::progress::TerminalProgress::new();
+    progress.begin("fe", 1000);
     let results = solver
-        .run(|f| bar.set_position((f * 1000.0) as u64))
+        .run(|f| progress.advance((f * 1000.0) as u64))
         .map_err(|e| CliError::runtime(format!("{name}: {e}")))?;
-    bar.finish_and_clear();
+    progress.finish();
     let out = &args.out;
     results.write_nodout(&out.join("nodout.csv"))?;
     results.write_glstat(&out.join("glstat.csv"))?;

@@ -1,4 +1,5 @@
-//! The `deep-trails` command line: a thin layer over the library (DESIGN.md §5).
+//! The `deep-trails` command line: a thin layer over the library. Every command works
+//! headlessly from files; progress bars are drawn here only, on terminals.
 //!
 //! Each sub-command lives in its own file and returns a [`CliError`] whose exit code is 2 for
 //! bad input (nothing was written) and 1 for a failure while working.

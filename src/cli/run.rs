@@ -44,30 +44,15 @@ pub fn run(args: RunArgs, threads: usize) -> Result<(), CliError> {
         )));
     }
     let t0 = Instant::now();
-    let mut bar: Option<(String, indicatif::ProgressBar)> = None;
-    sim.run(|stage, step, cap| {
-        if bar.as_ref().is_none_or(|(s, _)| s != stage) {
-            if let Some((_, b)) = bar.take() {
-                b.finish();
-            }
-            bar = Some((stage.to_string(), progress::bar(cap, stage)));
-        }
-        if let Some((_, b)) = &bar {
-            b.set_position(step);
-        }
-    })
-    .map_err(|e| {
+    sim.set_progress(progress::TerminalProgress::new());
+    sim.run(|_, _, _| {}).map_err(|e| {
         CliError::runtime(format!(
             "{}: {e}; no outputs were written",
             args.scene.display()
         ))
     })?;
-    if let Some((_, b)) = bar.take() {
-        b.finish();
-    }
     let wall = t0.elapsed().as_secs_f64();
-    let files =
-        crate::io::scene_outputs::collect(sim.world(), threads, wall).map_err(CliError::runtime)?;
+    let files = sim.outputs(threads, wall).map_err(CliError::runtime)?;
     for (name, bytes) in &files {
         crate::io::write_atomic(&args.out.join(name), bytes)?;
     }

@@ -30,6 +30,7 @@ pub mod mass;
 pub mod material;
 pub mod model;
 pub mod output;
+pub mod outputs;
 pub mod render;
 pub mod shell;
 pub mod solver;
@@ -53,6 +54,9 @@ impl bevy_app::Plugin for FePlugin {
     fn build(&self, app: &mut bevy_app::App) {
         use crate::sim::RegisterSim;
         app.add_sim_system::<stage::StructureParams>();
+        use crate::sim::RegisterOutputs;
+        app.add_output("fe", outputs::fe_files)
+            .add_summary_section("fe", outputs::fe_section);
     }
 }
 

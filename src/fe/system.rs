@@ -275,11 +275,12 @@ fn run_stage(world: &mut World, p: &StructureParams) -> Result<(), String> {
     // Entities from the solver's own built state (masses, constraints), results after the run.
     let parts: Vec<u32> = model.parts.iter().map(|p| p.id).collect();
     let nodes = spawn_entities(world, solver.state(), &parts);
-    let bar = crate::cli::progress::bar(1000, "structure");
-    let results = solver
-        .run(|f| bar.set_position((f * 1000.0) as u64))
-        .map_err(|e| format!("structure: {e}"))?;
-    bar.finish_and_clear();
+    // FE progress in per mille of the end time, through the run's progress interface.
+    let progress = crate::sim::Progress::of(world);
+    progress.begin("fe", 1000);
+    let results = solver.run(|f| progress.advance((f * 1000.0) as u64));
+    progress.finish();
+    let results = results.map_err(|e| format!("structure: {e}"))?;
     set_results(world, &nodes, &model, &results);
     let supported_nodes = model.node_sets.values().map(Vec::len).sum();
     world.insert_resource(StructureResults {

@@ -6,6 +6,7 @@
 
 mod diffuse;
 mod grid;
+pub mod outputs;
 mod spec;
 
 pub use diffuse::{Coefficients, Diffuse, Stencil};
@@ -19,6 +20,8 @@ pub struct FieldPlugin;
 
 impl bevy_app::Plugin for FieldPlugin {
     fn build(&self, app: &mut bevy_app::App) {
+        use crate::sim::RegisterOutputs;
         app.add_sim_system::<Diffuse>();
+        app.add_output("field", outputs::field_vti);
     }
 }

@@ -1,6 +1,7 @@
 //! Atomic file output: write to a temporary sibling, then rename.
 //!
-//! A killed run never leaves a truncated file that looks complete (DESIGN.md §4).
+//! A killed run never leaves a truncated file that looks complete: the rename is atomic on
+//! one file system (POSIX `rename(2)`), so a reader sees the old file or the whole new one.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -1,6 +1,6 @@
 //! Binary glTF 2.0 (`.glb`) writer for meshes: one scene, one node, one mesh primitive with
 //! POSITION and NORMAL (f32 VEC3) and u32 triangle indices; quads are split into two triangles
-//! along their shorter diagonal ([`PolyMesh::triangulated`]).
+//! along their shorter diagonal ([`FaceMesh::split_triangles`]).
 //!
 //! Layout (Khronos glTF 2.0 specification, sec. 4.4 "GLB File Format Specification" and 3.6
 //! "Binary data storage"): a 12-byte header (magic `glTF`, version 2, total length), a JSON
@@ -10,8 +10,8 @@
 //! specification requires. Normals are area-weighted face normals per vertex, unit length; a
 //! vertex used by no face gets +Z so every stored normal is unit length.
 
-use crate::io::{WriteError, write_atomic_with};
-use crate::mesh::PolyMesh;
+use super::face_mesh::{FaceMesh, non_finite};
+use super::{WriteError, write_atomic_with};
 use glam::DVec3;
 use std::path::Path;
 
@@ -33,7 +33,7 @@ const ELEMENT_ARRAY_BUFFER: u32 = 34963;
 const TRIANGLES: u32 = 4;
 
 /// Write `mesh` as a `.glb` file atomically; non-finite coordinates are refused.
-pub fn write_mesh_glb(path: &Path, mesh: &PolyMesh) -> Result<(), WriteError> {
+pub fn write_mesh_glb(path: &Path, mesh: &impl FaceMesh) -> Result<(), WriteError> {
     write_atomic_with(path, |w| w.write_all(&encode_glb(mesh)?))
 }
 
@@ -54,19 +54,17 @@ fn vertex_normals(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<DVec3> {
 }
 
 /// Encode `mesh` as GLB bytes.
-pub fn encode_glb(mesh: &PolyMesh) -> std::io::Result<Vec<u8>> {
-    if let Some(i) = mesh.positions.iter().position(|p| !p.is_finite()) {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            format!("refusing to write a non-finite vertex (index {i})"),
-        ));
+pub fn encode_glb(mesh: &impl FaceMesh) -> std::io::Result<Vec<u8>> {
+    if let Some(i) = mesh.first_non_finite() {
+        return Err(non_finite(i));
     }
-    let tri = mesh.triangulated();
-    let n = tri.positions.len();
-    let normals = vertex_normals(&tri.positions, &tri.triangles);
-    let mut bin: Vec<u8> = Vec::with_capacity(24 * n + 12 * tri.triangles.len());
+    let positions = mesh.positions();
+    let triangles = mesh.split_triangles();
+    let n = positions.len();
+    let normals = vertex_normals(positions, &triangles);
+    let mut bin: Vec<u8> = Vec::with_capacity(24 * n + 12 * triangles.len());
     let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-    for p in &tri.positions {
+    for p in positions {
         for (k, x) in p.to_array().into_iter().enumerate() {
             let x = x as f32;
             lo[k] = lo[k].min(x);
@@ -83,7 +81,7 @@ pub fn encode_glb(mesh: &PolyMesh) -> std::io::Result<Vec<u8>> {
         }
     }
     let nrm_len = bin.len() - pos_len;
-    for t in &tri.triangles {
+    for t in &triangles {
         for v in t {
             bin.extend_from_slice(&v.to_le_bytes());
         }
@@ -113,7 +111,7 @@ pub fn encode_glb(mesh: &PolyMesh) -> std::io::Result<Vec<u8>> {
             "target": ELEMENT_ARRAY_BUFFER
         }));
         accessors.push(serde_json::json!({
-            "bufferView": 2, "componentType": UNSIGNED_INT, "count": 3 * tri.triangles.len(),
+            "bufferView": 2, "componentType": UNSIGNED_INT, "count": 3 * triangles.len(),
             "type": "SCALAR"
         }));
         primitive["indices"] = serde_json::json!(2);

@@ -4,7 +4,7 @@
 
 use super::obj_read::{ObjError, read_obj};
 use super::ply::{PlyError, read_ply};
-use crate::mesh::PolyMesh;
+use super::face_mesh::MeshData;
 use std::path::{Path, PathBuf};
 
 /// Why a mesh file could not be read.
@@ -33,7 +33,7 @@ pub enum MeshReadError {
 }
 
 /// Read a triangle/quad mesh; positions are multiplied by `scale` (e.g. 0.001 for millimetres).
-pub fn read_mesh(path: &Path, scale: f64) -> Result<PolyMesh, MeshReadError> {
+pub fn read_mesh(path: &Path, scale: f64) -> Result<MeshData, MeshReadError> {
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
@@ -62,9 +62,9 @@ pub fn read_mesh(path: &Path, scale: f64) -> Result<PolyMesh, MeshReadError> {
             positions.len()
         )));
     }
-    let mut mesh = PolyMesh {
+    let mut mesh = MeshData {
         positions: positions.iter().map(|&p| p * scale).collect(),
-        ..PolyMesh::default()
+        ..MeshData::default()
     };
     if let Some(i) = mesh.positions.iter().position(|p| !p.is_finite()) {
         return Err(bad(format!("vertex {} is not finite", i + 1)));

@@ -1,20 +1,17 @@
 //! Wavefront OBJ mesh writer (`v x y z` and 1-based `f a b c [d]` lines).
 
-use crate::io::{WriteError, write_atomic_with};
-use crate::mesh::PolyMesh;
+use super::face_mesh::{FaceMesh, non_finite};
+use super::{WriteError, write_atomic_with};
 use std::path::Path;
 
 /// Write `mesh` as OBJ atomically; non-finite coordinates are refused.
-pub fn write_mesh_obj(path: &Path, mesh: &PolyMesh) -> Result<(), WriteError> {
+pub fn write_mesh_obj(path: &Path, mesh: &impl FaceMesh) -> Result<(), WriteError> {
     write_atomic_with(path, |w| {
-        if let Some(i) = mesh.positions.iter().position(|p| !p.is_finite()) {
-            return Err(std::io::Error::new(
-                std::io::ErrorKind::InvalidData,
-                format!("refusing to write a non-finite vertex (index {i})"),
-            ));
+        if let Some(i) = mesh.first_non_finite() {
+            return Err(non_finite(i));
         }
         writeln!(w, "# written by deep-trails")?;
-        for p in &mesh.positions {
+        for p in mesh.positions() {
             writeln!(w, "v {} {} {}", p.x, p.y, p.z)?;
         }
         for f in mesh.faces() {

@@ -6,8 +6,8 @@
 //! `vertex_index`) list. Errors name the file, the line (header and ASCII body), the field, and
 //! what was expected.
 
-use crate::io::{WriteError, write_atomic_with};
-use crate::mesh::PolyMesh;
+use super::face_mesh::FaceMesh;
+use super::{WriteError, write_atomic_with};
 use glam::DVec3;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -615,23 +615,31 @@ pub fn encode_point_cloud(
 }
 
 /// Write a triangle/quad mesh atomically (float x y z; face list uchar int).
-pub fn write_mesh_ply(path: &Path, mesh: &PolyMesh, format: PlyFormat) -> Result<(), WriteError> {
+pub fn write_mesh_ply(
+    path: &Path,
+    mesh: &impl FaceMesh,
+    format: PlyFormat,
+) -> Result<(), WriteError> {
     write_atomic_with(path, |w| encode_mesh(w, mesh, format))
 }
 
 /// Encode a triangle/quad mesh as PLY into `w`; non-finite vertices are refused.
-pub fn encode_mesh(w: &mut dyn Write, mesh: &PolyMesh, format: PlyFormat) -> std::io::Result<()> {
-    if let Some(i) = mesh.positions.iter().position(|p| !p.is_finite()) {
+pub fn encode_mesh(
+    w: &mut dyn Write,
+    mesh: &impl FaceMesh,
+    format: PlyFormat,
+) -> std::io::Result<()> {
+    if let Some(i) = mesh.first_non_finite() {
         return Err(nan_error("vertex", i));
     }
     header(
         w,
         format,
-        mesh.positions.len(),
+        mesh.positions().len(),
         false,
         Some(mesh.face_count()),
     )?;
-    for p in &mesh.positions {
+    for p in mesh.positions() {
         vertex(w, format, *p, None)?;
     }
     for f in mesh.faces() {

@@ -1,28 +1,27 @@
 //! Binary STL writer (80-byte header, triangle count, per triangle normal + 3 vertices as f32);
-//! quads are split along their shorter diagonal.
+//! quads are split along their shorter diagonal ([`FaceMesh::split_triangles`]).
 
-use crate::io::{WriteError, write_atomic_with};
-use crate::mesh::PolyMesh;
+use super::face_mesh::{FaceMesh, non_finite};
+use super::{WriteError, write_atomic_with};
 use std::path::Path;
 
 /// Write `mesh` as binary STL atomically; non-finite coordinates are refused.
-pub fn write_mesh_stl(path: &Path, mesh: &PolyMesh) -> Result<(), WriteError> {
-    let tri = mesh.triangulated();
+pub fn write_mesh_stl(path: &Path, mesh: &impl FaceMesh) -> Result<(), WriteError> {
+    let positions = mesh.positions();
+    let triangles = mesh.split_triangles();
     write_atomic_with(path, |w| {
-        if let Some(i) = tri.positions.iter().position(|p| !p.is_finite()) {
-            return Err(std::io::Error::new(
-                std::io::ErrorKind::InvalidData,
-                format!("refusing to write a non-finite vertex (index {i})"),
-            ));
+        if let Some(i) = mesh.first_non_finite() {
+            return Err(non_finite(i));
         }
         let mut head = [0u8; 80];
         let tag = b"binary STL written by deep-trails";
         head[..tag.len()].copy_from_slice(tag);
         w.write_all(&head)?;
-        w.write_all(&(tri.triangles.len() as u32).to_le_bytes())?;
-        for t in 0..tri.triangles.len() {
-            let n = tri.normal(t);
-            let c = tri.corners(t);
+        w.write_all(&(triangles.len() as u32).to_le_bytes())?;
+        for t in &triangles {
+            let c = t.map(|v| positions[v as usize]);
+            // unit facet normal, right-hand rule over the counter-clockwise corners
+            let n = (c[1] - c[0]).cross(c[2] - c[0]).normalize_or_zero();
             for v in std::iter::once(n).chain(c) {
                 for x in v.to_array() {
                     w.write_all(&(x as f32).to_le_bytes())?;

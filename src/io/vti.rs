@@ -1,7 +1,9 @@
 //! VTK XML image data (`.vti`) for voxel fields, opened in ParaView.
 //!
 //! Written by hand: the format is a short XML header around one base64 block, and the Rust VTK
-//! crates' XML writers pull in an unmaintained quick-xml fork (reference/style-and-crates.md §5).
+//! crates' XML writers pull in an unmaintained quick-xml fork. Format: Kitware, "VTK File
+//! Formats" (VTK User's Guide, 11th ed., ch. 19), `ImageData` with the data inline
+//! as base64 (`format="binary"`).
 
 use base64::Engine;
 use std::fmt::Write as _;

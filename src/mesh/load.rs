@@ -85,7 +85,9 @@ impl SimSystem for LoadMesh {
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
         let path = scene_path(world, &self.path);
-        let mesh = crate::io::mesh_read::read_mesh(&path, self.scale).map_err(|e| e.to_string())?;
+        let mesh = crate::io::mesh_read::read_mesh(&path, self.scale)
+            .map(PolyMesh::from)
+            .map_err(|e| e.to_string())?;
         let p = MeshParams::default();
         let shell = ShellMesh {
             report: measure(&mesh, &p),

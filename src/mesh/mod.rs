@@ -13,6 +13,7 @@ pub mod holes;
 pub mod load;
 pub mod metrics;
 pub mod normals;
+pub mod outputs;
 pub mod quad;
 pub mod quadmesh;
 pub mod quality;
@@ -39,5 +40,8 @@ impl bevy_app::Plugin for MeshPlugin {
         use crate::sim::RegisterSim;
         app.add_sim_system::<MeshParams>();
         app.add_sim_system::<load::LoadMesh>();
+        use crate::sim::RegisterOutputs;
+        app.add_output("mesh", outputs::mesh_files)
+            .add_summary_section("mesh", outputs::mesh_section);
     }
 }

@@ -1,6 +1,7 @@
 //! Indexed polygon meshes for shells: all-quad meshes and mixed triangle/quad meshes.
 
 use super::TriMesh;
+use crate::io::face_mesh::{FaceMesh, MeshData};
 use glam::DVec3;
 
 /// An indexed quad mesh; quads are counter-clockwise seen from the outside.
@@ -58,20 +59,31 @@ impl PolyMesh {
 
     /// Split every quad along its shorter diagonal (for STL and for area sums).
     pub fn triangulated(&self) -> TriMesh {
-        let mut triangles = self.triangles.clone();
-        for q in &self.quads {
-            let p = q.map(|v| self.positions[v as usize]);
-            if p[0].distance_squared(p[2]) <= p[1].distance_squared(p[3]) {
-                triangles.push([q[0], q[1], q[2]]);
-                triangles.push([q[0], q[2], q[3]]);
-            } else {
-                triangles.push([q[0], q[1], q[3]]);
-                triangles.push([q[1], q[2], q[3]]);
-            }
-        }
         TriMesh {
             positions: self.positions.clone(),
-            triangles,
+            triangles: FaceMesh::split_triangles(self),
+        }
+    }
+}
+
+impl FaceMesh for PolyMesh {
+    fn positions(&self) -> &[DVec3] {
+        &self.positions
+    }
+    fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+    fn quads(&self) -> &[[u32; 4]] {
+        &self.quads
+    }
+}
+
+impl From<MeshData> for PolyMesh {
+    fn from(m: MeshData) -> Self {
+        Self {
+            positions: m.positions,
+            triangles: m.triangles,
+            quads: m.quads,
         }
     }
 }

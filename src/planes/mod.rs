@@ -33,6 +33,7 @@ pub mod normal_estimate;
 pub mod obj_curves;
 pub mod orient;
 mod plane;
+pub mod outputs;
 pub mod render;
 mod separation;
 mod spawn;
@@ -71,5 +72,9 @@ impl bevy_app::Plugin for PlanesPlugin {
             .add_sim_system::<Separation>()
             .add_sim_system::<PlaneIntegrate>()
             .add_sim_system::<PlaneCloud>();
+        use crate::sim::RegisterOutputs;
+        app.add_output("planes", outputs::planes_ply)
+            .add_output("planes picture", outputs::planes_picture)
+            .add_summary_section("planes", planes_section);
     }
 }

@@ -59,8 +59,8 @@ pub fn mean_distance_to_trajectories(state: &PlaneState, tr: &Trajectories) -> O
 }
 
 /// The `planes` summary section: `count`, `steps`, `converged`, `mean_distance_to_trajectories`,
-/// `spacing_cv`, `flipped_normals_fixed`; `None` when no planes ran. Register it in
-/// `io::summary::SECTIONS` as `("planes", planes_section)`.
+/// `spacing_cv`, `flipped_normals_fixed`; `None` when no planes ran. [`super::PlanesPlugin`]
+/// registers it as the `planes` section.
 pub fn planes_section(world: &World) -> Option<Value> {
     let stats = world.get_resource::<PlanesStats>()?;
     let state = world.get_resource::<PlaneState>()?;

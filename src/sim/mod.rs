@@ -1,5 +1,6 @@
 //! The engine core: [`Simulation`] over a bevy [`World`](bevy_ecs::world::World), stages,
-//! phases, the system registry, stable ids, per-entity random streams.
+//! phases, the system registry, the output and summary-section registry, progress reporting,
+//! stable ids, per-entity random streams.
 //!
 //! # What one step does
 //! 1. `Begin`: the [`Clock`] advances.
@@ -12,7 +13,9 @@
 pub mod clock;
 pub mod error;
 pub mod ids;
+pub mod outputs;
 pub mod phase;
+pub mod progress;
 pub mod registry;
 pub mod rng;
 mod simulation;
@@ -20,7 +23,9 @@ mod simulation;
 pub use clock::{Clock, Converged};
 pub use error::{Fault, SimError};
 pub use ids::{IdAllocator, StableId};
+pub use outputs::{OutputError, OutputRegistry, RegisterOutputs};
 pub use phase::Phase;
+pub use progress::{Progress, ProgressSink};
 pub use registry::{
     ParamDoc, RegisterSim, SimSpawner, SimSystem, SystemConfig, SystemRegistry, param, system,
 };

@@ -4,6 +4,7 @@ use super::clock::{Clock, Converged, advance_clock};
 use super::error::{Fault, SimError};
 use super::ids::IdAllocator;
 use super::phase::Phase;
+use super::progress::Progress;
 use super::registry::{DynSpawner, SystemRegistry};
 use super::rng::Seed;
 use crate::field::VoxelField;
@@ -92,6 +93,8 @@ impl SimulationBuilder {
     pub fn new() -> Self {
         let mut app = App::empty();
         app.init_resource::<SystemRegistry>();
+        app.init_resource::<super::outputs::OutputRegistry>();
+        app.init_resource::<super::progress::Progress>();
         crate::plugins::add_builtin_plugins(&mut app);
         Self {
             app,
@@ -311,6 +314,21 @@ impl Simulation {
     pub fn world(&self) -> &World {
         self.app.world()
     }
+    /// Report progress to `sink` from now on (stages and the work inside them; silent by
+    /// default).
+    pub fn set_progress(&mut self, sink: impl super::ProgressSink + 'static) {
+        self.world_mut().insert_resource(Progress::new(sink));
+    }
+    /// Build every output file of the finished run in memory, `summary.json` last (see
+    /// [`outputs::collect`](super::outputs::collect)); `threads` and `wall_seconds` go into the
+    /// summary.
+    pub fn outputs(
+        &self,
+        threads: usize,
+        wall_seconds: f64,
+    ) -> Result<super::outputs::Files, super::OutputError> {
+        super::outputs::collect(self.world(), threads, wall_seconds)
+    }
     /// The world, writable.
     pub fn world_mut(&mut self) -> &mut World {
         self.app.world_mut()
@@ -323,14 +341,7 @@ impl Simulation {
     pub fn stage_plan(&self) -> Vec<(String, u64)> {
         self.stages
             .iter()
-            .map(|s| {
-                let n = match s.run {
-                    RunSpec::Steps(n) => n,
-                    RunSpec::Until { max_steps } => max_steps,
-                    RunSpec::Once => 0,
-                };
-                (s.name.clone(), n)
-            })
+            .map(|s| (s.name.clone(), stage_cap(s.run)))
             .collect()
     }
     /// True when every stage has run.
@@ -353,6 +364,7 @@ impl Simulation {
                 clock.stage = self.current;
             }
             *world.resource_mut::<Converged>() = Converged::default();
+            Progress::of(world).begin(&stage.name, stage_cap(stage.run));
             for s in &stage.spawners {
                 s.spawn(world).map_err(|message| SimError::Spawn {
                     stage: stage.name.clone(),
@@ -366,6 +378,7 @@ impl Simulation {
             check_fault(world, &stage.name)?;
         }
         let clock = world.resource::<Clock>().clone();
+        Progress::of(world).advance(clock.stage_step);
         let converged = world.resource::<Converged>().done;
         let done = match stage.run {
             RunSpec::Steps(n) => clock.stage_step >= n,
@@ -375,6 +388,7 @@ impl Simulation {
         if done {
             stage.finish.run(world);
             check_fault(world, &stage.name)?;
+            Progress::of(world).finish();
             let seconds = self
                 .started
                 .take()
@@ -429,6 +443,15 @@ impl Simulation {
             progress(&name, step, cap);
         }
         Ok(())
+    }
+}
+
+/// Steps a stage runs at most (0 for a `Once` stage).
+fn stage_cap(run: RunSpec) -> u64 {
+    match run {
+        RunSpec::Steps(n) => n,
+        RunSpec::Until { max_steps } => max_steps,
+        RunSpec::Once => 0,
     }
 }
 

@@ -11,6 +11,7 @@ mod analyse_system;
 mod cue;
 mod deposit;
 mod motor;
+pub mod outputs;
 pub mod network;
 mod record;
 pub mod sense;
@@ -47,5 +48,11 @@ impl bevy_app::Plugin for TrailsPlugin {
             .add_sim_system::<FieldSteady>()
             .add_sim_system::<Shrink>()
             .add_sim_system::<network::NetworkParams>();
+        use crate::sim::RegisterOutputs;
+        app.add_output("trails", outputs::trails_obj)
+            .add_output("network", outputs::network_obj)
+            .add_output("projections", outputs::field_projections)
+            .add_summary_section("trails", outputs::trails_section)
+            .add_summary_section("network", outputs::network_section);
     }
 }

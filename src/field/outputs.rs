@@ -1,0 +1,26 @@
+//! The field's output: `field.vti` (VTK ImageData, the attractant per voxel).
+
+use super::VoxelField;
+use crate::sim::outputs::{Files, OutputError};
+use bevy_ecs::prelude::*;
+
+/// `field.vti` when the scene has a field; refuses a field with non-finite values.
+pub fn field_vti(world: &World) -> Result<Option<Files>, OutputError> {
+    let Some(field) = world.get_resource::<VoxelField>() else {
+        return Ok(None);
+    };
+    if field.values().iter().any(|v| !v.is_finite()) {
+        return Err(OutputError::invalid(
+            "field.vti",
+            "the field holds non-finite values",
+        ));
+    }
+    let bytes = crate::io::vti::vti_bytes(
+        "attractant",
+        field.dims(),
+        field.voxel_size(),
+        field.origin().to_array(),
+        field.values(),
+    );
+    Ok(Some(vec![("field.vti".into(), bytes)]))
+}
