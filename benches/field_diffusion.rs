@@ -1,5 +1,5 @@
 //! Diffusion + evaporation (26 neighbours) at 256^3 against a plain copy of the same bytes
-//! (the memory-bound floor): issue 2 asks for >= 0.5x the copy's throughput.
+//! (the memory-bound floor); the kernel's target is at least 0.5x the copy's throughput.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use deep_trails::field::{Boundary, Diffuse, Stencil, VoxelField};

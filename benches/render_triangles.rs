@@ -1,5 +1,5 @@
 //! Rasteriser throughput: 100 352 shaded triangles (a UV sphere) into a 1024 x 1024 canvas,
-//! and 20 000 depth-tested lines. The issue asks for 100 000 triangles well under a second.
+//! and 20 000 depth-tested lines; the target is 100 000 triangles well under a second.
 
 use std::f32::consts::{PI, TAU};
 use std::hint::black_box;
