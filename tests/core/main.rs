@@ -1,11 +1,13 @@
-//! Engine core: scene parsing and errors, custom systems, the CLI contract, determinism across
-//! thread counts, and the rasteriser's pictures.
+//! Engine core: scene parsing and errors, custom systems, plugin outputs and summary sections,
+//! progress reporting, the CLI contract, determinism across thread counts, and the
+//! rasteriser's pictures.
 
 #[path = "../support/mod.rs"]
 mod support;
 
 mod custom_system;
 mod determinism;
+mod plugin_outputs;
 mod render_gallery;
 mod scene_errors;
 mod scenes_validate;
