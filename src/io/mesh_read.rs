@@ -2,9 +2,9 @@
 //! ([`super::obj_read`]) files: triangles and quads, so that a mesh modelled elsewhere (Rhino,
 //! Blender) can go straight to the structure stage.
 
+use super::face_mesh::MeshData;
 use super::obj_read::{ObjError, read_obj};
 use super::ply::{PlyError, read_ply};
-use super::face_mesh::MeshData;
 use std::path::{Path, PathBuf};
 
 /// Why a mesh file could not be read.

@@ -3,9 +3,9 @@
 //! calls as `deep-trails run` (build, run, build every output in memory, write atomically).
 
 use bevy_ecs::prelude::*;
+use deep_trails::prelude::*;
 use deep_trails::sim::outputs::{Files, OutputRegistry};
 use deep_trails::sim::{OutputError, ProgressSink, RegisterOutputs};
-use deep_trails::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, Mutex};
 
@@ -142,7 +142,10 @@ fn a_failing_or_clashing_output_builds_nothing() {
         }
     }
     for (f, says) in [
-        (clash as fn(&World) -> _, "outputs `pour` and `extra` both write pour/totals.csv"),
+        (
+            clash as fn(&World) -> _,
+            "outputs `pour` and `extra` both write pour/totals.csv",
+        ),
         (broken, "broken.bin: no data; nothing written"),
     ] {
         let mut sim = Simulation::builder()
@@ -162,7 +165,10 @@ struct Recorder(Arc<Mutex<Vec<String>>>);
 
 impl ProgressSink for Recorder {
     fn begin(&self, label: &str, total: u64) {
-        self.0.lock().unwrap().push(format!("begin {label} {total}"));
+        self.0
+            .lock()
+            .unwrap()
+            .push(format!("begin {label} {total}"));
     }
     fn advance(&self, position: u64) {
         self.0.lock().unwrap().push(format!("advance {position}"));
