@@ -47,7 +47,8 @@ pub trait FaceMesh {
     }
 }
 
-/// A mesh read from a file: plain vertex and face arrays.
+/// A mesh read from a file: plain vertex and face arrays (the mesh domain turns it into its
+/// own mesh type).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct MeshData {
     /// Vertex positions (model units).
@@ -56,18 +57,6 @@ pub struct MeshData {
     pub triangles: Vec<[u32; 3]>,
     /// Quads.
     pub quads: Vec<[u32; 4]>,
-}
-
-impl FaceMesh for MeshData {
-    fn positions(&self) -> &[DVec3] {
-        &self.positions
-    }
-    fn triangles(&self) -> &[[u32; 3]] {
-        &self.triangles
-    }
-    fn quads(&self) -> &[[u32; 4]] {
-        &self.quads
-    }
 }
 
 /// The error writers return for a non-finite vertex `i`.
