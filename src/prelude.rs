@@ -2,6 +2,8 @@
 
 pub use crate::field::VoxelField;
 pub use crate::sim::{
-    Clock, Converged, Fault, ParamDoc, Phase, RegisterSim, Seed, SimSpawner, SimSystem, Simulation,
-    SimulationBuilder, StableId, StreamRng, SystemConfig, param, system,
+    Clock, Converged, Fault, Need, ParamDoc, Params, Phase, RegisterSim, Seed, SimSpawner,
+    SimSystem, Simulation, SimulationBuilder, StableId, StreamRng, SystemConfig, SystemError,
+    system,
 };
+pub use crate::sim_params;

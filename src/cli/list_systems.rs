@@ -15,13 +15,13 @@ pub fn render(builder: &SimulationBuilder) -> String {
             e.name,
             &e.phase.map(|p| format!("{p:?}")),
             e.doc,
-            e.params,
+            &e.params,
             &e.defaults,
         );
     }
     s.push_str("\nSpawners (write them in a stage's `spawn: [...]`):\n");
     for e in reg.spawners() {
-        entry(&mut s, e.name, &None, e.doc, e.params, &e.defaults);
+        entry(&mut s, e.name, &None, e.doc, &e.params, &e.defaults);
     }
     s
 }
@@ -45,7 +45,11 @@ fn entry(
         defaults.trim_start_matches(|c: char| c != '(')
     );
     for p in params {
-        let _ = writeln!(s, "    - {:<14} [{}] {}", p.name, p.unit, p.doc);
+        let _ = writeln!(
+            s,
+            "    - {:<14} {} [{}] = {}\n        {}",
+            p.name, p.ty, p.unit, p.default, p.doc
+        );
     }
 }
 

@@ -113,50 +113,54 @@ impl Default for SupportSelection {
     }
 }
 
+crate::sim_params! {
 /// Structure-stage parameters (all have defaults).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StructureParams {
-    /// Shell thickness in m (default 0.004).
+    /// Shell thickness [m].
     pub thickness: f64,
-    /// Material (default the paper's fibreglass).
+    /// *MAT_PLASTIC_KINEMATIC fields (density kg/m^3, moduli and stresses Pa, C 1/s); the
+    /// paper's fibreglass [-].
     pub material: StageMaterial,
-    /// Through-thickness Gauss points (default 2).
+    /// Through-thickness Gauss points [points].
     pub integration_points: u32,
-    /// Transverse shear factor (default 5/6).
+    /// Transverse shear factor [1].
     pub shear_factor: f64,
-    /// Gravity magnitude in m/s^2 (default 9.81).
+    /// Gravity magnitude [m/s^2].
     pub gravity: f64,
-    /// Direction gravity pulls toward (default [0, 0, -1]; normalised).
+    /// Direction gravity pulls toward (normalised) [1].
     pub gravity_direction: [f64; 3],
-    /// Load-curve ramp time in s: gravity grows linearly from 0 to full, then holds (default 0.5).
+    /// Load-curve ramp time: gravity grows linearly from 0 to full, then holds [s].
     pub ramp_time: f64,
-    /// End time in s (default 3.0); the run stops earlier at the static state when
-    /// `static_tolerance` > 0.
+    /// End time; the run stops earlier at the static state when `static_tolerance` > 0 [s].
     pub end_time: f64,
-    /// Stop when max KE / IE over 200 cycles falls below this after the ramp (default 1e-6; 0 off).
+    /// Stop when max KE / IE over 200 cycles falls below this after the ramp; 0 off [1].
     pub static_tolerance: f64,
-    /// How the static state is reached (default kinetic-energy damping).
+    /// How the static state is reached: None, Global(1/s), KineticEnergy or
+    /// DynamicRelaxation(factor, tolerance) [-].
     pub damping: StageDamping,
-    /// Supported nodes (default the coplanar lowest boundary nodes within 1 mm).
+    /// Supported nodes: LowestBoundary(tolerance), Lowest(tolerance), Below(height) or
+    /// Nodes([...]) [m].
     pub supports: SupportSelection,
-    /// Fix rotations at supports too (default false: pinned, translations only).
+    /// Fix rotations at supports too (false: pinned, translations only) [bool].
     pub clamped: bool,
-    /// Output interval in s (default 0.05).
+    /// Time between output frames [s].
     pub output_interval: f64,
-    /// Hourglass IHQ, 1-3 viscous, 4-5 stiffness (default 4: static states need stiffness).
+    /// Hourglass IHQ, 1-3 viscous, 4-5 stiffness (static states need stiffness) [-].
     pub hourglass_type: i32,
-    /// Hourglass coefficient QM (default 0.1).
+    /// Hourglass coefficient QM [1].
     pub hourglass_coefficient: f64,
-    /// Warping projection (default true: the meshes are doubly curved).
+    /// Belytschko-Wong-Chiang warping projection (the meshes are doubly curved) [bool].
     pub warping_correction: bool,
-    /// Time-step scale factor (default 0.9).
+    /// Time-step scale factor [1].
     pub tssfac: f64,
-    /// DT2MS in s (negative: add mass to elements below |DT2MS|; default 0 off).
+    /// DT2MS (negative: add mass to elements below |DT2MS|; 0 off) [s].
     pub dt2ms: f64,
-    /// 0-based mesh node indices written as history nodes (default: the free node farthest from
-    /// every support).
+    /// 0-based mesh node indices written as history nodes (empty: the free node farthest from
+    /// every support) [-].
     pub history_nodes: Vec<u32>,
+}
 }
 
 impl Default for StructureParams {

@@ -19,7 +19,7 @@ use super::stage::{StructureParams, SupportSelection, build_model, select_suppor
 use super::world::{NodeMotion, ShellElement, ShellResult, spawn_entities};
 use crate::mesh::edges::UnionFind;
 use crate::mesh::{PolyMesh, ShellMesh};
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Fault, Phase};
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -48,56 +48,6 @@ impl StructureResults {
         v
     }
 }
-
-const PARAMS: &[ParamDoc] = &[
-    param("thickness", "m", "shell thickness"),
-    param(
-        "material",
-        "-",
-        "*MAT_PLASTIC_KINEMATIC fields (density kg/m^3, moduli and stresses Pa, C 1/s)",
-    ),
-    param("integration_points", "-", "through-thickness Gauss points"),
-    param("shear_factor", "-", "transverse shear factor"),
-    param("gravity", "m/s^2", "gravity magnitude"),
-    param("gravity_direction", "-", "direction gravity pulls toward"),
-    param("ramp_time", "s", "load-curve ramp from 0 to full gravity"),
-    param("end_time", "s", "end time (earlier at the static state)"),
-    param(
-        "static_tolerance",
-        "-",
-        "stop when max KE / IE over 200 cycles is below (0 = off)",
-    ),
-    param(
-        "damping",
-        "-",
-        "None, Global(1/s), KineticEnergy or DynamicRelaxation(factor, tolerance)",
-    ),
-    param(
-        "supports",
-        "m",
-        "LowestBoundary(tolerance), Lowest(tolerance), Below(height) or Nodes([...])",
-    ),
-    param("clamped", "bool", "fix rotations at supports too"),
-    param("output_interval", "s", "time between output frames"),
-    param("hourglass_type", "-", "IHQ: 1-3 viscous, 4-5 stiffness"),
-    param("hourglass_coefficient", "-", "QM"),
-    param(
-        "warping_correction",
-        "bool",
-        "Belytschko-Wong-Chiang warping",
-    ),
-    param("tssfac", "-", "time-step scale factor"),
-    param(
-        "dt2ms",
-        "s",
-        "mass scaling target step (negative: add mass)",
-    ),
-    param(
-        "history_nodes",
-        "-",
-        "0-based mesh vertices written to nodout",
-    ),
-];
 
 /// Range checks that need no mesh. The material, section and control checks are the model's
 /// own ([`Model::validate`]), run here on a one-element probe so that a bad value is reported
@@ -148,11 +98,16 @@ impl SimSystem for StructureParams {
     const PHASE: Phase = Phase::Finish;
     const DOC: &'static str =
         "Explicit Belytschko-Tsay shell analysis of the shell mesh under ramped gravity (NLTH).";
-    const PARAMS: &'static [ParamDoc] = PARAMS;
-    fn validate(&self) -> Result<(), String> {
-        validate_params(self)
+    fn needs(&self) -> Vec<Need> {
+        vec![Need {
+            what: "a shell mesh",
+            providers: &["ReconstructMesh", "LoadMesh"],
+        }]
     }
-    fn build(&self, _world: &mut World) -> Result<SystemConfig, String> {
+    fn validate(&self) -> Result<(), SystemError> {
+        Ok(validate_params(self)?)
+    }
+    fn build(&self, _world: &mut World) -> Result<SystemConfig, SystemError> {
         let p = self.clone();
         Ok(system(move |world: &mut World| {
             if let Err(e) = run_stage(world, &p) {

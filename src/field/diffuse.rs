@@ -10,7 +10,7 @@
 
 use super::grid::{Boundary, VoxelField};
 use crate::sim::phase::Phase;
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{SimSystem, SystemConfig, SystemError, system};
 use bevy_ecs::prelude::*;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -27,22 +27,24 @@ pub enum Stencil {
     N26,
 }
 
+crate::sim_params! {
 /// `Diffuse(...)`: one diffusion + evaporation sweep of the voxel field per step.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Diffuse {
-    /// Stencil (default N26).
+    /// Which neighbours exchange: N6, N18 or N26 [-].
     pub stencil: Stencil,
-    /// Diffusion rate r in [0, 1] (default 1: the plain stencil mean).
+    /// Diffusion rate r in [0, 1]; 1 is the plain stencil mean [1].
     pub rate: f32,
-    /// Relative weight of face neighbours (default 1).
+    /// Relative weight of face neighbours [1].
     pub face: f32,
-    /// Relative weight of edge neighbours (default 1).
+    /// Relative weight of edge neighbours [1].
     pub edge: f32,
-    /// Relative weight of corner neighbours (default 1).
+    /// Relative weight of corner neighbours [1].
     pub corner: f32,
-    /// Fraction evaporated per step, in [0, 1) (default 0.1, Jones 2010 dampT).
+    /// Fraction evaporated per step, in [0, 1) (Jones 2010 dampT) [1/step].
     pub evaporation: f32,
+}
 }
 
 impl Default for Diffuse {
@@ -90,29 +92,20 @@ impl Diffuse {
     }
 }
 
-const PARAMS: &[ParamDoc] = &[
-    param("stencil", "-", "N6, N18 or N26 neighbours"),
-    param("rate", "1", "diffusion rate r in [0, 1]; 1 = stencil mean"),
-    param("face", "1", "relative weight of face neighbours"),
-    param("edge", "1", "relative weight of edge neighbours"),
-    param("corner", "1", "relative weight of corner neighbours"),
-    param("evaporation", "1/step", "fraction lost per step, [0, 1)"),
-];
-
 impl SimSystem for Diffuse {
     const NAME: &'static str = "Diffuse";
     const PHASE: Phase = Phase::Field;
     const DOC: &'static str =
         "Diffuses and evaporates the voxel field (Repenning's collaborative diffusion).";
-    const PARAMS: &'static [ParamDoc] = PARAMS;
-    fn validate(&self) -> Result<(), String> {
+    fn validate(&self) -> Result<(), SystemError> {
         if !(0.0..=1.0).contains(&self.rate) {
-            return Err(format!("rate must be in [0, 1] (got {})", self.rate));
+            return Err(SystemError::invalid("rate", "in [0, 1]", self.rate));
         }
         if !(0.0..1.0).contains(&self.evaporation) {
-            return Err(format!(
-                "evaporation must be in [0, 1) (got {})",
-                self.evaporation
+            return Err(SystemError::invalid(
+                "evaporation",
+                "in [0, 1)",
+                self.evaporation,
             ));
         }
         for (n, w) in [
@@ -121,12 +114,12 @@ impl SimSystem for Diffuse {
             ("corner", self.corner),
         ] {
             if !(w.is_finite() && w >= 0.0) {
-                return Err(format!("{n} weight must be >= 0 (got {w})"));
+                return Err(SystemError::invalid(n, "a weight >= 0", w));
             }
         }
         Ok(())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
         let c = self.coefficients();
         Ok(system(move |mut field: ResMut<VoxelField>| {

@@ -6,21 +6,23 @@
 use super::metrics::{area, horizontality, topology};
 use super::quality::quality_report;
 use super::{MeshParams, MeshReport, PolyMesh, ShellMesh};
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Phase, scene_path};
 use bevy_ecs::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
+crate::sim_params! {
 /// Parameters of `LoadMesh`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LoadMesh {
     /// A `.ply` or `.obj` file of triangles and quads; relative paths resolve from the scene
-    /// file's folder (default empty: required).
+    /// file's folder (required) [-].
     pub path: PathBuf,
-    /// Factor from file units to metres (default 1; 0.001 for millimetres).
+    /// Factor from file units to metres (0.001 for millimetres) [m per file unit].
     pub scale: f64,
+}
 }
 
 impl Default for LoadMesh {
@@ -66,24 +68,16 @@ impl SimSystem for LoadMesh {
     const PHASE: Phase = Phase::Finish;
     const DOC: &'static str =
         "A shell mesh (triangles and quads) from a .ply or .obj file, for the structure stage.";
-    const PARAMS: &'static [ParamDoc] = &[
-        param("path", "-", ".ply or .obj file, relative to the scene file"),
-        param(
-            "scale",
-            "m per file unit",
-            "factor from file units to metres",
-        ),
-    ];
-    fn validate(&self) -> Result<(), String> {
+    fn validate(&self) -> Result<(), SystemError> {
         if self.path.as_os_str().is_empty() {
             return Err("path: expected the mesh file, e.g. path: \"shell.obj\"".into());
         }
         if !(self.scale.is_finite() && self.scale > 0.0) {
-            return Err(format!("scale: expected > 0, got {}", self.scale));
+            return Err(SystemError::invalid("scale", "> 0", self.scale));
         }
         Ok(())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         let path = scene_path(world, &self.path);
         let mesh = crate::io::mesh_read::read_mesh(&path, self.scale).map_err(|e| e.to_string())?;
         let p = MeshParams::default();

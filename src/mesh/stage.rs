@@ -40,29 +40,31 @@ pub enum NormalMode {
     Estimate,
 }
 
+crate::sim_params! {
 /// Parameters of the meshing stage.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MeshParams {
-    /// Ball radii (default `Auto`).
+    /// Ball radii: `Auto` or `Fixed([r1, r2, ...])` [m].
     pub radii: Radii,
-    /// Multiples of the point spacing used by `Auto` radii (default [1.8, 2.7]: one radius that
-    /// closes evenly spaced clouds, one hole-filling pass; meshing.md sec. 2.3).
+    /// Multiples of the point spacing used by `Auto` radii: one radius that closes evenly spaced
+    /// clouds, one hole-filling pass (Bernardini et al. 1999, multi-radius pivoting) [x spacing].
     pub radius_factors: Vec<f64>,
-    /// Normal handling (default `Auto`).
+    /// Normal handling: Auto (repair signs), Keep or Estimate [-].
     pub normals: NormalMode,
-    /// Remesh to an all-quad mesh (default false: triangles).
+    /// Remesh to an all-quad mesh (false: triangles) [bool].
     pub quads: bool,
-    /// Cleaning thresholds.
+    /// Cleaning thresholds [-].
     pub clean: CleanParams,
-    /// Largest hole filled, in boundary edges (default 30; 0 disables).
+    /// Largest hole filled, in boundary edges; 0 disables [edges].
     pub max_hole_edges: usize,
-    /// Quad remeshing settings.
+    /// Quad remeshing settings [-].
     pub quad: QuadParams,
-    /// Element quality thresholds.
+    /// Element quality thresholds [-].
     pub quality: QualityThresholds,
-    /// Horizontality settings.
+    /// Horizontality angle and elevation band [-].
     pub horizontality: HorizontalitySettings,
+}
 }
 
 impl Default for MeshParams {

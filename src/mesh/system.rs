@@ -4,7 +4,7 @@
 
 use super::{MeshParams, MeshReport, OrientedCloud, PolyMesh, reconstruct};
 use crate::planes::PointCloud;
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Fault, Phase};
 use bevy_ecs::prelude::*;
 
@@ -19,36 +19,21 @@ pub struct ShellMesh {
     pub quality: super::quality::QualityThresholds,
 }
 
-const PARAMS: &[ParamDoc] = &[
-    param("radii", "m", "Auto or Fixed([r1, r2, ...]) ball radii"),
-    param(
-        "radius_factors",
-        "x spacing",
-        "multiples of the point spacing for Auto radii",
-    ),
-    param("normals", "-", "Auto (repair signs), Keep or Estimate"),
-    param("quads", "bool", "remesh to an all-quad shell mesh"),
-    param("clean", "-", "cleaning thresholds"),
-    param("max_hole_edges", "edges", "largest hole filled (0 = none)"),
-    param("quad", "-", "quad remeshing settings"),
-    param("quality", "-", "element quality thresholds"),
-    param(
-        "horizontality",
-        "-",
-        "horizontality angle and elevation band",
-    ),
-];
-
 impl SimSystem for MeshParams {
     const NAME: &'static str = "ReconstructMesh";
     const PHASE: Phase = Phase::Finish;
     const DOC: &'static str =
         "Ball pivoting, cleaning and optional quad remeshing of the planes' point cloud.";
-    const PARAMS: &'static [ParamDoc] = PARAMS;
-    fn validate(&self) -> Result<(), String> {
-        super::stage::validate_params(self).map_err(|e| e.to_string())
+    fn needs(&self) -> Vec<Need> {
+        vec![Need {
+            what: "the point cloud of a planes stage",
+            providers: &["PlaneCloud"],
+        }]
     }
-    fn build(&self, _world: &mut World) -> Result<SystemConfig, String> {
+    fn validate(&self) -> Result<(), SystemError> {
+        super::stage::validate_params(self).map_err(|e| e.to_string().into())
+    }
+    fn build(&self, _world: &mut World) -> Result<SystemConfig, SystemError> {
         let p = self.clone();
         let quality = self.quality;
         Ok(system(

@@ -4,7 +4,7 @@
 use super::orient::orient_normals;
 use super::plane::{AgentPlane, PlaneState};
 use super::stats::PlanesStats;
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Fault, Phase};
 use bevy_ecs::prelude::*;
 use glam::{Quat, Vec3};
@@ -21,14 +21,16 @@ pub struct PointCloud {
     pub normals: Vec<Vec3>,
 }
 
+crate::sim_params! {
 /// Hand-off parameters.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlaneCloud {
-    /// Orient the normals consistently first (default true).
+    /// Orient the normals consistently first [bool].
     pub orient: bool,
-    /// Neighbours per point of the orientation graph (default 8).
+    /// Neighbours per point of the orientation graph [points].
     pub k: usize,
+}
 }
 
 impl Default for PlaneCloud {
@@ -42,21 +44,19 @@ impl SimSystem for PlaneCloud {
     const PHASE: Phase = Phase::Finish;
     const DOC: &'static str =
         "At stage end: orient plane normals consistently (Hoppe 1992) and hand on the point cloud.";
-    const PARAMS: &'static [ParamDoc] = &[
-        param("orient", "-", "propagate a consistent orientation first"),
-        param(
-            "k",
-            "points",
-            "neighbours per point in the orientation graph",
-        ),
-    ];
-    fn validate(&self) -> Result<(), String> {
+    fn needs(&self) -> Vec<Need> {
+        vec![Need {
+            what: "agent planes",
+            providers: &["Planes"],
+        }]
+    }
+    fn validate(&self) -> Result<(), SystemError> {
         if !(1..=64).contains(&self.k) {
-            return Err(format!("k must be in [1, 64] (got {})", self.k));
+            return Err(SystemError::invalid("k", "in [1, 64]", self.k));
         }
         Ok(())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         world.init_resource::<PlanesStats>();
         let p = self.clone();
         Ok(system(

@@ -3,19 +3,21 @@
 
 use super::curve_hits::curve_steering_system;
 use crate::sim::Phase;
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param};
+use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
+crate::sim_params! {
 /// Curve cohesion parameters.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CurveCohesion {
-    /// Spring gain toward the closest point, 1/step² (acceleration = weight × offset; default 0.1).
+    /// Spring gain toward the closest point (acceleration = weight × offset) [1/step^2].
     pub weight: f32,
-    /// Search radius around the plane origin, m (default 1.0).
+    /// Search radius around the plane origin [m].
     pub radius: f32,
+}
 }
 
 impl Default for CurveCohesion {
@@ -31,20 +33,28 @@ impl SimSystem for CurveCohesion {
     const NAME: &'static str = "CurveCohesion";
     const PHASE: Phase = Phase::Steer;
     const DOC: &'static str = "Planes are pulled toward the closest point (on a segment) of the nearest trajectory in range.";
-    const PARAMS: &'static [ParamDoc] = &[
-        param("weight", "1/step^2", "spring gain toward the closest point"),
-        param("radius", "m", "search radius"),
-    ];
-    fn validate(&self) -> Result<(), String> {
+    fn needs(&self) -> Vec<Need> {
+        vec![
+            Need {
+                what: "agent planes",
+                providers: &["Planes"],
+            },
+            Need {
+                what: "trajectories",
+                providers: &["Trajectories"],
+            },
+        ]
+    }
+    fn validate(&self) -> Result<(), SystemError> {
         if !(self.weight >= 0.0 && self.weight <= 1.0) {
-            return Err(format!("weight must be in [0, 1] (got {})", self.weight));
+            return Err(SystemError::invalid("weight", "in [0, 1]", self.weight));
         }
         if !(self.radius > 0.0 && self.radius.is_finite()) {
-            return Err(format!("radius must be > 0 m (got {})", self.radius));
+            return Err(SystemError::invalid("radius", "> 0 m", self.radius));
         }
         Ok(())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         let p = self.clone();
         Ok(curve_steering_system(world, move |state, i, hit| {
             (cohesion(&p, state.origins[i], hit), Vec3::ZERO)

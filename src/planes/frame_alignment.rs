@@ -6,11 +6,12 @@ use super::curve_hits::curve_steering_system;
 use super::plane::turn_toward;
 use super::trajectories::CurveHit;
 use crate::sim::Phase;
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param};
+use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError};
 use bevy_ecs::prelude::*;
 use glam::{Mat3, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
+crate::sim_params! {
 /// Frame alignment parameters.
 ///
 /// Trajectories have no inside or outside, so each target axis is taken with the sign closest
@@ -18,15 +19,16 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FrameAlignment {
-    /// Fraction of the remaining rotation applied per step, in [0, 1] (default 0.2).
+    /// Fraction of the remaining rotation applied per step, in [0, 1] [1/step].
     pub rate: f32,
-    /// Search radius around the plane origin, m (default 1.0).
+    /// Search radius around the plane origin [m].
     pub radius: f32,
-    /// Plane axis aligned with the trajectory tangent (default X).
+    /// Plane axis aligned with the trajectory tangent: X, Y or Z [-].
     pub tangent_axis: Axis,
-    /// Plane axis aligned with the trajectory's rotation-minimising normal; `None` (default)
-    /// aligns only the tangent and leaves the turn about it free (for surface cohesion to set).
+    /// Plane axis aligned with the trajectory's rotation-minimising normal; `None` aligns only
+    /// the tangent and leaves the turn about it free (for surface cohesion to set) [-].
     pub normal_axis: Option<Axis>,
+}
 }
 
 impl Default for FrameAlignment {
@@ -45,33 +47,31 @@ impl SimSystem for FrameAlignment {
     const PHASE: Phase = Phase::Steer;
     const DOC: &'static str =
         "Plane tripods turn toward the trajectory frame (tangent, normal) at the closest point.";
-    const PARAMS: &'static [ParamDoc] = &[
-        param(
-            "rate",
-            "1/step",
-            "fraction of the remaining rotation per step",
-        ),
-        param("radius", "m", "search radius"),
-        param("tangent_axis", "-", "X, Y or Z: axis following the tangent"),
-        param(
-            "normal_axis",
-            "-",
-            "None or X, Y, Z: axis following the curve normal",
-        ),
-    ];
-    fn validate(&self) -> Result<(), String> {
+    fn needs(&self) -> Vec<Need> {
+        vec![
+            Need {
+                what: "agent planes",
+                providers: &["Planes"],
+            },
+            Need {
+                what: "trajectories",
+                providers: &["Trajectories"],
+            },
+        ]
+    }
+    fn validate(&self) -> Result<(), SystemError> {
         if !(0.0..=1.0).contains(&self.rate) {
-            return Err(format!("rate must be in [0, 1] (got {})", self.rate));
+            return Err(SystemError::invalid("rate", "in [0, 1]", self.rate));
         }
         if !(self.radius > 0.0 && self.radius.is_finite()) {
-            return Err(format!("radius must be > 0 m (got {})", self.radius));
+            return Err(SystemError::invalid("radius", "> 0 m", self.radius));
         }
         if self.normal_axis == Some(self.tangent_axis) {
             return Err("normal_axis must differ from tangent_axis".into());
         }
         Ok(())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         let p = self.clone();
         Ok(curve_steering_system(
             world,

@@ -3,27 +3,29 @@
 
 use super::plane::{AgentPlane, CHUNK, PlaneState, PlaneVelocity, Steering};
 use super::stats::PlanesStats;
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Clock, Converged, Fault, Phase};
 use bevy_ecs::prelude::*;
 use glam::{Quat, Vec3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+crate::sim_params! {
 /// Integration and equilibrium parameters.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlaneIntegrate {
-    /// Fraction of the velocity removed per step, [0, 1) (default 0.3).
+    /// Fraction of the velocity removed per step, [0, 1) [1/step].
     pub damping: f32,
-    /// Speed cap, m/step (default 0.05).
+    /// Speed cap [m/step].
     pub max_speed: f32,
-    /// Turn cap, degrees per step (default 10).
+    /// Turn cap [deg/step].
     pub max_turn_deg: f32,
-    /// Equilibrium: mean origin displacement per step below this, m/step (default 1e-4).
+    /// Equilibrium: mean origin displacement per step below this [m/step].
     pub tolerance: f32,
-    /// ... for this many consecutive steps (default 20).
+    /// Equilibrium: for this many consecutive steps [steps].
     pub window: u64,
+}
 }
 
 impl Default for PlaneIntegrate {
@@ -42,35 +44,28 @@ impl SimSystem for PlaneIntegrate {
     const NAME: &'static str = "PlaneIntegrate";
     const PHASE: Phase = Phase::Integrate;
     const DOC: &'static str = "Moves and turns the planes (damping, caps); converged when the mean displacement stays below tolerance over a window.";
-    const PARAMS: &'static [ParamDoc] = &[
-        param("damping", "1", "fraction of velocity removed per step"),
-        param("max_speed", "m/step", "speed cap"),
-        param("max_turn_deg", "deg/step", "turn cap"),
-        param(
-            "tolerance",
-            "m/step",
-            "equilibrium: mean displacement per step",
-        ),
-        param(
-            "window",
-            "steps",
-            "equilibrium: consecutive steps below tolerance",
-        ),
-    ];
-    fn validate(&self) -> Result<(), String> {
+    fn needs(&self) -> Vec<Need> {
+        vec![Need {
+            what: "agent planes",
+            providers: &["Planes"],
+        }]
+    }
+    fn validate(&self) -> Result<(), SystemError> {
         if !(0.0..1.0).contains(&self.damping) {
-            return Err(format!("damping must be in [0, 1) (got {})", self.damping));
+            return Err(SystemError::invalid("damping", "in [0, 1)", self.damping));
         }
         if !(self.max_speed > 0.0 && self.max_speed.is_finite()) {
-            return Err(format!(
-                "max_speed must be > 0 m/step (got {})",
-                self.max_speed
+            return Err(SystemError::invalid(
+                "max_speed",
+                "> 0 m/step",
+                self.max_speed,
             ));
         }
         if !(self.max_turn_deg > 0.0 && self.max_turn_deg <= 180.0) {
-            return Err(format!(
-                "max_turn_deg must be in (0, 180] (got {})",
-                self.max_turn_deg
+            return Err(SystemError::invalid(
+                "max_turn_deg",
+                "in (0, 180]",
+                self.max_turn_deg,
             ));
         }
         if self.tolerance.is_nan() || self.tolerance <= 0.0 || self.window == 0 {
@@ -78,7 +73,7 @@ impl SimSystem for PlaneIntegrate {
         }
         Ok(())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         world.init_resource::<Steering>();
         world.init_resource::<PlanesStats>();
         let p = self.clone();

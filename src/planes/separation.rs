@@ -2,24 +2,26 @@
 //! spacing ball pivoting needs to close a surface (Reynolds 1987, "separation").
 
 use super::plane::{PlaneState, Steering, add_steering};
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Phase, Seed, StreamRng};
 use crate::spatial::Hit;
 use bevy_ecs::prelude::*;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
+crate::sim_params! {
 /// Separation parameters.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Separation {
-    /// Gain, m/step² at zero distance (default 0.02).
+    /// Gain at zero distance [m/step^2].
     pub weight: f32,
-    /// Range: neighbours closer than this push, m (default 0.1).
+    /// Range: neighbours closer than this push [m].
     pub radius: f32,
     /// Push only within the plane's own XY plane, so separation spreads planes over the surface
-    /// without thickening it (default true).
+    /// without thickening it [bool].
     pub in_plane: bool,
+}
 }
 
 impl Default for Separation {
@@ -37,21 +39,22 @@ impl SimSystem for Separation {
     const PHASE: Phase = Phase::Steer;
     const DOC: &'static str =
         "Planes push apart from neighbours closer than `radius` (linear fall-off).";
-    const PARAMS: &'static [ParamDoc] = &[
-        param("weight", "m/step^2", "push at zero distance"),
-        param("radius", "m", "range of the push"),
-        param("in_plane", "-", "push only within the plane's XY"),
-    ];
-    fn validate(&self) -> Result<(), String> {
+    fn needs(&self) -> Vec<Need> {
+        vec![Need {
+            what: "agent planes",
+            providers: &["Planes"],
+        }]
+    }
+    fn validate(&self) -> Result<(), SystemError> {
         if !(self.weight >= 0.0 && self.weight.is_finite()) {
-            return Err(format!("weight must be >= 0 (got {})", self.weight));
+            return Err(SystemError::invalid("weight", ">= 0", self.weight));
         }
         if !(self.radius > 0.0 && self.radius.is_finite()) {
-            return Err(format!("radius must be > 0 m (got {})", self.radius));
+            return Err(SystemError::invalid("radius", "> 0 m", self.radius));
         }
         Ok(())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         world.init_resource::<Steering>();
         let p = self.clone();
         Ok(system(

@@ -6,7 +6,7 @@ use super::plane::{AgentPlane, PlaneState, PlaneVelocity, Steering};
 use super::trajectories::Trajectories;
 use crate::field::VoxelField;
 use crate::scene::Region;
-use crate::sim::registry::{ParamDoc, SimSpawner, param};
+use crate::sim::registry::{Need, SimSpawner, SystemError};
 use crate::sim::{IdAllocator, Seed, StableId, StreamRng};
 use crate::trails::Trails;
 use bevy_ecs::prelude::*;
@@ -25,14 +25,16 @@ pub enum TrajectorySource {
     Obj(PathBuf),
 }
 
+crate::sim_params! {
 /// Trajectories spawner (scene name `Trajectories`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LoadTrajectories {
-    /// `Trails` (default) or `Obj("path.obj")`.
+    /// `Trails` (recorded in an earlier stage) or `Obj("path.obj")` [-].
     pub source: TrajectorySource,
-    /// Resampling spacing along the curves, m (default 0.05).
+    /// Resampling spacing along the curves [m].
     pub spacing: f32,
+}
 }
 
 impl Default for LoadTrajectories {
@@ -66,20 +68,25 @@ impl LoadTrajectories {
 impl SimSpawner for LoadTrajectories {
     const NAME: &'static str = "Trajectories";
     const DOC: &'static str = "Curves the planes follow: the recorded trails or an .obj of polylines, resampled with rotation-minimising frames.";
-    const PARAMS: &'static [ParamDoc] = &[
-        param("source", "-", "Trails (earlier stage) or Obj(\"file.obj\")"),
-        param("spacing", "m", "resampling spacing along the curves"),
-    ];
-    fn validate(&self) -> Result<(), String> {
+    fn needs(&self) -> Vec<Need> {
+        match self.source {
+            TrajectorySource::Trails => vec![Need {
+                what: "recorded trails (or use `Obj(\"curves.obj\")`)",
+                providers: &["RecordTrails"],
+            }],
+            TrajectorySource::Obj(_) => Vec::new(),
+        }
+    }
+    fn validate(&self) -> Result<(), SystemError> {
         if !(self.spacing > 0.0 && self.spacing.is_finite()) {
-            return Err(format!("spacing must be > 0 m (got {})", self.spacing));
+            return Err(SystemError::invalid("spacing", "> 0 m", self.spacing));
         }
         Ok(())
     }
-    fn check(&self, world: &World) -> Result<(), String> {
+    fn check(&self, world: &World) -> Result<(), SystemError> {
         match &self.source {
             // Read and validate the whole file now, before any stage runs.
-            TrajectorySource::Obj(_) => self.load(world).map(|_| ()),
+            TrajectorySource::Obj(_) => Ok(self.load(world).map(|_| ())?),
             TrajectorySource::Trails => crate::sim::require_resource::<Trails>(
                 world,
                 Self::NAME,
@@ -87,7 +94,7 @@ impl SimSpawner for LoadTrajectories {
             ),
         }
     }
-    fn spawn(&self, world: &mut World) -> Result<(), String> {
+    fn spawn(&self, world: &mut World) -> Result<(), SystemError> {
         let tr = self.load(world)?;
         tracing::info!(
             "trajectories: {} polylines, {} samples",
@@ -99,17 +106,19 @@ impl SimSpawner for LoadTrajectories {
     }
 }
 
+crate::sim_params! {
 /// Agent-plane spawner (scene name `Planes`): `count` planes uniformly in a region, each with a
 /// uniformly random frame and zero velocity.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Planes {
-    /// How many planes (default 1000).
+    /// How many planes [planes].
     pub count: u64,
-    /// Where, m; `None` (default) = the trajectories' bounding box grown by `margin`.
+    /// Where: Box, Sphere or Field; `None` = the trajectories' bounding box grown by `margin` [m].
     pub region: Option<Region>,
-    /// Growth of the trajectories' bounding box on every side, m (default 0.1).
+    /// Growth of the trajectories' bounding box on every side [m].
     pub margin: f32,
+}
 }
 
 impl Default for Planes {
@@ -125,35 +134,36 @@ impl Default for Planes {
 impl SimSpawner for Planes {
     const NAME: &'static str = "Planes";
     const DOC: &'static str = "Agent planes with random frames, in the trajectories' bounding volume (+ margin) or a region.";
-    const PARAMS: &'static [ParamDoc] = &[
-        param("count", "planes", "how many"),
-        param(
-            "region",
-            "m",
-            "None (trajectory bounds + margin), Box, Sphere or Field",
-        ),
-        param("margin", "m", "growth of the trajectory bounds"),
-    ];
-    fn validate(&self) -> Result<(), String> {
+    fn needs(&self) -> Vec<Need> {
+        match self.region {
+            // Without a region the planes fill the trajectories' bounds.
+            None => vec![Need {
+                what: "trajectories (or give a region)",
+                providers: &["Trajectories"],
+            }],
+            Some(_) => Vec::new(),
+        }
+    }
+    fn validate(&self) -> Result<(), SystemError> {
         if self.count == 0 || self.count > u32::MAX as u64 {
-            return Err(format!(
-                "count must be in [1, {}] (got {})",
-                u32::MAX,
-                self.count
+            return Err(SystemError::invalid(
+                "count",
+                format!("in [1, {}]", u32::MAX),
+                self.count,
             ));
         }
         if !(self.margin >= 0.0 && self.margin.is_finite()) {
-            return Err(format!("margin must be >= 0 m (got {})", self.margin));
+            return Err(SystemError::invalid("margin", ">= 0 m", self.margin));
         }
-        self.region.as_ref().map_or(Ok(()), Region::validate)
+        Ok(self.region.as_ref().map_or(Ok(()), Region::validate)?)
     }
-    fn check(&self, world: &World) -> Result<(), String> {
+    fn check(&self, world: &World) -> Result<(), SystemError> {
         if self.region == Some(Region::Field) {
             crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
         }
         Ok(())
     }
-    fn spawn(&self, world: &mut World) -> Result<(), String> {
+    fn spawn(&self, world: &mut World) -> Result<(), SystemError> {
         let region = match self.region {
             Some(Region::Field) => {
                 let (lo, hi) = world
@@ -191,7 +201,7 @@ impl SimSpawner for Planes {
             ));
         }
         world.spawn_batch(batch);
-        refresh_state(world)
+        Ok(refresh_state(world)?)
     }
 }
 

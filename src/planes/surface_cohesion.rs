@@ -5,25 +5,27 @@
 use super::normal_estimate::estimate_normal;
 use super::plane::{PlaneState, Steering, add_steering, turn_toward};
 use crate::sim::Phase;
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::spatial::Hit;
 use bevy_ecs::prelude::*;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
+crate::sim_params! {
 /// Implicit-surface cohesion parameters.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SurfaceCohesion {
-    /// Gain along Z toward the neighbours' average point, 1/step² (default 0.1).
+    /// Gain along Z toward the neighbours' average point [1/step^2].
     pub weight: f32,
-    /// Neighbour radius, m (default 0.5).
+    /// Neighbour radius [m].
     pub radius: f32,
     /// Fraction per step by which Z turns toward the neighbourhood normal, [0, 1]; 0 disables
-    /// it (default 0.2).
+    /// it [1/step].
     pub align_rate: f32,
-    /// Fewest neighbours (the plane itself not counted) for any effect (default 3).
+    /// Fewest neighbours (the plane itself not counted) for any effect [planes].
     pub min_neighbours: usize,
+}
 }
 
 impl Default for SurfaceCohesion {
@@ -41,43 +43,32 @@ impl SimSystem for SurfaceCohesion {
     const NAME: &'static str = "SurfaceCohesion";
     const PHASE: Phase = Phase::Steer;
     const DOC: &'static str = "Planes move along their Z toward the average of their neighbours (in their own frame) and turn Z to the local normal.";
-    const PARAMS: &'static [ParamDoc] = &[
-        param(
-            "weight",
-            "1/step^2",
-            "gain along Z toward the neighbours' mean",
-        ),
-        param("radius", "m", "neighbour radius"),
-        param(
-            "align_rate",
-            "1/step",
-            "turn of Z toward the PCA normal per step",
-        ),
-        param(
-            "min_neighbours",
-            "planes",
-            "fewest neighbours for any effect",
-        ),
-    ];
-    fn validate(&self) -> Result<(), String> {
+    fn needs(&self) -> Vec<Need> {
+        vec![Need {
+            what: "agent planes",
+            providers: &["Planes"],
+        }]
+    }
+    fn validate(&self) -> Result<(), SystemError> {
         if !(self.weight >= 0.0 && self.weight <= 1.0) {
-            return Err(format!("weight must be in [0, 1] (got {})", self.weight));
+            return Err(SystemError::invalid("weight", "in [0, 1]", self.weight));
         }
         if !(0.0..=1.0).contains(&self.align_rate) {
-            return Err(format!(
-                "align_rate must be in [0, 1] (got {})",
-                self.align_rate
+            return Err(SystemError::invalid(
+                "align_rate",
+                "in [0, 1]",
+                self.align_rate,
             ));
         }
         if !(self.radius > 0.0 && self.radius.is_finite()) {
-            return Err(format!("radius must be > 0 m (got {})", self.radius));
+            return Err(SystemError::invalid("radius", "> 0 m", self.radius));
         }
         if self.min_neighbours < 2 {
             return Err("min_neighbours must be >= 2 (a plane needs 3 points)".into());
         }
         Ok(())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         world.init_resource::<Steering>();
         let p = self.clone();
         Ok(system(

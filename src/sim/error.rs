@@ -1,4 +1,93 @@
-//! Errors while a simulation runs.
+//! Errors while a simulation runs, and the typed errors of the system and spawner boundary.
+
+use std::fmt::Display;
+use std::path::PathBuf;
+
+/// Why a system or spawner cannot be validated, built or spawned. The scene loader turns it into
+/// a `file:line:column` error at the entry.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SystemError {
+    /// An input (resource, entities) is missing; names what provides it.
+    #[error("`{who}` needs {what}, which {provider} provides")]
+    Missing {
+        /// The system or spawner.
+        who: String,
+        /// What it needs ("the VoxelField", "the agent planes").
+        what: String,
+        /// What provides it ("a `field:` section", "`Planes(...)` in this or an earlier stage").
+        provider: String,
+    },
+    /// A parameter is out of range.
+    #[error("{field} must be {expected} (got {got})")]
+    Invalid {
+        /// The parameter (field name as written in the scene).
+        field: String,
+        /// The expected range ("in [0, 1]", "> 0 m").
+        expected: String,
+        /// The value given.
+        got: String,
+    },
+    /// An input file is unreadable or malformed.
+    #[error("{}{}: {message}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line, when known.
+        line: Option<usize>,
+        /// What is wrong.
+        message: String,
+    },
+    /// Anything else.
+    #[error("{0}")]
+    Other(String),
+}
+
+impl SystemError {
+    /// `field` must be `expected` (e.g. "in [0, 1]"), got `got`.
+    pub fn invalid(
+        field: impl Into<String>,
+        expected: impl Into<String>,
+        got: impl Display,
+    ) -> Self {
+        Self::Invalid {
+            field: field.into(),
+            expected: expected.into(),
+            got: got.to_string(),
+        }
+    }
+    /// `who` needs `what`, which `provider` provides.
+    pub fn missing(
+        who: impl Into<String>,
+        what: impl Into<String>,
+        provider: impl Into<String>,
+    ) -> Self {
+        Self::Missing {
+            who: who.into(),
+            what: what.into(),
+            provider: provider.into(),
+        }
+    }
+    /// A problem with an input file (line when known).
+    pub fn file(path: impl Into<PathBuf>, line: Option<usize>, message: impl Display) -> Self {
+        Self::File {
+            path: path.into(),
+            line,
+            message: message.to_string(),
+        }
+    }
+}
+
+impl From<String> for SystemError {
+    fn from(message: String) -> Self {
+        Self::Other(message)
+    }
+}
+
+impl From<&str> for SystemError {
+    fn from(message: &str) -> Self {
+        Self::Other(message.to_string())
+    }
+}
 
 /// A run that cannot go on.
 #[derive(Debug, Clone, thiserror::Error, PartialEq)]

@@ -18,11 +18,12 @@ pub mod rng;
 mod simulation;
 
 pub use clock::{Clock, Converged};
-pub use error::{Fault, SimError};
+pub use error::{Fault, SimError, SystemError};
 pub use ids::{IdAllocator, StableId};
 pub use phase::Phase;
 pub use registry::{
-    ParamDoc, RegisterSim, SimSpawner, SimSystem, SystemConfig, SystemRegistry, param, system,
+    Need, ParamDoc, Params, RegisterSim, SimSpawner, SimSystem, SystemConfig, SystemRegistry,
+    system,
 };
 pub use rng::{Seed, StreamRng};
 pub use simulation::{SceneInfo, Simulation, SimulationBuilder, StageStat, StageStats, scene_path};
@@ -34,7 +35,7 @@ pub fn require_resource<R: Resource>(
     world: &World,
     who: &str,
     provider: &str,
-) -> Result<(), String> {
+) -> Result<(), SystemError> {
     if world.contains_resource::<R>() {
         Ok(())
     } else {
@@ -42,8 +43,6 @@ pub fn require_resource<R: Resource>(
             .rsplit("::")
             .next()
             .unwrap_or("resource");
-        Err(format!(
-            "`{who}` needs the {name}, which {provider} provides"
-        ))
+        Err(SystemError::missing(who, format!("the {name}"), provider))
     }
 }

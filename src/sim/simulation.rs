@@ -1,10 +1,10 @@
 //! [`Simulation`]: a scene's world and its stages, stepped headlessly.
 
 use super::clock::{Clock, Converged, advance_clock};
-use super::error::{Fault, SimError};
+use super::error::{Fault, SimError, SystemError};
 use super::ids::IdAllocator;
 use super::phase::Phase;
-use super::registry::{DynSpawner, SystemRegistry};
+use super::registry::{DynSpawner, Need, SystemRegistry};
 use super::rng::Seed;
 use crate::field::VoxelField;
 use crate::scene::{DEFAULT_MEMORY_BUDGET, RunSpec, Scene, SceneError, parse_scene};
@@ -173,8 +173,12 @@ fn build_stages(
 ) -> Result<Vec<Stage>, SceneError> {
     let mut stages = Vec::new();
     let mut seen: std::collections::BTreeMap<&'static str, usize> = Default::default();
+    // Names of the entries of this and the earlier stages: the providers a `Need` may name.
+    let mut provided: std::collections::BTreeSet<&'static str> = Default::default();
     for (index, spec) in scene.stages.into_iter().enumerate() {
-        let at = |name: &str, nth: usize, msg: String| {
+        provided.extend(spec.spawn.iter().map(|s| s.0.name()));
+        provided.extend(spec.systems.iter().map(|s| s.0.name()));
+        let at = |name: &str, nth: usize, msg: SystemError| {
             let (line, col) = crate::scene::find(text, &format!("{name}("), nth);
             SceneError::at(
                 file,
@@ -187,6 +191,7 @@ fn build_stages(
         for s in &spec.spawn {
             let n = seen.entry(s.0.name()).or_default();
             *n += 1;
+            check_needs(s.0.name(), &s.0.needs(), &provided).map_err(|m| at(s.0.name(), *n, m))?;
             s.0.check(world).map_err(|m| at(s.0.name(), *n, m))?;
         }
         let mut schedule = Schedule::new(StageLabel(index, false));
@@ -214,6 +219,8 @@ fn build_stages(
         for entry in &spec.systems {
             let n = seen.entry(entry.0.name()).or_default();
             *n += 1;
+            check_needs(entry.0.name(), &entry.0.needs(), &provided)
+                .map_err(|m| at(entry.0.name(), *n, m))?;
             let config = entry
                 .0
                 .build(world)
@@ -252,6 +259,29 @@ fn build_stages(
         });
     }
     Ok(stages)
+}
+
+/// Error unless every need of `who` has a provider among the names of this and earlier stages.
+fn check_needs(
+    who: &str,
+    needs: &[Need],
+    provided: &std::collections::BTreeSet<&'static str>,
+) -> Result<(), SystemError> {
+    for need in needs {
+        if !need.providers.iter().any(|p| provided.contains(p)) {
+            let names: Vec<String> = need
+                .providers
+                .iter()
+                .map(|p| format!("`{p}(...)`"))
+                .collect();
+            return Err(SystemError::missing(
+                who,
+                need.what,
+                format!("{} in this or an earlier stage", names.join(" or ")),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Chain configs in the given order (scene order inside a phase).
@@ -354,10 +384,10 @@ impl Simulation {
             }
             *world.resource_mut::<Converged>() = Converged::default();
             for s in &stage.spawners {
-                s.spawn(world).map_err(|message| SimError::Spawn {
+                s.spawn(world).map_err(|e| SimError::Spawn {
                     stage: stage.name.clone(),
                     spawner: s.name().to_string(),
-                    message,
+                    message: e.to_string(),
                 })?;
             }
         }

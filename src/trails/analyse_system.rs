@@ -4,7 +4,7 @@
 use super::cue::Cue;
 use super::network::{CueSite, NetworkParams, NetworkReport, analyse};
 use crate::field::VoxelField;
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Fault, Phase, StableId};
 use bevy_ecs::prelude::*;
 
@@ -12,64 +12,14 @@ use bevy_ecs::prelude::*;
 #[derive(Resource, Debug, Clone)]
 pub struct Network(pub NetworkReport);
 
-const PARAMS: &[ParamDoc] = &[
-    param(
-        "threshold_fraction",
-        "1",
-        "mask level as a fraction of the percentile",
-    ),
-    param(
-        "percentile",
-        "%",
-        "percentile of the field away from the cues",
-    ),
-    param(
-        "cue_exclusion",
-        "voxels",
-        "margin around cues left out of the percentile",
-    ),
-    param(
-        "fill_holes",
-        "bool",
-        "fill enclosed cavities before thinning",
-    ),
-    param("keep", "-", "All, CueComponents or Largest"),
-    param(
-        "spur_length",
-        "voxels",
-        "terminal branches shorter than this that end at no cue are pruned",
-    ),
-    param(
-        "junction_merge_distance",
-        "voxels",
-        "junctions closer than this are merged",
-    ),
-    param(
-        "cue_tolerance",
-        "voxels",
-        "ends this close to a cue are joined to its centre",
-    ),
-    param(
-        "simplify_tolerance",
-        "voxels",
-        "Douglas-Peucker tolerance for lengths",
-    ),
-    param(
-        "angle_window",
-        "voxels",
-        "[from, to] arc length for branch directions at junctions",
-    ),
-];
-
 impl SimSystem for NetworkParams {
     const NAME: &'static str = "AnalyseNetwork";
     const PHASE: Phase = Phase::Finish;
     const DOC: &'static str = "Skeleton graph of the thresholded field: length, junctions and angles, cue connectivity, Steiner and MST lengths.";
-    const PARAMS: &'static [ParamDoc] = PARAMS;
-    fn validate(&self) -> Result<(), String> {
-        NetworkParams::validate(self).map_err(|e| e.to_string())
+    fn validate(&self) -> Result<(), SystemError> {
+        NetworkParams::validate(self).map_err(|e| e.to_string().into())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
         let p = self.clone();
         Ok(system(

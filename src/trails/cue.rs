@@ -3,7 +3,7 @@
 
 use crate::field::VoxelField;
 use crate::scene::Region;
-use crate::sim::registry::{ParamDoc, SimSpawner, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{Need, SimSpawner, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{IdAllocator, Phase, StableId};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
@@ -138,40 +138,42 @@ pub struct Cue {
     pub voxels: Vec<usize>,
 }
 
+crate::sim_params! {
 /// `Cues(cues: [...])`: spawn cue entities.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Cues {
-    /// The cues.
+    /// Point(at), Sphere(center, radius) or Box(min, max), each with stimulus and weight [-].
     pub cues: Vec<CueSpec>,
+}
 }
 
 impl SimSpawner for Cues {
     const NAME: &'static str = "Cues";
     const DOC: &'static str = "Fixed stimulus emitters (Point, Sphere, Box) in world metres.";
-    const PARAMS: &'static [ParamDoc] = &[param(
-        "cues",
-        "-",
-        "list of Point(at), Sphere(center, radius), Box(min, max), each with stimulus and weight",
-    )];
-    fn validate(&self) -> Result<(), String> {
-        self.cues.iter().try_for_each(CueSpec::validate)
+    fn validate(&self) -> Result<(), SystemError> {
+        self.cues
+            .iter()
+            .try_for_each(CueSpec::validate)
+            .map_err(SystemError::from)
     }
-    fn check(&self, world: &World) -> Result<(), String> {
+    fn check(&self, world: &World) -> Result<(), SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
         let field = world.resource::<VoxelField>();
         let (lo, hi) = field.bounds();
         for c in &self.cues {
             let p = c.centre();
             if p.cmplt(lo).any() || p.cmpge(hi).any() {
-                return Err(format!(
-                    "cue at {p} m lies outside the field ({lo} .. {hi} m)"
+                return Err(SystemError::invalid(
+                    "cues",
+                    format!("inside the field ({lo} .. {hi} m)"),
+                    format!("a cue at {p} m"),
                 ));
             }
         }
         Ok(())
     }
-    fn spawn(&self, world: &mut World) -> Result<(), String> {
+    fn spawn(&self, world: &mut World) -> Result<(), SystemError> {
         let cues: Vec<Cue> = {
             let field = world.resource::<VoxelField>();
             self.cues
@@ -190,16 +192,24 @@ impl SimSpawner for Cues {
     }
 }
 
+crate::sim_params! {
 /// `EmitCues()`: every cue adds stimulus x weight to its voxels each step.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EmitCues {}
+}
 
 impl SimSystem for EmitCues {
     const NAME: &'static str = "EmitCues";
     const PHASE: Phase = Phase::Emit;
     const DOC: &'static str = "Cues add stimulus x weight to their voxels every step.";
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn needs(&self) -> Vec<Need> {
+        vec![Need {
+            what: "cues",
+            providers: &["Cues"],
+        }]
+    }
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
         Ok(system(
             |mut field: ResMut<VoxelField>, cues: Query<(&StableId, &Cue)>| {

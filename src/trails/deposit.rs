@@ -3,16 +3,18 @@
 use super::agent::{Agent, Moved, Position};
 use crate::field::VoxelField;
 use crate::sim::Phase;
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use bevy_ecs::prelude::*;
 use serde::{Deserialize, Serialize};
 
+crate::sim_params! {
 /// Deposition parameters.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Deposit {
-    /// depT: amount added per successful move (default 5, Jones 2010).
+    /// depT: amount added per successful move (Jones 2010) [field units].
     pub amount: f32,
+}
 }
 
 impl Default for Deposit {
@@ -21,24 +23,23 @@ impl Default for Deposit {
     }
 }
 
-const PARAMS: &[ParamDoc] = &[param(
-    "amount",
-    "field units",
-    "depT added per successful move",
-)];
-
 impl SimSystem for Deposit {
     const NAME: &'static str = "Deposit";
     const PHASE: Phase = Phase::Deposit;
     const DOC: &'static str = "Agents that moved deposit depT into their voxel.";
-    const PARAMS: &'static [ParamDoc] = PARAMS;
-    fn validate(&self) -> Result<(), String> {
+    fn needs(&self) -> Vec<Need> {
+        vec![Need {
+            what: "physarum agents",
+            providers: &["Agents"],
+        }]
+    }
+    fn validate(&self) -> Result<(), SystemError> {
         if !(self.amount.is_finite() && self.amount >= 0.0) {
-            return Err(format!("amount must be >= 0 (got {})", self.amount));
+            return Err(SystemError::invalid("amount", ">= 0", self.amount));
         }
         Ok(())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
         let amount = self.amount;
         Ok(system(

@@ -3,7 +3,7 @@
 
 use super::agent::{Agent, Heading, Moved, Occupancy, Position, TrailsStats};
 use crate::field::VoxelField;
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Clock, Phase, Seed, StableId, StreamRng};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
@@ -21,16 +21,18 @@ pub enum Border {
     Reflect,
 }
 
+crate::sim_params! {
 /// Motor parameters.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Move {
-    /// Step size SS, voxels per step (default 1).
+    /// Step size SS, in (0, 4] [voxels/step].
     pub step: f32,
-    /// Probability pCD of a random change of direction instead of moving (default 0).
+    /// Probability pCD of a random change of direction instead of moving [1].
     pub random_turn: f32,
-    /// Border policy (default Clamp).
+    /// Border policy: Wrap, Clamp (random turn) or Reflect [-].
     pub border: Border,
+}
 }
 
 impl Default for Move {
@@ -43,35 +45,31 @@ impl Default for Move {
     }
 }
 
-const PARAMS: &[ParamDoc] = &[
-    param("step", "voxels/step", "step size SS"),
-    param(
-        "random_turn",
-        "probability",
-        "pCD: random heading instead of moving",
-    ),
-    param("border", "-", "Wrap, Clamp (random turn) or Reflect"),
-];
-
 impl SimSystem for Move {
     const NAME: &'static str = "Move";
     const PHASE: Phase = Phase::Integrate;
     const DOC: &'static str =
         "Agents step forward into free voxels (one agent per voxel, Jones 2010 motor stage).";
-    const PARAMS: &'static [ParamDoc] = PARAMS;
-    fn validate(&self) -> Result<(), String> {
+    fn needs(&self) -> Vec<Need> {
+        vec![Need {
+            what: "physarum agents",
+            providers: &["Agents"],
+        }]
+    }
+    fn validate(&self) -> Result<(), SystemError> {
         if !(self.step > 0.0 && self.step <= 4.0) {
-            return Err(format!("step must be in (0, 4] voxels (got {})", self.step));
+            return Err(SystemError::invalid("step", "in (0, 4] voxels", self.step));
         }
         if !(0.0..=1.0).contains(&self.random_turn) {
-            return Err(format!(
-                "random_turn is a probability in [0, 1] (got {})",
-                self.random_turn
+            return Err(SystemError::invalid(
+                "random_turn",
+                "a probability in [0, 1]",
+                self.random_turn,
             ));
         }
         Ok(())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
         world.init_resource::<TrailsStats>();
         let p = self.clone();

@@ -2,7 +2,7 @@
 
 use super::agent::{Agent, Position};
 use crate::field::VoxelField;
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Clock, Phase, StableId};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
@@ -30,16 +30,18 @@ impl Trails {
     }
 }
 
+crate::sim_params! {
 /// Recording parameters.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RecordTrails {
-    /// Sample every k steps (default 10).
+    /// Sampling interval k [steps].
     pub every: u64,
-    /// Cap on points per agent (default 500); later samples are dropped.
+    /// Cap on points per agent; later samples are dropped [points].
     pub max_points: usize,
-    /// Record at most this many agents, spread evenly over the ids (default 2000).
+    /// Record at most this many agents, spread evenly over the ids [agents].
     pub agents: usize,
+}
 }
 
 impl Default for RecordTrails {
@@ -57,22 +59,19 @@ impl SimSystem for RecordTrails {
     const PHASE: Phase = Phase::Record;
     const DOC: &'static str =
         "Records agent paths as polylines (the Trails hand-off for the planes stage).";
-    const PARAMS: &'static [ParamDoc] = &[
-        param("every", "steps", "sampling interval k"),
-        param("max_points", "points", "cap per agent"),
-        param(
-            "agents",
-            "agents",
-            "how many agents to record, spread over the ids",
-        ),
-    ];
-    fn validate(&self) -> Result<(), String> {
+    fn needs(&self) -> Vec<Need> {
+        vec![Need {
+            what: "physarum agents",
+            providers: &["Agents"],
+        }]
+    }
+    fn validate(&self) -> Result<(), SystemError> {
         if self.every == 0 || self.max_points < 2 || self.agents == 0 {
             return Err("every >= 1, max_points >= 2 and agents >= 1 are needed".into());
         }
         Ok(())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
         world.init_resource::<Trails>();
         let p = self.clone();

@@ -4,29 +4,31 @@
 use super::agent::{Agent, Heading, Position};
 use super::sensor::{SensorCone, best, turn};
 use crate::field::{Boundary, VoxelField};
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Clock, Phase};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+crate::sim_params! {
 /// Sensing and turning parameters (Jones 2010 symbols in brackets).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Sense {
-    /// Number of sensors: 1 + 8 per ring (1, 9, 17, 25, ...); default 17 (2 rings of 8).
+    /// Number of sensors: 1 + 8 per ring (1, 9, 17, 25, ...) [sensors].
     pub sensors: u32,
-    /// Sensor angle SA, degrees: polar angle of the outer ring (default 45, reference/physarum.md §9).
+    /// Sensor angle SA: polar angle of the outer ring [deg].
     pub angle_deg: f32,
-    /// Sensor offset SO, voxels (default 9).
+    /// Sensor offset SO [voxels].
     pub offset: f32,
-    /// Rotation angle RA, degrees: turn = polar angle of the best sensor x RA / SA (default 45).
+    /// Rotation angle RA: turn = polar angle of the best sensor x RA / SA [deg].
     pub turn_deg: f32,
-    /// Sensitivity threshold sMin: no turn when the best sample is below it (default 0).
+    /// Sensitivity threshold sMin: no turn when the best sample is below it [field units].
     pub threshold: f32,
-    /// Re-sort the agents by voxel for memory locality every this many steps (default 8; 0 = never).
+    /// Re-sort the agents by voxel for memory locality every this many steps; 0 = never [steps].
     pub sort_every: u32,
+}
 }
 
 impl Default for Sense {
@@ -42,49 +44,44 @@ impl Default for Sense {
     }
 }
 
-const PARAMS: &[ParamDoc] = &[
-    param("sensors", "count", "1 + 8 per ring: 1, 9, 17, 25..."),
-    param("angle_deg", "deg", "sensor angle SA (outer ring)"),
-    param("offset", "voxels", "sensor offset SO"),
-    param("turn_deg", "deg", "rotation angle RA"),
-    param("threshold", "field units", "sMin: below it, no turn"),
-    param(
-        "sort_every",
-        "steps",
-        "re-sort agents by voxel every n steps (0 = never)",
-    ),
-];
-
 impl SimSystem for Sense {
     const NAME: &'static str = "Sense";
     const PHASE: Phase = Phase::Sense;
     const DOC: &'static str = "Agents sample the field with a cone of sensors and turn toward the strongest (Jones 2010).";
-    const PARAMS: &'static [ParamDoc] = PARAMS;
-    fn validate(&self) -> Result<(), String> {
+    fn needs(&self) -> Vec<Need> {
+        vec![Need {
+            what: "physarum agents",
+            providers: &["Agents"],
+        }]
+    }
+    fn validate(&self) -> Result<(), SystemError> {
         if self.sensors == 0 || !(self.sensors - 1).is_multiple_of(8) {
-            return Err(format!(
-                "sensors must be 1 + 8 x rings (1, 9, 17, 25...), got {}",
-                self.sensors
+            return Err(SystemError::invalid(
+                "sensors",
+                "1 + 8 x rings (1, 9, 17, 25...)",
+                self.sensors,
             ));
         }
         if !(self.angle_deg > 0.0 && self.angle_deg <= 90.0) {
-            return Err(format!(
-                "angle_deg must be in (0, 90] (got {})",
-                self.angle_deg
+            return Err(SystemError::invalid(
+                "angle_deg",
+                "in (0, 90]",
+                self.angle_deg,
             ));
         }
         if !(self.turn_deg >= 0.0 && self.turn_deg <= 180.0) {
-            return Err(format!(
-                "turn_deg must be in [0, 180] (got {})",
-                self.turn_deg
+            return Err(SystemError::invalid(
+                "turn_deg",
+                "in [0, 180]",
+                self.turn_deg,
             ));
         }
         if !(self.offset > 0.0 && self.offset.is_finite()) {
-            return Err(format!("offset must be > 0 voxels (got {})", self.offset));
+            return Err(SystemError::invalid("offset", "> 0 voxels", self.offset));
         }
         Ok(())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
         let kernel = SenseKernel::new(self);
         let sort_every = self.sort_every as u64;

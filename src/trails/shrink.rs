@@ -1,26 +1,28 @@
 //! `Shrink(...)`: population shrinkage, removing agents at random down to a target count over
 //! a step window. A fixed population leaves an X with a fat centre between four cues; shrinking
-//! it (3600 -> 1200 agents between steps 1000 and 4000 in the prototype of
-//! reference/physarum.md section 9, after Jones' population adaptation, Natural Computing 2011)
+//! it (3600 -> 1200 agents between steps 1000 and 4000, after Jones' population adaptation,
+//! Natural Computing 2011)
 //! lets the network relax to the Steiner double-Y.
 
 use super::agent::{Agent, Occupancy, Position};
 use crate::field::VoxelField;
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Clock, Phase, Seed, StableId, StreamRng};
 use bevy_ecs::prelude::*;
 use serde::{Deserialize, Serialize};
 
+crate::sim_params! {
 /// Shrinkage parameters.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Shrink {
-    /// First step (of the stage) of the window (default 1000).
+    /// First step (of the stage) of the window [steps].
     pub from_step: u64,
-    /// Last step of the window (default 4000).
+    /// Last step of the window [steps].
     pub to_step: u64,
-    /// Agents left at the end of the window (default 1200).
+    /// Agents left at the end of the window [agents].
     pub to_count: usize,
+}
 }
 
 impl Default for Shrink {
@@ -37,21 +39,23 @@ impl SimSystem for Shrink {
     const NAME: &'static str = "Shrink";
     const PHASE: Phase = Phase::End;
     const DOC: &'static str = "Removes random agents, linearly down to `to_count` between two steps (population shrinkage).";
-    const PARAMS: &'static [ParamDoc] = &[
-        param("from_step", "steps", "start of the window (stage steps)"),
-        param("to_step", "steps", "end of the window"),
-        param("to_count", "agents", "population at the end"),
-    ];
-    fn validate(&self) -> Result<(), String> {
+    fn needs(&self) -> Vec<Need> {
+        vec![Need {
+            what: "physarum agents",
+            providers: &["Agents"],
+        }]
+    }
+    fn validate(&self) -> Result<(), SystemError> {
         if self.to_step <= self.from_step {
-            return Err(format!(
-                "to_step ({}) must be after from_step ({})",
-                self.to_step, self.from_step
+            return Err(SystemError::invalid(
+                "to_step",
+                format!("after from_step ({})", self.from_step),
+                self.to_step,
             ));
         }
         Ok(())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
         let p = self.clone();
         let mut start_count: Option<usize> = None;

@@ -3,54 +3,47 @@
 use super::agent::{Agent, Heading, Moved, Occupancy, Position};
 use crate::field::VoxelField;
 use crate::scene::Region;
-use crate::sim::registry::{ParamDoc, SimSpawner, param};
+use crate::sim::registry::{SimSpawner, SystemError};
 use crate::sim::{IdAllocator, Seed, StreamRng};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
+crate::sim_params! {
 /// Agent spawner: `count` agents, or a `fraction` of the region's free voxels, one per voxel,
 /// at voxel centres with uniformly random headings.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Agents {
-    /// Number of agents (give this or `fraction`).
+    /// Number of agents (give this or `fraction`) [agents].
     pub count: Option<u64>,
-    /// Population as a fraction of the region's free voxels (Jones' %p, e.g. 0.15).
+    /// Population as a fraction of the region's free voxels, in (0, 1] (Jones' %p, e.g. 0.15) [1].
     pub fraction: Option<f32>,
-    /// Where (default: the whole field), metres.
+    /// Where: Box(min, max), Sphere(center, radius) or Field (the whole field) [m].
     pub region: Region,
+}
 }
 
 impl SimSpawner for Agents {
     const NAME: &'static str = "Agents";
     const DOC: &'static str =
         "Physarum agents on free voxels of a region, by count or population fraction.";
-    const PARAMS: &'static [ParamDoc] = &[
-        param("count", "agents", "how many (or give fraction)"),
-        param("fraction", "1", "share of the region's free voxels, (0, 1]"),
-        param(
-            "region",
-            "m",
-            "Box(min, max), Sphere(center, radius) or Field",
-        ),
-    ];
-    fn validate(&self) -> Result<(), String> {
+    fn validate(&self) -> Result<(), SystemError> {
         match (self.count, self.fraction) {
             (Some(_), Some(_)) => return Err("give either count or fraction, not both".into()),
             (None, None) => return Err("give count or fraction".into()),
             (_, Some(f)) if !(f > 0.0 && f <= 1.0) => {
-                return Err(format!("fraction must be in (0, 1] (got {f})"));
+                return Err(SystemError::invalid("fraction", "in (0, 1]", f));
             }
             (Some(0), _) => return Err("count must be >= 1".into()),
             _ => {}
         }
-        self.region.validate()
+        Ok(self.region.validate()?)
     }
-    fn check(&self, world: &World) -> Result<(), String> {
+    fn check(&self, world: &World) -> Result<(), SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")
     }
-    fn spawn(&self, world: &mut World) -> Result<(), String> {
+    fn spawn(&self, world: &mut World) -> Result<(), SystemError> {
         let n = world.resource::<VoxelField>().len();
         if !world.contains_resource::<Occupancy>() {
             world.insert_resource(Occupancy::new(n));
@@ -74,7 +67,8 @@ impl SimSpawner for Agents {
                 return Err(format!(
                     "the region has {} free voxels inside the domain, fewer than the {want} agents asked for",
                     free.len()
-                ));
+                )
+                .into());
             }
             // Partial Fisher-Yates shuffle from a stream keyed by the spawn's first id.
             let mut rng = StreamRng::new(seed, u64::MAX - spawn_key, 0);

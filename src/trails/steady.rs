@@ -1,19 +1,21 @@
 //! `FieldSteady(...)`: ends an `Until` stage when the field's total stops changing.
 
 use crate::field::VoxelField;
-use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
+use crate::sim::registry::{SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Clock, Converged, Phase};
 use bevy_ecs::prelude::*;
 use serde::{Deserialize, Serialize};
 
+crate::sim_params! {
 /// Convergence check on the field total.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FieldSteady {
-    /// Relative change of the total over one window below which the field counts as steady (default 1e-3).
+    /// Relative change of the total over one window below which the field counts as steady [1].
     pub tolerance: f64,
-    /// Window, steps (default 200).
+    /// Comparison window [steps].
     pub window: u64,
+}
 }
 
 impl Default for FieldSteady {
@@ -30,17 +32,13 @@ impl SimSystem for FieldSteady {
     const PHASE: Phase = Phase::Check;
     const DOC: &'static str =
         "Converged when the field total changes by less than `tolerance` over `window` steps.";
-    const PARAMS: &'static [ParamDoc] = &[
-        param("tolerance", "1", "relative change per window"),
-        param("window", "steps", "comparison window"),
-    ];
-    fn validate(&self) -> Result<(), String> {
+    fn validate(&self) -> Result<(), SystemError> {
         if self.tolerance.is_nan() || self.tolerance <= 0.0 || self.window == 0 {
             return Err("tolerance > 0 and window >= 1 are needed".into());
         }
         Ok(())
     }
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
         let p = self.clone();
         let mut last: Option<f64> = None;

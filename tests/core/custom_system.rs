@@ -5,25 +5,28 @@ use bevy_ecs::prelude::*;
 use deep_trails::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// Adds `amount` to every voxel inside a box each step: a custom emitter.
-#[derive(Debug, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-struct Flood {
-    amount: f32,
+sim_params! {
+    /// Adds `amount` to every voxel inside a box each step: a custom emitter.
+    #[derive(Debug, Default, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields, default)]
+    struct Flood {
+        /// Added to every voxel each step [field units].
+        amount: f32,
+    }
 }
 
 impl SimSystem for Flood {
     const NAME: &'static str = "Flood";
     const PHASE: Phase = Phase::Emit;
     const DOC: &'static str = "Adds `amount` to every voxel each step.";
-    fn validate(&self) -> Result<(), String> {
+    fn validate(&self) -> Result<(), SystemError> {
         if self.amount < 0.0 {
-            Err("amount must be >= 0".into())
+            Err(SystemError::invalid("amount", ">= 0", self.amount))
         } else {
             Ok(())
         }
     }
-    fn build(&self, _world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, _world: &mut World) -> Result<SystemConfig, SystemError> {
         let a = self.amount;
         Ok(system(move |mut f: ResMut<VoxelField>| {
             f.values_mut().iter_mut().for_each(|v| *v += a)

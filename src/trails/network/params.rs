@@ -18,45 +18,47 @@ pub enum KeepComponents {
     Largest,
 }
 
+crate::sim_params! {
 /// Parameters of [`analyse`](super::analyse). Distances on the skeleton are in voxels (they
 /// scale with the resolution); every field has a default.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct NetworkParams {
     /// Threshold as a fraction of the reference percentile of the field (dimensionless, in
-    /// (0, 1]). Default 0.2 (physarum.md §9: 0.1-0.3 worked).
+    /// (0, 1]); 0.1-0.3 work [1].
     pub threshold_fraction: f64,
     /// Percentile (in (0, 100]) of the field values away from the cues that the threshold is a
-    /// fraction of. Default 99.5.
+    /// fraction of [%].
     pub percentile: f64,
     /// Voxels whose centre lies within cue radius + this margin (voxels) of a cue centre are
-    /// left out of the percentile, so that the cue peaks do not swamp it. Default 4 voxels.
+    /// left out of the percentile, so that the cue peaks do not swamp it [voxels].
     pub cue_exclusion: f64,
     /// Fill enclosed cavities of the mask (background not connected to the grid border)
-    /// before thinning. Default true.
+    /// before thinning [bool].
     pub fill_holes: bool,
-    /// Which mask components to analyse. Default [`KeepComponents::CueComponents`].
+    /// Which mask components to analyse: All, CueComponents or Largest [-].
     pub keep: KeepComponents,
     /// Terminal branches shorter than this (voxels, measured along the simplified polyline)
-    /// that end at no cue are pruned, shortest first, until none is left. Default 8 voxels.
+    /// that end at no cue are pruned, shortest first, until none is left [voxels].
     pub spur_length: f64,
     /// Junctions joined by a branch shorter than this (voxels) are merged into one node at the
-    /// centroid of their junction voxels. Default 4 voxels.
+    /// centroid of their junction voxels [voxels].
     pub junction_merge_distance: f64,
     /// A terminal node within cue radius + this tolerance (voxels) of a cue centre is joined
-    /// to the cue centre (a skeleton stops short of a thick tube's end). Default 4 voxels.
+    /// to the cue centre (a skeleton stops short of a thick tube's end) [voxels].
     pub cue_tolerance: f64,
     /// Half-width (in chain points) of the symmetric moving average applied to a branch's
-    /// voxel chain before simplification; damps the skeleton's one-voxel zigzag. Default 3.
+    /// voxel chain before simplification; damps the skeleton's one-voxel zigzag [points].
     pub smoothing: usize,
     /// Douglas-Peucker tolerance (voxels) of the branch polylines that lengths are measured
-    /// on. Default 1 voxel.
+    /// on [voxels].
     pub simplify_tolerance: f64,
     /// Arc-length window `[from, to]` (voxels from the junction) over which a branch's initial
-    /// direction is fitted (on the smoothed chain) for the junction angles. Default `[5, 15]`
-    /// voxels: past the few voxels where a thick junction bends the skeleton (calibrated on
-    /// rasterised exact Steiner trees, tests/network_synthetic.rs).
+    /// direction is fitted (on the smoothed chain) for the junction angles: past the few voxels
+    /// where a thick junction bends the skeleton (calibrated on rasterised exact Steiner trees)
+    /// [voxels].
     pub angle_window: [f64; 2],
+}
 }
 
 impl Default for NetworkParams {
