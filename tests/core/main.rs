@@ -6,6 +6,8 @@ mod support;
 
 mod custom_system;
 mod determinism;
+mod params_doc;
 mod render_gallery;
 mod scene_errors;
+mod scene_needs;
 mod scenes_validate;
