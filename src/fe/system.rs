@@ -98,7 +98,11 @@ impl SimSystem for StructureParams {
     const PHASE: Phase = Phase::Finish;
     const DOC: &'static str =
         "Explicit Belytschko-Tsay shell analysis of the shell mesh under ramped gravity (NLTH).";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, world: &World) -> Vec<Need> {
+        // A shell mesh put into the world before the scene is built needs no provider.
+        if world.contains_resource::<ShellMesh>() {
+            return Vec::new();
+        }
         vec![Need {
             what: "a shell mesh",
             providers: &["ReconstructMesh", "LoadMesh"],

@@ -24,7 +24,7 @@ impl SimSystem for MeshParams {
     const PHASE: Phase = Phase::Finish;
     const DOC: &'static str =
         "Ball pivoting, cleaning and optional quad remeshing of the planes' point cloud.";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         vec![Need {
             what: "the point cloud of a planes stage",
             providers: &["PlaneCloud"],

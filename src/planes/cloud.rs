@@ -44,7 +44,7 @@ impl SimSystem for PlaneCloud {
     const PHASE: Phase = Phase::Finish;
     const DOC: &'static str =
         "At stage end: orient plane normals consistently (Hoppe 1992) and hand on the point cloud.";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         vec![Need {
             what: "agent planes",
             providers: &["Planes"],

@@ -33,7 +33,7 @@ impl SimSystem for CurveCohesion {
     const NAME: &'static str = "CurveCohesion";
     const PHASE: Phase = Phase::Steer;
     const DOC: &'static str = "Planes are pulled toward the closest point (on a segment) of the nearest trajectory in range.";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         vec![
             Need {
                 what: "agent planes",

@@ -47,7 +47,7 @@ impl SimSystem for FrameAlignment {
     const PHASE: Phase = Phase::Steer;
     const DOC: &'static str =
         "Plane tripods turn toward the trajectory frame (tangent, normal) at the closest point.";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         vec![
             Need {
                 what: "agent planes",

@@ -44,7 +44,7 @@ impl SimSystem for PlaneIntegrate {
     const NAME: &'static str = "PlaneIntegrate";
     const PHASE: Phase = Phase::Integrate;
     const DOC: &'static str = "Moves and turns the planes (damping, caps); converged when the mean displacement stays below tolerance over a window.";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         vec![Need {
             what: "agent planes",
             providers: &["Planes"],

@@ -39,7 +39,7 @@ impl SimSystem for Separation {
     const PHASE: Phase = Phase::Steer;
     const DOC: &'static str =
         "Planes push apart from neighbours closer than `radius` (linear fall-off).";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         vec![Need {
             what: "agent planes",
             providers: &["Planes"],

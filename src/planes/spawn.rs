@@ -68,7 +68,7 @@ impl LoadTrajectories {
 impl SimSpawner for LoadTrajectories {
     const NAME: &'static str = "Trajectories";
     const DOC: &'static str = "Curves the planes follow: the recorded trails or an .obj of polylines, resampled with rotation-minimising frames.";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         match self.source {
             TrajectorySource::Trails => vec![Need {
                 what: "recorded trails (or use `Obj(\"curves.obj\")`)",
@@ -134,7 +134,7 @@ impl Default for Planes {
 impl SimSpawner for Planes {
     const NAME: &'static str = "Planes";
     const DOC: &'static str = "Agent planes with random frames, in the trajectories' bounding volume (+ margin) or a region.";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         match self.region {
             // Without a region the planes fill the trajectories' bounds.
             None => vec![Need {

@@ -43,7 +43,7 @@ impl SimSystem for SurfaceCohesion {
     const NAME: &'static str = "SurfaceCohesion";
     const PHASE: Phase = Phase::Steer;
     const DOC: &'static str = "Planes move along their Z toward the average of their neighbours (in their own frame) and turn Z to the local normal.";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         vec![Need {
             what: "agent planes",
             providers: &["Planes"],

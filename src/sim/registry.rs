@@ -218,8 +218,9 @@ pub trait SimSystem:
     fn validate(&self) -> Result<(), SystemError> {
         Ok(())
     }
-    /// What it needs from an earlier entry of the scene (checked when the scene is built).
-    fn needs(&self) -> Vec<Need> {
+    /// What it needs from an earlier entry of the scene (checked when the scene is built;
+    /// `world` is the scene world before any stage runs, for inputs given there directly).
+    fn needs(&self, _world: &World) -> Vec<Need> {
         Vec::new()
     }
     /// Build the system. May insert resources it owns; should check that the resources it
@@ -239,8 +240,9 @@ pub trait SimSpawner:
     fn validate(&self) -> Result<(), SystemError> {
         Ok(())
     }
-    /// What it needs from an earlier entry of the scene (checked when the scene is built).
-    fn needs(&self) -> Vec<Need> {
+    /// What it needs from an earlier entry of the scene (checked when the scene is built;
+    /// `world` is the scene world before any stage runs, for inputs given there directly).
+    fn needs(&self, _world: &World) -> Vec<Need> {
         Vec::new()
     }
     /// Check, at load time, that the spawn can happen in this world (e.g. a field exists).
@@ -268,7 +270,7 @@ pub trait DynSystem: Debug + Send + Sync {
     /// Its phase.
     fn phase(&self) -> Phase;
     /// What it needs from an earlier entry.
-    fn needs(&self) -> Vec<Need>;
+    fn needs(&self, _world: &World) -> Vec<Need>;
     /// Build it.
     fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError>;
 }
@@ -280,8 +282,8 @@ impl<S: SimSystem> DynSystem for S {
     fn phase(&self) -> Phase {
         S::PHASE
     }
-    fn needs(&self) -> Vec<Need> {
-        SimSystem::needs(self)
+    fn needs(&self, world: &World) -> Vec<Need> {
+        SimSystem::needs(self, world)
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         SimSystem::build(self, world)
@@ -293,7 +295,7 @@ pub trait DynSpawner: Debug + Send + Sync {
     /// Registered name.
     fn name(&self) -> &'static str;
     /// What it needs from an earlier entry.
-    fn needs(&self) -> Vec<Need>;
+    fn needs(&self, _world: &World) -> Vec<Need>;
     /// Load-time check.
     fn check(&self, world: &World) -> Result<(), SystemError>;
     /// Spawn.
@@ -304,8 +306,8 @@ impl<S: SimSpawner> DynSpawner for S {
     fn name(&self) -> &'static str {
         S::NAME
     }
-    fn needs(&self) -> Vec<Need> {
-        SimSpawner::needs(self)
+    fn needs(&self, world: &World) -> Vec<Need> {
+        SimSpawner::needs(self, world)
     }
     fn check(&self, world: &World) -> Result<(), SystemError> {
         SimSpawner::check(self, world)

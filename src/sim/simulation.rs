@@ -115,6 +115,11 @@ impl SimulationBuilder {
         self.memory_budget = bytes;
         self
     }
+    /// The world the scene will be built in: resources put here before `build_*` are there
+    /// when systems are checked and built (e.g. a shell mesh made in code for `Structure`).
+    pub fn world_mut(&mut self) -> &mut World {
+        self.app.world_mut()
+    }
     /// The registry these plugins fill.
     pub fn registry(&self) -> &SystemRegistry {
         self.app.world().resource::<SystemRegistry>()
@@ -191,7 +196,8 @@ fn build_stages(
         for s in &spec.spawn {
             let n = seen.entry(s.0.name()).or_default();
             *n += 1;
-            check_needs(s.0.name(), &s.0.needs(), &provided).map_err(|m| at(s.0.name(), *n, m))?;
+            check_needs(s.0.name(), &s.0.needs(world), &provided)
+                .map_err(|m| at(s.0.name(), *n, m))?;
             s.0.check(world).map_err(|m| at(s.0.name(), *n, m))?;
         }
         let mut schedule = Schedule::new(StageLabel(index, false));
@@ -219,7 +225,7 @@ fn build_stages(
         for entry in &spec.systems {
             let n = seen.entry(entry.0.name()).or_default();
             *n += 1;
-            check_needs(entry.0.name(), &entry.0.needs(), &provided)
+            check_needs(entry.0.name(), &entry.0.needs(world), &provided)
                 .map_err(|m| at(entry.0.name(), *n, m))?;
             let config = entry
                 .0

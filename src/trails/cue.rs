@@ -203,7 +203,7 @@ impl SimSystem for EmitCues {
     const NAME: &'static str = "EmitCues";
     const PHASE: Phase = Phase::Emit;
     const DOC: &'static str = "Cues add stimulus x weight to their voxels every step.";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         vec![Need {
             what: "cues",
             providers: &["Cues"],

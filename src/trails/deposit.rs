@@ -27,7 +27,7 @@ impl SimSystem for Deposit {
     const NAME: &'static str = "Deposit";
     const PHASE: Phase = Phase::Deposit;
     const DOC: &'static str = "Agents that moved deposit depT into their voxel.";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         vec![Need {
             what: "physarum agents",
             providers: &["Agents"],

@@ -50,7 +50,7 @@ impl SimSystem for Move {
     const PHASE: Phase = Phase::Integrate;
     const DOC: &'static str =
         "Agents step forward into free voxels (one agent per voxel, Jones 2010 motor stage).";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         vec![Need {
             what: "physarum agents",
             providers: &["Agents"],

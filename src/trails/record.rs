@@ -59,7 +59,7 @@ impl SimSystem for RecordTrails {
     const PHASE: Phase = Phase::Record;
     const DOC: &'static str =
         "Records agent paths as polylines (the Trails hand-off for the planes stage).";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         vec![Need {
             what: "physarum agents",
             providers: &["Agents"],

@@ -48,7 +48,7 @@ impl SimSystem for Sense {
     const NAME: &'static str = "Sense";
     const PHASE: Phase = Phase::Sense;
     const DOC: &'static str = "Agents sample the field with a cone of sensors and turn toward the strongest (Jones 2010).";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         vec![Need {
             what: "physarum agents",
             providers: &["Agents"],

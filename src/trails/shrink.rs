@@ -39,7 +39,7 @@ impl SimSystem for Shrink {
     const NAME: &'static str = "Shrink";
     const PHASE: Phase = Phase::End;
     const DOC: &'static str = "Removes random agents, linearly down to `to_count` between two steps (population shrinkage).";
-    fn needs(&self) -> Vec<Need> {
+    fn needs(&self, _world: &World) -> Vec<Need> {
         vec![Need {
             what: "physarum agents",
             providers: &["Agents"],

@@ -48,13 +48,17 @@ fn run(mesh: PolyMesh, params: &str) -> Result<Simulation, String> {
     let scene = format!(
         "Scene(name: \"structure\", seed: 1, stages: [Stage(name: \"structure\", run: Once, systems: [Structure({params})])])"
     );
-    let mut sim = Simulation::from_scene_str(&scene).map_err(|e| e.to_string())?;
+    // The mesh goes into the world before the scene is built, so `Structure` has its input.
+    let mut builder = Simulation::builder();
     let p = MeshParams::default();
-    sim.world_mut().insert_resource(ShellMesh {
+    builder.world_mut().insert_resource(ShellMesh {
         report: measure(&mesh, &p),
         mesh,
         quality: p.quality,
     });
+    let mut sim = builder
+        .build_str(&scene, "<string>")
+        .map_err(|e| e.to_string())?;
     sim.run(|_, _, _| {}).map_err(|e| e.to_string())?;
     Ok(sim)
 }
@@ -225,8 +229,10 @@ fn lowest_boundary_supports_a_flat_plate_and_closed_meshes_are_refused() {
 #[test]
 fn missing_mesh_and_bad_parameters_are_reported() {
     let scene = "Scene(name: \"s\", seed: 1, stages: [Stage(name: \"a\", run: Once, systems: [Structure()])])";
-    let mut sim = Simulation::from_scene_str(scene).expect("builds");
-    let err = sim.run(|_, _, _| {}).expect_err("no mesh").to_string();
+    // Without a mesh provider the scene does not build.
+    let err = Simulation::from_scene_str(scene)
+        .expect_err("no mesh")
+        .to_string();
     assert!(err.contains("ReconstructMesh"), "{err}");
 
     for (params, expect) in [
