@@ -7,7 +7,9 @@ mod support;
 
 mod custom_system;
 mod determinism;
+mod params_doc;
 mod plugin_outputs;
 mod render_gallery;
 mod scene_errors;
+mod scene_needs;
 mod scenes_validate;
