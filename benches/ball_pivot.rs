@@ -1,8 +1,9 @@
-//! Ball pivoting of a 200 000-point evenly spaced torus (issue 4 "Speed": target <= 0.7 s, one
-//! tenth of Open3D 0.20's 7.25 s), and quad remeshing of the resulting mesh (printed as seconds
+//! Ball pivoting of a 200 000-point evenly spaced torus (target <= 0.7 s, one tenth of
+//! Open3D 0.20's 7.25 s on the same cloud), and quad remeshing of the resulting mesh (printed as seconds
 //! per 100 000 triangles). For the ratio against Open3D on the same file in one run, write the
-//! clouds with `DT_CLOUD_DIR=dir cargo bench --bench ball_pivot` (writes them and exits) and run
-//! `../shared/tools/bpa_open3d.py dir/torus_200k.ply out.ply --mult 2` next to
+//! clouds with `DT_CLOUD_DIR=dir cargo bench --bench ball_pivot` (writes them and exits), mesh
+//! `dir/torus_200k.ply` with Open3D's `create_from_point_cloud_ball_pivoting` (radii 2x the
+//! mean nearest-neighbour distance) and time it next to
 //! `deep-trails mesh dir/torus_200k.ply --out ours.ply`.
 
 use criterion::{Criterion, criterion_group};
@@ -12,12 +13,12 @@ use deep_trails::mesh::radius::auto_radii;
 #[path = "../tests/support/samples.rs"]
 #[allow(dead_code, reason = "the bench uses a subset of the test helpers")]
 mod samples;
-use deep_trails::mesh::spatial::PointIndex;
+use deep_trails::geom::PointIndex;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let cloud = samples::torus(200_000, 1.0, 0.4);
-    let index = PointIndex::new(&cloud.points);
+    let index = PointIndex::build(&cloud.points).unwrap();
     let radii = auto_radii(&cloud.points, &index, &[1.8, 2.7]);
     let mut g = c.benchmark_group("mesh");
     g.sample_size(10);

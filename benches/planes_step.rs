@@ -1,4 +1,4 @@
-//! One agent-plane step with 50 000 planes (issue 3, "Speed"), against the bare kiddo queries
+//! One agent-plane step with 50 000 planes, against the bare kiddo queries
 //! that step issues (same radii, same points), measured in the same run. Throughput is in
 //! plane-steps per second; the step should reach at least half the queries' rate.
 //!
@@ -7,7 +7,7 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use deep_trails::planes::{CHUNK, PlaneState, Trajectories};
 use deep_trails::sim::Simulation;
-use deep_trails::spatial::Hit;
+use deep_trails::geom::Hit;
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::hint::black_box;

@@ -8,8 +8,9 @@
 //! - [`scene`]: RON scene schema, loading, validation and error reporting
 //! - [`field`]: the voxel field of chemo-attractant, diffusion and evaporation
 //! - [`trails`]: physarum agents, cues, sensing, deposition, trails, network analysis
+//! - [`geom`]: geometry kernels (k-d tree, 3x3 eigen solver, normal estimation and
+//!   orientation, union-find) shared by every domain
 //! - [`planes`]: agent planes wrapping the trails into an implicit surface, oriented point cloud
-//! - [`spatial`]: KD-tree indices with deterministic result order
 //! - [`mesh`]: meshes, ball pivoting, cleaning, quad remeshing, metrics
 //! - [`fe`]: explicit Belytschko-Tsay shell solver and LS-DYNA keyword decks
 //! - [`io`]: writers and readers
@@ -18,6 +19,7 @@
 
 pub mod cli;
 pub mod fe;
+pub mod geom;
 pub mod field;
 pub mod io;
 pub mod mesh;
@@ -27,5 +29,4 @@ pub mod prelude;
 pub mod render;
 pub mod scene;
 pub mod sim;
-pub mod spatial;
 pub mod trails;

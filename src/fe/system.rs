@@ -17,7 +17,7 @@ use super::model::Model;
 use super::output::FeResults;
 use super::stage::{StructureParams, SupportSelection, build_model, select_supports};
 use super::world::{NodeMotion, ShellElement, ShellResult, spawn_entities};
-use crate::mesh::edges::UnionFind;
+use crate::geom::UnionFind;
 use crate::mesh::{PolyMesh, ShellMesh};
 use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
 use crate::sim::{Fault, Phase};

@@ -2,7 +2,8 @@
 //! edges and vertices, tiny components, unreferenced vertices. Every change is counted.
 
 use super::TriMesh;
-use super::edges::{EdgeTable, UnionFind};
+use super::edges::EdgeTable;
+use crate::geom::UnionFind;
 use super::quality::element_quality;
 use super::vertex_faces::VertexFaces;
 use std::collections::HashSet;

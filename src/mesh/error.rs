@@ -21,6 +21,9 @@ pub enum MeshError {
         /// The offending value.
         value: f64,
     },
+    /// The k-d tree over the points could not be built.
+    #[error("{0}")]
+    Index(#[from] crate::geom::GeomError),
     /// Normals are required but absent or of the wrong count.
     #[error("{0}")]
     Normals(String),

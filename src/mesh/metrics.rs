@@ -1,9 +1,11 @@
 //! Mesh metrics: topology (boundary, manifoldness, components, Euler characteristic, genus),
-//! area and the paper's horizontality, defined as in `shared/tools/mesh_metrics.py` so numbers
-//! from other tools are comparable.
+//! area and the paper's horizontality, with the usual definitions (boundary edges used by one
+//! face, non-manifold edges by three or more, chi = V - E + F) so numbers from other tools
+//! such as Open3D are comparable.
 
 use super::PolyMesh;
-use super::edges::{EdgeTable, UnionFind};
+use super::edges::EdgeTable;
+use crate::geom::UnionFind;
 use super::vertex_faces::VertexFaces;
 use glam::DVec3;
 

@@ -18,7 +18,6 @@ pub mod quadmesh;
 pub mod quality;
 pub mod radius;
 pub mod render;
-pub mod spatial;
 pub mod stage;
 pub mod system;
 pub mod trimesh;

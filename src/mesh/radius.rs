@@ -1,14 +1,14 @@
 //! Automatic ball radius from the point spacing.
 //!
 //! The mean nearest-neighbour distance fails on clumpy (random) clouds: clumps make it small
-//! while the gaps the ball must bridge stay large (meshing.md sec. 2.3: such clouds needed 4x the
-//! mean NN distance). Here each point's local density is estimated from the area of the disc
+//! while the gaps the ball must bridge stay large (with Open3D 0.20's ball pivoting such clouds
+//! needed 4x the mean NN distance to close). Here each point's local density is estimated from the area of the disc
 //! reaching its k-th neighbour, rho_i = (k - 1) / (pi d_k^2) (the k-NN density estimator,
 //! Loftsgaarden & Quesenberry 1965), turned into the hexagonal spacing that density would have,
 //! s_i = sqrt(2 / (sqrt 3 rho_i)), and a high percentile of s_i is taken, so sparse regions are
 //! covered while a few outliers are not.
 
-use super::spatial::PointIndex;
+use crate::geom::{Hit, PointIndex};
 use glam::DVec3;
 
 /// Neighbours used for the density estimate.
@@ -18,18 +18,18 @@ pub const SPACING_PERCENTILE: f64 = 75.0;
 
 /// Spacing of the cloud (model units): the SPACING_PERCENTILE-th percentile of the per-point
 /// hexagonal spacing implied by the k-NN density.
-pub fn spacing(points: &[DVec3], index: &PointIndex) -> f64 {
+pub fn spacing(points: &[DVec3], index: &PointIndex<DVec3>) -> f64 {
     spacing_from_knn(&index.all_nearest(points, DENSITY_NEIGHBOURS))
 }
 
 /// [`spacing`] from precomputed nearest-neighbour lists (by distance, at least
 /// DENSITY_NEIGHBOURS long where the cloud allows).
-pub fn spacing_from_knn(knn: &[Vec<(u32, f64)>]) -> f64 {
+pub fn spacing_from_knn(knn: &[Vec<Hit<f64>>]) -> f64 {
     let mut s: Vec<f64> = knn
         .iter()
         .filter_map(|nb| {
             let k = nb.len().min(DENSITY_NEIGHBOURS);
-            nb.get(k.checked_sub(1)?).map(|&(_, d)| (k, d))
+            nb.get(k.checked_sub(1)?).map(|h| (k, h.distance))
         })
         .filter(|(_, d)| *d > 0.0)
         .map(|(k, dk)| {
@@ -46,13 +46,13 @@ pub fn spacing_from_knn(knn: &[Vec<(u32, f64)>]) -> f64 {
 }
 
 /// Radii for ball pivoting: `factors` times the spacing.
-pub fn auto_radii(points: &[DVec3], index: &PointIndex, factors: &[f64]) -> Vec<f64> {
+pub fn auto_radii(points: &[DVec3], index: &PointIndex<DVec3>, factors: &[f64]) -> Vec<f64> {
     let s = spacing(points, index);
     factors.iter().map(|f| f * s).collect()
 }
 
 /// [`auto_radii`] from precomputed nearest-neighbour lists.
-pub fn auto_radii_from_knn(knn: &[Vec<(u32, f64)>], factors: &[f64]) -> Vec<f64> {
+pub fn auto_radii_from_knn(knn: &[Vec<Hit<f64>>], factors: &[f64]) -> Vec<f64> {
     let s = spacing_from_knn(knn);
     factors.iter().map(|f| f * s).collect()
 }

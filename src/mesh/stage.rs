@@ -15,8 +15,8 @@ use super::normals::{
 use super::quad::{QuadParams, QuadStats, remesh_quads};
 use super::quality::{QualityReport, QualityThresholds};
 use super::radius::{DENSITY_NEIGHBOURS, auto_radii_from_knn};
-use super::spatial::PointIndex;
 use super::{MeshError, OrientedCloud, PolyMesh};
+use crate::geom::PointIndex;
 use std::time::Instant;
 
 /// Ball radii.
@@ -47,7 +47,8 @@ pub struct MeshParams {
     /// Ball radii (default `Auto`).
     pub radii: Radii,
     /// Multiples of the point spacing used by `Auto` radii (default [1.8, 2.7]: one radius that
-    /// closes evenly spaced clouds, one hole-filling pass; meshing.md sec. 2.3).
+    /// closes evenly spaced clouds, one hole-filling pass; Bernardini et al. 1999 ask for a ball
+    /// slightly larger than the sample spacing).
     pub radius_factors: Vec<f64>,
     /// Normal handling (default `Auto`).
     pub normals: NormalMode,
@@ -179,7 +180,7 @@ pub fn reconstruct(
     let start = Instant::now();
     validate_params(p)?;
     cloud.validate()?;
-    let index = PointIndex::new(&cloud.points);
+    let index = PointIndex::build(&cloud.points)?;
     // one k-NN pass shared by normal checks, estimation, orientation and the spacing
     let knn = index.all_nearest(&cloud.points, DENSITY_NEIGHBOURS.max(NORMAL_NEIGHBOURS));
     drop(index);

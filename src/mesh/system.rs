@@ -1,7 +1,11 @@
 //! `ReconstructMesh(...)`: the scene stage after the planes. Once, when its stage ends, the
 //! planes' [`PointCloud`](crate::planes::PointCloud) becomes a cleaned shell mesh
 //! ([`ShellMesh`]) and its [`MeshReport`] (the `mesh` section of summary.json).
+//!
+//! Normals are oriented once per scene, by `PlaneCloud`: with `normals: Auto` a cloud it marks
+//! oriented is meshed with its normals as given (`Keep`), so no second propagation runs.
 
+use super::stage::NormalMode;
 use super::{MeshParams, MeshReport, OrientedCloud, PolyMesh, reconstruct};
 use crate::planes::PointCloud;
 use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
@@ -63,6 +67,10 @@ impl SimSystem for MeshParams {
                     cloud.points.iter().map(|p| p.as_dvec3()).collect(),
                     cloud.normals.iter().map(|n| n.as_dvec3()).collect(),
                 );
+                let mut p = p.clone();
+                if cloud.oriented && p.normals == NormalMode::Auto {
+                    p.normals = NormalMode::Keep;
+                }
                 match reconstruct(oriented, &p) {
                     Ok((mesh, report)) => commands.insert_resource(ShellMesh {
                         mesh,

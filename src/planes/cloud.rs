@@ -1,13 +1,16 @@
 //! `PlaneCloud(...)`: at the end of the planes stage, orient the normals consistently and hand
 //! on the [`PointCloud`] (plane origins with their frame Z axes as normals) to the mesh stage.
+//!
+//! This is where a scene orients its normals, once: the mesh stage keeps the orientation of a
+//! cloud marked [`PointCloud::oriented`].
 
-use super::orient::orient_normals;
-use super::plane::{AgentPlane, PlaneState};
+use super::plane::{AgentPlane, PlaneState, PlaneVelocity, require_planes};
 use super::stats::PlanesStats;
+use crate::geom::orient_normals;
 use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
-use crate::sim::{Fault, Phase};
+use crate::sim::{Clock, Fault, Phase, StableId};
 use bevy_ecs::prelude::*;
-use glam::{Quat, Vec3};
+use glam::{DVec3, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
 /// The oriented point cloud handed to the mesh stage, in plane [`StableId`](crate::sim::StableId) order.
@@ -19,6 +22,8 @@ pub struct PointCloud {
     pub points: Vec<Vec3>,
     /// Unit normals (frame Z axes).
     pub normals: Vec<Vec3>,
+    /// True when the normals were oriented consistently (`PlaneCloud(orient: true)`).
+    pub oriented: bool,
 }
 
 /// Hand-off parameters.
@@ -57,15 +62,21 @@ impl SimSystem for PlaneCloud {
         Ok(())
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+        require_planes(world, Self::NAME)?;
         world.init_resource::<PlanesStats>();
         let p = self.clone();
         Ok(system(
             move |mut commands: Commands,
+                  clock: Res<Clock>,
                   state: Option<ResMut<PlaneState>>,
                   mut stats: ResMut<PlanesStats>,
                   mut fault: ResMut<Fault>,
-                  mut planes: Query<&mut AgentPlane>| {
+                  mut planes: PlaneRowsMut| {
                 let Some(mut state) = state else { return };
+                if let Err(e) = state.gather(&planes.as_readonly(), clock.step) {
+                    fault.raise(e);
+                    return;
+                }
                 match hand_off(&p, &mut state, &mut planes) {
                     Ok((cloud, flips)) => {
                         stats.flipped_normals_fixed += flips;
@@ -78,42 +89,50 @@ impl SimSystem for PlaneCloud {
     }
 }
 
-/// Read the planes (components are the truth), orient, write flipped frames back (a half turn
-/// about X: Z and Y reverse, the tripod stays right-handed) and build the cloud.
+/// The plane components `PlaneCloud` reads, with the frames writable.
+type PlaneRowsMut<'w, 's> = Query<
+    'w,
+    's,
+    (
+        Entity,
+        &'static StableId,
+        &'static mut AgentPlane,
+        &'static PlaneVelocity,
+    ),
+>;
+
+/// Orient the gathered planes' Z axes (Hoppe et al. 1992 minimum-spanning-tree propagation,
+/// [`orient_normals`]), write flipped frames back (a half turn about X: Z and Y reverse, the
+/// tripod stays right-handed) and build the cloud.
 fn hand_off(
     p: &PlaneCloud,
     state: &mut PlaneState,
-    planes: &mut Query<&mut AgentPlane>,
+    planes: &mut PlaneRowsMut,
 ) -> Result<(PointCloud, u64), String> {
-    for k in 0..state.len() {
-        if let Ok(plane) = planes.get(state.entities[k]) {
-            state.origins[k] = plane.origin;
-            state.rotations[k] = plane.rotation;
-        }
-    }
-    if let Some(k) = (0..state.len()).find(|&k| !state.origins[k].is_finite()) {
-        return Err(format!("plane {} has a non-finite origin", state.ids[k]));
-    }
     let mut normals: Vec<Vec3> = state.rotations.iter().map(|q| *q * Vec3::Z).collect();
     let mut flips = 0;
-    if p.orient && state.len() > 1 {
-        let flipped = orient_normals(&state.origins, &mut normals, p.k)?;
+    let oriented = p.orient && state.len() > 1;
+    if oriented {
+        let knn = state.index.all_nearest(&state.origins, p.k);
+        let points: Vec<DVec3> = state.origins.iter().map(|o| o.as_dvec3()).collect();
+        let mut n64: Vec<DVec3> = normals.iter().map(|n| n.as_dvec3()).collect();
+        let flipped = orient_normals(&points, &mut n64, &knn, p.k);
         let half = Quat::from_rotation_x(std::f32::consts::PI);
         for k in (0..state.len()).filter(|&k| flipped[k]) {
             flips += 1;
             state.rotations[k] = (state.rotations[k] * half).normalize();
             normals[k] = state.rotations[k] * Vec3::Z;
-            if let Ok(mut plane) = planes.get_mut(state.entities[k]) {
+            if let Ok((_, _, mut plane, _)) = planes.get_mut(state.entities[k]) {
                 plane.rotation = state.rotations[k];
             }
         }
     }
-    state.reindex()?;
     Ok((
         PointCloud {
             ids: state.ids.clone(),
             points: state.origins.clone(),
             normals,
+            oriented,
         },
         flips,
     ))

@@ -46,9 +46,9 @@ impl SimSystem for CurveCohesion {
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
         let p = self.clone();
-        Ok(curve_steering_system(world, move |state, i, hit| {
+        curve_steering_system(world, Self::NAME, move |state, i, hit| {
             (cohesion(&p, state.origins[i], hit), Vec3::ZERO)
-        }))
+        })
     }
 }
 

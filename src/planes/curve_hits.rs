@@ -4,7 +4,7 @@
 //! The nearest segment within any radius r is the overall nearest segment when its distance
 //! is at most r, so one unbounded query serves every behaviour whatever its radius.
 
-use super::plane::{CHUNK, PlaneState};
+use super::plane::{CHUNK, PlaneState, PlaneView};
 use super::trajectories::{CurveHit, Trajectories};
 use bevy_ecs::prelude::*;
 use rayon::prelude::*;
@@ -44,27 +44,32 @@ impl CurveHits {
 
 /// The system shared by the curve behaviours: every plane's steering gains `f(state, i, hit)`
 /// = (acceleration, spin), where `hit` is its closest trajectory point this step (computed once
-/// per step for all curve behaviours). Does nothing before planes and trajectories exist.
+/// per step for all curve behaviours). `who` (the behaviour's scene name) needs a `Planes` and
+/// a `Trajectories` spawner in the scene; without them the build fails, naming the spawner.
 pub fn curve_steering_system(
     world: &mut World,
+    who: &str,
     f: impl Fn(&PlaneState, usize, Option<&CurveHit>) -> (glam::Vec3, glam::Vec3)
     + Send
     + Sync
     + 'static,
-) -> crate::sim::SystemConfig {
+) -> Result<crate::sim::SystemConfig, String> {
+    super::plane::require_planes(world, who)?;
+    crate::sim::require_spawner(world, who, "Trajectories")?;
     world.init_resource::<CurveHits>();
     world.init_resource::<super::plane::Steering>();
-    crate::sim::system(
-        move |clock: Res<crate::sim::Clock>,
-              state: Option<Res<PlaneState>>,
+    Ok(crate::sim::system(
+        move |mut view: PlaneView,
               trajectories: Option<Res<Trajectories>>,
               mut hits: ResMut<CurveHits>,
               mut steering: ResMut<super::plane::Steering>| {
-            let (Some(state), Some(tr)) = (state, trajectories) else {
+            let step = view.step();
+            let (Some(state), Some(tr)) = (view.current(), trajectories) else {
                 return;
             };
-            let hits = hits.for_step(clock.step, &state, &tr);
-            super::plane::add_steering::<()>(&mut steering, |i, _| f(&state, i, hits[i].as_ref()));
+            let state = &*state;
+            let hits = hits.for_step(step, state, &tr);
+            super::plane::add_steering::<()>(&mut steering, |i, _| f(state, i, hits[i].as_ref()));
         },
-    )
+    ))
 }

@@ -1,10 +1,12 @@
-//! `PlaneIntegrate(...)`: applies the behaviours' sums (velocity damping, speed and turn caps),
-//! writes the plane components, refreshes the [`PlaneState`] and ends the stage at equilibrium.
+//! `PlaneIntegrate(...)`: gathers the plane components into the [`PlaneState`] (so edits made
+//! by other systems earlier in the step are the base), applies the behaviours' sums (velocity
+//! damping, speed and turn caps), writes the plane components, re-indexes and ends the stage at
+//! equilibrium.
 
-use super::plane::{AgentPlane, CHUNK, PlaneState, PlaneVelocity, Steering};
+use super::plane::{AgentPlane, CHUNK, PlaneState, PlaneVelocity, Steering, require_planes};
 use super::stats::PlanesStats;
 use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
-use crate::sim::{Clock, Converged, Fault, Phase};
+use crate::sim::{Clock, Converged, Fault, Phase, StableId};
 use bevy_ecs::prelude::*;
 use glam::{Quat, Vec3};
 use rayon::prelude::*;
@@ -79,6 +81,7 @@ impl SimSystem for PlaneIntegrate {
         Ok(())
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+        require_planes(world, Self::NAME)?;
         world.init_resource::<Steering>();
         world.init_resource::<PlanesStats>();
         let p = self.clone();
@@ -90,10 +93,19 @@ impl SimSystem for PlaneIntegrate {
                   mut stats: ResMut<PlanesStats>,
                   mut conv: ResMut<Converged>,
                   mut fault: ResMut<Fault>,
-                  mut planes: Query<(&mut AgentPlane, &mut PlaneVelocity)>| {
+                  mut planes: Query<(
+                Entity,
+                &'static StableId,
+                &'static mut AgentPlane,
+                &'static mut PlaneVelocity,
+            )>| {
                 let Some(mut state) = state else { return };
                 if clock.stage_step == 1 {
                     calm = 0;
+                }
+                if let Err(e) = state.gather(&planes.as_readonly(), clock.step) {
+                    fault.raise(e);
+                    return;
                 }
                 let n = state.len();
                 if steering.accel.len() != n {
@@ -113,7 +125,7 @@ impl SimSystem for PlaneIntegrate {
                     return;
                 }
                 for k in 0..n {
-                    if let Ok((mut plane, mut vel)) = planes.get_mut(state.entities[k]) {
+                    if let Ok((_, _, mut plane, mut vel)) = planes.get_mut(state.entities[k]) {
                         plane.origin = state.origins[k];
                         plane.rotation = state.rotations[k];
                         vel.0 = state.velocities[k];

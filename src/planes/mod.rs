@@ -1,16 +1,26 @@
 //! Agent planes: oriented planes drawn to the trajectories that flock into an implicit surface
 //! and hand on an oriented point cloud (paper: "Agent planes and implicit surface", Fig. 5).
 //!
+//! The [`AgentPlane`] and [`PlaneVelocity`] components are the truth: a user system may edit
+//! them (or spawn and despawn planes) in any phase, and the next planes system gathers the
+//! change into the dense [`PlaneState`] the behaviours read (see [`PlaneView`]).
+//!
 //! # What one step does
-//! 1. `Steer`: each behaviour reads the planes as they were at the start of the step
-//!    ([`PlaneState`]) and adds its contribution to [`Steering`]:
+//! 1. `Steer`: the first behaviour gathers the components into [`PlaneState`]; each behaviour
+//!    reads the planes as they were at the start of the step and adds its contribution to
+//!    [`Steering`]:
 //!    [`CurveCohesion`] (toward the closest point on the nearest trajectory),
 //!    [`FrameAlignment`] (tripod toward the trajectory frame there), [`SurfaceCohesion`]
 //!    (along Z toward the neighbours' mean, Z toward their normal), [`Separation`] (even spacing).
-//! 2. `Integrate`: [`PlaneIntegrate`] applies damping and caps, writes the [`AgentPlane`] and
-//!    [`PlaneVelocity`] components, rebuilds the KD-tree and ends an `Until` stage at equilibrium.
-//! 3. `Finish` (once): [`PlaneCloud`] orients the normals consistently (Hoppe et al. 1992) and
-//!    inserts the [`PointCloud`] for the mesh stage.
+//! 2. `Integrate`: [`PlaneIntegrate`] gathers again (edits made since are honoured), applies
+//!    damping and caps, writes the [`AgentPlane`] and [`PlaneVelocity`] components, rebuilds the
+//!    k-d tree and ends an `Until` stage at equilibrium.
+//! 3. `Finish` (once): [`PlaneCloud`] orients the normals consistently (Hoppe et al. 1992,
+//!    [`crate::geom::orient_normals`]; the only orientation pass of a scene) and inserts the
+//!    [`PointCloud`] for the mesh stage.
+//!
+//! Every planes system needs a `Planes(...)` spawner in its stage or an earlier one; the curve
+//! behaviours also a `Trajectories(...)`. Without them the scene does not build.
 //!
 //! Spawn with `Trajectories(source: Trails | Obj("curves.obj"), spacing)` then `Planes(count)`.
 //!
@@ -29,9 +39,7 @@ mod curve_cohesion;
 mod curve_hits;
 mod frame_alignment;
 mod integrate;
-pub mod normal_estimate;
 pub mod obj_curves;
-pub mod orient;
 mod plane;
 pub mod render;
 mod separation;
@@ -47,7 +55,8 @@ pub use curve_hits::CurveHits;
 pub use frame_alignment::FrameAlignment;
 pub use integrate::PlaneIntegrate;
 pub use plane::{
-    AgentPlane, CHUNK, PlaneState, PlaneVelocity, Steering, add_steering, turn_toward,
+    AgentPlane, CHUNK, PlaneRows, PlaneState, PlaneVelocity, PlaneView, Steering, add_steering,
+    require_planes, turn_toward,
 };
 pub use render::planes_png;
 pub use separation::Separation;

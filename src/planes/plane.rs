@@ -1,15 +1,25 @@
 //! Agent-plane components, the dense per-step state the behaviours read, and the steering
 //! accumulator they write.
 //!
-//! Each behaviour reads only the state at the start of the step ([`PlaneState`]) and adds its
-//! contribution for plane `i` into slot `i` of [`Steering`]; [`PlaneIntegrate`](super::PlaneIntegrate)
-//! applies the sums, writes the components and refreshes the state. A plane's update therefore
-//! depends only on the previous state, so the result is the same for any thread count.
-//! The dense copy exists because every behaviour needs random access to neighbours' origins and
-//! frames by KD-tree index; component access by entity would need a lookup per neighbour.
+//! The components ([`AgentPlane`], [`PlaneVelocity`]) are the truth. [`PlaneState`] is a dense
+//! copy, in stable-id order with a k-d tree over the origins, because every behaviour needs
+//! random access to neighbours' origins and frames by tree index (component access by entity
+//! would need a lookup per neighbour). The copy is gathered from the components
+//! ([`PlaneState::gather`], through [`PlaneView`]) by the first planes system of each step and
+//! again by [`PlaneIntegrate`](super::PlaneIntegrate) before it integrates, so a user system
+//! that moves, turns or re-speeds a plane, or spawns or despawns one, at any phase is honoured:
+//! edits made before `Integrate` are the base the step integrates from, later ones are seen by
+//! the next step's behaviours.
+//!
+//! Each behaviour reads only the state at the start of the step and adds its contribution for
+//! plane `i` into slot `i` of [`Steering`]; `PlaneIntegrate` applies the sums, writes the
+//! components and re-indexes. A plane's update therefore depends only on the previous state, so
+//! the result is the same for any thread count.
 
-use crate::spatial::PointIndex;
+use crate::geom::PointIndex;
+use crate::sim::{Clock, Fault, StableId};
 use bevy_ecs::prelude::*;
+use bevy_ecs::system::SystemParam;
 use glam::{Mat3, Quat, Vec3};
 use rayon::prelude::*;
 
@@ -60,9 +70,23 @@ pub struct PlaneState {
     pub rotations: Vec<Quat>,
     /// Velocities, m/step.
     pub velocities: Vec<Vec3>,
-    /// KD-tree over `origins`.
+    /// k-d tree over `origins`.
     pub index: PointIndex,
+    /// Global step ([`Clock::step`]) of the last [`PlaneState::gather`].
+    pub gathered_step: Option<u64>,
 }
+
+/// The plane components [`PlaneState::gather`] reads.
+pub type PlaneRows<'w, 's> = Query<
+    'w,
+    's,
+    (
+        Entity,
+        &'static StableId,
+        &'static AgentPlane,
+        &'static PlaneVelocity,
+    ),
+>;
 
 impl PlaneState {
     /// Number of planes.
@@ -73,11 +97,99 @@ impl PlaneState {
     pub fn is_empty(&self) -> bool {
         self.origins.is_empty()
     }
-    /// Rebuild the KD-tree from the current origins.
+    /// Rebuild the k-d tree from the current origins.
     pub fn reindex(&mut self) -> Result<(), String> {
         self.index = PointIndex::build(&self.origins).map_err(|e| e.to_string())?;
         Ok(())
     }
+
+    /// Replace the planes by `rows` (stable id, entity, plane, velocity), put in stable-id order;
+    /// the tree is not rebuilt.
+    pub fn fill(&mut self, rows: impl Iterator<Item = (u64, Entity, AgentPlane, Vec3)>) {
+        let mut rows: Vec<_> = rows.collect();
+        rows.sort_unstable_by_key(|r| r.0);
+        self.entities = rows.iter().map(|r| r.1).collect();
+        self.ids = rows.iter().map(|r| r.0).collect();
+        self.origins = rows.iter().map(|r| r.2.origin).collect();
+        self.rotations = rows.iter().map(|r| r.2.rotation).collect();
+        self.velocities = rows.iter().map(|r| r.3).collect();
+    }
+
+    /// Bring the dense copy up to date with the components: values that differ are copied (the
+    /// tree is rebuilt if an origin moved); a plane spawned or despawned since the last gather
+    /// rebuilds the whole copy in stable-id order. Returns whether anything changed.
+    pub fn gather(&mut self, planes: &PlaneRows, step: u64) -> Result<bool, String> {
+        self.gathered_step = Some(step);
+        let mut moved = false;
+        let mut changed = false;
+        let mut same_set = planes.iter().len() == self.len();
+        for k in 0..self.len() {
+            let Ok((_, _, plane, vel)) = planes.get(self.entities[k]) else {
+                same_set = false;
+                break;
+            };
+            if plane.origin != self.origins[k] {
+                self.origins[k] = plane.origin;
+                moved = true;
+            }
+            if plane.rotation != self.rotations[k] || vel.0 != self.velocities[k] {
+                self.rotations[k] = plane.rotation;
+                self.velocities[k] = vel.0;
+                changed = true;
+            }
+        }
+        if !same_set {
+            self.fill(planes.iter().map(|(e, id, p, v)| (id.0, e, *p, v.0)));
+            moved = true;
+        }
+        if let Some(k) = (0..self.len()).find(|&k| !self.origins[k].is_finite()) {
+            return Err(format!(
+                "plane {} has a non-finite origin ({})",
+                self.ids[k], self.origins[k]
+            ));
+        }
+        if moved {
+            self.reindex()?;
+        }
+        Ok(moved || changed)
+    }
+}
+
+/// What a planes system reads: the [`PlaneState`], gathered from the components once per step
+/// by whichever planes system runs first in it.
+#[derive(SystemParam)]
+pub struct PlaneView<'w, 's> {
+    state: Option<ResMut<'w, PlaneState>>,
+    clock: Res<'w, Clock>,
+    planes: PlaneRows<'w, 's>,
+    fault: ResMut<'w, Fault>,
+}
+
+impl PlaneView<'_, '_> {
+    /// The global step ([`Clock::step`]).
+    pub fn step(&self) -> u64 {
+        self.clock.step
+    }
+
+    /// The state, up to date with the components this step; `None` (and a [`Fault`]) when a
+    /// component holds a non-finite origin, or before the `Planes` spawner ran.
+    pub fn current(&mut self) -> Option<&mut PlaneState> {
+        let step = self.clock.step;
+        let state = self.state.as_deref_mut()?;
+        if state.gathered_step != Some(step)
+            && let Err(e) = state.gather(&self.planes, step)
+        {
+            self.fault.raise(e);
+            return None;
+        }
+        Some(state)
+    }
+}
+
+/// Build-time check of every planes system: the scene must spawn planes (a `Planes(...)`
+/// spawner in this stage or an earlier one).
+pub fn require_planes(world: &World, who: &str) -> Result<(), String> {
+    crate::sim::require_spawner(world, who, "Planes")
 }
 
 /// Per-plane sums of the behaviours' contributions for the current step.

@@ -1,10 +1,10 @@
 //! `Separation(...)`: planes push apart from neighbours closer than a radius, for the even
 //! spacing ball pivoting needs to close a surface (Reynolds 1987, "separation").
 
-use super::plane::{PlaneState, Steering, add_steering};
+use super::plane::{PlaneState, PlaneView, Steering, add_steering, require_planes};
 use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
 use crate::sim::{Phase, Seed, StreamRng};
-use crate::spatial::Hit;
+use crate::geom::Hit;
 use bevy_ecs::prelude::*;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -52,16 +52,15 @@ impl SimSystem for Separation {
         Ok(())
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+        require_planes(world, Self::NAME)?;
         world.init_resource::<Steering>();
         let p = self.clone();
         Ok(system(
-            move |seed: Res<Seed>,
-                  state: Option<Res<PlaneState>>,
-                  mut steering: ResMut<Steering>| {
-                let Some(state) = state else { return };
-                let seed = seed.0;
+            move |seed: Res<Seed>, mut view: PlaneView, mut steering: ResMut<Steering>| {
+                let Some(state) = view.current() else { return };
+                let (seed, state) = (seed.0, &*state);
                 add_steering::<Vec<Hit>>(&mut steering, |i, hits| {
-                    (separation(&p, seed, &state, i, hits), Vec3::ZERO)
+                    (separation(&p, seed, state, i, hits), Vec3::ZERO)
                 });
             },
         ))

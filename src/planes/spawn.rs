@@ -233,20 +233,13 @@ pub fn random_rotation(rng: &mut StreamRng) -> Quat {
 /// Rebuild the [`PlaneState`] from all plane entities, in stable-id order, and size the
 /// [`Steering`] buffers.
 pub fn refresh_state(world: &mut World) -> Result<(), String> {
-    let mut rows: Vec<(u64, Entity, AgentPlane, Vec3)> = world
-        .query::<(Entity, &StableId, &AgentPlane, &PlaneVelocity)>()
-        .iter(world)
-        .map(|(e, id, p, v)| (id.0, e, *p, v.0))
-        .collect();
-    rows.sort_unstable_by_key(|r| r.0);
-    let mut state = PlaneState {
-        entities: rows.iter().map(|r| r.1).collect(),
-        ids: rows.iter().map(|r| r.0).collect(),
-        origins: rows.iter().map(|r| r.2.origin).collect(),
-        rotations: rows.iter().map(|r| r.2.rotation).collect(),
-        velocities: rows.iter().map(|r| r.3).collect(),
-        ..Default::default()
-    };
+    let mut state = PlaneState::default();
+    state.fill(
+        world
+            .query::<(Entity, &StableId, &AgentPlane, &PlaneVelocity)>()
+            .iter(world)
+            .map(|(e, id, p, v)| (id.0, e, *p, v.0)),
+    );
     state.reindex()?;
     let n = state.len();
     world.insert_resource(state);

@@ -2,11 +2,10 @@
 //! its Z axis toward their average point (paper: "implicit surface cohesion"); optionally its Z
 //! also turns toward the neighbourhood's tangent-plane normal, so the tripods agree on one surface.
 
-use super::normal_estimate::estimate_normal;
-use super::plane::{PlaneState, Steering, add_steering, turn_toward};
+use super::plane::{PlaneState, PlaneView, Steering, add_steering, require_planes, turn_toward};
+use crate::geom::{Hit, fit_plane};
 use crate::sim::Phase;
 use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
-use crate::spatial::Hit;
 use bevy_ecs::prelude::*;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -78,12 +77,14 @@ impl SimSystem for SurfaceCohesion {
         Ok(())
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+        require_planes(world, Self::NAME)?;
         world.init_resource::<Steering>();
         let p = self.clone();
         Ok(system(
-            move |state: Option<Res<PlaneState>>, mut steering: ResMut<Steering>| {
-                let Some(state) = state else { return };
-                add_steering::<Vec<Hit>>(&mut steering, |i, hits| surface(&p, &state, i, hits));
+            move |mut view: PlaneView, mut steering: ResMut<Steering>| {
+                let Some(state) = view.current() else { return };
+                let state = &*state;
+                add_steering::<Vec<Hit>>(&mut steering, |i, hits| surface(&p, state, i, hits));
             },
         ))
     }
@@ -110,12 +111,12 @@ fn surface(p: &SurfaceCohesion, state: &PlaneState, i: usize, hits: &mut Vec<Hit
     let z = q * Vec3::Z;
     let accel = z * (local.z * p.weight);
     let spin = if p.align_rate > 0.0 {
-        match estimate_normal(neighbours().chain(std::iter::once(o))) {
-            Some(e) => {
-                let n = e.normal * e.normal.dot(z).signum();
-                turn_toward(z, n, p.align_rate)
+        match fit_plane(neighbours().chain(std::iter::once(o)).map(Vec3::as_dvec3)) {
+            Some(f) if !f.is_line_like() => {
+                let normal = f.normal().as_vec3().normalize();
+                turn_toward(z, normal * normal.dot(z).signum(), p.align_rate)
             }
-            None => Vec3::ZERO,
+            _ => Vec3::ZERO,
         }
     } else {
         Vec3::ZERO

@@ -1,7 +1,7 @@
 //! The [`Trajectories`] resource: polylines resampled to a spacing, each sample carrying a
 //! rotation-minimising frame, indexed for closest-point-on-segment queries.
 
-use crate::spatial::{Hit, PointIndex};
+use crate::geom::{Hit, PointIndex};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
 

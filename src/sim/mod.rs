@@ -29,6 +29,22 @@ pub use simulation::{SceneInfo, Simulation, SimulationBuilder, StageStat, StageS
 
 use bevy_ecs::prelude::*;
 
+/// Names of the spawners listed in the stages built so far (this stage's and earlier ones'),
+/// recorded while a scene is built, so a system's `build` can require one.
+#[derive(Resource, Debug, Default, Clone)]
+pub struct DeclaredSpawners(pub std::collections::BTreeSet<&'static str>);
+
+/// Error unless a spawner named `spawner` is listed in this stage or an earlier one; names the
+/// system that needs it.
+pub fn require_spawner(world: &World, who: &str, spawner: &str) -> Result<(), String> {
+    match world.get_resource::<DeclaredSpawners>() {
+        Some(d) if d.0.contains(spawner) => Ok(()),
+        _ => Err(format!(
+            "`{who}` needs a `{spawner}(...)` spawner in this stage's or an earlier stage's `spawn` list"
+        )),
+    }
+}
+
 /// Error unless resource `R` exists; names the system and what provides the resource.
 pub fn require_resource<R: Resource>(
     world: &World,

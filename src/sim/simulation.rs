@@ -188,6 +188,10 @@ fn build_stages(
             let n = seen.entry(s.0.name()).or_default();
             *n += 1;
             s.0.check(world).map_err(|m| at(s.0.name(), *n, m))?;
+            world
+                .get_resource_or_init::<super::DeclaredSpawners>()
+                .0
+                .insert(s.0.name());
         }
         let mut schedule = Schedule::new(StageLabel(index, false));
         schedule.set_executor(SingleThreadedExecutor::new());

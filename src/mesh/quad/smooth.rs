@@ -8,7 +8,7 @@
 //! the previous positions (Jacobi order), so the result is independent of threads.
 
 use crate::mesh::edges::EdgeTable;
-use crate::mesh::spatial::PointIndex;
+use crate::geom::PointIndex;
 use crate::mesh::vertex_faces::VertexFaces;
 use crate::mesh::{QuadMesh, TriMesh};
 use glam::DVec3;
@@ -61,7 +61,7 @@ pub fn closest_point_and_region(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> (DVec
 /// A triangle surface prepared for closest-point projection.
 pub struct Surface<'a> {
     mesh: &'a TriMesh,
-    index: PointIndex,
+    index: PointIndex<DVec3>,
     around: VertexFaces,
 }
 
@@ -70,7 +70,8 @@ impl<'a> Surface<'a> {
     pub fn new(mesh: &'a TriMesh) -> Self {
         Self {
             mesh,
-            index: PointIndex::new(&mesh.positions),
+            // Mesh positions come from a validated cloud: finite, so the index builds.
+            index: PointIndex::build(&mesh.positions).unwrap_or_default(),
             around: VertexFaces::build(mesh.positions.len(), || {
                 mesh.triangles.iter().map(|t| t.as_slice())
             }),
@@ -81,8 +82,8 @@ impl<'a> Surface<'a> {
     /// the triangle it lies on.
     pub fn project(&self, p: DVec3) -> (DVec3, u32) {
         let mut best = (p, 0, f64::INFINITY);
-        for (v, _) in self.index.nearest(p, 3) {
-            let v = v as usize;
+        for h in self.index.nearest_n(p, 3) {
+            let v = h.index as usize;
             for &t in self.around.of(v) {
                 let [a, b, c] = self.mesh.corners(t as usize);
                 let q = closest_point_on_triangle(p, a, b, c);

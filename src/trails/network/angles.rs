@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use super::eigen::{scatter, symmetric_eigen};
+use crate::geom::{scatter, symmetric_eigen};
 
 /// Initial direction of a branch leaving a junction. `pts` run from the junction outward; the
 /// direction is the principal axis (total least squares line fit, Pearson 1901) of the points

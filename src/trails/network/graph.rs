@@ -114,7 +114,7 @@ impl SkeletonGraph {
         let is_node = |k: usize| neighbours[k].len() != 2;
 
         // Cluster 26-adjacent junction voxels (degree >= 3) into one node each.
-        let mut uf = crate::mesh::edges::UnionFind::new(voxels.len());
+        let mut uf = crate::geom::UnionFind::new(voxels.len());
         for k in 0..voxels.len() {
             if neighbours[k].len() >= 3 {
                 for &m in &neighbours[k] {

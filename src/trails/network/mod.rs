@@ -16,7 +16,6 @@
 mod analyse;
 mod angles;
 mod cue_site;
-mod eigen;
 mod error;
 mod graph;
 mod grid;

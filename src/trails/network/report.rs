@@ -8,7 +8,7 @@ use super::graph::SkeletonGraph;
 use super::grid::Grid;
 use super::prune::VoxelCue;
 use super::simplify::{Measure, polyline_length, smooth};
-use crate::mesh::edges::UnionFind;
+use crate::geom::UnionFind;
 
 /// A node of the analysed network.
 #[derive(Clone, Debug, PartialEq, Serialize)]
