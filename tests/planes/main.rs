@@ -5,4 +5,5 @@ mod support;
 
 mod bad_input;
 mod determinism;
+mod components;
 mod geometry;
