@@ -1,12 +1,12 @@
 //! Shell element quality: aspect ratio, warpage, skew, Jacobian ratio, interior angles and
 //! taper, with configurable thresholds (definitions after Altair HyperMesh "How element quality
-//! is calculated" and Oasys PRIMER "Max Warpage"; meshing.md sec. 3).
+//! is calculated" and Oasys PRIMER "Max Warpage").
 
 use super::PolyMesh;
 use glam::DVec3;
 
 /// Thresholds an element must meet. Defaults follow the common crash-model convention
-/// (issue 4): aspect 5, warpage 15 deg, skew 45 deg, Jacobian 0.6, quad angles 45-135 deg,
+/// (Altair HyperMesh quality criteria): aspect 5, warpage 15 deg, skew 45 deg, Jacobian 0.6, quad angles 45-135 deg,
 /// triangle angles 30-120 deg, taper 0.5.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -6,8 +6,9 @@ use crate::support::samples;
 use deep_trails::mesh::PolyMesh;
 use std::f64::consts::PI;
 
-/// Radius used here: 1.8 x the hexagonal spacing of the sampling (reference: one radius of
-/// ~1.7x hex spacing closes evenly spaced clouds, meshing.md sec. 2.3).
+/// Radius used here: 1.8 x the hexagonal spacing of the sampling (one radius of about 1.7x the
+/// hex spacing, twice the mean nearest-neighbour distance, closes evenly spaced clouds in
+/// Open3D 0.20's ball pivoting).
 fn radius(area: f64, n: usize) -> f64 {
     1.8 * samples::hex_spacing(area, n)
 }

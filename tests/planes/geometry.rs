@@ -1,4 +1,4 @@
-//! Acceptance tests of the agent planes against geometry (issue 3, "Must show"):
+//! Acceptance tests of the agent planes against geometry:
 //! parallel lines in a plane, trajectories on a cylinder, orthonormal frames and no NaN at every
 //! step, and even spacing with separation.
 

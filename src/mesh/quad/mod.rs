@@ -1,5 +1,6 @@
 //! Quad remeshing for shells: triangle pairing by matching, all-quad split, tangential smoothing
-//! re-projected onto the input surface (meshing.md sec. 3, option 2 then 1).
+//! re-projected onto the input surface (pairing after Remacle et al., "Blossom-Quad", IJNME 2012,
+//! then the split of every face into quads, then smoothing).
 //!
 //! What [`remesh_quads`] does:
 //! 1. [`matching`]: score every pair of edge-adjacent triangles by the quality of the quad they
