@@ -5,9 +5,9 @@
 //! `cargo bench --bench planes_step`
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use deep_trails::geom::Hit;
 use deep_trails::planes::{CHUNK, PlaneState, Trajectories};
 use deep_trails::sim::Simulation;
-use deep_trails::geom::Hit;
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::hint::black_box;

@@ -19,8 +19,8 @@
 
 pub mod cli;
 pub mod fe;
-pub mod geom;
 pub mod field;
+pub mod geom;
 pub mod io;
 pub mod mesh;
 pub mod planes;

@@ -153,8 +153,20 @@ mod tests {
     #[test]
     fn graph_is_symmetric_and_sorted() {
         let knn = vec![
-            vec![Hit { index: 2, distance: 1.0f64 }],
-            vec![Hit { index: 0, distance: 1.0 }, Hit { index: 2, distance: 2.0 }],
+            vec![Hit {
+                index: 2,
+                distance: 1.0f64,
+            }],
+            vec![
+                Hit {
+                    index: 0,
+                    distance: 1.0,
+                },
+                Hit {
+                    index: 2,
+                    distance: 2.0,
+                },
+            ],
             vec![],
         ];
         let g = riemannian_graph(&knn, 1);

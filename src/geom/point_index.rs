@@ -85,7 +85,8 @@ macro_rules! index_point {
             }
             fn tree(points: &[Self]) -> Result<Self::Tree, GeomError> {
                 let raw: Vec<[$float; 3]> = points.iter().map(|p| p.to_array()).collect();
-                ImmutableKdTree::new_from_slice(&raw).map_err(|e| GeomError::Build(format!("{e:?}")))
+                ImmutableKdTree::new_from_slice(&raw)
+                    .map_err(|e| GeomError::Build(format!("{e:?}")))
             }
             fn within(tree: &Self::Tree, q: Self, radius: $float, out: &mut Vec<Hit<$float>>) {
                 let found = tree
@@ -291,7 +292,9 @@ mod tests {
         assert_eq!(idx.nearest_n(Vec3::ZERO, 100).len(), 25);
         assert_eq!(idx.nearest_one(Vec3::new(3.9, 4.2, 1.0)).unwrap().index, 24);
         let empty = PointIndex::<Vec3>::build(&[]).unwrap();
-        assert!(empty.within(Vec3::ZERO, 1.0).is_empty() && empty.nearest_one(Vec3::ZERO).is_none());
+        assert!(
+            empty.within(Vec3::ZERO, 1.0).is_empty() && empty.nearest_one(Vec3::ZERO).is_none()
+        );
         assert!(matches!(
             PointIndex::build(&[DVec3::ZERO, DVec3::new(0.0, f64::NAN, 0.0)]),
             Err(GeomError::NonFinite { index: 1, .. })

@@ -3,9 +3,9 @@
 
 use super::TriMesh;
 use super::edges::EdgeTable;
-use crate::geom::UnionFind;
 use super::quality::element_quality;
 use super::vertex_faces::VertexFaces;
+use crate::geom::UnionFind;
 use std::collections::HashSet;
 
 /// Cleaning thresholds.

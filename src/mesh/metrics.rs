@@ -5,8 +5,8 @@
 
 use super::PolyMesh;
 use super::edges::EdgeTable;
-use crate::geom::UnionFind;
 use super::vertex_faces::VertexFaces;
+use crate::geom::UnionFind;
 use glam::DVec3;
 
 /// Topology of a polygon mesh.

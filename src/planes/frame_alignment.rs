@@ -73,16 +73,12 @@ impl SimSystem for FrameAlignment {
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
         let p = self.clone();
-        curve_steering_system(
-            world,
-            Self::NAME,
-            move |state, i, hit| match hit {
-                Some(h) if h.distance <= p.radius => {
-                    (Vec3::ZERO, alignment_spin(&p, state.rotations[i], h))
-                }
-                _ => (Vec3::ZERO, Vec3::ZERO),
-            },
-        )
+        curve_steering_system(world, Self::NAME, move |state, i, hit| match hit {
+            Some(h) if h.distance <= p.radius => {
+                (Vec3::ZERO, alignment_spin(&p, state.rotations[i], h))
+            }
+            _ => (Vec3::ZERO, Vec3::ZERO),
+        })
     }
 }
 

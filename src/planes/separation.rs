@@ -2,9 +2,9 @@
 //! spacing ball pivoting needs to close a surface (Reynolds 1987, "separation").
 
 use super::plane::{PlaneState, PlaneView, Steering, add_steering, require_planes};
+use crate::geom::Hit;
 use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
 use crate::sim::{Phase, Seed, StreamRng};
-use crate::geom::Hit;
 use bevy_ecs::prelude::*;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};

@@ -1,8 +1,8 @@
 //! The automatic ball radius: the k-NN density spacing of an even cloud is its hexagonal spacing.
 
 use crate::support::samples;
-use deep_trails::mesh::radius::spacing;
 use deep_trails::geom::PointIndex;
+use deep_trails::mesh::radius::spacing;
 
 #[test]
 fn spacing_of_even_sphere_matches_hexagonal_spacing() {

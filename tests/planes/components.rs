@@ -86,7 +86,11 @@ fn a_user_system_moving_a_plane_is_honoured_by_the_next_step() {
     let v1 = KICK * 0.7;
     assert!((vel - v1).length() < 1e-7, "velocity {vel} vs {v1}");
     let x1 = TARGET + v1;
-    assert!((plane.origin - x1).length() < 1e-5, "origin {} vs {x1}", plane.origin);
+    assert!(
+        (plane.origin - x1).length() < 1e-5,
+        "origin {} vs {x1}",
+        plane.origin
+    );
     assert!(plane.rotation.dot(target_rotation()).abs() > 1.0 - 1e-6);
     // The dense copy and its k-d tree follow the components.
     let state = sim.world().resource::<PlaneState>();
@@ -95,14 +99,21 @@ fn a_user_system_moving_a_plane_is_honoured_by_the_next_step() {
     assert_eq!(hit.index, 0);
     assert!(hit.distance < 1e-5);
     // The other planes never moved: all inside the spawn box.
-    assert!(state.origins[1..]
-        .iter()
-        .all(|o| o.cmpge(Vec3::ZERO).all() && o.cmple(Vec3::new(1.0, 1.0, 0.2)).all()));
+    assert!(
+        state.origins[1..]
+            .iter()
+            .all(|o| o.cmpge(Vec3::ZERO).all() && o.cmple(Vec3::new(1.0, 1.0, 0.2)).all())
+    );
 }
 
 #[test]
 fn planes_systems_without_a_planes_spawner_are_a_scene_error() {
-    for system in ["Separation()", "SurfaceCohesion()", "PlaneIntegrate()", "PlaneCloud()"] {
+    for system in [
+        "Separation()",
+        "SurfaceCohesion()",
+        "PlaneIntegrate()",
+        "PlaneCloud()",
+    ] {
         let scene = format!(
             "Scene(name: \"none\", stages: [Stage(name: \"planes\",\n    spawn: [],\n    run: Steps(3),\n    systems: [{system}])])"
         );

@@ -4,6 +4,6 @@
 mod support;
 
 mod bad_input;
-mod determinism;
 mod components;
+mod determinism;
 mod geometry;

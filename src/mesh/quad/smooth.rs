@@ -7,8 +7,8 @@
 //! Ericson, "Real-Time Collision Detection", 2005, sec. 5.1.5). All vertices are updated from
 //! the previous positions (Jacobi order), so the result is independent of threads.
 
-use crate::mesh::edges::EdgeTable;
 use crate::geom::PointIndex;
+use crate::mesh::edges::EdgeTable;
 use crate::mesh::vertex_faces::VertexFaces;
 use crate::mesh::{QuadMesh, TriMesh};
 use glam::DVec3;
