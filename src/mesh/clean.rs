@@ -2,9 +2,10 @@
 //! edges and vertices, tiny components, unreferenced vertices. Every change is counted.
 
 use super::TriMesh;
-use super::edges::{EdgeTable, UnionFind};
+use super::edges::EdgeTable;
 use super::quality::element_quality;
 use super::vertex_faces::VertexFaces;
+use crate::geom::UnionFind;
 use std::collections::HashSet;
 
 /// Cleaning thresholds.
