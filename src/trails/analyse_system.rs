@@ -50,6 +50,11 @@ const PARAMS: &[ParamDoc] = &[
         "ends this close to a cue are joined to its centre",
     ),
     param(
+        "cue_snap",
+        "voxels",
+        "cues a branch passes this close to join it; junctions this close to a cue move onto it",
+    ),
+    param(
         "simplify_tolerance",
         "voxels",
         "Douglas-Peucker tolerance for lengths",

@@ -1,6 +1,7 @@
 //! Cues: fixed emitters of stimulus (the paper's "Cues"; Jones' nutrient sources), spawned by
 //! `Cues(...)` and emitting each step in `EmitCues()`.
 
+use super::layout::{FACE_MARGIN, cues_near_faces};
 use crate::field::VoxelField;
 use crate::scene::Region;
 use crate::sim::registry::{ParamDoc, SimSpawner, SimSystem, SystemConfig, param, system};
@@ -168,6 +169,17 @@ impl SimSpawner for Cues {
                     "cue at {p} m lies outside the field ({lo} .. {hi} m)"
                 ));
             }
+        }
+        let centres: Vec<glam::DVec3> = self
+            .cues
+            .iter()
+            .map(|c| field.to_voxel(c.centre()).as_dvec3())
+            .collect();
+        for (i, d) in cues_near_faces(&centres, field.dims()) {
+            tracing::warn!(
+                "cue {i} at {} m is {d:.1} voxels from a face of the field, closer than {FACE_MARGIN} voxels: trails will pile up along the wall and the network may not converge; move the cue inward or enlarge the field",
+                self.cues[i].centre()
+            );
         }
         Ok(())
     }

@@ -10,6 +10,7 @@ mod agent;
 mod analyse_system;
 mod cue;
 mod deposit;
+pub mod layout;
 mod motor;
 pub mod network;
 mod record;

@@ -1,35 +1,56 @@
 //! `Shrink(...)`: population shrinkage, removing agents at random down to a target count over
 //! a step window. A fixed population leaves an X with a fat centre between four cues; shrinking
-//! it (3600 -> 1200 agents between steps 1000 and 4000 in the prototype of
-//! reference/physarum.md section 9, after Jones' population adaptation, Natural Computing 2011)
-//! lets the network relax to the Steiner double-Y.
+//! it (3600 -> 1200 agents between steps 1000 and 4000, after Jones' population adaptation,
+//! Natural Computing 2011) lets the network relax to the Steiner double-Y.
 
 use super::agent::{Agent, Occupancy, Position};
+use super::cue::Cue;
+use super::layout::{CueLayout, SHRINK_TO};
 use crate::field::VoxelField;
 use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
-use crate::sim::{Clock, Phase, Seed, StableId, StreamRng};
+use crate::sim::{Clock, Fault, Phase, Seed, StableId, StreamRng};
 use bevy_ecs::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// Shrinkage parameters.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+/// Shrinkage parameters. Omitted values follow the cue layout (see
+/// [`CueLayout`](super::layout::CueLayout)): the window is 1/6 to 2/3 of the layout's run
+/// length (25 steps per voxel of the cues' spanning tree length), and a third of the
+/// population at the window's start is left at its end.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Shrink {
-    /// First step (of the stage) of the window (default 1000).
-    pub from_step: u64,
-    /// Last step of the window (default 4000).
-    pub to_step: u64,
-    /// Agents left at the end of the window (default 1200).
-    pub to_count: usize,
+    /// First step (of the stage) of the window (default: from the cue layout).
+    pub from_step: Option<u64>,
+    /// Last step of the window (default: from the cue layout).
+    pub to_step: Option<u64>,
+    /// Agents left at the end of the window (default: a third of those at its start).
+    pub to_count: Option<usize>,
 }
 
-impl Default for Shrink {
-    fn default() -> Self {
-        Self {
-            from_step: 1000,
-            to_step: 4000,
-            to_count: 1200,
+/// The window and target of a [`Shrink`] once the layout defaults are filled in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Resolved {
+    from_step: u64,
+    to_step: u64,
+    to_count: Option<usize>,
+}
+
+impl Shrink {
+    /// Fill the omitted window ends from the cue layout.
+    fn resolve(&self, layout: &CueLayout) -> Result<Resolved, String> {
+        let [from, to] = layout.shrink_window();
+        let r = Resolved {
+            from_step: self.from_step.unwrap_or(from),
+            to_step: self.to_step.unwrap_or(to),
+            to_count: self.to_count,
+        };
+        if r.to_step <= r.from_step {
+            return Err(format!(
+                "to_step ({}) must be after from_step ({})",
+                r.to_step, r.from_step
+            ));
         }
+        Ok(r)
     }
 }
 
@@ -38,41 +59,75 @@ impl SimSystem for Shrink {
     const PHASE: Phase = Phase::End;
     const DOC: &'static str = "Removes random agents, linearly down to `to_count` between two steps (population shrinkage).";
     const PARAMS: &'static [ParamDoc] = &[
-        param("from_step", "steps", "start of the window (stage steps)"),
-        param("to_step", "steps", "end of the window"),
-        param("to_count", "agents", "population at the end"),
+        param(
+            "from_step",
+            "steps",
+            "start of the window (stage steps; default from the cue layout)",
+        ),
+        param(
+            "to_step",
+            "steps",
+            "end of the window (default from the cue layout)",
+        ),
+        param(
+            "to_count",
+            "agents",
+            "population at the end (default a third of the start)",
+        ),
     ];
     fn validate(&self) -> Result<(), String> {
-        if self.to_step <= self.from_step {
-            return Err(format!(
-                "to_step ({}) must be after from_step ({})",
-                self.to_step, self.from_step
-            ));
+        if let (Some(a), Some(b)) = (self.from_step, self.to_step)
+            && b <= a
+        {
+            return Err(format!("to_step ({b}) must be after from_step ({a})"));
         }
         Ok(())
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
-        let p = self.clone();
+        let spec = self.clone();
+        let mut resolved: Option<Resolved> = None;
         let mut start_count: Option<usize> = None;
         Ok(system(
             move |mut commands: Commands,
+                  mut fault: ResMut<Fault>,
+                  cues: Query<(&StableId, &Cue)>,
                   clock: Res<Clock>,
                   seed: Res<Seed>,
                   field: Res<VoxelField>,
                   occupancy: Option<ResMut<Occupancy>>,
                   agents: Query<(Entity, &StableId, &Position), With<Agent>>| {
+                if clock.stage_step == 1 {
+                    resolved = None;
+                    start_count = None;
+                }
+                let p = match resolved {
+                    Some(p) => p,
+                    None => {
+                        let layout = CueLayout::of_cues(&field, &cues);
+                        match spec.resolve(&layout) {
+                            Ok(p) => *resolved.insert(p),
+                            Err(e) => {
+                                fault.raise(format!("Shrink: {e}"));
+                                return;
+                            }
+                        }
+                    }
+                };
                 let s = clock.stage_step;
                 if s < p.from_step || s > p.to_step {
                     return;
                 }
                 let n = agents.iter().len();
                 let n0 = *start_count.get_or_insert(n);
-                if n0 <= p.to_count {
+                let to_count = p
+                    .to_count
+                    .unwrap_or((n0 as f64 * SHRINK_TO).round() as usize);
+                if n0 <= to_count {
                     return;
                 }
                 let f = (s - p.from_step) as f64 / (p.to_step - p.from_step) as f64;
-                let target = n0 - ((n0 - p.to_count) as f64 * f).round() as usize;
+                let target = n0 - ((n0 - to_count) as f64 * f).round() as usize;
                 if n <= target {
                     return;
                 }

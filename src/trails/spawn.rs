@@ -1,6 +1,7 @@
 //! `Agents(...)`: spawn physarum agents on free voxels of a region.
 
 use super::agent::{Agent, Heading, Moved, Occupancy, Position};
+use super::layout::{CueLayout, SPAWN_RADIUS};
 use crate::field::VoxelField;
 use crate::scene::Region;
 use crate::sim::registry::{ParamDoc, SimSpawner, param};
@@ -11,15 +12,26 @@ use serde::{Deserialize, Serialize};
 
 /// Agent spawner: `count` agents, or a `fraction` of the region's free voxels, one per voxel,
 /// at voxel centres with uniformly random headings.
+///
+/// With neither `count`, `fraction` nor `region` (`Agents()`, after the `Cues`), the
+/// population follows the cue layout: [`CueLayout::agent_count`] agents (22 per voxel of the
+/// cues' spanning tree length), shared equally among balls of 10 voxels around the cues, so
+/// that trails grow out of every cue from the start. Without cues that is an error.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Agents {
-    /// Number of agents (give this or `fraction`).
+    /// Number of agents (give this or `fraction`; both omitted: from the cue layout).
     pub count: Option<u64>,
     /// Population as a fraction of the region's free voxels (Jones' %p, e.g. 0.15).
     pub fraction: Option<f32>,
-    /// Where (default: the whole field), metres.
-    pub region: Region,
+    /// Where, metres (default: the whole field, or around the cues when `count` and
+    /// `fraction` are omitted too).
+    #[serde(deserialize_with = "some_region")]
+    pub region: Option<Region>,
+}
+
+fn some_region<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<Region>, D::Error> {
+    Region::deserialize(d).map(Some)
 }
 
 impl SimSpawner for Agents {
@@ -38,14 +50,19 @@ impl SimSpawner for Agents {
     fn validate(&self) -> Result<(), String> {
         match (self.count, self.fraction) {
             (Some(_), Some(_)) => return Err("give either count or fraction, not both".into()),
-            (None, None) => return Err("give count or fraction".into()),
+            (None, None) if self.region.is_some() => {
+                return Err(
+                    "give count or fraction (or neither, and no region, to spawn around the cues)"
+                        .into(),
+                );
+            }
             (_, Some(f)) if !(f > 0.0 && f <= 1.0) => {
                 return Err(format!("fraction must be in (0, 1] (got {f})"));
             }
             (Some(0), _) => return Err("count must be >= 1".into()),
             _ => {}
         }
-        self.region.validate()
+        self.region.as_ref().map_or(Ok(()), Region::validate)
     }
     fn check(&self, world: &World) -> Result<(), String> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")
@@ -55,18 +72,64 @@ impl SimSpawner for Agents {
         if !world.contains_resource::<Occupancy>() {
             world.insert_resource(Occupancy::new(n));
         }
+        if self.count.is_none() && self.fraction.is_none() {
+            return self.spawn_around_cues(world);
+        }
+        let region = self.region.clone().unwrap_or_default();
+        self.spawn_in(world, &region, self.count.map(|c| c as usize))
+    }
+}
+
+impl Agents {
+    /// The layout default: [`CueLayout::agent_count`] agents, an equal share (the first cues
+    /// take the remainder) in a ball of [`SPAWN_RADIUS`] voxels around each cue, in cue id order.
+    fn spawn_around_cues(&self, world: &mut World) -> Result<(), String> {
+        let layout = CueLayout::of_world(world);
+        if layout.centres.is_empty() {
+            return Err("Agents() without count or fraction spawns around the cues, but there are none: put Cues(...) before it".into());
+        }
+        let total = layout.agent_count();
+        let k = layout.centres.len();
+        let radius = (SPAWN_RADIUS * world.resource::<VoxelField>().voxel_size() as f64) as f32;
+        for (i, c) in layout.centres.iter().enumerate() {
+            let centre = {
+                let field = world.resource::<VoxelField>();
+                field.to_world(c.as_vec3())
+            };
+            let region = Region::Sphere {
+                center: centre.to_array(),
+                radius,
+            };
+            let share = total / k + usize::from(i < total % k);
+            self.spawn_in(world, &region, Some(share))?;
+        }
+        tracing::info!(
+            agents = total,
+            cues = k,
+            "agents spawned around the cues (layout default)"
+        );
+        Ok(())
+    }
+
+    /// Spawn `count` agents (or the `fraction`) on free voxels of `region`.
+    fn spawn_in(
+        &self,
+        world: &mut World,
+        region: &Region,
+        count: Option<usize>,
+    ) -> Result<(), String> {
         let seed = world.resource::<Seed>().0;
         let spawn_key = world.resource::<IdAllocator>().count();
         let (chosen, field_dims) = {
             let field = world.resource::<VoxelField>();
             let occ = world.resource::<Occupancy>();
             let mut free: Vec<usize> = field
-                .voxels_in(&self.region)
+                .voxels_in(region)
                 .into_iter()
                 .filter(|&i| field.is_inside(i) && occ.0[i] == 0)
                 .collect();
-            let want = match (self.count, self.fraction) {
-                (Some(c), _) => c as usize,
+            let want = match (count, self.fraction) {
+                (Some(c), _) => c,
                 (_, Some(f)) => ((free.len() as f64 * f as f64).round() as usize).max(1),
                 _ => unreachable!("validated"),
             };

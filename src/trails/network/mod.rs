@@ -10,8 +10,6 @@
 //! 3. [`graph`]: the skeleton graph; [`prune`]: cue joining, junction merging, spur pruning.
 //! 4. [`simplify`]: lengths on Douglas-Peucker polylines; [`angles`]: junction angles;
 //!    [`report`]: the result. [`steiner`] and [`mst`] are usable on their own.
-//!
-//! Physarum.md §9 (the prototype's measurement) is the reference this follows.
 
 mod analyse;
 mod angles;
@@ -37,4 +35,6 @@ pub use error::NetworkError;
 pub use mst::{minimum_spanning_tree, minimum_spanning_tree_length};
 pub use params::{KeepComponents, NetworkParams};
 pub use report::{NetworkBranch, NetworkGraph, NetworkNode, NetworkReport};
-pub use steiner::{fermat_torricelli_length, steiner_minimal_tree_length};
+pub use steiner::{
+    SteinerTree, fermat_torricelli_length, steiner_minimal_tree, steiner_minimal_tree_length,
+};

@@ -46,6 +46,14 @@ pub struct NetworkParams {
     /// A terminal node within cue radius + this tolerance (voxels) of a cue centre is joined
     /// to the cue centre (a skeleton stops short of a thick tube's end). Default 4 voxels.
     pub cue_tolerance: f64,
+    /// Cue snapping distance (voxels, beyond the cue radius): a cue that no skeleton end
+    /// reaches but a branch passes this close to is put on that branch, and a junction joined
+    /// to a cue by a branch shorter than this moves onto the cue. Where the Steiner tree runs
+    /// through a cue (an angle of 120 degrees or more there) the trail tube, some 5 voxels in
+    /// radius, rounds the corner; its skeleton passes the cue a few voxels off or forks into a
+    /// stub toward it. Default 8 voxels, the tube's radius plus the skeleton's few voxels of
+    /// play; a real junction nearer a cue than that cannot be told from one on the cue.
+    pub cue_snap: f64,
     /// Half-width (in chain points) of the symmetric moving average applied to a branch's
     /// voxel chain before simplification; damps the skeleton's one-voxel zigzag. Default 3.
     pub smoothing: usize,
@@ -70,6 +78,7 @@ impl Default for NetworkParams {
             spur_length: 8.0,
             junction_merge_distance: 4.0,
             cue_tolerance: 4.0,
+            cue_snap: 8.0,
             smoothing: 3,
             simplify_tolerance: 1.0,
             angle_window: [5.0, 15.0],
@@ -118,6 +127,7 @@ impl NetworkParams {
             ("spur_length", self.spur_length),
             ("junction_merge_distance", self.junction_merge_distance),
             ("cue_tolerance", self.cue_tolerance),
+            ("cue_snap", self.cue_snap),
         ] {
             check(field, v, v >= 0.0, "a distance >= 0 (voxels)")?;
         }

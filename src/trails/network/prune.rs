@@ -1,6 +1,12 @@
-//! Clean-up of the skeleton graph: join terminals to the cues they reach, merge nearby
-//! junctions, drop cue-end forks and tiny loops, prune spurs, and dissolve degree-2 nodes;
-//! repeated until nothing changes.
+//! Clean-up of the skeleton graph: join terminals to the cues they reach, attach cues that a
+//! trail passes through without ending there, move junctions next to a cue onto it, merge
+//! nearby junctions, drop cue-end forks and tiny loops, prune spurs, and dissolve degree-2
+//! nodes; repeated until nothing changes.
+//!
+//! Cue attachment and junction snapping handle the degenerate Steiner trees, where a Steiner
+//! point falls on a cue (an angle of 120 degrees or more at that cue, Gilbert & Pollak 1968):
+//! the tree then runs *through* the cue, and a thick trail tube smooths the corner, so its
+//! skeleton passes the cue a few voxels off, or forks into a short stub toward it.
 
 use glam::DVec3;
 
@@ -24,6 +30,8 @@ pub(crate) fn clean(graph: &mut SkeletonGraph, cues: &[VoxelCue], params: &Netwo
     // Each pass changes the graph or ends the loop; the cap only guards against a bug.
     for _ in 0..(4 * (graph.branches.len() + graph.nodes.len()) + 8) {
         let changed = join_terminals_to_cues(graph, cues, params.cue_tolerance, &mut cue_node)
+            || attach_passed_cues(graph, cues, params.cue_snap, &mut cue_node)
+            || snap_junctions_to_cues(graph, params.cue_snap, tol)
             || merge_close_junctions(graph, params.junction_merge_distance, tol)
             || drop_redundant_branches(graph, params.spur_length, tol)
             || prune_shortest_spur(graph, params.spur_length, tol)
@@ -86,6 +94,127 @@ fn join_terminals_to_cues(
         changed = true;
     }
     changed
+}
+
+/// A cue that no node sits on yet, but that a branch passes within cue radius + `snap`
+/// (voxels) of, is put on the network: the branch point nearest the cue is moved onto the cue
+/// centre and becomes the cue's node (splitting the branch there, or taking over the node when
+/// the nearest point is a branch end). One cue per call, in cue order.
+fn attach_passed_cues(
+    graph: &mut SkeletonGraph,
+    cues: &[VoxelCue],
+    snap: f64,
+    cue_node: &mut [Option<usize>],
+) -> bool {
+    for (c, cue) in cues.iter().enumerate() {
+        if cue_node[c].is_some() {
+            continue;
+        }
+        let mut best: Option<(f64, usize, usize)> = None;
+        for (i, b) in graph.branches.iter().enumerate().filter(|(_, b)| b.alive) {
+            for (k, p) in b.pts.iter().enumerate() {
+                let d = p.distance(cue.centre);
+                if d <= cue.radius + snap && best.is_none_or(|(bd, _, _)| d < bd) {
+                    best = Some((d, i, k));
+                }
+            }
+        }
+        let Some((_, i, k)) = best else { continue };
+        let last = graph.branches[i].pts.len() - 1;
+        let end = match k {
+            0 => Some(graph.branches[i].a),
+            k if k == last => Some(graph.branches[i].b),
+            _ => None,
+        };
+        let node = match end {
+            // The nearest point is another cue's node: leave this cue unattached.
+            Some(n) if graph.nodes[n].cue.is_some() => continue,
+            Some(n) => {
+                let node = &mut graph.nodes[n];
+                node.pos = cue.centre;
+                node.members.clear();
+                node.cue = Some(c);
+                for b in graph.branches.iter_mut().filter(|b| b.alive) {
+                    let last = b.pts.len() - 1;
+                    if b.a == n {
+                        b.pts[0] = cue.centre;
+                    }
+                    if b.b == n {
+                        b.pts[last] = cue.centre;
+                    }
+                }
+                n
+            }
+            None => {
+                graph.nodes.push(Node {
+                    pos: cue.centre,
+                    members: Vec::new(),
+                    cue: Some(c),
+                    alive: true,
+                });
+                let m = graph.nodes.len() - 1;
+                let b = &mut graph.branches[i];
+                let mut tail = vec![cue.centre];
+                tail.extend_from_slice(&b.pts[k + 1..]);
+                b.pts.truncate(k);
+                b.pts.push(cue.centre);
+                let second = Branch {
+                    a: m,
+                    b: b.b,
+                    pts: tail,
+                    alive: true,
+                };
+                b.b = m;
+                graph.branches.push(second);
+                m
+            }
+        };
+        cue_node[c] = Some(node);
+        return true;
+    }
+    false
+}
+
+/// Move the junction at the end of the shortest branch shorter than `snap` (voxels) that joins
+/// a junction to a cue node onto the cue: the junction's other branches then end at the cue.
+/// A trail through a cue at an angle of 120 degrees or more forks into a short stub toward the
+/// cue; after the move the cue lies on the through path, as in the Steiner tree.
+fn snap_junctions_to_cues(graph: &mut SkeletonGraph, snap: f64, tol: Measure) -> bool {
+    let deg = graph.degrees();
+    let shortest = graph
+        .branches
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.alive && b.a != b.b)
+        .filter_map(|(i, b)| {
+            let (cue, junction) = if graph.nodes[b.a].cue.is_some() {
+                (b.a, b.b)
+            } else {
+                (b.b, b.a)
+            };
+            (graph.nodes[cue].cue.is_some() && is_junction(graph, &deg, junction))
+                .then(|| (i, cue, junction, b.length(tol)))
+        })
+        .filter(|&(_, _, _, len)| len < snap)
+        .min_by(|a, b| a.3.total_cmp(&b.3));
+    let Some((i, cue, gone, _)) = shortest else {
+        return false;
+    };
+    graph.branches[i].alive = false;
+    graph.nodes[gone].alive = false;
+    let pos = graph.nodes[cue].pos;
+    for b in graph.branches.iter_mut().filter(|b| b.alive) {
+        let last = b.pts.len() - 1;
+        if b.a == gone {
+            b.a = cue;
+            b.pts[0] = pos;
+        }
+        if b.b == gone {
+            b.b = cue;
+            b.pts[last] = pos;
+        }
+    }
+    true
 }
 
 /// Drop the trailing points of `pts` within `reach` of `centre` (keeping the first point),

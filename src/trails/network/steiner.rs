@@ -33,6 +33,133 @@ pub fn steiner_minimal_tree_length(points: &[DVec3]) -> f64 {
     }
 }
 
+/// A Steiner tree: the terminals (the input points, first) and the Steiner points, joined by
+/// `edges` (indices into `points`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SteinerTree {
+    /// Terminals first, then Steiner points (same unit as the input).
+    pub points: Vec<DVec3>,
+    /// Number of terminals.
+    pub terminals: usize,
+    /// Edges between points.
+    pub edges: Vec<(usize, usize)>,
+}
+
+impl SteinerTree {
+    /// Total edge length.
+    pub fn length(&self) -> f64 {
+        self.edges
+            .iter()
+            .map(|&(i, j)| self.points[i].distance(self.points[j]))
+            .sum()
+    }
+
+    /// Number of junctions (points where three or more edges meet) once points closer than
+    /// `tolerance` are taken as one: a Steiner point on a terminal is no junction of its own.
+    pub fn junctions(&self, tolerance: f64) -> usize {
+        let n = self.points.len();
+        let mut group: Vec<usize> = (0..n).collect();
+        fn root(g: &mut [usize], mut i: usize) -> usize {
+            while g[i] != i {
+                g[i] = g[g[i]];
+                i = g[i];
+            }
+            i
+        }
+        for &(i, j) in &self.edges {
+            if self.points[i].distance(self.points[j]) < tolerance {
+                let (a, b) = (root(&mut group, i), root(&mut group, j));
+                group[a.max(b)] = a.min(b);
+            }
+        }
+        let mut degree = vec![0usize; n];
+        for &(i, j) in &self.edges {
+            let (a, b) = (root(&mut group, i), root(&mut group, j));
+            if a != b {
+                degree[a] += 1;
+                degree[b] += 1;
+            }
+        }
+        degree.iter().filter(|&&d| d >= 3).count()
+    }
+}
+
+/// A Steiner minimal tree of `points`: exact for up to 4 points (the shortest of every full
+/// and degenerate topology, Gilbert & Pollak 1968), the insertion heuristic above (see the
+/// module docs). Its [`length`](SteinerTree::length) equals [`steiner_minimal_tree_length`]
+/// to rounding.
+pub fn steiner_minimal_tree(points: &[DVec3]) -> SteinerTree {
+    let mut candidates = vec![spanning_tree(points)];
+    match points.len() {
+        3 => candidates.push(three_point_tree(points, [0, 1, 2])),
+        4 => {
+            for left_out in 0..4 {
+                let t: Vec<usize> = (0..4).filter(|&i| i != left_out).collect();
+                let mut tree = three_point_tree(points, [t[0], t[1], t[2]]);
+                let near = t
+                    .iter()
+                    .copied()
+                    .min_by(|&a, &b| {
+                        let (da, db) = (points[a], points[b]);
+                        da.distance(points[left_out])
+                            .total_cmp(&db.distance(points[left_out]))
+                    })
+                    .expect("three terminals");
+                tree.edges.push((near, left_out));
+                candidates.push(tree);
+            }
+            for [a, b, c, d] in [[0, 1, 2, 3], [0, 2, 1, 3], [0, 3, 1, 2]] {
+                let (s1, s2) = full_topology_points(points[a], points[b], points[c], points[d]);
+                let mut pts = points.to_vec();
+                pts.extend([s1, s2]);
+                candidates.push(SteinerTree {
+                    points: pts,
+                    terminals: 4,
+                    edges: vec![(a, 4), (b, 4), (4, 5), (c, 5), (d, 5)],
+                });
+            }
+        }
+        n if n >= 5 => candidates.push(insertion_heuristic(points).into_tree()),
+        _ => {}
+    }
+    candidates
+        .into_iter()
+        .min_by(|a, b| a.length().total_cmp(&b.length()))
+        .expect("the spanning tree is a candidate")
+}
+
+/// The minimum spanning tree as a Steiner tree without Steiner points.
+fn spanning_tree(points: &[DVec3]) -> SteinerTree {
+    SteinerTree {
+        points: points.to_vec(),
+        terminals: points.len(),
+        edges: minimum_spanning_tree(points),
+    }
+}
+
+/// The Steiner tree of the three terminals `t` of `points`: the two sides at a vertex of 120
+/// degrees or more, or three edges to the Fermat point.
+fn three_point_tree(points: &[DVec3], t: [usize; 3]) -> SteinerTree {
+    let mut tree = SteinerTree {
+        points: points.to_vec(),
+        terminals: points.len(),
+        edges: Vec::new(),
+    };
+    for k in 0..3 {
+        let (v, u, w) = (t[k], t[(k + 1) % 3], t[(k + 2) % 3]);
+        let (du, dw) = (points[u] - points[v], points[w] - points[v]);
+        if du.dot(dw) <= -0.5 * du.length() * dw.length() {
+            tree.edges = vec![(v, u), (v, w)];
+            return tree;
+        }
+    }
+    tree.points
+        .push(fermat_point([points[t[0]], points[t[1]], points[t[2]]]));
+    let s = tree.points.len() - 1;
+    tree.edges = t.iter().map(|&i| (i, s)).collect();
+    tree
+}
+
 /// Length of the Steiner minimal tree of three points. If an angle of the triangle is >= 120
 /// degrees the tree is the two sides at that vertex; otherwise the distances to the Fermat point
 /// sum to `sqrt((a^2 + b^2 + c^2) / 2 + 2 sqrt(3) area)` (classical Fermat-Torricelli identity,
@@ -78,6 +205,12 @@ fn four_point_length(p: [DVec3; 4]) -> f64 {
 /// `1 / |edge|` frozen, the Steiner points solve a linear system; repeat. This is a
 /// majorise-minimise step of the (convex) tree length, so it decreases it monotonically.
 fn full_topology_length(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
+    let (s1, s2) = full_topology_points(a, b, c, d);
+    s1.distance(a) + s1.distance(b) + s1.distance(s2) + s2.distance(c) + s2.distance(d)
+}
+
+/// The Steiner points of the full topology `a, b - s1 - s2 - c, d` by Smith's iteration.
+fn full_topology_points(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> (DVec3, DVec3) {
     let scale = a.distance(b) + b.distance(c) + c.distance(d) + d.distance(a);
     let eps = 1e-12 * scale.max(f64::MIN_POSITIVE);
     let centroid = (a + b + c + d) / 4.0;
@@ -100,7 +233,7 @@ fn full_topology_length(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
             break;
         }
     }
-    s1.distance(a) + s1.distance(b) + s1.distance(s2) + s2.distance(c) + s2.distance(d)
+    (s1, s2)
 }
 
 /// Fermat point of three points by Weiszfeld's iteration (Weiszfeld 1937), for triangles whose
@@ -127,13 +260,25 @@ fn fermat_point(p: [DVec3; 3]) -> DVec3 {
 }
 
 /// A tree over terminals (the first `terminals` points) and Steiner points (the rest).
-struct SteinerTree {
+struct Growing {
     points: Vec<DVec3>,
     terminals: usize,
     adjacency: Vec<Vec<usize>>,
 }
 
-impl SteinerTree {
+impl Growing {
+    fn into_tree(self) -> SteinerTree {
+        let mut edges = Vec::new();
+        for (i, nbrs) in self.adjacency.iter().enumerate() {
+            edges.extend(nbrs.iter().filter(|&&j| j > i).map(|&j| (i, j)));
+        }
+        SteinerTree {
+            points: self.points,
+            terminals: self.terminals,
+            edges,
+        }
+    }
+
     fn length(&self) -> f64 {
         let mut total = 0.0;
         for (i, nbrs) in self.adjacency.iter().enumerate() {
@@ -183,8 +328,13 @@ impl SteinerTree {
 
 /// MST + iterative Steiner point insertion (Dreyer & Overton 1998); see the module docs.
 fn insertion_heuristic_length(points: &[DVec3]) -> f64 {
+    insertion_heuristic(points).length()
+}
+
+/// The tree grown by the insertion heuristic.
+fn insertion_heuristic(points: &[DVec3]) -> Growing {
     let n = points.len();
-    let mut tree = SteinerTree {
+    let mut tree = Growing {
         points: points.to_vec(),
         terminals: n,
         adjacency: vec![Vec::new(); n],
@@ -235,7 +385,7 @@ fn insertion_heuristic_length(points: &[DVec3]) -> f64 {
         }
         tree.relax_steiner_points(scale);
     }
-    tree.length()
+    tree
 }
 
 #[cfg(test)]
