@@ -1,6 +1,6 @@
 //! One physarum agent step (17-sensor sensing and turning, moving, depositing) at 256^3 with
 //! 1 M agents, against a plain sensing-only loop over the same grid (same 17 offsets, agents
-//! sorted by voxel) as the memory-bound reference: issue 2 asks for >= 0.6x its agents/s.
+//! sorted by voxel) as the memory-bound reference; the ratio of the two agents/s is the figure of merit.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use deep_trails::prelude::*;

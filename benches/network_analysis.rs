@@ -19,9 +19,14 @@ fn bench(c: &mut Criterion) {
     let cues = layout.cues(2.0);
     let params = NetworkParams::default();
     let r = analyse(&field, dims, ORIGIN, VOXEL, &cues, &params).expect("analysis");
-    assert!(r.cues_connected && r.junctions == 1, "the synthetic tree must analyse as one junction");
+    assert!(
+        r.cues_connected && r.junctions == 1,
+        "the synthetic tree must analyse as one junction"
+    );
     c.bench_function("network_analysis_96x96x32", |b| {
-        b.iter(|| black_box(analyse(&field, dims, ORIGIN, VOXEL, &cues, &params).expect("analysis")))
+        b.iter(|| {
+            black_box(analyse(&field, dims, ORIGIN, VOXEL, &cues, &params).expect("analysis"))
+        })
     });
 }
 

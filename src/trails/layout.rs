@@ -24,6 +24,10 @@ pub const SPAWN_RADIUS: f64 = 10.0;
 /// Steps per voxel of spanning tree length for the whole run: the trails must cross the
 /// network many times over to settle.
 pub const STEPS_PER_VOXEL: f64 = 25.0;
+/// Shortest default run (steps): however close the cues, the trails need about 3000 steps to
+/// thin from the spawn blobs to tubes (a 3-cue layout with a 44-voxel spanning tree was still a
+/// blob at 1100 steps and a Steiner tree within 1 % at 3000).
+pub const MIN_RUN_STEPS: u64 = 3000;
 /// The shrinkage window as fractions of the run: it starts once the trails have joined the
 /// cues (1/6) and ends with time left for the thinned network to settle (2/3).
 pub const SHRINK_WINDOW: [f64; 2] = [1.0 / 6.0, 2.0 / 3.0];
@@ -91,9 +95,9 @@ impl CueLayout {
     }
 
     /// Default run length (steps): [`STEPS_PER_VOXEL`] x the spanning tree length, at least
-    /// 1000.
+    /// [`MIN_RUN_STEPS`].
     pub fn run_steps(&self) -> u64 {
-        ((STEPS_PER_VOXEL * self.mst_voxels()).round() as u64).max(1000)
+        ((STEPS_PER_VOXEL * self.mst_voxels()).round() as u64).max(MIN_RUN_STEPS)
     }
 
     /// Default shrinkage window `[from, to]` (stage steps): [`SHRINK_WINDOW`] of

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 pub struct Sense {
     /// Number of sensors: 1 + 8 per ring (1, 9, 17, 25, ...); default 17 (2 rings of 8).
     pub sensors: u32,
-    /// Sensor angle SA, degrees: polar angle of the outer ring (default 45, reference/physarum.md §9).
+    /// Sensor angle SA, degrees: polar angle of the outer ring (default 45, Jones 2010, Artificial Life 16(2)).
     pub angle_deg: f32,
     /// Sensor offset SO, voxels (default 9).
     pub offset: f32,

@@ -1,7 +1,6 @@
 //! The conical sensor array and the turn rule (pure functions, unit-tested).
 //!
-//! Layout after Physarealm's 3D port of Jones (2010) (maajor/Physarealm, `Amoeba.cs`;
-//! reference/physarum.md section 2): one axial sensor plus `rings` rings of `per_ring` sensors,
+//! Layout after Physarealm's 3D port of Jones (2010) (maajor/Physarealm, `Amoeba.cs`): one axial sensor plus `rings` rings of `per_ring` sensors,
 //! ring j at polar angle j * SA / rings and azimuths i * 360 / per_ring, all on the spherical
 //! cap of radius SO. 17 sensors = 1 + 2 rings of 8 (rings at SA/2 and SA).
 

@@ -1,9 +1,9 @@
 //! Ball pivoting on evenly spaced analytic clouds: topology and area against analytic values.
 
-use deep_trails::mesh::ball_pivot::ball_pivot;
-use deep_trails::mesh::metrics::{area, topology};
 use crate::support::samples;
 use deep_trails::mesh::PolyMesh;
+use deep_trails::mesh::ball_pivot::ball_pivot;
+use deep_trails::mesh::metrics::{area, topology};
 use std::f64::consts::PI;
 
 /// Radius used here: 1.8 x the hexagonal spacing of the sampling (reference: one radius of

@@ -1,8 +1,8 @@
 //! `deep-trails mesh` end to end: outputs, report keys, determinism across thread counts, and
 //! bad input (exit code 2, no output file).
 
-use deep_trails::io::ply::{PlyFormat, write_point_cloud_ply};
 use crate::support::samples;
+use deep_trails::io::ply::{PlyFormat, write_point_cloud_ply};
 use std::path::Path;
 use std::process::Command;
 

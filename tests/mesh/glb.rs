@@ -3,9 +3,9 @@
 //! and against the mesh (counts, bounds, unit normals); the `mesh` command writes it with a
 //! quality PNG.
 
+use crate::support::samples;
 use deep_trails::io::glb::{CHUNK_BIN, CHUNK_JSON, MAGIC, encode_glb};
 use deep_trails::io::ply::{PlyFormat, write_point_cloud_ply};
-use crate::support::samples;
 use deep_trails::mesh::PolyMesh;
 use glam::DVec3;
 use std::process::Command;

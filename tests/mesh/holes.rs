@@ -6,11 +6,11 @@
 //! with the loop radius a from its length (a = k e / (2 pi) for k loop edges of mean length e),
 //! plus 10 % of e for the discretisation; it may not bulge outside by more than 10 % of e.
 
+use crate::support::samples;
+use deep_trails::mesh::PolyMesh;
 use deep_trails::mesh::ball_pivot::ball_pivot;
 use deep_trails::mesh::holes::{boundary_loops, fill_holes};
 use deep_trails::mesh::metrics::{area, topology};
-use crate::support::samples;
-use deep_trails::mesh::PolyMesh;
 use glam::DVec3;
 use std::f64::consts::PI;
 

@@ -1,9 +1,9 @@
 //! Metrics against analytic values: horizontality of a flat disc (100 %) and of a vertical
 //! cylinder (0 %), and the open cylinder's topology (2 rims, chi 0).
 
-use deep_trails::mesh::stage::MeshParams;
 use crate::support::samples;
 use deep_trails::mesh::reconstruct;
+use deep_trails::mesh::stage::MeshParams;
 use std::f64::consts::PI;
 
 #[test]

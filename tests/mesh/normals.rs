@@ -1,9 +1,9 @@
 //! Orientation repair: clouds with randomly flipped normals give the same topology as the
 //! clean clouds; estimated normals (no normals given) too.
 
-use deep_trails::mesh::stage::{MeshParams, NormalMode};
 use crate::support::samples;
 use deep_trails::mesh::reconstruct;
+use deep_trails::mesh::stage::{MeshParams, NormalMode};
 
 #[test]
 fn flipped_normals_on_sphere_and_torus_are_repaired() {

@@ -1,9 +1,9 @@
 //! Quad remeshing of the torus: all quads, none inverted, >= 95 % within every default
 //! threshold, area still within 1 % of 4 pi^2 R r.
 
-use deep_trails::mesh::stage::MeshParams;
 use crate::support::samples;
 use deep_trails::mesh::reconstruct;
+use deep_trails::mesh::stage::MeshParams;
 use std::f64::consts::PI;
 
 #[test]

@@ -1,6 +1,5 @@
 //! Shared builders of the benchmark models (reference fe.md §5) for the FE tests.
 
-
 use deep_trails::fe::loads::{BodyLoad, LoadCurve, PointLoad};
 use deep_trails::fe::material::{Elastic, Material};
 use deep_trails::fe::model::{

@@ -5,6 +5,7 @@
 mod support;
 
 mod agents;
+mod convergence;
 mod network_steiner;
 mod network_synthetic;
 mod steiner;

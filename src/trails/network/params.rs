@@ -24,7 +24,7 @@ pub enum KeepComponents {
 #[serde(deny_unknown_fields, default)]
 pub struct NetworkParams {
     /// Threshold as a fraction of the reference percentile of the field (dimensionless, in
-    /// (0, 1]). Default 0.2 (physarum.md §9: 0.1-0.3 worked).
+    /// (0, 1]). Default 0.2 (fractions of 0.1-0.3 give the same skeleton on converged fields).
     pub threshold_fraction: f64,
     /// Percentile (in (0, 100]) of the field values away from the cues that the threshold is a
     /// fraction of. Default 99.5.

@@ -1,6 +1,6 @@
 //! Polyline simplification and length: branch lengths are measured on simplified polylines,
 //! not by counting voxel steps (1 / sqrt 2 / sqrt 3 step weights over-count oblique lines by up
-//! to about 8 %, physarum.md §9).
+//! to about 8 %: 1.082 x on a line at 22.5 degrees).
 
 use glam::DVec3;
 
@@ -103,7 +103,7 @@ mod tests {
 
     #[test]
     fn oblique_digital_lines_measure_their_true_length() {
-        // A line at 22.5 degrees: voxel-step weights read 1.082 of the truth (physarum.md §9);
+        // A line at 22.5 degrees: voxel-step weights read 1.082 of the truth;
         // the simplified polyline must be within 1 %.
         for end in [
             DVec3::new(60.0, 60.0 * (22.5f64).to_radians().tan(), 0.0),

@@ -1,5 +1,5 @@
 //! The binary mask of the network: a fraction of a high percentile of the field, with the
-//! percentile computed away from the cue peaks (physarum.md §9: the peaks swamp it otherwise).
+//! percentile computed away from the cue peaks (the cue peaks would swamp it otherwise).
 
 use glam::DVec3;
 
