@@ -13,6 +13,7 @@ mod deposit;
 pub mod layout;
 mod motor;
 pub mod network;
+pub mod outputs;
 mod record;
 pub mod sense;
 pub mod sensor;
@@ -48,5 +49,11 @@ impl bevy_app::Plugin for TrailsPlugin {
             .add_sim_system::<FieldSteady>()
             .add_sim_system::<Shrink>()
             .add_sim_system::<network::NetworkParams>();
+        use crate::sim::RegisterOutputs;
+        app.add_output("trails", outputs::trails_obj)
+            .add_output("network", outputs::network_obj)
+            .add_output("projections", outputs::field_projections)
+            .add_summary_section("trails", outputs::trails_section)
+            .add_summary_section("network", outputs::network_section);
     }
 }
