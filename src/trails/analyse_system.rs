@@ -40,6 +40,11 @@ const PARAMS: &[ParamDoc] = &[
         "terminal branches shorter than this that end at no cue are pruned",
     ),
     param(
+        "prune_free_ends",
+        "bool",
+        "with cues, prune every terminal branch that ends at no cue",
+    ),
+    param(
         "junction_merge_distance",
         "voxels",
         "junctions closer than this are merged",

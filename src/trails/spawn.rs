@@ -75,7 +75,7 @@ impl SimSpawner for Agents {
         if self.count.is_none() && self.fraction.is_none() {
             return self.spawn_around_cues(world);
         }
-        let region = self.region.clone().unwrap_or_default();
+        let region = self.region.unwrap_or_default();
         self.spawn_in(world, &region, self.count.map(|c| c as usize))
     }
 }

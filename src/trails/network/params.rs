@@ -40,6 +40,12 @@ pub struct NetworkParams {
     /// Terminal branches shorter than this (voxels, measured along the simplified polyline)
     /// that end at no cue are pruned, shortest first, until none is left. Default 8 voxels.
     pub spur_length: f64,
+    /// With cues, prune every terminal branch that ends at no cue, whatever its length
+    /// (shortest first, until none is left): every leaf of a Steiner tree is a cue, so a free
+    /// end is no part of the network joining them (arms grown past a cue into a wall of the
+    /// field, stubs of a thinned blob). Default false: free ends of `spur_length` or more are
+    /// kept, so that the report shows such arms.
+    pub prune_free_ends: bool,
     /// Junctions joined by a branch shorter than this (voxels) are merged into one node at the
     /// centroid of their junction voxels. Default 4 voxels.
     pub junction_merge_distance: f64,
@@ -76,6 +82,7 @@ impl Default for NetworkParams {
             fill_holes: true,
             keep: KeepComponents::CueComponents,
             spur_length: 8.0,
+            prune_free_ends: false,
             junction_merge_distance: 4.0,
             cue_tolerance: 4.0,
             cue_snap: 8.0,

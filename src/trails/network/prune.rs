@@ -27,6 +27,11 @@ pub(crate) struct VoxelCue {
 pub(crate) fn clean(graph: &mut SkeletonGraph, cues: &[VoxelCue], params: &NetworkParams) {
     let tol = params.measure();
     let mut cue_node: Vec<Option<usize>> = vec![None; cues.len()];
+    let spur_length = if params.prune_free_ends && !cues.is_empty() {
+        f64::INFINITY
+    } else {
+        params.spur_length
+    };
     // Each pass changes the graph or ends the loop; the cap only guards against a bug.
     for _ in 0..(4 * (graph.branches.len() + graph.nodes.len()) + 8) {
         let changed = join_terminals_to_cues(graph, cues, params.cue_tolerance, &mut cue_node)
@@ -34,7 +39,7 @@ pub(crate) fn clean(graph: &mut SkeletonGraph, cues: &[VoxelCue], params: &Netwo
             || snap_junctions_to_cues(graph, params.cue_snap, tol)
             || merge_close_junctions(graph, params.junction_merge_distance, tol)
             || drop_redundant_branches(graph, params.spur_length, tol)
-            || prune_shortest_spur(graph, params.spur_length, tol)
+            || prune_shortest_spur(graph, spur_length, tol)
             || dissolve_degree_two(graph);
         if !changed {
             return;
