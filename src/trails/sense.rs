@@ -18,7 +18,7 @@ crate::sim_params! {
 pub struct Sense {
     /// Number of sensors: 1 + 8 per ring (1, 9, 17, 25, ...) [sensors].
     pub sensors: u32,
-    /// Sensor angle SA: polar angle of the outer ring [deg].
+    /// Sensor angle SA: polar angle of the outer ring (Jones 2010, Artificial Life 16(2)) [deg].
     pub angle_deg: f32,
     /// Sensor offset SO [voxels].
     pub offset: f32,

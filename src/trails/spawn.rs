@@ -1,6 +1,7 @@
 //! `Agents(...)`: spawn physarum agents on free voxels of a region.
 
 use super::agent::{Agent, Heading, Moved, Occupancy, Position};
+use super::layout::{CueLayout, SPAWN_RADIUS};
 use crate::field::VoxelField;
 use crate::scene::Region;
 use crate::sim::registry::{SimSpawner, SystemError};
@@ -12,15 +13,21 @@ use serde::{Deserialize, Serialize};
 crate::sim_params! {
 /// Agent spawner: `count` agents, or a `fraction` of the region's free voxels, one per voxel,
 /// at voxel centres with uniformly random headings.
+///
+/// With neither `count`, `fraction` nor `region` (`Agents()`, after the `Cues`), the
+/// population follows the cue layout: [`CueLayout::agent_count`] agents (22 per voxel of the
+/// cues' spanning tree length), shared equally among balls of 10 voxels around the cues, so
+/// that trails grow out of every cue from the start. Without cues that is an error.
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Agents {
-    /// Number of agents (give this or `fraction`) [agents].
+    /// Number of agents (give this or `fraction`; both omitted: from the cue layout) [agents].
     pub count: Option<u64>,
     /// Population as a fraction of the region's free voxels, in (0, 1] (Jones' %p, e.g. 0.15) [1].
     pub fraction: Option<f32>,
-    /// Where: Box(min, max), Sphere(center, radius) or Field (the whole field) [m].
-    pub region: Region,
+    /// Where: Box(min, max), Sphere(center, radius) or Field (the whole field); omitted: the
+    /// whole field, or around the cues when `count` and `fraction` are omitted too [m].
+    pub region: Option<Region>,
 }
 }
 
@@ -31,14 +38,19 @@ impl SimSpawner for Agents {
     fn validate(&self) -> Result<(), SystemError> {
         match (self.count, self.fraction) {
             (Some(_), Some(_)) => return Err("give either count or fraction, not both".into()),
-            (None, None) => return Err("give count or fraction".into()),
+            (None, None) if self.region.is_some() => {
+                return Err(
+                    "give count or fraction (or neither, and no region, to spawn around the cues)"
+                        .into(),
+                );
+            }
             (_, Some(f)) if !(f > 0.0 && f <= 1.0) => {
                 return Err(SystemError::invalid("fraction", "in (0, 1]", f));
             }
             (Some(0), _) => return Err("count must be >= 1".into()),
             _ => {}
         }
-        Ok(self.region.validate()?)
+        Ok(self.region.as_ref().map_or(Ok(()), Region::validate)?)
     }
     fn check(&self, world: &World) -> Result<(), SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")
@@ -48,18 +60,64 @@ impl SimSpawner for Agents {
         if !world.contains_resource::<Occupancy>() {
             world.insert_resource(Occupancy::new(n));
         }
+        if self.count.is_none() && self.fraction.is_none() {
+            return Ok(self.spawn_around_cues(world)?);
+        }
+        let region = self.region.unwrap_or_default();
+        Ok(self.spawn_in(world, &region, self.count.map(|c| c as usize))?)
+    }
+}
+
+impl Agents {
+    /// The layout default: [`CueLayout::agent_count`] agents, an equal share (the first cues
+    /// take the remainder) in a ball of [`SPAWN_RADIUS`] voxels around each cue, in cue id order.
+    fn spawn_around_cues(&self, world: &mut World) -> Result<(), String> {
+        let layout = CueLayout::of_world(world);
+        if layout.centres.is_empty() {
+            return Err("Agents() without count or fraction spawns around the cues, but there are none: put Cues(...) before it".into());
+        }
+        let total = layout.agent_count();
+        let k = layout.centres.len();
+        let radius = (SPAWN_RADIUS * world.resource::<VoxelField>().voxel_size() as f64) as f32;
+        for (i, c) in layout.centres.iter().enumerate() {
+            let centre = {
+                let field = world.resource::<VoxelField>();
+                field.to_world(c.as_vec3())
+            };
+            let region = Region::Sphere {
+                center: centre.to_array(),
+                radius,
+            };
+            let share = total / k + usize::from(i < total % k);
+            self.spawn_in(world, &region, Some(share))?;
+        }
+        tracing::info!(
+            agents = total,
+            cues = k,
+            "agents spawned around the cues (layout default)"
+        );
+        Ok(())
+    }
+
+    /// Spawn `count` agents (or the `fraction`) on free voxels of `region`.
+    fn spawn_in(
+        &self,
+        world: &mut World,
+        region: &Region,
+        count: Option<usize>,
+    ) -> Result<(), String> {
         let seed = world.resource::<Seed>().0;
         let spawn_key = world.resource::<IdAllocator>().count();
         let (chosen, field_dims) = {
             let field = world.resource::<VoxelField>();
             let occ = world.resource::<Occupancy>();
             let mut free: Vec<usize> = field
-                .voxels_in(&self.region)
+                .voxels_in(region)
                 .into_iter()
                 .filter(|&i| field.is_inside(i) && occ.0[i] == 0)
                 .collect();
-            let want = match (self.count, self.fraction) {
-                (Some(c), _) => c as usize,
+            let want = match (count, self.fraction) {
+                (Some(c), _) => c,
                 (_, Some(f)) => ((free.len() as f64 * f as f64).round() as usize).max(1),
                 _ => unreachable!("validated"),
             };
@@ -67,8 +125,7 @@ impl SimSpawner for Agents {
                 return Err(format!(
                     "the region has {} free voxels inside the domain, fewer than the {want} agents asked for",
                     free.len()
-                )
-                .into());
+                ));
             }
             // Partial Fisher-Yates shuffle from a stream keyed by the spawn's first id.
             let mut rng = StreamRng::new(seed, u64::MAX - spawn_key, 0);

@@ -25,7 +25,7 @@ crate::sim_params! {
 #[serde(deny_unknown_fields, default)]
 pub struct NetworkParams {
     /// Threshold as a fraction of the reference percentile of the field (dimensionless, in
-    /// (0, 1]); 0.1-0.3 work [1].
+    /// (0, 1]); fractions of 0.1-0.3 give the same skeleton on converged fields [1].
     pub threshold_fraction: f64,
     /// Percentile (in (0, 100]) of the field values away from the cues that the threshold is a
     /// fraction of [%].
@@ -41,12 +41,26 @@ pub struct NetworkParams {
     /// Terminal branches shorter than this (voxels, measured along the simplified polyline)
     /// that end at no cue are pruned, shortest first, until none is left [voxels].
     pub spur_length: f64,
+    /// With cues, prune every terminal branch that ends at no cue, whatever its length
+    /// (shortest first, until none is left): every leaf of a Steiner tree is a cue, so a free
+    /// end is no part of the network joining them (arms grown past a cue into a wall of the
+    /// field, stubs of a thinned blob). Default false: free ends of `spur_length` or more are
+    /// kept, so that the report shows such arms [bool].
+    pub prune_free_ends: bool,
     /// Junctions joined by a branch shorter than this (voxels) are merged into one node at the
     /// centroid of their junction voxels [voxels].
     pub junction_merge_distance: f64,
     /// A terminal node within cue radius + this tolerance (voxels) of a cue centre is joined
     /// to the cue centre (a skeleton stops short of a thick tube's end) [voxels].
     pub cue_tolerance: f64,
+    /// Cue snapping distance (voxels, beyond the cue radius): a cue that no skeleton end
+    /// reaches but a branch passes this close to is put on that branch, and a junction joined
+    /// to a cue by a branch shorter than this moves onto the cue. Where the Steiner tree runs
+    /// through a cue (an angle of 120 degrees or more there) the trail tube, some 5 voxels in
+    /// radius, rounds the corner; its skeleton passes the cue a few voxels off or forks into a
+    /// stub toward it. 8 voxels: the tube's radius plus the skeleton's few voxels of
+    /// play; a real junction nearer a cue than that cannot be told from one on the cue [voxels].
+    pub cue_snap: f64,
     /// Half-width (in chain points) of the symmetric moving average applied to a branch's
     /// voxel chain before simplification; damps the skeleton's one-voxel zigzag [points].
     pub smoothing: usize,
@@ -70,8 +84,10 @@ impl Default for NetworkParams {
             fill_holes: true,
             keep: KeepComponents::CueComponents,
             spur_length: 8.0,
+            prune_free_ends: false,
             junction_merge_distance: 4.0,
             cue_tolerance: 4.0,
+            cue_snap: 8.0,
             smoothing: 3,
             simplify_tolerance: 1.0,
             angle_window: [5.0, 15.0],
@@ -120,6 +136,7 @@ impl NetworkParams {
             ("spur_length", self.spur_length),
             ("junction_merge_distance", self.junction_merge_distance),
             ("cue_tolerance", self.cue_tolerance),
+            ("cue_snap", self.cue_snap),
         ] {
             check(field, v, v >= 0.0, "a distance >= 0 (voxels)")?;
         }
