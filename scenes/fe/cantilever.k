@@ -1,4 +1,4 @@
-$ Cantilever strip under gravity (reference fe.md section 5 #5): L 0.5, b 0.05, t 0.004 m,
+$ Cantilever strip under gravity (Euler-Bernoulli, 3 rho g L^4 / (2 E t^2)): L 0.5, b 0.05, t 0.004 m,
 $ Deep Trails fibreglass with nu = 0, root clamped, gravity ramped over 0.3 s then held,
 $ mass-proportional damping 2 omega_1 = 84 1/s. Euler-Bernoulli tip deflection -8.622e-3 m.
 $ Fixed 10-column format. *LOAD_BODY_Z SF = 9.81 pulls toward -Z (base acceleration).

@@ -1,7 +1,9 @@
 //! Ways to reach the static state: global mass-proportional damping, dynamic relaxation,
-//! kinetic-energy damping (reference fe.md §3.5).
+//! kinetic-energy damping (LS-DYNA *DAMPING_GLOBAL and *CONTROL_DYNAMIC_RELAXATION, Keyword
+//! User's Manual; kinetic-energy damping is the engine's own option).
 
-/// Damped leapfrog velocity update, v+ = [(1 - D dt/2) v- + dt a] / (1 + D dt/2) (fe.md §3.5a):
+/// Damped leapfrog velocity update, v+ = [(1 - D dt/2) v- + dt a] / (1 + D dt/2) (central differences with
+/// f = -D m v taken at the mid step; LS-DYNA Theory Manual, *DAMPING_GLOBAL):
 /// stable and second order for mass-proportional damping f = -D m v.
 #[inline]
 pub fn damped_velocity(v_old: f64, a: f64, dt: f64, d: f64) -> f64 {
@@ -12,7 +14,8 @@ pub fn damped_velocity(v_old: f64, a: f64, dt: f64, d: f64) -> f64 {
     }
 }
 
-/// Kinetic-energy damping state: all velocities are zeroed when KE passes a peak (fe.md §3.5c).
+/// Kinetic-energy damping state: all velocities are zeroed when KE passes a peak (the engine's own option, not an
+/// LS-DYNA card).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct KineticEnergyDamping {
     /// KE of the previous cycle in J.

@@ -1,4 +1,5 @@
-//! Hourglass control of the one-point Belytschko-Tsay shell (reference fe.md §1.7).
+//! Hourglass control of the one-point Belytschko-Tsay shell (LS-DYNA Theory Manual, Belytschko-Tsay shell hourglass control;
+//! Belytschko, Lin & Tsay 1984).
 //!
 //! The Flanagan-Belytschko projection gamma_I = 1/4 [h_I - (h.x) B1_I - (h.y) B2_I], with
 //! h = (1, -1, 1, -1), is orthogonal to every linear field, so hourglass forces vanish for rigid
@@ -60,7 +61,7 @@ pub struct HourglassMaterial {
 ///
 /// Stiffness form (IHQ 4-5): Q += dt C qdot with C_M = QM E t A/8 B.B, C_w = QM k G t^3/12 B.B,
 /// C_theta = QM E t^3 A/192 B.B (LS-DYNA Theory Manual, BT shell hourglass). Viscous form
-/// (IHQ 1-3, our reading, see fe.md §1.7 open point): Q = 2 QM sqrt(C m) qdot with the same C at
+/// (IHQ 1-3, our reading: the manual does not spell the viscous shell form out): Q = 2 QM sqrt(C m) qdot with the same C at
 /// QM = 1 and m the nodal mass (or rotary inertia) of the element: QM is the fraction of critical
 /// damping of each hourglass mode.
 #[inline]

@@ -1,4 +1,5 @@
-//! Central-difference (leapfrog) integration with a variable step (reference fe.md §3.1), and the
+//! Central-difference (leapfrog) integration with a variable step (LS-DYNA Theory Manual, time
+//! integration: v(n+1/2) = v(n-1/2) + (dt_old + dt_new) / 2 a(n)), and the
 //! per-cycle kernels the ECS systems run: the element loop, the nodal gather, external loads and
 //! the nodal update.
 //!
@@ -375,7 +376,7 @@ struct NodeRo<'a> {
 }
 
 /// Leapfrog update of all nodes: v(n+1/2) = v(n-1/2) + (dt_old + dt_new)/2 a(n),
-/// x(n+1) = x(n) + dt_new v(n+1/2) (fe.md §3.1), with damping and constraints.
+/// x(n+1) = x(n) + dt_new v(n+1/2) (LS-DYNA Theory Manual), with damping and constraints.
 pub fn update_nodes(s: &mut FeState, u: &NodeUpdate) -> NodePass {
     let ro = NodeRo {
         mass: &s.mass,

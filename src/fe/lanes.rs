@@ -3,7 +3,7 @@
 //! turns the geometry, kinematics, resultants, hourglass, drilling and rotation arithmetic into
 //! 4-wide SIMD (AVX2 when the CPU has it, chosen at run time; SSE2 otherwise).
 //!
-//! The formulas are those of `shell.rs` (reference fe.md §1.1-§1.8, Belytschko, Lin & Tsay,
+//! The formulas are those of `shell.rs` (Belytschko, Lin & Tsay,
 //! CMAME 42 (1984)), evaluated in the same order with the same operations. Rust does not contract
 //! `a * b + c` into fused multiply-adds and IEEE square root and division are correctly rounded,
 //! so every lane is bit-identical to the scalar kernel (tested in `tests/fe_patch.rs`); the
@@ -101,7 +101,7 @@ impl V {
 }
 
 /// Co-rotational frame, local coordinates, B operators and characteristic length of four
-/// elements (fe.md §1.1, §1.3, §3.2).
+/// elements (Belytschko, Lin & Tsay 1984; LS-DYNA time step control).
 pub struct Geometry {
     r: [V; 3],
     x: [L; 4],
@@ -157,7 +157,7 @@ pub fn geometry(x: &[[DVec3; 4]; LANES], isdo: i32) -> Option<Geometry> {
         from_fn(|l| s[l] * (lx[1][l] - lx[3][l])),
         from_fn(|l| s[l] * (lx[2][l] - lx[0][l])),
     ];
-    // L_s = A / max(side) (ISDO 0) or A / max(diagonal) (ISDO 1), quads (fe.md §3.2).
+    // L_s = A / max(side) (ISDO 0) or A / max(diagonal) (ISDO 1), quads (LS-DYNA Theory Manual).
     let l2: L = if isdo == 1 {
         let d1 = p[2].sub(p[0]);
         let d2 = p[3].sub(p[1]);
@@ -251,7 +251,7 @@ fn forces(
     st: &mut [ElementState],
     out: &mut [[DVec3; 8]],
 ) -> Result<[ElementStep; LANES], (usize, ElementFailure)> {
-    // Local velocities v[c][node] and angular velocities (fe.md §1.1).
+    // Local velocities v[c][node] and angular velocities (co-rotational frame).
     let mut v: [[L; 4]; 3] = [[[0.0; LANES]; 4]; 3];
     let mut w: [[L; 4]; 3] = [[[0.0; LANES]; 4]; 3];
     for i in 0..4 {
@@ -290,7 +290,7 @@ fn forces(
         zip(row(&g.b2, &v[2]), mw0, |a, b| a - b),
         zip(row(&g.b1, &v[2]), mw1, |a, b| a + b),
     ];
-    // Integration points: scalar material update per lane (fe.md §1.4, §1.6).
+    // Integration points: scalar material update per lane.
     let mut n: [L; 3] = [[0.0; LANES]; 3];
     let mut mm: [L; 3] = [[0.0; LANES]; 3];
     let mut q: [L; 2] = [[0.0; LANES]; 2];
@@ -332,7 +332,7 @@ fn forces(
     }
     let mut hg_work: L = [0.0; LANES];
     if p.hourglass.qm > 0.0 {
-        // hourglass::gamma and hourglass::add_forces (fe.md §1.7).
+        // hourglass::gamma and hourglass::add_forces (LS-DYNA Theory Manual, BT hourglass).
         let hx: L =
             from_fn(|l| H[0] * g.x[0][l] + H[1] * g.x[1][l] + H[2] * g.x[2][l] + H[3] * g.x[3][l]);
         let hy: L =

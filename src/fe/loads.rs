@@ -1,7 +1,7 @@
 //! Loads: load curves (`*DEFINE_CURVE`), body loads (`*LOAD_BODY_X/Y/Z`), nodal point loads
 //! (`*LOAD_NODE_POINT`).
 //!
-//! Sign convention (LS-DYNA *LOAD_BODY remark, reference fe.md §3.6): a body load is a *base
+//! Sign convention (LS-DYNA Keyword User's Manual, *LOAD_BODY remark): a body load is a *base
 //! acceleration*, so the inertial load on the model points opposite to the input. `SF = 9.81` on
 //! `*LOAD_BODY_Z` pulls every node toward -Z, which is gravity. Internally a body load is stored as
 //! that pulling acceleration vector.
@@ -42,7 +42,7 @@ impl LoadCurve {
     }
 
     /// Value at time `t`: SFO f((t - OFFA) / SFA) + OFFO, linear between points and held constant
-    /// outside them (LS-DYNA *DEFINE_CURVE semantics, reference fe.md §3.6).
+    /// outside them (LS-DYNA *DEFINE_CURVE semantics, Keyword User's Manual).
     pub fn value(&self, t: f64) -> f64 {
         let a = (t - self.offa) / self.sfa;
         let p = &self.points;

@@ -1,4 +1,4 @@
-//! PNG pictures of an FE run (issue 5, outputs): the deformed shape coloured by von Mises stress
+//! PNG pictures of an FE run: the deformed shape coloured by von Mises stress
 //! with a colour bar and the displacement scale factor written on the picture, and a plot of the
 //! history nodes' displacement over time.
 //!

@@ -1,6 +1,7 @@
 //! The Belytschko-Lin-Tsay shell (LS-DYNA ELFORM 2): co-rotational frame, one-point in-plane
 //! quadrature, Gauss points through the thickness, hourglass control and an optional warping
-//! projection (reference fe.md §1; Belytschko, Lin & Tsay, CMAME 42 (1984) 225-251).
+//! projection (Belytschko, Lin & Tsay, CMAME 42 (1984) 225-251; LS-DYNA Theory Manual,
+//! "Belytschko-Lin-Tsay shell").
 //!
 //! [`element_forces`] is the whole per-element cycle: frame, local kinematics, strain rates,
 //! material update at each integration point, resultants, nodal forces (as A Bᵀ sigma so that the
@@ -89,7 +90,7 @@ pub struct ShellProps {
 
 /// Default drilling stiffness factor of [`ShellProps::drill`].
 ///
-/// The BT element has no stiffness on the nodal rotation about its normal (fe.md §1.5, m̂z = 0).
+/// The BT element has no stiffness on the nodal rotation about its normal (local drilling moment m̂z = 0; Belytschko, Lin & Tsay 1984).
 /// On a flat mesh that rotation is simply idle, but on a faceted curved mesh the global drill
 /// rotation of a node projects with opposite signs onto the in-plane rotations of the facets on
 /// either side of a fold, so it acts as a free hinge that lets those rotations jump between
@@ -103,7 +104,7 @@ pub struct ShellProps {
 pub const DRILL_STIFFNESS: f64 = 1e-3;
 
 impl ShellProps {
-    /// Gauss rule through the thickness `t` with `nip` points (LS-DYNA QR/IRID = 0, fe.md §1.4).
+    /// Gauss rule through the thickness `t` with `nip` points (LS-DYNA QR/IRID = 0).
     pub fn new(
         material: Material,
         t: f64,
@@ -169,7 +170,7 @@ pub struct LocalGeometry {
     pub b2: [f64; 4],
 }
 
-/// Co-rotational frame and one-point B operators (fe.md §1.1, §1.3). `None` for a collapsed or
+/// Co-rotational frame and one-point B operators (Belytschko, Lin & Tsay 1984). `None` for a collapsed or
 /// inverted element.
 #[inline]
 pub fn local_geometry(x: &[DVec3; 4]) -> Option<LocalGeometry> {
@@ -225,7 +226,7 @@ pub fn local_geometry(x: &[DVec3; 4]) -> Option<LocalGeometry> {
     })
 }
 
-/// Strain rates at the element centre (fe.md §1.3).
+/// Strain rates at the element centre (Belytschko, Lin & Tsay 1984).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StrainRates {
     /// Membrane [d_xx, d_yy, 2 d_xy] in 1/s.
@@ -249,7 +250,7 @@ pub fn strain_rates(g: &LocalGeometry, v: &[[f64; 4]; 3], w: &[[f64; 4]; 3]) -> 
     }
 }
 
-/// Local nodal forces `f[c][node]` and moments `m[c][node]` from resultants (fe.md §1.5, derived
+/// Local nodal forces `f[c][node]` and moments `m[c][node]` from resultants (Belytschko, Lin & Tsay 1984, derived
 /// as A Bᵀ sigma): `n` = [N_xx, N_yy, N_xy], `mm` = [M_xx, M_yy, M_xy] with M = ∫ z sigma dz,
 /// `q` = [Q_yz, Q_xz].
 #[inline]
@@ -280,7 +281,7 @@ pub struct ElementStep {
     pub internal_work: f64,
     /// Hourglass work increment in J.
     pub hourglass_work: f64,
-    /// Characteristic length L_s in m (fe.md §3.2).
+    /// Characteristic length L_s in m (LS-DYNA Theory Manual, time step control).
     pub length: f64,
 }
 
@@ -294,7 +295,7 @@ pub enum ElementFailure {
 }
 
 /// Characteristic length L_s = (1 + beta) A / max(side) (ISDO 0) or / max(diagonal) (ISDO 1),
-/// beta = 1 for triangles (LS-DYNA Theory Manual, time step control; fe.md §3.2).
+/// beta = 1 for triangles (LS-DYNA Theory Manual, time step control).
 #[inline]
 pub fn characteristic_length(x: &[DVec3; 4], area: f64, triangle: bool, isdo: i32) -> f64 {
     let beta = if triangle { 1.0 } else { 0.0 };
@@ -328,7 +329,7 @@ pub struct ThicknessResultants {
 }
 
 /// Stress update at the NIP through-thickness Gauss points of one element and its resultants
-/// N = sum w sigma, M = sum w z sigma, Q = sum w tau (fe.md §1.4, §1.6; Hallquist, BT shell).
+/// N = sum w sigma, M = sum w z sigma, Q = sum w tau (Hallquist, LS-DYNA Theory Manual, BT shell).
 /// Shared by the scalar kernel and each lane of [`super::lanes`], so both stay bit-identical.
 #[inline(always)]
 pub fn integrate_thickness(

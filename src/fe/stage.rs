@@ -1,6 +1,6 @@
 //! The structure stage: a shell mesh plus parameters to an FE model, run, results.
 //!
-//! This is the entry point the pipeline hands the shell mesh to (issue 5 item 9). Defaults follow
+//! This is the entry point the pipeline hands the shell mesh to. Defaults follow
 //! the paper ("Structural simulation", Table 1): 4 mm fibreglass, `*MAT_PLASTIC_KINEMATIC`, two
 //! through-thickness points, gravity on all nodes released by a ramp, supports at the coplanar
 //! lowest boundary nodes (pinned).

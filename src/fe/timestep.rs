@@ -1,4 +1,5 @@
-//! Critical time step of the shell (reference fe.md §3.2).
+//! Critical time step of the shell (LS-DYNA Theory Manual, time step control:
+//! dt = TSSFAC min_e L_s / c).
 
 /// Element critical step L_s / c, c the plane-stress wave speed (LS-DYNA Theory Manual, time step control).
 pub fn element_step(length: f64, wave_speed: f64) -> f64 {

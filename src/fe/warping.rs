@@ -1,4 +1,5 @@
-//! Warping correction for the flat one-point shell on a warped quad (reference fe.md §1.8).
+//! Warping correction for the flat one-point shell on a warped quad (Belytschko-Wong-Chiang warping, LS-DYNA
+//! *CONTROL_SHELL BWC = 1: nodal velocities and forces projected onto the flat element).
 //!
 //! A rigid rotation of a warped element about its in-plane axes moves the out-of-plane-offset nodes
 //! in the element plane, which the flat element reads as (hourglass) deformation, and forces in the

@@ -1,4 +1,5 @@
-//! Single-point and single-element tests of `*MAT_PLASTIC_KINEMATIC` (reference fe.md §2):
+//! Single-point and single-element tests of `*MAT_PLASTIC_KINEMATIC` (LS-DYNA material
+//! model 3, Theory Manual):
 //! yield at SIGY, hardening slope ETAN, kinematic vs isotropic reversal (BETA), Cowper-Symonds
 //! rate scaling 1 + (rate/C)^(1/P) for VP = 0 and VP = 1, failure at FS and element erosion.
 

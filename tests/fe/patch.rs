@@ -1,4 +1,5 @@
-//! Element-level checks of the Belytschko-Tsay shell (reference fe.md §1, §5 #8): membrane and
+//! Element-level checks of the Belytschko-Tsay shell (MacNeal & Harder, FEAD 1 (1985) 3-20, patch
+//! 0.24 x 0.12): membrane and
 //! bending patch tests, hourglass orthogonality to linear fields, the power identity, and the
 //! critical time step of a square element.
 
@@ -64,7 +65,7 @@ fn to_global(s: [f64; 3], e1: DVec3) -> [f64; 3] {
 
 #[test]
 fn membrane_patch_is_exact_and_interior_nodes_balance() {
-    // u = 1e-3 (x + y/2), v = 1e-3 (y + x/2) applied as a velocity over dt = 1 (fe.md §5 #8).
+    // u = 1e-3 (x + y/2), v = 1e-3 (y + x/2) applied as a velocity over dt = 1 (MacNeal-Harder patch: sigma_x = sigma_y = 1333, tau_xy = 400).
     let p = props(1e6, 0.25, 0.001, 0.1);
     let field = |x: DVec3| DVec3::new(1e-3 * (x.x + x.y / 2.0), 1e-3 * (x.y + x.x / 2.0), 0.0);
     let mut force = [DVec3::ZERO; 8];
@@ -112,7 +113,7 @@ fn membrane_patch_is_exact_and_interior_nodes_balance() {
 
 #[test]
 fn bending_patch_curvature_is_exact() {
-    // w = 1e-3 (x^2 + xy + y^2)/2, Kirchhoff rotations theta_x = w_y, theta_y = -w_x (fe.md §1.2 signs).
+    // w = 1e-3 (x^2 + xy + y^2)/2, Kirchhoff rotations theta_x = w_y, theta_y = -w_x (Mindlin fibre signs).
     let w = |x: DVec3| 1e-3 * (x.x * x.x + x.x * x.y + x.y * x.y) / 2.0;
     let rot = |x: DVec3| DVec3::new(1e-3 * (x.x / 2.0 + x.y), -1e-3 * (x.x + x.y / 2.0), 0.0);
     let (e, pr, t) = (1e6, 0.25, 0.001);
@@ -197,7 +198,7 @@ fn lcg(seed: &mut u64) -> f64 {
 #[test]
 fn internal_power_equals_f_dot_v() {
     // A warped quad with random velocities, a random stress state and random hourglass stresses:
-    // sum f.v + m.w must equal A sum_g w_g sigma_g : d_g + Q . qdot (fe.md §1.5).
+    // sum f.v + m.w must equal A sum_g w_g sigma_g : d_g + Q . qdot (virtual power of the element).
     let mut seed = 7u64;
     let x = [
         DVec3::new(0.0, 0.0, 0.0),

@@ -1,5 +1,5 @@
-//! Shared builders of the benchmark models (reference fe.md §5) for the FE tests.
-
+//! Shared builders of the benchmark models (MacNeal & Harder, FEAD 1 (1985) 3-20;
+//! Euler-Bernoulli cantilever) for the FE tests.
 
 use deep_trails::fe::loads::{BodyLoad, LoadCurve, PointLoad};
 use deep_trails::fe::material::{Elastic, Material};
@@ -88,7 +88,7 @@ pub fn fix(model: &mut Model, ids: impl IntoIterator<Item = u32>, dofs: u8) {
 }
 
 /// Cantilever strip L 0.5 x b 0.05 x t 0.004, Deep Trails material with nu = `pr`, root clamped,
-/// gravity 9.81 toward -z through curve 1 (fe.md §5 #5).
+/// gravity 9.81 toward -z through curve 1 (tip deflection 3 rho g L^4 / (2 E t^2)).
 pub fn cantilever(nx: usize, ny: usize, pr: f64) -> Model {
     let (l, b) = (0.5, 0.05);
     let (nodes, shells) = grid(nx, ny, |i, j| {
@@ -103,7 +103,7 @@ pub fn cantilever(nx: usize, ny: usize, pr: f64) -> Model {
 }
 
 /// Scordelis-Lo roof quarter model, N x N, self weight `90 * load_fraction` per unit area
-/// (fe.md §5 #1). Returns the model and the id of the mid free-edge node.
+/// (MacNeal & Harder 1985; 0.3024 after Belytschko et al. 1985). Returns the model and the id of the mid free-edge node.
 pub fn scordelis_lo(n: usize, load_fraction: f64) -> (Model, u32) {
     let (r, half_l, phi) = (25.0, 25.0, 40f64.to_radians());
     let (nodes, shells) = grid(n, n, |i, j| {
@@ -125,7 +125,7 @@ pub fn scordelis_lo(n: usize, load_fraction: f64) -> (Model, u32) {
 }
 
 /// Pinched cylinder octant, N x N: R 300, L 600, t 3, E 3e6, nu 0.3, load P/4 = 0.25 * fraction
-/// (fe.md §5 #2). Returns the model and the loaded node.
+/// (MacNeal & Harder 1985; 1.8248e-5). Returns the model and the loaded node.
 pub fn pinched_cylinder(n: usize, load_fraction: f64) -> (Model, u32) {
     let (r, half_l) = (300.0, 300.0);
     // Axis along x; the octant spans x in [0, L/2] (x = L/2 the loaded mid-plane), angle 0..90 deg.
@@ -157,7 +157,7 @@ pub fn pinched_cylinder(n: usize, load_fraction: f64) -> (Model, u32) {
 /// Pinched hemisphere with an 18 degree hole, quarter model, N x N (N along the longitude
 /// 0..90 deg, N along the latitude from the equator to the hole at 72 deg): R 10, t 0.04,
 /// E 6.825e7, nu 0.3, radial loads +1 (outward, at (R, 0, 0)) and -1 (inward, at (0, R, 0)) times
-/// `load_fraction` (fe.md §5 #3, MacNeal-Harder). Symmetry on the planes y = 0 and x = 0; u_z = 0
+/// `load_fraction` (MacNeal & Harder 1985: 0.094). Symmetry on the planes y = 0 and x = 0; u_z = 0
 /// at the 45 degree equator node, where it vanishes by the antisymmetry of the load (N even).
 /// Returns the model and the two loaded nodes (x-axis, y-axis).
 pub fn pinched_hemisphere(n: usize, load_fraction: f64) -> (Model, u32, u32) {

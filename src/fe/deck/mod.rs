@@ -1,4 +1,4 @@
-//! LS-DYNA keyword decks: the subset listed in issue 5, read ([`read_deck`]) and written
+//! LS-DYNA keyword decks (LS-DYNA Keyword User's Manual): the subset the solver honours, read ([`read_deck`]) and written
 //! ([`write_deck`]).
 //!
 //! Conventions: fixed format is 8 fields of 10 columns (`*NODE`: 8 + 3 x 16 + 8 + 8,

@@ -16,7 +16,7 @@ pub struct Elastic {
 }
 
 impl Elastic {
-    /// Hypoelastic plane-stress update in the co-rotational frame (reference fe.md §1.6).
+    /// Hypoelastic plane-stress update in the co-rotational frame (LS-DYNA Theory Manual, BT shell).
     #[inline]
     pub fn update(&self, ip: &mut IpState, d: [f64; 3], dt: f64) {
         let ds = plane_stress_increment(self.e, self.pr, d, dt);

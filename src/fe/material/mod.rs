@@ -2,7 +2,7 @@
 //!
 //! A material updates one through-thickness integration point ([`IpState`]) from the in-plane
 //! strain rate (d_xx, d_yy, 2 d_xy) over a step. Transverse shear is elastic for both (LS-DYNA
-//! behaviour, reference fe.md §1.4) and is handled by the element.
+//! behaviour, Theory Manual, BT shell) and is handled by the element.
 
 pub mod elastic;
 pub mod plastic_kinematic;
@@ -49,7 +49,8 @@ impl Material {
             Material::PlasticKinematic(m) => (m.ro, m.e, m.pr),
         }
     }
-    /// Plane-stress wave speed c = sqrt(E / (rho (1 - nu^2))) in m/s (reference fe.md §3.2).
+    /// Plane-stress wave speed c = sqrt(E / (rho (1 - nu^2))) in m/s (LS-DYNA Theory Manual, time step
+    /// control).
     pub fn plate_wave_speed(&self) -> f64 {
         let (ro, e, pr) = self.elastic_constants();
         (e / (ro * (1.0 - pr * pr))).sqrt()
