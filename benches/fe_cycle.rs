@@ -1,17 +1,19 @@
 //! Full explicit cycle (element forces, hourglass, gather, loads, integration) on a 100 x 100
 //! quad mesh, 1 and 2 threads; reports time per cycle (divide by 10 000 for ns per
-//! element-cycle). Group `gather` compares reading the element nodes through `Query::get` on the
-//! node entities with indexing the dense arrays (the measurement behind `fe::world`).
+//! element-cycle). Group `gather` compares reading the element nodes through `Query::get` on
+//! per-node position components with indexing the dense arrays (the measurement behind keeping
+//! the FE state in `fe::state::FeState`, which the node entities index into).
 
 use criterion::{Criterion, criterion_group};
 #[path = "../tests/support/fe_models.rs"]
 #[allow(dead_code, reason = "the bench uses a subset of the test helpers")]
 mod fe_common;
+use bevy_ecs::prelude::{Component, Entity, World};
 use deep_trails::fe::Solver;
+use deep_trails::fe::entities::FeNode;
 use deep_trails::fe::loads::{BodyLoad, LoadCurve};
 use deep_trails::fe::material::{Material, PlasticKinematic};
 use deep_trails::fe::model::Model;
-use deep_trails::fe::world::{FeNode, NodeMotion};
 use glam::DVec3;
 use std::hint::black_box;
 
@@ -43,7 +45,8 @@ fn cycle(c: &mut Criterion) {
             .num_threads(threads)
             .build()
             .unwrap();
-        let mut solver = Solver::new(&model).unwrap();
+        let mut world = World::new();
+        let mut solver = Solver::new(&mut world, &model).unwrap();
         pool.install(|| {
             for _ in 0..20 {
                 solver.cycle().unwrap();
@@ -56,17 +59,25 @@ fn cycle(c: &mut Criterion) {
     g.finish();
 }
 
+/// A per-entity position, as the FE nodes would carry it without the dense arrays.
+#[derive(Component)]
+struct Position(DVec3);
+
 fn gather(c: &mut Criterion) {
     let model = plate(100);
-    let mut solver = Solver::new(&model).unwrap();
-    solver.sync_entities();
+    let mut world = World::new();
+    let mut solver = Solver::new(&mut world, &model).unwrap();
     let conn = solver.state().conn.clone();
     let x = solver.state().x.clone();
-    let entities: Vec<bevy_ecs::entity::Entity> = {
+    // The node entities in index order, each given its position as a component.
+    let entities: Vec<Entity> = {
         let w = solver.world_mut();
-        let mut q = w.query::<(bevy_ecs::entity::Entity, &FeNode)>();
+        let mut q = w.query::<(Entity, &FeNode)>();
         let mut v: Vec<_> = q.iter(w).map(|(e, n)| (n.index, e)).collect();
         v.sort();
+        for &(i, e) in &v {
+            w.entity_mut(e).insert(Position(x[i as usize]));
+        }
         v.into_iter().map(|p| p.1).collect()
     };
     let mut g = c.benchmark_group("gather");
@@ -82,13 +93,13 @@ fn gather(c: &mut Criterion) {
         })
     });
     let w = solver.world_mut();
-    let mut q = w.query::<&NodeMotion>();
+    let mut q = w.query::<&Position>();
     g.bench_function("query_get", |b| {
         b.iter(|| {
             let mut s = DVec3::ZERO;
             for cn in &conn {
                 for &i in cn {
-                    s += q.get(w, entities[i as usize]).unwrap().position;
+                    s += q.get(w, entities[i as usize]).unwrap().0;
                 }
             }
             black_box(s)
@@ -112,7 +123,8 @@ fn profile(cycles: usize) {
         .build()
         .unwrap();
     let model = plate(100);
-    let mut solver = Solver::new(&model).unwrap();
+    let mut world = World::new();
+    let mut solver = Solver::new(&mut world, &model).unwrap();
     let t0 = std::time::Instant::now();
     pool.install(|| {
         for _ in 0..cycles {

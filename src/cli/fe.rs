@@ -33,7 +33,9 @@ pub fn run(args: FeArgs, threads: usize) -> Result<(), CliError> {
     }
     let name = args.deck.display().to_string();
     let model_err = |e: ModelError| CliError::input(format!("{name}: {e}"));
-    let solver = Solver::new(&deck.model).map_err(model_err)?;
+    // One world per simulation: the deck's model, its entities and the cycle schedule.
+    let mut world = bevy_ecs::world::World::new();
+    let solver = Solver::new(&mut world, &deck.model).map_err(model_err)?;
     tracing::info!(
         "{}: {} nodes, {} shells, {threads} thread(s)",
         name,

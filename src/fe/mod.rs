@@ -1,17 +1,19 @@
-//! Explicit shell finite elements: Belytschko-Tsay shells, materials, loads, central-difference
-//! integration, LS-DYNA keyword decks (issue 5; formulas in `reference/fe.md`).
+//! Explicit shell finite elements: Belytschko-Tsay shells (Belytschko, Lin & Tsay, CMAME 42
+//! (1984) 225-251), materials, loads, central-difference integration, LS-DYNA keyword decks (card
+//! layouts and formulas after the LS-DYNA Keyword User's Manual and Theory Manual).
 //!
 //! How a run goes:
 //! 1. a [`Model`] comes from a keyword deck ([`deck::read_deck`]) or a shell mesh ([`stage`]);
-//! 2. [`Solver::new`] validates it and builds the world: node and shell entities, the dense
-//!    [`state::FeState`] resource, loads, clock and the per-cycle [`world::FeStep`] schedule;
-//! 3. [`Solver::run`] optionally relaxes (dynamic relaxation), then steps the transient with the
-//!    central-difference scheme and samples histories and frames;
-//! 4. [`FeResults`] holds everything; [`output`] writes `nodout.csv`, `glstat.csv`, `.vtu`/`.pvd`
-//!    and the `fe` summary; [`render`] draws `deformed.png` and `history.png`.
+//! 2. [`Solver::new`] validates it and installs it in a bevy `World`: node and shell entities
+//!    ([`entities`]), the dense [`state::FeState`] resource they index into, loads, time and the
+//!    per-cycle [`cycle::FeCycle`] schedule;
+//! 3. [`Solver::run`] optionally relaxes (dynamic relaxation), then steps the transient cycle by
+//!    cycle (the steps are listed in [`solver`]) and samples histories and frames;
+//! 4. [`FeResults`] holds the histories; [`output`] writes `nodout.csv`, `glstat.csv`,
+//!    `.vtu`/`.pvd` and the `fe` summary; [`render`] draws `deformed.png` and `history.png`.
 //!
-//! In a scene, the `Structure(...)` system ([`system`]) does the same on the shell mesh of a
-//! mesh stage and leaves the FE node and shell entities, with their results, in the scene world.
+//! In a scene, the `Structure(...)` system ([`system`]) does the same in the scene's own world on
+//! the shell mesh of a mesh stage; the FE entities and resources stay there with the final state.
 
 #![allow(
     clippy::neg_cmp_op_on_partial_ord,
@@ -19,8 +21,10 @@
 )]
 
 pub mod constraints;
+pub mod cycle;
 pub mod damping;
 pub mod deck;
+pub mod entities;
 pub mod error;
 pub mod hourglass;
 pub mod integrator;
@@ -38,7 +42,6 @@ pub mod state;
 pub mod system;
 pub mod timestep;
 pub mod warping;
-pub mod world;
 
 pub use error::{ModelError, RunError};
 pub use model::Model;

@@ -1,71 +1,102 @@
-//! The run driver: builds the FE world from a [`Model`], runs dynamic relaxation (when asked) and
-//! the transient cycle by cycle, samples outputs, and returns [`FeResults`].
+//! The run driver: installs a [`Model`] in a bevy [`World`] (the scene's own world for the
+//! structure stage, a plain world for the `fe` command) and steps its [`FeCycle`] schedule: dynamic
+//! relaxation when asked, then the transient, sampling histories and frames into [`FeResults`].
+//!
+//! Installing ([`Solver::new`]) spawns one [`FeNode`](super::entities::FeNode) entity per node and
+//! one [`ShellElement`](super::entities::ShellElement) per shell, inserts the dense [`FeState`]
+//! they index into, [`FeLoads`](super::state::FeLoads), [`FeTime`], [`FeEnergy`], [`FeHalt`] and adds the [`FeCycle`]
+//! schedule to the world. One FE model per world: installing another one despawns the previous
+//! model's entities and replaces its resources. Everything stays in the world after the run.
+//!
+//! # One cycle (the [`FeCycle`] schedule, central differences after the LS-DYNA Theory Manual,
+//! "time integration"; shells after Belytschko, Lin & Tsay, CMAME 42 (1984) 225-251)
+//! 1. Elements ([`CycleStep::Elements`](super::cycle::CycleStep::Elements)): per shell, the co-rotational frame and velocity
+//!    strains from x^n and v^(n-1/2), the material update at each integration point, hourglass
+//!    forces, the element's nodal forces and its stable step L_s / c; the global step is
+//!    dt^(n+1/2) = TSSFAC * min over elements.
+//! 2. Gather ([`CycleStep::Gather`](super::cycle::CycleStep::Gather)): internal nodal forces and moments f_int summed per node in
+//!    element order (fixed order, so the sums do not depend on the thread count).
+//! 3. Loads ([`CycleStep::Loads`](super::cycle::CycleStep::Loads)): f_ext from body loads (gravity through its load curve at t^n;
+//!    the DR curves during relaxation) and point loads.
+//! 4. Integrate ([`CycleStep::Integrate`](super::cycle::CycleStep::Integrate)): a^n = (f_ext - f_int) / m (damped when asked),
+//!    v^(n+1/2) = v^(n-1/2) + (dt^(n-1/2) + dt^(n+1/2)) / 2 * a^n, x^(n+1) = x^n + dt^(n+1/2)
+//!    v^(n+1/2), the same for rotations with the rotary inertia; constraints; energies
+//!    (kinetic, internal, hourglass, external work, damping); kinetic-energy damping resets;
+//!    t^(n+1) = t^n + dt^(n+1/2) and the cycle count in [`FeTime`].
+//!
+//! The first error stops the remaining steps ([`FeHalt`]) and [`Solver::cycle`] returns it.
 
+use super::cycle::{self, Analysis, FeCycle, FeEnergy, FeHalt, FeTime, LastPass};
+use super::entities;
 use super::error::{ModelError, RunError};
 use super::integrator;
 use super::model::Model;
 use super::output::{FeResults, FeSummary, Frame, GlstatRow};
 use super::state::FeState;
-use super::world::{self, FeClock, FeEnergy, FeStatus, LastPass, Phase};
 use bevy_ecs::prelude::*;
 use std::collections::BTreeMap;
 
 /// Hard cap on dynamic-relaxation cycles when it does not converge (a warning is logged).
 pub const MAX_RELAXATION_CYCLES: u64 = 5_000_000;
 
-/// A ready-to-run FE simulation.
-pub struct Solver {
-    world: World,
-    step: Schedule,
-    sync: Schedule,
+/// An FE model installed in a world, ready to run.
+pub struct Solver<'w> {
+    world: &'w mut World,
     model: Model,
+    nodes: Vec<Entity>,
     history: Vec<usize>,
     constant_after: f64,
 }
 
-impl Solver {
-    /// Validate the model and build the world (entities, resources, schedules).
-    pub fn new(model: &Model) -> Result<Self, ModelError> {
+impl<'w> Solver<'w> {
+    /// Validate the model and install it in `world`: node and shell entities, the dense state
+    /// and the other FE resources, the [`FeCycle`] schedule (replacing any earlier FE model).
+    pub fn new(world: &'w mut World, model: &Model) -> Result<Self, ModelError> {
         let (state, loads) = FeState::build(model)?;
-        let mut world = World::new();
-        let part_ids: Vec<u32> = model.parts.iter().map(|p| p.id).collect();
-        world::spawn_entities(&mut world, &state, &part_ids);
         let index = model.node_index()?;
         let history = model.history_nodes.iter().map(|n| index[n]).collect();
         let constant_after = loads.constant_after();
+        entities::despawn_all(world);
+        let part_ids: Vec<u32> = model.parts.iter().map(|p| p.id).collect();
+        let nodes = entities::spawn_all(world, &state, &part_ids);
         world.insert_resource(state);
         world.insert_resource(loads);
-        world.insert_resource(FeClock {
+        world.insert_resource(FeTime {
             time: 0.0,
             cycle: 0,
             dt_old: 0.0,
             dt_new: 0.0,
             tssfac: model.control.tssfac,
-            phase: Phase::Transient,
+            analysis: Analysis::Transient,
             dr_factor: 1.0,
             ke_damping: model.control.kinetic_energy_damping,
         });
         world.insert_resource(FeEnergy::default());
-        world.insert_resource(FeStatus::default());
+        world.insert_resource(FeHalt::default());
         world.insert_resource(LastPass::default());
+        world.add_schedule(cycle::schedule());
         Ok(Self {
             world,
-            step: world::step_schedule(),
-            sync: world::sync_schedule(),
             model: model.clone(),
+            nodes,
             history,
             constant_after,
         })
     }
 
-    /// The ECS world (entities and resources).
+    /// The world the model is installed in.
     pub fn world(&self) -> &World {
-        &self.world
+        self.world
     }
 
-    /// Mutable world access (e.g. to set initial velocities in tests).
+    /// Mutable world access (e.g. to set initial velocities in [`FeState`] in tests).
     pub fn world_mut(&mut self) -> &mut World {
-        &mut self.world
+        self.world
+    }
+
+    /// The node entities in node index order.
+    pub fn nodes(&self) -> &[Entity] {
+        &self.nodes
     }
 
     /// The dense state.
@@ -78,9 +109,9 @@ impl Solver {
         self.world.resource_mut::<FeState>()
     }
 
-    /// Clock.
-    pub fn clock(&self) -> FeClock {
-        *self.world.resource::<FeClock>()
+    /// The FE model's simulated time and step.
+    pub fn time(&self) -> FeTime {
+        *self.world.resource::<FeTime>()
     }
 
     /// Energies.
@@ -88,18 +119,13 @@ impl Solver {
         *self.world.resource::<FeEnergy>()
     }
 
-    /// Run one cycle.
+    /// Run one cycle (the [`FeCycle`] schedule).
     pub fn cycle(&mut self) -> Result<(), RunError> {
-        self.step.run(&mut self.world);
-        match &self.world.resource::<FeStatus>().error {
+        self.world.run_schedule(FeCycle);
+        match &self.world.resource::<FeHalt>().0 {
             Some(e) => Err(e.clone()),
             None => Ok(()),
         }
-    }
-
-    /// Copy the dense state into the entities' components.
-    pub fn sync_entities(&mut self) {
-        self.sync.run(&mut self.world);
     }
 
     fn relax(&mut self) -> Result<u64, RunError> {
@@ -107,8 +133,8 @@ impl Solver {
             return Ok(0);
         };
         {
-            let mut c = self.world.resource_mut::<FeClock>();
-            c.phase = Phase::Relaxation;
+            let mut c = self.world.resource_mut::<FeTime>();
+            c.analysis = Analysis::Relaxation;
             c.dr_factor = dr.drfctr;
         }
         let mut peak: f64 = 0.0;
@@ -137,7 +163,7 @@ impl Solver {
                 }
                 window = 0.0;
             }
-            let t = self.clock().time;
+            let t = self.time().time;
             if dr.drterm > 0.0 && t >= dr.drterm {
                 break;
             }
@@ -149,8 +175,8 @@ impl Solver {
             }
         }
         self.world.resource_mut::<FeEnergy>().reset_pending = true;
-        let mut c = self.world.resource_mut::<FeClock>();
-        c.phase = Phase::Transient;
+        let mut c = self.world.resource_mut::<FeTime>();
+        c.analysis = Analysis::Transient;
         c.time = 0.0;
         c.dr_factor = 1.0;
         tracing::info!("dynamic relaxation converged after {cycles} cycles");
@@ -187,16 +213,16 @@ impl Solver {
         self.sample(&mut rec, base);
         let mut next_out = out_dt;
         let mut window_peak: f64 = 0.0;
-        let start_cycle = self.clock().cycle;
+        let start_cycle = self.time().cycle;
         loop {
-            let c = self.clock();
+            let c = self.time();
             if c.time >= end_time * (1.0 - 1e-12)
                 || (ctl.end_cycle > 0 && c.cycle - start_cycle >= ctl.end_cycle)
             {
                 break;
             }
             self.cycle()?;
-            let c = self.clock();
+            let c = self.time();
             let e = self.energy();
             window_peak = window_peak.max(e.kinetic);
             if ctl.static_tolerance > 0.0 && (c.cycle - start_cycle).is_multiple_of(200) {
@@ -223,7 +249,7 @@ impl Solver {
                 }
             }
         }
-        if rec.frames.last().is_none_or(|f| f.time < self.clock().time) {
+        if rec.frames.last().is_none_or(|f| f.time < self.time().time) {
             self.sample(&mut rec, base);
         }
         let wall = started.elapsed().as_secs_f64();
@@ -231,8 +257,7 @@ impl Solver {
     }
 
     fn sample(&mut self, rec: &mut Recorder, base: (f64, f64, f64, f64, f64)) {
-        self.sync_entities();
-        let c = self.clock();
+        let c = self.time();
         let e = self.energy();
         let s = self.world.resource::<FeState>();
         let n = s.x.len();
@@ -278,7 +303,7 @@ impl Solver {
         wall: f64,
     ) -> FeResults {
         let s = self.world.resource::<FeState>();
-        let c = self.clock();
+        let c = self.time();
         let e = self.energy();
         let last = rec.frames.last().expect("sampled");
         let max_disp = rec
@@ -344,8 +369,9 @@ struct Recorder {
     glstat: Vec<GlstatRow>,
 }
 
-/// Validate, build and run a model in one call.
+/// Validate, install and run a model in a world of its own, in one call.
 pub fn run_model(model: &Model) -> Result<FeResults, super::FeError> {
-    let solver = Solver::new(model)?;
+    let mut world = World::new();
+    let solver = Solver::new(&mut world, model)?;
     Ok(solver.run(|_| {})?)
 }

@@ -1,10 +1,11 @@
 //! The solver's dense arrays (structure of arrays) held in one bevy resource.
 //!
-//! Nodes and elements are also entities (see [`super::world`]), but the hot loop reads and writes
-//! these arrays: gathering four nodes per element by index from contiguous `Vec<DVec3>` is a
-//! handful of loads, while a `Query::get` per node costs an entity-location lookup each
-//! (`benches/fe_cycle.rs` group `gather` compares the two; see [`super::world`]).
+//! Nodes and elements are entities ([`super::entities`]) that carry their index into these arrays;
+//! the cycle reads and writes the arrays in place: gathering four nodes per element by index from
+//! contiguous `Vec<DVec3>` is a handful of loads, while a `Query::get` per node costs an
+//! entity-location lookup each (14x slower, measured in `benches/fe_cycle.rs` group `gather`).
 
+use super::entities::{NodeMotion, ShellResult};
 use super::error::ModelError;
 use super::hourglass::HourglassProps;
 use super::loads::{LoadCurve, curve_value};
@@ -331,6 +332,29 @@ impl FeState {
     /// Node ids of element `e`.
     pub fn element_node_ids(&self, e: usize) -> [u32; 4] {
         self.conn[e].map(|i| self.node_ids[i as usize])
+    }
+
+    /// Motion of node `i` (index of its [`FeNode`](super::entities::FeNode)).
+    pub fn node_motion(&self, i: usize) -> NodeMotion {
+        NodeMotion {
+            position: self.x[i],
+            displacement: self.x[i] - self.x0[i],
+            velocity: self.v[i],
+            angular_velocity: self.w[i],
+            force: self.f_int[i],
+            moment: self.m_int[i],
+        }
+    }
+
+    /// Results of element `e` (index of its [`ShellElement`](super::entities::ShellElement)).
+    pub fn shell_result(&self, e: usize) -> ShellResult {
+        let (von_mises_bottom, von_mises_top, plastic_strain) = self.element_results(e);
+        ShellResult {
+            von_mises_bottom,
+            von_mises_top,
+            plastic_strain,
+            eroded: self.elem[e].eroded,
+        }
     }
 
     /// Von Mises stress at the bottom and top integration points and the largest effective

@@ -4,11 +4,11 @@
 //! explicit solver runs it to the static gravity state, and the results land in the scene world:
 //! - the [`StructureResults`] resource (histories, frames, the `fe` summary section, the model,
 //!   which the scene outputs write as `fe/` files);
-//! - one [`FeNode`](super::world::FeNode) entity per mesh vertex used, with its mass, constraint
-//!   and final [`NodeMotion`](super::world::NodeMotion), and one
-//!   [`ShellElement`](super::world::ShellElement) per face with its final
-//!   [`ShellResult`](super::world::ShellResult) (von Mises top and bottom, plastic strain), so
-//!   later stages and tests query the stressed shell as components.
+//! - the solver itself runs in the scene world: one [`FeNode`](super::entities::FeNode) entity
+//!   per mesh vertex used and one [`ShellElement`](super::entities::ShellElement) per face,
+//!   indexing into the [`FeState`](super::state::FeState) resource, which holds the final state
+//!   (positions, velocities, forces and moments, integration-point stresses), so later stages and
+//!   tests query the stressed shell there.
 //!
 //! Faces in a connected piece of the mesh that holds no support would fall freely; they are left
 //! out of the model with a warning and counted in the summary (`dropped_elements`).
@@ -16,7 +16,6 @@
 use super::model::Model;
 use super::output::FeResults;
 use super::stage::{StructureParams, SupportSelection, build_model, select_supports};
-use super::world::{NodeMotion, ShellElement, ShellResult, spawn_entities};
 use crate::mesh::edges::UnionFind;
 use crate::mesh::{PolyMesh, ShellMesh};
 use crate::sim::registry::{ParamDoc, SimSystem, SystemConfig, param, system};
@@ -266,21 +265,17 @@ fn run_stage(world: &mut World, p: &StructureParams) -> Result<(), String> {
     let q = remapped(p, &structure);
     let model =
         build_model(&structure.positions, &structure.faces, &q).map_err(|e| e.to_string())?;
-    let solver = super::Solver::new(&model).map_err(|e| format!("structure: {e}"))?;
+    let solver = super::Solver::new(world, &model).map_err(|e| format!("structure: {e}"))?;
     tracing::info!(
         "structure: {} nodes, {} shells",
         model.nodes.len(),
         model.shells.len()
     );
-    // Entities from the solver's own built state (masses, constraints), results after the run.
-    let parts: Vec<u32> = model.parts.iter().map(|p| p.id).collect();
-    let nodes = spawn_entities(world, solver.state(), &parts);
     let bar = crate::cli::progress::bar(1000, "structure");
     let results = solver
         .run(|f| bar.set_position((f * 1000.0) as u64))
         .map_err(|e| format!("structure: {e}"))?;
     bar.finish_and_clear();
-    set_results(world, &nodes, &model, &results);
     let supported_nodes = model.node_sets.values().map(Vec::len).sum();
     world.insert_resource(StructureResults {
         model,
@@ -289,37 +284,4 @@ fn run_stage(world: &mut World, p: &StructureParams) -> Result<(), String> {
         supported_nodes,
     });
     Ok(())
-}
-
-/// The final frame's results on the FE node and shell entities of the scene world.
-fn set_results(world: &mut World, nodes: &[Entity], model: &Model, r: &FeResults) {
-    let Some(last) = r.frames.last() else {
-        return;
-    };
-    for (i, &e) in nodes.iter().enumerate() {
-        let x0 = DVec3::from(model.nodes[i].x);
-        let d = DVec3::from(last.displacement[i]);
-        if let Some(mut m) = world.get_mut::<NodeMotion>(e) {
-            *m = NodeMotion {
-                position: x0 + d,
-                displacement: d,
-                ..Default::default()
-            };
-        }
-    }
-    // Only this stage's shells (an earlier structure stage may have left its own).
-    let ours: std::collections::BTreeSet<Entity> = nodes.iter().copied().collect();
-    let mut q = world.query::<(&ShellElement, &mut ShellResult)>();
-    for (el, mut res) in q.iter_mut(world) {
-        if !ours.contains(&el.nodes[0]) {
-            continue;
-        }
-        let i = el.index as usize;
-        *res = ShellResult {
-            von_mises_bottom: last.vm_bottom[i],
-            von_mises_top: last.vm_top[i],
-            plastic_strain: last.plastic_strain[i],
-            eroded: last.eroded[i],
-        };
-    }
 }

@@ -1,5 +1,5 @@
 //! Explicit shell solver: patch and material tests, the published benchmarks, decks, pictures,
-//! thread independence, and the structure stage in scenes and on the command line.
+//! thread independence, the FE model in its world, and the structure stage in scenes and on the command line.
 
 #[path = "../support/mod.rs"]
 mod support;
@@ -13,3 +13,4 @@ mod render;
 mod structure_cli;
 mod structure_stage;
 mod threads;
+mod world;

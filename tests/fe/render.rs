@@ -5,11 +5,11 @@
 use crate::support::fe_models as fe_common;
 
 use deep_trails::fe::render::{self, DeformedOptions, HistoryOptions, RenderError};
-use deep_trails::fe::{FeResults, Solver};
+use deep_trails::fe::{FeResults, run_model};
 use deep_trails::render::{Colormap, View};
 use fe_common::*;
 
-/// Static cantilever strip (fe.md §5 #5): bending stress is largest at the clamped root and
+/// Static cantilever strip (Euler-Bernoulli): bending stress is largest at the clamped root and
 /// falls to zero at the free tip (sigma ~ (L - x)^2).
 fn cantilever_results() -> FeResults {
     let mut m = cantilever(20, 2, 0.0);
@@ -17,7 +17,7 @@ fn cantilever_results() -> FeResults {
     m.control.static_tolerance = 1e-6;
     m.control.end_time = 5.0;
     m.control.output_dt = 0.01;
-    Solver::new(&m).unwrap().run(|_| {}).unwrap()
+    run_model(&m).unwrap()
 }
 
 fn dist(a: [u8; 3], b: [u8; 3]) -> i32 {
@@ -107,7 +107,7 @@ fn deformed_picture_colours_the_root_hot_the_tip_cold_and_has_a_legend() {
 fn automatic_scale_draws_the_largest_displacement_at_a_tenth_of_the_model() {
     let r = cantilever_results();
     let s = render::displacement_scale(&r, None).unwrap();
-    // Diagonal of 0.5 x 0.05 is 0.5025 m; tip sag about 8.6e-3 m (fe.md §5 #5): s ~ 5.8.
+    // Diagonal of 0.5 x 0.05 is 0.5025 m; tip sag about 8.6e-3 m (Euler-Bernoulli): s ~ 5.8.
     let umax = r
         .frames
         .last()

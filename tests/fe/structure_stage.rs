@@ -1,10 +1,12 @@
 //! The `Structure(...)` scene stage: a shell mesh handed over as the `ShellMesh` resource runs
 //! through the explicit solver, and the results come back as FE entities, a resource and the
 //! `fe` summary section. Checked against the Euler-Bernoulli cantilever under its own weight
-//! (reference/fe.md, benchmark table #5).
+//! (tip deflection 3 rho g L^4 / (2 E t^2), e.g. Timoshenko & Gere, Mechanics of Materials) and
+//! against statics (the supports carry the weight of the rest of the strip).
 
 use deep_trails::fe::StructureResults;
-use deep_trails::fe::world::{FeNode, NodeConstraint, NodeMotion, ShellElement, ShellResult};
+use deep_trails::fe::entities::{FeNode, ShellElement};
+use deep_trails::fe::state::FeState;
 use deep_trails::mesh::load::measure;
 use deep_trails::mesh::{MeshParams, PolyMesh, ShellMesh};
 use deep_trails::prelude::*;
@@ -81,23 +83,27 @@ fn cantilever_strip_sags_as_euler_bernoulli() {
     let (nx, ny) = (20, 2);
     let sim = run(strip(nx, ny), &cantilever_params(nx, ny)).expect("structure stage runs");
     let world = sim.world();
-    // Euler-Bernoulli tip deflection under self weight: 3 rho g L^4 / (2 E t^2) (fe.md #5).
+    // Euler-Bernoulli tip deflection under self weight: q L^4 / (8 E I) = 3 rho g L^4 / (2 E t^2).
     let reference = 3.0 * RHO * G * L.powi(4) / (2.0 * E * T * T);
     assert!((reference - 8.622e-3).abs() < 1e-6);
 
+    // The entities index into the one FE state the solver ran on in this world.
+    let state = world.resource::<FeState>();
     let mut tip = Vec::new();
     let mut fixed = 0;
+    let mut reaction = DVec3::ZERO;
+    let mut fastest: f64 = 0.0;
     for e in world.iter_entities() {
-        let (Some(n), Some(m), Some(c)) = (
-            e.get::<FeNode>(),
-            e.get::<NodeMotion>(),
-            e.get::<NodeConstraint>(),
-        ) else {
+        let Some(n) = e.get::<FeNode>() else {
             continue;
         };
-        if c.dofs == 0b11_1111 {
+        let i = n.index as usize;
+        let m = state.node_motion(i);
+        fastest = fastest.max(m.velocity.length());
+        if state.fixed[i] == 0b11_1111 {
             fixed += 1;
             assert!(m.displacement.length() < 1e-12, "a clamped node moved");
+            reaction += m.force;
         }
         if (m.position.x - m.displacement.x - L).abs() < 1e-9 {
             tip.push((n.id, m.displacement.z));
@@ -105,6 +111,22 @@ fn cantilever_strip_sags_as_euler_bernoulli() {
     }
     assert_eq!(fixed, ny + 1, "root nodes clamped");
     assert_eq!(tip.len(), ny + 1);
+    // Statics: the root nodes' internal forces carry the weight of everything but their own
+    // lumped mass (a quarter of each root element's, i.e. one element of the nx * ny).
+    let carried = RHO * T * L * B * (1.0 - 1.0 / (nx * ny) as f64) * G;
+    eprintln!("support reaction {reaction:?} N (weight carried {carried:e} N)");
+    assert!(
+        (reaction.z - carried).abs() < 0.005 * carried,
+        "support force {reaction:?} N, expected z = {carried:e} N"
+    );
+    assert!(reaction.x.abs() < 1e-3 * carried && reaction.y.abs() < 1e-3 * carried);
+    // At rest: no node moves faster than 1 % of the speed a free fall over the tip deflection
+    // would reach, sqrt(2 g delta).
+    let fall = (2.0 * G * reference).sqrt();
+    assert!(
+        fastest > 0.0 && fastest < 0.01 * fall,
+        "fastest node {fastest:e} m/s at the static state (free-fall speed {fall:e})"
+    );
     for (id, uz) in &tip {
         let err = (-uz - reference).abs() / reference;
         eprintln!("tip node {id}: u_z = {uz:e} m (reference -{reference:e})");
@@ -121,9 +143,10 @@ fn cantilever_strip_sags_as_euler_bernoulli() {
     let expected = 3.0 * RHO * G * (L - h / 2.0).powi(2) / T / 3f64.sqrt();
     let mut root = 0;
     for e in world.iter_entities() {
-        let (Some(el), Some(r)) = (e.get::<ShellElement>(), e.get::<ShellResult>()) else {
+        let Some(el) = e.get::<ShellElement>() else {
             continue;
         };
+        let r = state.shell_result(el.index as usize);
         if (el.index as usize).is_multiple_of(nx) {
             root += 1;
             for vm in [r.von_mises_top, r.von_mises_bottom] {

@@ -24,7 +24,8 @@ fn one_and_two_threads_give_the_same_bits() {
             .num_threads(threads)
             .build()
             .unwrap();
-        let mut solver = Solver::new(&m).unwrap();
+        let mut world = bevy_ecs::world::World::new();
+        let mut solver = Solver::new(&mut world, &m).unwrap();
         assert!(solver.state().elem_ids.len() > 8 * deep_trails::fe::state::CHUNK);
         pool.install(|| {
             for _ in 0..300 {
