@@ -265,17 +265,18 @@ fn run_stage(world: &mut World, p: &StructureParams) -> Result<(), String> {
     let q = remapped(p, &structure);
     let model =
         build_model(&structure.positions, &structure.faces, &q).map_err(|e| e.to_string())?;
+    let progress = crate::sim::Progress::of(world);
     let solver = super::Solver::new(world, &model).map_err(|e| format!("structure: {e}"))?;
     tracing::info!(
         "structure: {} nodes, {} shells",
         model.nodes.len(),
         model.shells.len()
     );
-    let bar = crate::cli::progress::bar(1000, "structure");
-    let results = solver
-        .run(|f| bar.set_position((f * 1000.0) as u64))
-        .map_err(|e| format!("structure: {e}"))?;
-    bar.finish_and_clear();
+    // FE progress in per mille of the end time, through the run's progress interface.
+    progress.begin("fe", 1000);
+    let results = solver.run(|f| progress.advance((f * 1000.0) as u64));
+    progress.finish();
+    let results = results.map_err(|e| format!("structure: {e}"))?;
     let supported_nodes = model.node_sets.values().map(Vec::len).sum();
     world.insert_resource(StructureResults {
         model,

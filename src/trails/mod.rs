@@ -12,6 +12,7 @@ mod cue;
 mod deposit;
 mod motor;
 pub mod network;
+pub mod outputs;
 mod record;
 pub mod sense;
 pub mod sensor;
@@ -47,5 +48,11 @@ impl bevy_app::Plugin for TrailsPlugin {
             .add_sim_system::<FieldSteady>()
             .add_sim_system::<Shrink>()
             .add_sim_system::<network::NetworkParams>();
+        use crate::sim::RegisterOutputs;
+        app.add_output("trails", outputs::trails_obj)
+            .add_output("network", outputs::network_obj)
+            .add_output("projections", outputs::field_projections)
+            .add_summary_section("trails", outputs::trails_section)
+            .add_summary_section("network", outputs::network_section);
     }
 }
