@@ -9,11 +9,14 @@ use deep_trails::sim::{OutputError, ProgressSink, RegisterOutputs};
 use serde::{Deserialize, Serialize};
 use std::sync::{Arc, Mutex};
 
-/// Pours `amount` into every voxel each step (Emit) and records the field total (Record).
-#[derive(Debug, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-struct Pour {
-    amount: f32,
+sim_params! {
+    /// Pours `amount` into every voxel each step (Emit) and records the field total (Record).
+    #[derive(Debug, Default, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields, default)]
+    struct Pour {
+        /// Added to every voxel each step [field units].
+        amount: f32,
+    }
 }
 
 /// Field total after each step.
@@ -24,7 +27,7 @@ impl SimSystem for Pour {
     const NAME: &'static str = "Pour";
     const PHASE: Phase = Phase::Emit;
     const DOC: &'static str = "Adds `amount` to every voxel each step and records the total.";
-    fn build(&self, world: &mut World) -> Result<SystemConfig, String> {
+    fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         world.init_resource::<PourTotals>();
         let a = self.amount;
         Ok(system(
