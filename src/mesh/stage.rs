@@ -15,8 +15,8 @@ use super::normals::{
 use super::quad::{QuadParams, QuadStats, remesh_quads};
 use super::quality::{QualityReport, QualityThresholds};
 use super::radius::{DENSITY_NEIGHBOURS, auto_radii_from_knn};
-use super::spatial::PointIndex;
 use super::{MeshError, OrientedCloud, PolyMesh};
+use crate::geom::PointIndex;
 use std::time::Instant;
 
 /// Ball radii.
@@ -48,7 +48,8 @@ pub struct MeshParams {
     /// Ball radii: `Auto` or `Fixed([r1, r2, ...])` [m].
     pub radii: Radii,
     /// Multiples of the point spacing used by `Auto` radii: one radius that closes evenly spaced
-    /// clouds, one hole-filling pass (Bernardini et al. 1999, multi-radius pivoting) [x spacing].
+    /// clouds, one hole-filling pass (Bernardini et al. 1999 ask for a ball slightly larger than
+    /// the sample spacing) [x spacing].
     pub radius_factors: Vec<f64>,
     /// Normal handling: Auto (repair signs), Keep or Estimate [-].
     pub normals: NormalMode,
@@ -181,7 +182,7 @@ pub fn reconstruct(
     let start = Instant::now();
     validate_params(p)?;
     cloud.validate()?;
-    let index = PointIndex::new(&cloud.points);
+    let index = PointIndex::build(&cloud.points)?;
     // one k-NN pass shared by normal checks, estimation, orientation and the spacing
     let knn = index.all_nearest(&cloud.points, DENSITY_NEIGHBOURS.max(NORMAL_NEIGHBOURS));
     drop(index);

@@ -56,9 +56,9 @@ impl SimSystem for CurveCohesion {
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         let p = self.clone();
-        Ok(curve_steering_system(world, move |state, i, hit| {
+        curve_steering_system(world, move |state, i, hit| {
             (cohesion(&p, state.origins[i], hit), Vec3::ZERO)
-        }))
+        })
     }
 }
 
