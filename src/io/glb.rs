@@ -8,7 +8,11 @@
 //! buffer view starts at a multiple of 4 bytes (all components are 4 bytes wide). The POSITION
 //! accessor carries `min`/`max`, computed from the f32 values actually stored, as the
 //! specification requires. Normals are area-weighted face normals per vertex, unit length; a
-//! vertex used by no face gets +Z so every stored normal is unit length.
+//! vertex used by no face gets +Z (stored +Y) so every stored normal is unit length.
+//!
+//! Axes: the engine is Z-up, glTF is +Y-up with +Z forward (glTF 2.0 sec. 3.4 "Coordinate
+//! System and Units"), so every position and normal is stored as (x, z, -y): a rotation by
+//! -90 deg about X (determinant +1), which keeps the winding and the facing of every face.
 
 use super::face_mesh::{FaceMesh, non_finite};
 use super::{WriteError, write_atomic_with};
@@ -31,6 +35,11 @@ const ARRAY_BUFFER: u32 = 34962;
 const ELEMENT_ARRAY_BUFFER: u32 = 34963;
 /// Primitive mode TRIANGLES.
 const TRIANGLES: u32 = 4;
+
+/// Engine (Z-up) to glTF (+Y-up) axes: (x, y, z) -> (x, z, -y), a proper rotation about X.
+pub fn to_y_up(v: DVec3) -> DVec3 {
+    DVec3::new(v.x, v.z, -v.y)
+}
 
 /// Write `mesh` as a `.glb` file atomically; non-finite coordinates are refused.
 pub fn write_mesh_glb(path: &Path, mesh: &impl FaceMesh) -> Result<(), WriteError> {
@@ -65,7 +74,7 @@ pub fn encode_glb(mesh: &impl FaceMesh) -> std::io::Result<Vec<u8>> {
     let mut bin: Vec<u8> = Vec::with_capacity(24 * n + 12 * triangles.len());
     let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
     for p in positions {
-        for (k, x) in p.to_array().into_iter().enumerate() {
+        for (k, x) in to_y_up(*p).to_array().into_iter().enumerate() {
             let x = x as f32;
             lo[k] = lo[k].min(x);
             hi[k] = hi[k].max(x);
@@ -75,7 +84,7 @@ pub fn encode_glb(mesh: &impl FaceMesh) -> std::io::Result<Vec<u8>> {
     let pos_len = bin.len();
     for v in &normals {
         // normalise again in f32 so the stored vector is unit length to f32 precision
-        let f = v.as_vec3().normalize();
+        let f = to_y_up(*v).as_vec3().normalize();
         for x in f.to_array() {
             bin.extend_from_slice(&x.to_le_bytes());
         }

@@ -76,9 +76,9 @@ fn glb_of_a_mixed_mesh_has_consistent_counts_bounds_and_alignment() {
     // 2 triangles + 5 quads x 2 = 12 triangles
     assert_eq!(idx["count"], 36);
     assert_eq!(idx["componentType"], 5125);
-    // bounds of the cube [0,1] x [0,1] x [0,2]
-    assert_eq!(pos["min"], serde_json::json!([0.0, 0.0, 0.0]));
-    assert_eq!(pos["max"], serde_json::json!([1.0, 1.0, 2.0]));
+    // bounds of the cube [0,1] x [0,1] x [0,2], stored +Y-up as (x, z, -y)
+    assert_eq!(pos["min"], serde_json::json!([0.0, 0.0, -1.0]));
+    assert_eq!(pos["max"], serde_json::json!([1.0, 2.0, 0.0]));
     let views = json["bufferViews"].as_array().unwrap();
     let mut end = 0;
     for v in views {
@@ -91,23 +91,25 @@ fn glb_of_a_mixed_mesh_has_consistent_counts_bounds_and_alignment() {
         json["buffers"][0]["byteLength"].as_u64().unwrap() as usize,
         bin.len()
     );
-    // positions read back equal the mesh; normals are unit length and point outwards
+    // positions read back equal the mesh rotated to +Y up; normals are unit length and
+    // point outwards
     let p = floats(&bin, &views[pos["bufferView"].as_u64().unwrap() as usize]);
     for (k, v) in mesh.positions.iter().enumerate() {
+        let up = [v.x, v.z, -v.y];
         for c in 0..3 {
-            assert_eq!(p[3 * k + c], v[c] as f32);
+            assert_eq!(p[3 * k + c], up[c] as f32);
         }
     }
     let n = floats(&bin, &views[nrm["bufferView"].as_u64().unwrap() as usize]);
-    let centre = DVec3::new(0.5, 0.5, 1.0);
-    for (k, v) in mesh.positions.iter().enumerate() {
+    let centre = DVec3::new(0.5, 1.0, -0.5);
+    for (k, v) in mesh.positions.iter().map(|v| DVec3::new(v.x, v.z, -v.y)).enumerate() {
         let nv = DVec3::new(n[3 * k] as f64, n[3 * k + 1] as f64, n[3 * k + 2] as f64);
         assert!(
             (nv.length() - 1.0).abs() < 1e-6,
             "normal {k} length {}",
             nv.length()
         );
-        assert!(nv.dot(*v - centre) > 0.0, "normal {k} points inwards");
+        assert!(nv.dot(v - centre) > 0.0, "normal {k} points inwards");
     }
     // every index addresses a vertex
     let iv = &views[idx["bufferView"].as_u64().unwrap() as usize];
@@ -179,4 +181,60 @@ fn mesh_command_writes_glb_and_quality_png() {
     }
     let bytes = std::fs::read(&png).unwrap();
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+}
+
+#[test]
+fn glb_is_y_up_a_flat_square_at_z_1_comes_back_at_y_1_facing_up() {
+    // the unit square at height z = 1, counter-clockwise seen from +Z: it faces up (+Z in the
+    // engine), so in glTF (+Y up, glTF 2.0 sec. 3.4) it must lie at y = 1 and face +Y
+    let mesh = PolyMesh {
+        positions: vec![
+            DVec3::new(0.0, 0.0, 1.0),
+            DVec3::new(1.0, 0.0, 1.0),
+            DVec3::new(1.0, 1.0, 1.0),
+            DVec3::new(0.0, 1.0, 1.0),
+        ],
+        triangles: vec![],
+        quads: vec![[0, 1, 2, 3]],
+    };
+    let (json, bin) = parse(&encode_glb(&mesh).unwrap());
+    let prim = &json["meshes"][0]["primitives"][0];
+    let acc = &json["accessors"];
+    let views = json["bufferViews"].as_array().unwrap();
+    let view_of = |a: &str| {
+        let i = prim["attributes"][a].as_u64().unwrap() as usize;
+        &views[acc[i]["bufferView"].as_u64().unwrap() as usize]
+    };
+    let p = floats(&bin, view_of("POSITION"));
+    let n = floats(&bin, view_of("NORMAL"));
+    assert_eq!(p.len(), 12);
+    for k in 0..4 {
+        assert_eq!(p[3 * k + 1], 1.0, "vertex {k}: y = engine z");
+        // engine y in [0, 1] is stored as -y in [-1, 0]
+        assert_eq!(p[3 * k + 2], -(mesh.positions[k].y as f32));
+        assert_eq!(p[3 * k], mesh.positions[k].x as f32);
+        let nv = [n[3 * k], n[3 * k + 1], n[3 * k + 2]];
+        assert!(
+            nv[0].abs() < 1e-6 && (nv[1] - 1.0).abs() < 1e-6 && nv[2].abs() < 1e-6,
+            "normal {k} = {nv:?}, expected +Y"
+        );
+    }
+    // winding: every stored triangle, counter-clockwise by the glTF convention (sec. 3.7.2.1),
+    // faces +Y too
+    let iv = &views[acc[prim["indices"].as_u64().unwrap() as usize]["bufferView"]
+        .as_u64()
+        .unwrap() as usize];
+    let off = iv["byteOffset"].as_u64().unwrap() as usize;
+    let at = |v: u32| {
+        let v = v as usize;
+        DVec3::new(p[3 * v] as f64, p[3 * v + 1] as f64, p[3 * v + 2] as f64)
+    };
+    for t in 0..2 {
+        let [a, b, c] = [0, 1, 2].map(|j| at(word(&bin, off + 4 * (3 * t + j))));
+        let face = (b - a).cross(c - a);
+        assert!(
+            (face.normalize() - DVec3::Y).length() < 1e-9,
+            "triangle {t} faces {face}"
+        );
+    }
 }
