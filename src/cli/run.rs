@@ -43,6 +43,9 @@ pub fn run(args: RunArgs, threads: usize) -> Result<(), CliError> {
             args.out.display()
         )));
     }
+    let info = crate::sim::RunInfo::from_scene_file(&args.scene, Some(&args.out))
+        .map_err(|e| CliError::input(format!("{}: {e}", args.scene.display())))?;
+    sim.world_mut().insert_resource(info);
     let t0 = Instant::now();
     sim.set_progress(progress::TerminalProgress::new());
     sim.run(|_, _, _| {}).map_err(|e| {
@@ -53,8 +56,17 @@ pub fn run(args: RunArgs, threads: usize) -> Result<(), CliError> {
     })?;
     let wall = t0.elapsed().as_secs_f64();
     let files = sim.outputs(threads, wall).map_err(CliError::runtime)?;
+    let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+    // the same scan summary.json listed, taken before anything is overwritten
+    let stale = crate::io::stale::scan(&args.out, &names);
     for (name, bytes) in &files {
         crate::io::write_atomic(&args.out.join(name), bytes)?;
+    }
+    crate::io::stale::remove(&args.out, &stale).map_err(|e| {
+        CliError::runtime(format!("{}: removing stale files: {e}", args.out.display()))
+    })?;
+    for f in &stale.stale {
+        tracing::info!("{}: {f} is not from this run (left in place)", args.out.display());
     }
     tracing::info!("wrote {} files to {}", files.len(), args.out.display());
     Ok(())

@@ -3,6 +3,7 @@
 pub mod atomic;
 pub mod face_mesh;
 pub mod glb;
+pub mod hash;
 pub mod mesh_read;
 pub mod obj;
 pub mod obj_read;
@@ -11,4 +12,5 @@ pub mod stl;
 pub use atomic::{WriteError, write_atomic, write_atomic_with};
 pub use face_mesh::{FaceMesh, MeshData};
 pub mod polyline_obj;
+pub mod stale;
 pub mod vti;

@@ -23,7 +23,7 @@ mod simulation;
 pub use clock::{Clock, Converged};
 pub use error::{Fault, SimError};
 pub use ids::{IdAllocator, StableId};
-pub use outputs::{OutputError, OutputRegistry, RegisterOutputs};
+pub use outputs::{OutputError, OutputRegistry, RegisterOutputs, RunInfo};
 pub use phase::Phase;
 pub use progress::{Progress, ProgressSink};
 pub use registry::{

@@ -101,7 +101,17 @@ pub struct OutputRegistry {
 }
 
 /// Keys of `summary.json` the engine writes itself; sections may not take them.
-pub const ENGINE_KEYS: [&str; 5] = ["scene", "seed", "threads", "wall_seconds", "stages"];
+pub const ENGINE_KEYS: [&str; 9] = [
+    "schema_version",
+    "version",
+    "scene",
+    "seed",
+    "files",
+    "removed_files",
+    "stale_files",
+    "stages",
+    "timing",
+];
 
 impl OutputRegistry {
     /// Register an output under `name`. Panics if the name is taken (a programming error,
@@ -155,18 +165,122 @@ impl RegisterOutputs for bevy_app::App {
     }
 }
 
-/// The summary of a finished run: `scene`, `seed`, `threads`, `wall_seconds`, `stages`, then
-/// every registered section that returns a value.
-pub fn summary(world: &World, threads: usize, wall_seconds: f64) -> Value {
+/// Version of the `summary.json` layout; raised when a key moves or changes meaning.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// Where a run came from and where it writes, for `summary.json`. The caller (the command
+/// line) inserts it before [`collect`]; without it the scene path and hash are `null` and no
+/// earlier files are looked for.
+#[derive(Resource, Debug, Clone, Default)]
+pub struct RunInfo {
+    /// The scene file as given on the command line.
+    pub scene_path: Option<String>,
+    /// FNV-1a 64 hash of the scene file's bytes, 16 hex digits ([`crate::io::hash`]).
+    pub scene_fnv1a64: Option<String>,
+    /// The output folder, searched for files of an earlier run ([`crate::io::stale`]).
+    pub out_dir: Option<std::path::PathBuf>,
+}
+
+impl RunInfo {
+    /// Read `scene` to hash its text; `out_dir` is where the run will write.
+    pub fn from_scene_file(
+        scene: &std::path::Path,
+        out_dir: Option<&std::path::Path>,
+    ) -> std::io::Result<Self> {
+        let text = std::fs::read(scene)?;
+        Ok(Self {
+            scene_path: Some(scene.display().to_string()),
+            scene_fnv1a64: Some(crate::io::hash::fnv1a_64_hex(&text)),
+            out_dir: out_dir.map(std::path::Path::to_path_buf),
+        })
+    }
+}
+
+/// The program version: `crate` (Cargo version) and `commit` (git commit the binary was built
+/// from, `null` when the build had no git checkout).
+pub fn version() -> Value {
+    json!({
+        "crate": env!("CARGO_PKG_VERSION"),
+        "commit": option_env!("DEEP_TRAILS_GIT_COMMIT"),
+    })
+}
+
+/// True for keys that hold a time or a rate (machine dependent): `seconds`, `*_seconds`,
+/// `*_per_second`.
+pub fn is_timing_key(key: &str) -> bool {
+    key == "seconds" || key.ends_with("_seconds") || key.ends_with("_per_second")
+}
+
+/// Move every timing key (see [`is_timing_key`]) out of `v`, returning them in the same
+/// shape: objects keep their keys (plus `name` where the object has one), arrays keep their
+/// positions (`null` for an element without timing); `None` when `v` holds none.
+pub fn split_timing(v: &mut Value) -> Option<Value> {
+    match v {
+        Value::Object(m) => {
+            let mut t = Map::new();
+            let keys: Vec<String> = m.keys().cloned().collect();
+            for k in keys {
+                if is_timing_key(&k) {
+                    if let Some(x) = m.remove(&k) {
+                        t.insert(k, x);
+                    }
+                } else if let Some(sub) = m.get_mut(&k).and_then(split_timing) {
+                    t.insert(k, sub);
+                }
+            }
+            if t.is_empty() {
+                return None;
+            }
+            if let Some(name) = m.get("name") {
+                t.insert("name".into(), name.clone());
+            }
+            Some(Value::Object(t))
+        }
+        Value::Array(a) => {
+            let parts: Vec<Value> = a
+                .iter_mut()
+                .map(|e| split_timing(e).unwrap_or(Value::Null))
+                .collect();
+            parts
+                .iter()
+                .any(|p| !p.is_null())
+                .then_some(Value::Array(parts))
+        }
+        _ => None,
+    }
+}
+
+/// The summary of a finished run, in this order: `schema_version`, `version`, `scene`
+/// (`name`, `path`, `fnv1a64`), `seed`, `files` (every file the run writes, `summary.json`
+/// last), `removed_files` and `stale_files` (only with an output folder in [`RunInfo`], see
+/// [`crate::io::stale`]), `stages` (`name`, `steps`, `converged`), every registered section
+/// that returns a value, and `timing`: every time and rate taken out of the above (same
+/// shape), plus `threads` and `wall_seconds`. Two runs of one scene and seed give summaries
+/// that differ only inside `timing`.
+pub fn summary(world: &World, threads: usize, wall_seconds: f64, files: &[&str]) -> Value {
     let mut m = Map::new();
     let info = world.get_resource::<SceneInfo>();
-    m.insert("scene".into(), json!(info.map(|i| i.name.clone())));
+    let run = world.get_resource::<RunInfo>().cloned().unwrap_or_default();
+    m.insert("schema_version".into(), json!(SCHEMA_VERSION));
+    m.insert("version".into(), version());
+    m.insert(
+        "scene".into(),
+        json!({
+            "name": info.map(|i| i.name.clone()),
+            "path": run.scene_path,
+            "fnv1a64": run.scene_fnv1a64,
+        }),
+    );
     m.insert(
         "seed".into(),
         json!(world.get_resource::<Seed>().map(|s| s.0)),
     );
-    m.insert("threads".into(), json!(threads));
-    m.insert("wall_seconds".into(), json!(wall_seconds));
+    m.insert("files".into(), json!(files));
+    if let Some(dir) = &run.out_dir {
+        let stale = crate::io::stale::scan(dir, files);
+        m.insert("removed_files".into(), json!(stale.removed));
+        m.insert("stale_files".into(), json!(stale.stale));
+    }
     if let Some(stats) = world.get_resource::<StageStats>() {
         m.insert(
             "stages".into(),
@@ -180,7 +294,17 @@ pub fn summary(world: &World, threads: usize, wall_seconds: f64) -> Value {
             }
         }
     }
-    Value::Object(m)
+    let mut v = Value::Object(m);
+    let mut timing = match split_timing(&mut v) {
+        Some(Value::Object(t)) => t,
+        _ => Map::new(),
+    };
+    timing.insert("threads".into(), json!(threads));
+    timing.insert("wall_seconds".into(), json!(wall_seconds));
+    if let Value::Object(m) = &mut v {
+        m.insert("timing".into(), Value::Object(timing));
+    }
+    v
 }
 
 /// Every output of a finished run in registration order, `summary.json` last. Fails on the
@@ -203,13 +327,15 @@ pub fn collect(world: &World, threads: usize, wall_seconds: f64) -> Result<Files
             }
         }
     }
-    let text = serde_json::to_string_pretty(&summary(world, threads, wall_seconds))?;
     if files.iter().any(|(n, _)| n == "summary.json") {
         return Err(OutputError::invalid(
             "summary.json",
             "an output may not write the engine's summary file",
         ));
     }
+    let mut names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+    names.push("summary.json");
+    let text = serde_json::to_string_pretty(&summary(world, threads, wall_seconds, &names))?;
     files.push(("summary.json".into(), text.into_bytes()));
     Ok(files)
 }

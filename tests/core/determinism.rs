@@ -1,6 +1,8 @@
 //! The same scene and seed give byte-identical output files with `--threads 1` and
-//! `--threads 2` (the binary in subprocesses). Only the timing fields of summary.json
-//! (`wall_seconds`, stage `seconds`, `agent_steps_per_second`, `threads`) may differ.
+//! `--threads 2` (the binary in subprocesses). Only summary.json's `timing` object (every
+//! time and rate, and `threads`) may differ. A later run into the same folder deletes the
+//! files the earlier run's summary claimed and it no longer writes, and lists (keeps) files
+//! nobody claimed.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -47,28 +49,28 @@ fn run(dir: &Path, scene: &Path, threads: u32) -> BTreeMap<String, Vec<u8>> {
     files
 }
 
-/// summary.json without the fields that measure time or name the thread count.
+/// summary.json without `timing`, after checking that no time or rate is left outside it.
 fn untimed(bytes: &[u8]) -> serde_json::Value {
-    fn strip(v: &mut serde_json::Value) {
+    fn no_timing_keys(v: &serde_json::Value) {
         match v {
             serde_json::Value::Object(m) => {
-                for k in [
-                    "wall_seconds",
-                    "seconds",
-                    "agent_steps_per_second",
-                    "threads",
-                    "element_cycles_per_second",
-                ] {
-                    m.remove(k);
+                for (k, x) in m {
+                    assert!(
+                        k != "seconds" && !k.ends_with("_seconds") && !k.ends_with("_per_second"),
+                        "timing key `{k}` outside `timing`"
+                    );
+                    no_timing_keys(x);
                 }
-                m.values_mut().for_each(strip);
             }
-            serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
+            serde_json::Value::Array(a) => a.iter().for_each(no_timing_keys),
             _ => {}
         }
     }
     let mut v: serde_json::Value = serde_json::from_slice(bytes).unwrap();
-    strip(&mut v);
+    let timing = v.as_object_mut().unwrap().remove("timing").expect("timing");
+    assert!(timing["wall_seconds"].as_f64().unwrap() > 0.0);
+    assert!(timing["trails"]["agent_steps_per_second"].as_f64().unwrap() > 0.0);
+    no_timing_keys(&v);
     v
 }
 
@@ -92,9 +94,43 @@ fn one_and_two_threads_write_identical_files() {
             assert!(bytes == &b[name], "{name} differs between 1 and 2 threads");
         }
     }
+    let s: serde_json::Value = serde_json::from_slice(&a["summary.json"]).unwrap();
+    assert_eq!(s["timing"]["threads"], 1);
+    assert_eq!(s["seed"], 11);
+    assert_eq!(s["scene"]["path"], scene.to_str().unwrap());
+    // FNV-1a 64 of the scene text (its published test vectors are checked in `summary`)
+    assert_eq!(
+        s["scene"]["fnv1a64"],
+        deep_trails::io::hash::fnv1a_64_hex(SCENE.as_bytes())
+    );
+    let listed: Vec<&str> = s["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap())
+        .collect();
+    let mut sorted = listed.clone();
+    sorted.sort();
+    assert_eq!(sorted, a.keys().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(s["removed_files"], serde_json::json!([]));
+    assert_eq!(s["stale_files"], serde_json::json!([]));
+
+    // A second run into out2: a file the earlier summary claims and the new run does not
+    // write is deleted; a file nobody claims stays and is listed as stale.
+    let out2 = dir.path().join("out2");
+    let mut old: serde_json::Value = serde_json::from_slice(&b["summary.json"]).unwrap();
+    old["files"].as_array_mut().unwrap().push("old.png".into());
+    std::fs::write(out2.join("summary.json"), old.to_string()).unwrap();
+    std::fs::write(out2.join("old.png"), b"x").unwrap();
+    std::fs::write(out2.join("notes.txt"), b"mine").unwrap();
     // And a different seed changes the result (the test can fail).
     let other = SCENE.replace("seed: 11", "seed: 12");
     std::fs::write(&scene, other).unwrap();
     let c = run(dir.path(), &scene, 2);
     assert!(c["field.vti"] != a["field.vti"], "seed must matter");
+    assert!(!out2.join("old.png").exists(), "claimed stale file removed");
+    assert_eq!(c["notes.txt"], b"mine");
+    let s: serde_json::Value = serde_json::from_slice(&c["summary.json"]).unwrap();
+    assert_eq!(s["removed_files"], serde_json::json!(["old.png"]));
+    assert_eq!(s["stale_files"], serde_json::json!(["notes.txt"]));
 }

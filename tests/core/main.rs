@@ -11,3 +11,4 @@ mod plugin_outputs;
 mod render_gallery;
 mod scene_errors;
 mod scenes_validate;
+mod summary;
