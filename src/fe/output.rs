@@ -1,11 +1,36 @@
 //! Results of a run and their files: `nodout.csv`, `glstat.csv`, a `.vtu` + `.pvd` time series
-//! (VTK XML, ASCII) and the `fe` section of `summary.json`.
+//! (VTK XML with base64 appended binary data, reference points plus `displacement`) and the
+//! `fe` section of `summary.json`.
 
 use crate::io::{WriteError, write_atomic, write_atomic_with};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
+
+/// The appended-data block of a VTK XML file being built: base64 text and the `DataArray`
+/// elements that point into it.
+#[derive(Default)]
+struct Appended {
+    /// Base64 text after the `_` marker.
+    data: String,
+}
+
+impl Appended {
+    /// Append `bytes` (one array, `components` values per tuple) and return its `DataArray`
+    /// element.
+    fn array(&mut self, vtk_type: &str, name: Option<&str>, components: usize, bytes: Vec<u8>) -> String {
+        use base64::Engine;
+        let offset = self.data.len();
+        let mut block = (bytes.len() as u64).to_le_bytes().to_vec();
+        block.extend_from_slice(&bytes);
+        base64::engine::general_purpose::STANDARD.encode_string(&block, &mut self.data);
+        let name = name.map(|n| format!(" Name=\"{n}\"")).unwrap_or_default();
+        format!(
+            "<DataArray type=\"{vtk_type}\"{name} NumberOfComponents=\"{components}\" format=\"appended\" offset=\"{offset}\"/>"
+        )
+    }
+}
 
 /// One output sample of the whole model.
 #[derive(Debug, Clone, PartialEq)]
@@ -204,102 +229,75 @@ impl FeResults {
         pvd
     }
 
+    /// One frame as VTK XML UnstructuredGrid with binary appended data (VTK User's Guide,
+    /// "VTK File Formats", XML formats: `AppendedData encoding="base64"`, each array one
+    /// base64 run of a UInt64 byte count followed by the little-endian values; `offset` counts
+    /// characters after the `_` marker). Points are the reference coordinates and
+    /// `displacement` the nodal displacement, so "Warp By Vector" (scale 1) draws the
+    /// deformed shape once.
     fn write_vtu(&self, w: &mut dyn Write, f: &Frame) -> std::io::Result<()> {
         let n = self.positions.len();
         let ne = self.connectivity.len();
-        writeln!(w, "<?xml version=\"1.0\"?>")?;
-        writeln!(
-            w,
-            "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">"
-        )?;
-        writeln!(
-            w,
-            "<UnstructuredGrid>\n<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{ne}\">"
-        )?;
-        writeln!(
-            w,
-            "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">"
-        )?;
-        for (p, d) in self.positions.iter().zip(&f.displacement) {
-            writeln!(
-                w,
-                "{} {} {}",
-                num(p[0] + d[0])?,
-                num(p[1] + d[1])?,
-                num(p[2] + d[2])?
-            )?;
-        }
-        writeln!(w, "</DataArray>\n</Points>\n<Cells>")?;
-        writeln!(
-            w,
-            "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">"
-        )?;
-        let mut offsets = Vec::with_capacity(ne);
-        let mut off = 0;
-        for c in &self.connectivity {
-            if c[2] == c[3] {
-                writeln!(w, "{} {} {}", c[0], c[1], c[2])?;
-                off += 3;
-            } else {
-                writeln!(w, "{} {} {} {}", c[0], c[1], c[2], c[3])?;
-                off += 4;
+        let mut app = Appended::default();
+        let finite = |v: &[f64]| -> std::io::Result<Vec<u8>> {
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(std::io::Error::other(
+                    "refusing to write a non-finite value",
+                ));
             }
-            offsets.push(off);
-        }
-        writeln!(
-            w,
-            "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">"
-        )?;
-        for o in offsets {
-            writeln!(w, "{o}")?;
-        }
-        writeln!(
-            w,
-            "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">"
-        )?;
+            Ok(v.iter().flat_map(|x| x.to_le_bytes()).collect())
+        };
+        let xyz = |v: &[[f64; 3]]| finite(&v.iter().flatten().copied().collect::<Vec<_>>());
+        let points = app.array("Float64", None, 3, xyz(&self.positions)?);
+        let mut conn = Vec::with_capacity(4 * ne);
+        let mut offsets = Vec::with_capacity(ne);
+        let mut types = Vec::with_capacity(ne);
         for c in &self.connectivity {
-            writeln!(w, "{}", if c[2] == c[3] { 5 } else { 9 })?;
+            let tri = c[2] == c[3];
+            let k = if tri { 3 } else { 4 };
+            conn.extend(c[..k].iter().map(|&v| i64::from(v)));
+            offsets.push(conn.len() as i64);
+            // VTK_TRIANGLE = 5, VTK_QUAD = 9
+            types.push(if tri { 5u8 } else { 9 });
         }
-        writeln!(
-            w,
-            "</DataArray>\n</Cells>\n<PointData Vectors=\"displacement\">"
-        )?;
-        writeln!(
-            w,
-            "<DataArray type=\"Float64\" Name=\"displacement\" NumberOfComponents=\"3\" format=\"ascii\">"
-        )?;
-        for d in &f.displacement {
-            writeln!(w, "{} {} {}", num(d[0])?, num(d[1])?, num(d[2])?)?;
-        }
-        writeln!(
-            w,
-            "</DataArray>\n</PointData>\n<CellData Scalars=\"von_mises_top\">"
-        )?;
+        let i64s = |v: &[i64]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
+        let cells = [
+            app.array("Int64", Some("connectivity"), 1, i64s(&conn)),
+            app.array("Int64", Some("offsets"), 1, i64s(&offsets)),
+            app.array("UInt8", Some("types"), 1, types),
+        ];
+        let disp = app.array("Float64", Some("displacement"), 3, xyz(&f.displacement)?);
+        let mut cell_data = Vec::new();
         for (name, vals) in [
             ("von_mises_top", &f.vm_top),
             ("von_mises_bottom", &f.vm_bottom),
             ("plastic_strain", &f.plastic_strain),
         ] {
-            writeln!(
-                w,
-                "<DataArray type=\"Float64\" Name=\"{name}\" format=\"ascii\">"
-            )?;
-            for v in vals {
-                writeln!(w, "{}", num(*v)?)?;
-            }
-            writeln!(w, "</DataArray>")?;
+            cell_data.push(app.array("Float64", Some(name), 1, finite(vals)?));
         }
+        let eroded = f.eroded.iter().map(|&e| u8::from(e)).collect();
+        cell_data.push(app.array("UInt8", Some("eroded"), 1, eroded));
+        writeln!(w, "<?xml version=\"1.0\"?>")?;
         writeln!(
             w,
-            "<DataArray type=\"UInt8\" Name=\"eroded\" format=\"ascii\">"
+            "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">"
         )?;
-        for e in &f.eroded {
-            writeln!(w, "{}", u8::from(*e))?;
-        }
         writeln!(
             w,
-            "</DataArray>\n</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>"
+            "<UnstructuredGrid>\n<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{ne}\">"
         )?;
+        writeln!(w, "<Points>\n{points}\n</Points>\n<Cells>")?;
+        for c in &cells {
+            writeln!(w, "{c}")?;
+        }
+        writeln!(w, "</Cells>\n<PointData Vectors=\"displacement\">\n{disp}")?;
+        writeln!(w, "</PointData>\n<CellData Scalars=\"von_mises_top\">")?;
+        for c in &cell_data {
+            writeln!(w, "{c}")?;
+        }
+        writeln!(w, "</CellData>\n</Piece>\n</UnstructuredGrid>")?;
+        writeln!(w, "<AppendedData encoding=\"base64\">\n_{}\n</AppendedData>", app.data)?;
+        writeln!(w, "</VTKFile>")?;
         Ok(())
     }
 

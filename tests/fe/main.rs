@@ -13,3 +13,4 @@ mod render;
 mod structure_cli;
 mod structure_stage;
 mod threads;
+mod vtu;
