@@ -21,7 +21,11 @@ pub struct Cli {
     /// More log output (-v info, -vv debug, -vvv trace); logs go to stderr.
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
     pub verbose: u8,
-    /// Worker threads for parallel kernels (default: all cores). Results do not depend on it.
+    /// Quiet: no progress bars and no log output except errors.
+    #[arg(short, long, global = true)]
+    pub quiet: bool,
+    /// Worker threads for parallel kernels (default: `RAYON_NUM_THREADS` when set, else all
+    /// cores). Results do not depend on it.
     #[arg(long, global = true, value_name = "N")]
     pub threads: Option<usize>,
     /// The command to run.
@@ -81,7 +85,17 @@ pub fn init_threads(threads: Option<usize>) -> Result<usize, CliError> {
     let n = match threads {
         Some(0) => return Err(CliError::input("--threads must be at least 1")),
         Some(n) => n,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        None => match std::env::var("RAYON_NUM_THREADS") {
+            Ok(v) => match v.trim().parse::<usize>() {
+                Ok(n) if n > 0 => n,
+                _ => {
+                    return Err(CliError::input(format!(
+                        "RAYON_NUM_THREADS={v}: expected a whole number of threads, at least 1"
+                    )));
+                }
+            },
+            Err(_) => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        },
     };
     rayon::ThreadPoolBuilder::new()
         .num_threads(n)
@@ -93,7 +107,8 @@ pub fn init_threads(threads: Option<usize>) -> Result<usize, CliError> {
 /// Parse arguments and run; returns the process exit code.
 pub fn main() -> u8 {
     let cli = Cli::parse();
-    logging::init(cli.verbose);
+    progress::set_quiet(cli.quiet);
+    logging::init(cli.verbose, cli.quiet);
     let threads = match init_threads(cli.threads) {
         Ok(n) => n,
         Err(e) => return report(e),

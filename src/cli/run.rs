@@ -66,7 +66,10 @@ pub fn run(args: RunArgs, threads: usize) -> Result<(), CliError> {
         CliError::runtime(format!("{}: removing stale files: {e}", args.out.display()))
     })?;
     for f in &stale.stale {
-        tracing::info!("{}: {f} is not from this run (left in place)", args.out.display());
+        tracing::info!(
+            "{}: {f} is not from this run (left in place)",
+            args.out.display()
+        );
     }
     tracing::info!("wrote {} files to {}", files.len(), args.out.display());
     Ok(())

@@ -19,7 +19,13 @@ struct Appended {
 impl Appended {
     /// Append `bytes` (one array, `components` values per tuple) and return its `DataArray`
     /// element.
-    fn array(&mut self, vtk_type: &str, name: Option<&str>, components: usize, bytes: Vec<u8>) -> String {
+    fn array(
+        &mut self,
+        vtk_type: &str,
+        name: Option<&str>,
+        components: usize,
+        bytes: Vec<u8>,
+    ) -> String {
         use base64::Engine;
         let offset = self.data.len();
         let mut block = (bytes.len() as u64).to_le_bytes().to_vec();
@@ -296,7 +302,11 @@ impl FeResults {
             writeln!(w, "{c}")?;
         }
         writeln!(w, "</CellData>\n</Piece>\n</UnstructuredGrid>")?;
-        writeln!(w, "<AppendedData encoding=\"base64\">\n_{}\n</AppendedData>", app.data)?;
+        writeln!(
+            w,
+            "<AppendedData encoding=\"base64\">\n_{}\n</AppendedData>",
+            app.data
+        )?;
         writeln!(w, "</VTKFile>")?;
         Ok(())
     }

@@ -5,6 +5,7 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod cli_terminal;
 mod custom_system;
 mod determinism;
 mod plugin_outputs;

@@ -107,12 +107,19 @@ fn a_plugin_writes_its_own_file_and_summary_section() {
     assert_eq!(summary["stages"][0]["steps"], 3);
     // the stage's time sits under timing, beside its name, not among the results
     assert!(summary["stages"][0].get("seconds").is_none());
-    assert_eq!(summary["timing"]["stages"][0]["name"], summary["stages"][0]["name"]);
+    assert_eq!(
+        summary["timing"]["stages"][0]["name"],
+        summary["stages"][0]["name"]
+    );
     assert!(summary["timing"]["stages"][0]["seconds"].is_f64());
     assert!(summary.get("trails").is_none() && summary.get("fe").is_none());
     let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(names.last(), Some(&"summary.json"));
-    assert_eq!(summary["files"], serde_json::json!(names), "files lists every file written");
+    assert_eq!(
+        summary["files"],
+        serde_json::json!(names),
+        "files lists every file written"
+    );
     assert!(names.contains(&"field.vti"), "{names:?}");
 }
 

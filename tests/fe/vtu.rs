@@ -10,7 +10,9 @@ use deep_trails::fe::Solver;
 
 /// `(attributes of each DataArray, its decoded bytes)` of one `.vtu` text.
 fn arrays(vtu: &str) -> Vec<(String, Vec<u8>)> {
-    let start = vtu.find("<AppendedData encoding=\"base64\">").expect("appended block");
+    let start = vtu
+        .find("<AppendedData encoding=\"base64\">")
+        .expect("appended block");
     let data = &vtu[start..];
     let data = &data[data.find('_').unwrap() + 1..data.find("\n</AppendedData>").unwrap()];
     let b64 = base64::engine::general_purpose::STANDARD;

@@ -102,7 +102,12 @@ fn glb_of_a_mixed_mesh_has_consistent_counts_bounds_and_alignment() {
     }
     let n = floats(&bin, &views[nrm["bufferView"].as_u64().unwrap() as usize]);
     let centre = DVec3::new(0.5, 1.0, -0.5);
-    for (k, v) in mesh.positions.iter().map(|v| DVec3::new(v.x, v.z, -v.y)).enumerate() {
+    for (k, v) in mesh
+        .positions
+        .iter()
+        .map(|v| DVec3::new(v.x, v.z, -v.y))
+        .enumerate()
+    {
         let nv = DVec3::new(n[3 * k] as f64, n[3 * k + 1] as f64, n[3 * k + 2] as f64);
         assert!(
             (nv.length() - 1.0).abs() < 1e-6,

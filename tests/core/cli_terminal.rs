@@ -1,0 +1,69 @@
+//! The command line in a pipe: no colour codes on stderr, `-q` prints nothing on success,
+//! and `RAYON_NUM_THREADS` sets the thread count when `--threads` is absent (reported as the
+//! summary's `timing.threads`).
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+const SCENE: &str = r#"Scene(
+    name: "pipe",
+    seed: 5,
+    field: Field(dims: (16, 16, 8), voxel_size: 0.05, boundary: Closed),
+    stages: [Stage(
+        name: "trails",
+        spawn: [Cues(cues: [Point(at: (0.2, 0.2, 0.2)), Point(at: (0.6, 0.6, 0.2))]), Agents(count: 200)],
+        run: Steps(5),
+        systems: [EmitCues(), Sense(offset: 3.0), Move(random_turn: 0.05), Deposit(), Diffuse()],
+    )],
+)"#;
+
+fn run(dir: &Path, out: &str, extra: &[&str], env: Option<&str>) -> Output {
+    let scene = dir.join("pipe.ron");
+    std::fs::write(&scene, SCENE).unwrap();
+    let mut c = Command::new(env!("CARGO_BIN_EXE_deep-trails"));
+    c.arg("run")
+        .arg(&scene)
+        .arg("--out")
+        .arg(dir.join(out))
+        .args(extra)
+        .env_remove("RAYON_NUM_THREADS")
+        .env_remove("RUST_LOG");
+    if let Some(n) = env {
+        c.env("RAYON_NUM_THREADS", n);
+    }
+    let o = c.output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+fn threads(dir: &Path, out: &str) -> u64 {
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join(out).join("summary.json")).unwrap())
+            .unwrap();
+    s["timing"]["threads"].as_u64().unwrap()
+}
+
+#[test]
+fn piped_logs_have_no_colour_and_quiet_prints_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = run(dir.path(), "a", &["-v"], None);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("wrote"), "-v logs the written files: {err}");
+    assert!(
+        !err.contains('\u{1b}'),
+        "ANSI escape in piped stderr: {err:?}"
+    );
+    let o = run(dir.path(), "b", &["-q"], None);
+    assert!(o.stdout.is_empty() && o.stderr.is_empty(), "{o:?}");
+    assert!(dir.path().join("b/summary.json").is_file());
+}
+
+#[test]
+fn rayon_num_threads_applies_without_threads_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    run(dir.path(), "env3", &["-q"], Some("3"));
+    assert_eq!(threads(dir.path(), "env3"), 3);
+    // --threads wins over the variable
+    run(dir.path(), "flag1", &["-q", "--threads", "1"], Some("3"));
+    assert_eq!(threads(dir.path(), "flag1"), 1);
+}
