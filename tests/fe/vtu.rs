@@ -47,11 +47,7 @@ fn a_vtu_frame_reads_back_reference_points_and_the_displacement() {
     m.control.output_dt = 1e-3;
     let r = Solver::new(&m).unwrap().run(|_| {}).unwrap();
     let files = r.files("fe").unwrap();
-    let (name, bytes) = files
-        .iter()
-        .filter(|(n, _)| n.ends_with(".vtu"))
-        .last()
-        .unwrap();
+    let (name, bytes) = files.iter().rfind(|(n, _)| n.ends_with(".vtu")).unwrap();
     let vtu = std::str::from_utf8(bytes).expect("base64 keeps the file text");
     let nodes = (nx + 1) * (ny + 1);
     let cells = nx * ny;
