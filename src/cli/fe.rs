@@ -42,9 +42,11 @@ pub fn run(args: FeArgs, threads: usize) -> Result<(), CliError> {
         deck.model.shells.len()
     );
     let progress = super::progress::TerminalProgress::new();
-    progress.begin("fe", 1000);
+    // the bar counts simulated time in microseconds (of the deck's end time)
+    let end_us = (deck.model.control.end_time * 1e6).round().max(1.0);
+    progress.begin("fe µs", end_us as u64);
     let results = solver
-        .run(|f| progress.advance((f * 1000.0) as u64))
+        .run(|f| progress.advance((f * end_us) as u64))
         .map_err(|e| CliError::runtime(format!("{name}: {e}")))?;
     progress.finish();
     let out = &args.out;
