@@ -3,13 +3,14 @@
 //! Writes into `--out DIR`: `nodout.csv`, `glstat.csv`, `fe.pvd` with `fe_NNNNN.vtu` frames,
 //! `deformed.png` (deformed shape coloured by von Mises), `history.png` (history-node
 //! displacements; only when the deck has `*DATABASE_HISTORY_NODE` nodes) and `summary.json`
-//! (`{"fe": {...}}`). The deck is read and the model validated before anything
+//! (`schema_version`, `version`, `deck` path and FNV-1a 64 hash, `files`, `fe`, and `timing`
+//! with the rates and `threads`, as in a scene run's summary). The deck is read and the model validated before anything
 //! is written; bad input exits with code 2 naming file, line and field.
 
 use super::CliError;
 use crate::fe::{ModelError, Solver};
 use crate::fe::{deck, render};
-use crate::sim::ProgressSink;
+use crate::sim::{ProgressSink, outputs};
 use std::path::PathBuf;
 
 /// Arguments of `deep-trails fe`.
@@ -50,9 +51,15 @@ pub fn run(args: FeArgs, threads: usize) -> Result<(), CliError> {
         .map_err(|e| CliError::runtime(format!("{name}: {e}")))?;
     progress.finish();
     let out = &args.out;
-    results.write_nodout(&out.join("nodout.csv"))?;
-    results.write_glstat(&out.join("glstat.csv"))?;
-    results.write_vtk_series(out, "fe")?;
+    let mut written: Vec<String> = Vec::new();
+    for (file, bytes) in results
+        .files("fe")
+        .map_err(|e| CliError::runtime(format!("{name}: {e}")))?
+    {
+        crate::io::write_atomic(&out.join(&file), &bytes)?;
+        written.push(file);
+    }
+    written.push("deformed.png".into());
     let picture_err = |e: render::RenderError| CliError::runtime(format!("{name}: {e}"));
     render::write_deformed(
         &results,
@@ -68,9 +75,28 @@ pub fn run(args: FeArgs, threads: usize) -> Result<(), CliError> {
         Err(render::RenderError::NoHistory) => {
             tracing::warn!("{name}: no *DATABASE_HISTORY_NODE nodes, so no history.png");
         }
-        r => r.map_err(picture_err)?,
+        r => {
+            r.map_err(picture_err)?;
+            written.push("history.png".into());
+        }
     }
-    let json = serde_json::to_string_pretty(&results.summary_json()).map_err(CliError::runtime)?;
+    written.push("summary.json".into());
+    let text = std::fs::read(&args.deck).map_err(|e| CliError::input(format!("{name}: {e}")))?;
+    let mut fe = results.summary_json();
+    let mut timing = match outputs::split_timing(&mut fe) {
+        Some(serde_json::Value::Object(t)) => t,
+        _ => serde_json::Map::new(),
+    };
+    timing.insert("threads".into(), threads.into());
+    let summary = serde_json::json!({
+        "schema_version": outputs::SCHEMA_VERSION,
+        "version": outputs::version(),
+        "deck": {"path": name, "fnv1a64": crate::io::hash::fnv1a_64_hex(&text)},
+        "files": written,
+        "fe": fe["fe"],
+        "timing": timing,
+    });
+    let json = serde_json::to_string_pretty(&summary).map_err(CliError::runtime)?;
     crate::io::write_atomic(&out.join("summary.json"), json.as_bytes())?;
     Ok(())
 }

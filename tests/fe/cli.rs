@@ -55,7 +55,6 @@ fn runs_a_deck_and_writes_every_output() {
         "end_time",
         "max_displacement",
         "max_von_mises",
-        "element_cycles_per_second",
         "added_mass_fraction",
         "eroded",
         "energy_balance_error",
@@ -64,6 +63,25 @@ fn runs_a_deck_and_writes_every_output() {
         assert!(!fe[k].is_null(), "missing {k}");
     }
     assert_eq!(fe["nodes"], 63);
+    // the machine-dependent rate sits in `timing`, not among the results
+    assert!(fe.get("element_cycles_per_second").is_none());
+    assert!(
+        s["timing"]["fe"]["element_cycles_per_second"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
+    assert_eq!(s["schema_version"], 1);
+    let files: Vec<&str> = s["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap())
+        .collect();
+    for f in &files {
+        assert!(out.join(f).is_file(), "{f} listed but not written");
+    }
+    assert!(files.contains(&"fe_00000.vtu") && files.last() == Some(&"summary.json"));
     assert!(fe["final_displacement"]["21"].is_array());
     // Early in the ramp the tip is still close to free fall under the ramped load:
     // nothing has blown up and it moves down.
@@ -123,13 +141,11 @@ fn outputs_are_identical_for_one_and_two_threads() {
         let a = std::fs::read(outs[0].join(&name)).unwrap();
         let b = std::fs::read(outs[1].join(&name)).unwrap();
         if name == "summary.json" {
-            // Wall-clock speed differs; everything else must match.
+            // Wall-clock speed and the thread count (in `timing`) differ; everything else
+            // must match.
             let strip = |v: &[u8]| {
                 let mut j: serde_json::Value = serde_json::from_slice(v).unwrap();
-                j["fe"]
-                    .as_object_mut()
-                    .unwrap()
-                    .remove("element_cycles_per_second");
+                j.as_object_mut().unwrap().remove("timing");
                 j
             };
             assert_eq!(strip(&a), strip(&b));
