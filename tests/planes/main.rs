@@ -4,5 +4,6 @@
 mod support;
 
 mod bad_input;
+mod components;
 mod determinism;
 mod geometry;
