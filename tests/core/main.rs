@@ -5,6 +5,7 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod cli_terminal;
 mod custom_system;
 mod determinism;
 mod params_doc;
@@ -13,3 +14,4 @@ mod render_gallery;
 mod scene_errors;
 mod scene_needs;
 mod scenes_validate;
+mod summary;

@@ -13,4 +13,5 @@ mod render;
 mod structure_cli;
 mod structure_stage;
 mod threads;
+mod vtu;
 mod world;
