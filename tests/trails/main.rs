@@ -9,3 +9,4 @@ mod convergence;
 mod network_steiner;
 mod network_synthetic;
 mod steiner;
+mod user_edits;
