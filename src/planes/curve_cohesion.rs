@@ -1,7 +1,7 @@
 //! `CurveCohesion(...)`: planes move toward the closest point on the nearest trajectory within
 //! a radius (paper: "curve cohesion", adapting Reynolds' seek/arrival).
 
-use super::curve_hits::curve_steering_system;
+use super::curve_hits::{curve_needs, curve_steering_system};
 use crate::sim::Phase;
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError};
 use bevy_ecs::prelude::*;
@@ -34,16 +34,7 @@ impl SimSystem for CurveCohesion {
     const PHASE: Phase = Phase::Steer;
     const DOC: &'static str = "Planes are pulled toward the closest point (on a segment) of the nearest trajectory in range.";
     fn needs(&self, _world: &World) -> Vec<Need> {
-        vec![
-            Need {
-                what: "agent planes",
-                providers: &["Planes"],
-            },
-            Need {
-                what: "trajectories",
-                providers: &["Trajectories"],
-            },
-        ]
+        curve_needs()
     }
     fn validate(&self) -> Result<(), SystemError> {
         if !(self.weight >= 0.0 && self.weight <= 1.0) {

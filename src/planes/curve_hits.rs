@@ -42,6 +42,21 @@ impl CurveHits {
     }
 }
 
+/// What every curve behaviour needs: agent planes to steer and trajectories to steer them by.
+pub fn curve_needs() -> Vec<crate::sim::registry::Need> {
+    use crate::sim::registry::Need;
+    vec![
+        Need {
+            what: "agent planes",
+            providers: &["Planes"],
+        },
+        Need {
+            what: "trajectories",
+            providers: &["Trajectories"],
+        },
+    ]
+}
+
 /// The system shared by the curve behaviours: every plane's steering gains `f(state, i, hit)`
 /// = (acceleration, spin), where `hit` is its closest trajectory point this step (computed once
 /// per step for all curve behaviours). The behaviours declare that they need a `Planes` and a

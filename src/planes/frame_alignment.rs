@@ -2,7 +2,7 @@
 //! point of the nearest trajectory (paper: "frame alignment", adapting Reynolds' alignment).
 
 use super::axis::Axis;
-use super::curve_hits::curve_steering_system;
+use super::curve_hits::{curve_needs, curve_steering_system};
 use super::plane::turn_toward;
 use super::trajectories::CurveHit;
 use crate::sim::Phase;
@@ -48,16 +48,7 @@ impl SimSystem for FrameAlignment {
     const DOC: &'static str =
         "Plane tripods turn toward the trajectory frame (tangent, normal) at the closest point.";
     fn needs(&self, _world: &World) -> Vec<Need> {
-        vec![
-            Need {
-                what: "agent planes",
-                providers: &["Planes"],
-            },
-            Need {
-                what: "trajectories",
-                providers: &["Trajectories"],
-            },
-        ]
+        curve_needs()
     }
     fn validate(&self) -> Result<(), SystemError> {
         if !(0.0..=1.0).contains(&self.rate) {
