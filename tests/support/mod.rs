@@ -5,3 +5,4 @@
 pub mod fe_models;
 pub mod networks;
 pub mod samples;
+pub mod split_mix;

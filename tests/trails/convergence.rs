@@ -4,6 +4,7 @@
 //! trees in `steiner.rs`): all cues connected, the tree's junction count, length within 10 %,
 //! junction angles 120 +- 15 degrees.
 
+use crate::support::split_mix::SplitMix;
 use deep_trails::sim::Simulation;
 use deep_trails::trails::Network;
 use deep_trails::trails::layout::{CueLayout, FACE_MARGIN};
@@ -18,19 +19,6 @@ const VOXEL: f64 = 0.05;
 const JUNCTION_TOLERANCE: f64 = 4.0;
 /// Smallest distance between generated cues (voxels).
 const SPACING: f64 = 20.0;
-
-/// A small deterministic generator (SplitMix64, Steele et al. 2014).
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 /// The paper's filter: no three cues share an X, Y or Z coordinate within half a voxel.
 fn paper_filter(cues: &[DVec3]) -> bool {

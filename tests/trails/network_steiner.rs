@@ -1,6 +1,7 @@
 //! Steiner minimal tree and minimum spanning tree lengths against analytic values, and the
 //! Gilbert-Pollak bounds on random point sets.
 
+use crate::support::split_mix::SplitMix;
 use deep_trails::trails::network::{
     fermat_torricelli_length, minimum_spanning_tree_length, steiner_minimal_tree_length,
 };
@@ -101,19 +102,6 @@ fn regular_tetrahedron_in_3d() {
     let smt = steiner_minimal_tree_length(&p);
     assert!((smt - (SQRT3 + 1.0 / 2f64.sqrt())).abs() < 1e-9, "{smt}");
     assert!((minimum_spanning_tree_length(&p) - 3.0).abs() < 1e-12);
-}
-
-/// A small deterministic generator (SplitMix64, Steele et al. 2014).
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
 }
 
 #[test]
