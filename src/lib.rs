@@ -13,10 +13,12 @@
 //! - [`planes`]: agent planes wrapping the trails into an implicit surface, oriented point cloud
 //! - [`mesh`]: meshes, ball pivoting, cleaning, quad remeshing, metrics
 //! - [`fe`]: explicit Belytschko-Tsay shell solver and LS-DYNA keyword decks
+//! - [`bodies`]: agent bodies with tentacles on a shell, the ornament network of carbon ribs
 //! - [`io`]: writers and readers
 //! - [`render`]: PNG pictures
 //! - [`cli`]: the command line
 
+pub mod bodies;
 pub mod cli;
 pub mod fe;
 pub mod field;
