@@ -40,6 +40,7 @@ pub mod shell;
 pub mod solver;
 pub mod stage;
 pub mod state;
+pub mod strain_energy;
 pub mod system;
 pub mod timestep;
 pub mod warping;

@@ -44,6 +44,9 @@ pub struct DeformedOptions {
     pub scale: Option<f64>,
     /// Draw element edges when the model has at most this many elements (default 2500).
     pub max_edged_elements: usize,
+    /// Top of the von Mises colour scale in Pa; `None` (default) takes the largest stress drawn,
+    /// a value puts several pictures on one scale (stresses above it take the top colour).
+    pub stress_max: Option<f64>,
 }
 
 impl Default for DeformedOptions {
@@ -54,6 +57,7 @@ impl Default for DeformedOptions {
             view: View::Iso,
             scale: None,
             max_edged_elements: 2500,
+            stress_max: None,
         }
     }
 }
@@ -144,7 +148,9 @@ pub fn deformed_canvas(r: &FeResults, opts: &DeformedOptions) -> Result<Canvas, 
         .zip(&frame.vm_bottom)
         .map(|(t, b)| t.max(*b))
         .collect();
-    let vmax = vm.iter().copied().fold(0.0, f64::max);
+    let vmax = opts
+        .stress_max
+        .unwrap_or_else(|| vm.iter().copied().fold(0.0, f64::max));
     let (w, h) = (
         opts.width.max(BAR_BAND + 100),
         opts.height.max(TITLE_BAND + 100),
@@ -160,7 +166,7 @@ pub fn deformed_canvas(r: &FeResults, opts: &DeformedOptions) -> Result<Canvas, 
     cam.height = h;
     let mut canvas = Canvas::new(w, h, BACKGROUND).with_shading(Shading::Flat);
     let colour = |v: f64| {
-        let t = if vmax > 0.0 { v / vmax } else { 0.0 };
+        let t = if vmax > 0.0 { (v / vmax).min(1.0) } else { 0.0 };
         Colormap::Viridis.rgb(t as f32)
     };
     let edges = r.connectivity.len() <= opts.max_edged_elements;

@@ -8,16 +8,19 @@
 //! - [`orient`]: consistent normal orientation by minimum-spanning-tree propagation over the
 //!   k-nearest-neighbour graph.
 //! - [`union_find`]: disjoint sets with a deterministic representative.
+//! - [`closest_point`]: the point of a triangle closest to a point.
 //!
 //! The kernels are pure functions of their inputs; the stages call them, the kernels know
 //! nothing of the ECS.
 
+pub mod closest_point;
 pub mod eigen;
 pub mod normal;
 pub mod orient;
 pub mod point_index;
 pub mod union_find;
 
+pub use closest_point::closest_point_on_triangle;
 pub use eigen::{scatter, symmetric_eigen};
 pub use normal::{PlaneFit, fit_plane};
 pub use orient::{orient_normals, riemannian_graph};
