@@ -57,3 +57,44 @@ impl OrnamentNetwork {
         roots.len()
     }
 }
+
+impl OrnamentNetwork {
+    /// The network as polylines: maximal chains of edges through nodes of degree 2, each from
+    /// an end or junction to an end or junction (a closed loop starts at its lowest node);
+    /// chains start at nodes in index order, so the result depends only on the network.
+    pub fn polylines(&self) -> Vec<Vec<Vec3>> {
+        let n = self.nodes.len();
+        let mut adjacent: Vec<Vec<(u32, usize)>> = vec![Vec::new(); n];
+        for (k, &[a, b]) in self.edges.iter().enumerate() {
+            adjacent[a as usize].push((b, k));
+            adjacent[b as usize].push((a, k));
+        }
+        let mut used = vec![false; self.edges.len()];
+        let mut lines = Vec::new();
+        let walk = |start: usize, used: &mut Vec<bool>, lines: &mut Vec<Vec<Vec3>>| {
+            while let Some(&(next, k)) = adjacent[start].iter().find(|(_, k)| !used[*k]) {
+                used[k] = true;
+                let mut line = vec![self.nodes[start], self.nodes[next as usize]];
+                let mut at = next as usize;
+                while adjacent[at].len() == 2 {
+                    let Some(&(to, k2)) = adjacent[at].iter().find(|(_, k2)| !used[*k2]) else {
+                        break;
+                    };
+                    used[k2] = true;
+                    line.push(self.nodes[to as usize]);
+                    at = to as usize;
+                }
+                lines.push(line);
+            }
+        };
+        for start in 0..n {
+            if adjacent[start].len() != 2 {
+                walk(start, &mut used, &mut lines);
+            }
+        }
+        for start in 0..n {
+            walk(start, &mut used, &mut lines);
+        }
+        lines
+    }
+}
