@@ -1,0 +1,11 @@
+//! Agent bodies and the ornament: tip seeking on constructed cases, the stretch limit and the
+//! surface constraint, the ornament network as a graph, the carbon-rib part (strain energy of a
+//! two-part cantilever against beam theory, the two-part deck), and the ornament scene.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod network;
+mod ornament_scene;
+mod rib_part;
+mod seeking;

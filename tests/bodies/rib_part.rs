@@ -1,0 +1,103 @@
+//! The carbon-rib part the ornament adds to the shell model: a cantilever strip in two parts of
+//! different stiffness under its own weight, whose strain energy per part
+//! ([`element_strain_energy`]) matches Euler-Bernoulli beam theory, and whose two-part model
+//! goes through the keyword deck unchanged.
+
+use crate::support::fe_models::{base, fix, grid, grid_id};
+use deep_trails::fe::Solver;
+use deep_trails::fe::deck::{read_deck, write_deck};
+use deep_trails::fe::loads::{BodyLoad, LoadCurve};
+use deep_trails::fe::material::{Elastic, Material};
+use deep_trails::fe::model::{Model, Part, Section};
+use deep_trails::fe::state::FeState;
+use deep_trails::fe::strain_energy::{element_mass, element_strain_energy};
+
+const L: f64 = 0.5;
+const B: f64 = 0.05;
+const T: f64 = 0.004;
+const RHO: f64 = 1950.0;
+const E: f64 = 1.3e10;
+const G: f64 = 9.81;
+
+/// 20 x 2 cantilever, root clamped, gravity -z; the root half (x < L/2) in part 2 of modulus
+/// 2E and the same density and thickness.
+fn two_part_cantilever() -> Model {
+    let (nx, ny) = (20, 2);
+    let (nodes, shells) = grid(nx, ny, |i, j| {
+        [L * i as f64 / nx as f64, B * j as f64 / ny as f64, 0.0]
+    });
+    let mut m = base(nodes, shells, RHO, E, 0.0, T);
+    fix(&mut m, (0..=ny).map(|j| grid_id(nx, 0, j)), 0b111_111);
+    m.curves.push(LoadCurve::new(1, vec![(0.0, 1.0)]));
+    m.body_loads.push(BodyLoad::gravity(2, G, 1));
+    m.parts.push(Part {
+        id: 2,
+        heading: "stiff root".into(),
+        section: 2,
+        material: 2,
+        hourglass: 0,
+    });
+    m.sections.push(Section {
+        id: 2,
+        ..m.sections[0].clone()
+    });
+    m.materials.push(Material::Elastic(Elastic {
+        id: 2,
+        ro: RHO,
+        e: 2.0 * E,
+        pr: 0.0,
+    }));
+    for (k, s) in m.shells.iter_mut().enumerate() {
+        if k % nx < nx / 2 {
+            s.part = 2;
+        }
+    }
+    m.control.kinetic_energy_damping = true;
+    m.control.static_tolerance = 1e-8;
+    m.control.end_time = 5.0;
+    m.control.output_dt = 5.0;
+    m
+}
+
+#[test]
+fn strain_energy_per_part_matches_beam_theory() {
+    let m = two_part_cantilever();
+    let mut world = bevy_ecs::world::World::new();
+    Solver::new(&mut world, &m).unwrap().run(|_| {}).unwrap();
+    let state = world.resource::<FeState>();
+    let (mut root, mut tip, mut mass) = (0.0, 0.0, 0.0);
+    for e in 0..m.shells.len() {
+        let u = element_strain_energy(state, e);
+        if m.shells[e].part == 2 {
+            root += u;
+        } else {
+            tip += u;
+        }
+        mass += element_mass(state, e);
+    }
+    // U = int M^2 / (2 E I) dx with M = q (L - x)^2 / 2, q = rho g t b, I = b t^3 / 12:
+    // root half (2E) q^2 (L^5 - (L/2)^5) / (80 E I), tip half q^2 (L/2)^5 / (40 E I).
+    let q = RHO * G * T * B;
+    let i = B * T.powi(3) / 12.0;
+    let root_ref = q * q * (L.powi(5) - (L / 2.0).powi(5)) / (80.0 * E * i);
+    let tip_ref = q * q * (L / 2.0).powi(5) / (40.0 * E * i);
+    eprintln!("strain energy root {root:e} J vs {root_ref:e}, tip {tip:e} J vs {tip_ref:e}");
+    assert!((root / root_ref - 1.0).abs() < 0.03, "root half {root} vs {root_ref}");
+    assert!((tip / tip_ref - 1.0).abs() < 0.05, "tip half {tip} vs {tip_ref}");
+    let share = root / (root + tip);
+    let share_ref = root_ref / (root_ref + tip_ref);
+    assert!((share - share_ref).abs() < 0.01, "share {share} vs {share_ref}");
+    assert!((mass - RHO * T * L * B).abs() < 1e-9 * mass);
+}
+
+#[test]
+fn a_two_part_model_reads_back_from_its_deck() {
+    let m = two_part_cantilever();
+    let back = read_deck("two_parts.k", &write_deck(&m), false)
+        .expect("our own deck reads")
+        .model;
+    assert_eq!(back.parts, m.parts);
+    assert_eq!(back.sections, m.sections);
+    assert_eq!(back.materials, m.materials);
+    assert_eq!(back.shells, m.shells);
+}
