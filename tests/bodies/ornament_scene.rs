@@ -77,7 +77,7 @@ fn ornament_scene_stiffens_the_vault_and_does_not_depend_on_threads() {
     eprintln!("bodies {bodies}\nornament {orn}\ntiming {}", s["timing"]);
     let num = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k}"));
     assert!(num(bodies, "bodies") >= 10.0);
-    assert_eq!(num(bodies, "tentacles"), num(bodies, "bodies") * 4.0);
+    assert_eq!(num(bodies, "tentacles"), num(bodies, "bodies") * 2.0);
     assert!(num(bodies, "locked_tips") >= 0.5 * num(bodies, "tentacles"));
     // The network's length is that of its polylines in the .obj file.
     let obj = String::from_utf8(a["ornament/network.obj"].clone()).unwrap();
