@@ -8,6 +8,8 @@
 //! - [`orient`]: consistent normal orientation by minimum-spanning-tree propagation over the
 //!   k-nearest-neighbour graph.
 //! - [`union_find`]: disjoint sets with a deterministic representative.
+//! - [`surface_nets`]: the iso level of a scalar grid as a closed triangle mesh (naive
+//!   surface nets).
 //!
 //! The kernels are pure functions of their inputs; the stages call them, the kernels know
 //! nothing of the ECS.
@@ -16,10 +18,12 @@ pub mod eigen;
 pub mod normal;
 pub mod orient;
 pub mod point_index;
+pub mod surface_nets;
 pub mod union_find;
 
 pub use eigen::{scatter, symmetric_eigen};
 pub use normal::{PlaneFit, fit_plane};
 pub use orient::{orient_normals, riemannian_graph};
 pub use point_index::{GeomError, Hit, IndexPoint, PointIndex};
+pub use surface_nets::{GridError, Inside, IsoSurface, ScalarGrid, surface_nets};
 pub use union_find::UnionFind;

@@ -1,0 +1,421 @@
+//! Naive surface nets (Gibson 1998, "Constrained elastic surface nets"): the iso level of a
+//! scalar field sampled on a regular grid as an indexed triangle mesh.
+//!
+//! Every grid cell whose eight corners are not all on one side of the level gets one vertex,
+//! the mean of the points where the level crosses its edges (linear interpolation along each
+//! edge). Every grid edge the level crosses gets one quad joining the vertices of the four cells
+//! around it, wound counter-clockwise seen from the outside; each quad is split into two
+//! triangles along its shorter diagonal (the same rule as the mesh writers).
+//!
+//! Guarantees: the mesh is closed (every edge is used by an even number of triangles) when the
+//! level set lies inside the grid; pad the grid with an outside layer ([`ScalarGrid::padded`])
+//! when it may reach the grid's faces. It is a 2-manifold (every edge used by exactly two
+//! triangles, every vertex one fan) wherever no grid face has its inside corners on one
+//! diagonal and its outside corners on the other: for a smooth field that holds when the
+//! features are at least about two cells across. Vertex order is z-major (then y, then x)
+//! and triangle order follows the grid edges, so the output does not depend on the thread
+//! count. The cells are processed in parallel, one z layer per task.
+//!
+//! Written here rather than taken from the `fast-surface-nets` crate: that crate works on
+//! compile-time shaped arrays of f32 positions and leaves the quads' winding to the caller,
+//! while the isomesh and the trails picture need any grid size, f64 positions and closed,
+//! outward-wound triangles.
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Why a grid could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GridError {
+    /// The number of values is not the product of the dimensions.
+    #[error("grid of {dims:?} samples needs {expected} values, got {got}")]
+    Size {
+        /// Samples along X, Y, Z.
+        dims: [usize; 3],
+        /// Product of the dimensions.
+        expected: usize,
+        /// Values given.
+        got: usize,
+    },
+    /// The sample spacing is not a positive finite number.
+    #[error("grid spacing must be > 0 and finite, got {0}")]
+    Spacing(f64),
+    /// A dimension is below two samples (no cell).
+    #[error("grid needs at least 2 samples along each axis, got {0:?}")]
+    TooSmall([usize; 3]),
+}
+
+/// A scalar field sampled at the points `origin + (i, j, k) * spacing`, stored x fastest:
+/// `values[i + nx * (j + ny * k)]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScalarGrid {
+    origin: DVec3,
+    spacing: f64,
+    dims: [usize; 3],
+    values: Vec<f32>,
+}
+
+impl ScalarGrid {
+    /// A grid of `dims` samples `spacing` apart (model units), the first at `origin`.
+    pub fn new(
+        origin: DVec3,
+        spacing: f64,
+        dims: [usize; 3],
+        values: Vec<f32>,
+    ) -> Result<Self, GridError> {
+        if !(spacing.is_finite() && spacing > 0.0) {
+            return Err(GridError::Spacing(spacing));
+        }
+        if dims.iter().any(|&n| n < 2) {
+            return Err(GridError::TooSmall(dims));
+        }
+        let expected = dims[0] * dims[1] * dims[2];
+        if values.len() != expected {
+            return Err(GridError::Size {
+                dims,
+                expected,
+                got: values.len(),
+            });
+        }
+        Ok(Self {
+            origin,
+            spacing,
+            dims,
+            values,
+        })
+    }
+    /// Samples along X, Y, Z.
+    pub fn dims(&self) -> [usize; 3] {
+        self.dims
+    }
+    /// Position of the first sample (model units).
+    pub fn origin(&self) -> DVec3 {
+        self.origin
+    }
+    /// Distance between neighbouring samples (model units).
+    pub fn spacing(&self) -> f64 {
+        self.spacing
+    }
+    /// The samples, x fastest.
+    pub fn values(&self) -> &[f32] {
+        &self.values
+    }
+    /// Linear index of sample `(i, j, k)`.
+    #[inline]
+    pub fn index(&self, i: usize, j: usize, k: usize) -> usize {
+        i + self.dims[0] * (j + self.dims[1] * k)
+    }
+    /// Position of sample `(i, j, k)`.
+    #[inline]
+    pub fn point(&self, i: usize, j: usize, k: usize) -> DVec3 {
+        self.origin + DVec3::new(i as f64, j as f64, k as f64) * self.spacing
+    }
+    /// The same grid with one more layer of samples of `value` on every face (origin moved
+    /// back by one spacing), so a level set reaching the faces closes on the new layer.
+    pub fn padded(&self, value: f32) -> Self {
+        let [nx, ny, nz] = self.dims;
+        let d = [nx + 2, ny + 2, nz + 2];
+        let mut values = vec![value; d[0] * d[1] * d[2]];
+        for k in 0..nz {
+            for j in 0..ny {
+                let src = self.index(0, j, k);
+                let dst = 1 + d[0] * (j + 1 + d[1] * (k + 1));
+                values[dst..dst + nx].copy_from_slice(&self.values[src..src + nx]);
+            }
+        }
+        Self {
+            origin: self.origin - DVec3::splat(self.spacing),
+            spacing: self.spacing,
+            dims: d,
+            values,
+        }
+    }
+}
+
+/// Which side of the level is inside the surface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Inside {
+    /// Values below the level are inside (signed distance fields).
+    Below,
+    /// Values above the level are inside (densities, attractant fields).
+    Above,
+}
+
+/// An indexed triangle mesh of an iso level: positions in the grid's units, triangles
+/// counter-clockwise seen from outside (`(b - a) x (c - a)` points out).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct IsoSurface {
+    /// Vertex positions (model units).
+    pub positions: Vec<DVec3>,
+    /// Vertex indices of each triangle.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl IsoSurface {
+    /// Enclosed volume by the divergence theorem (sum of signed tetrahedra from the origin);
+    /// positive for a closed, outward-wound mesh.
+    pub fn volume(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|v| self.positions[v as usize]);
+                a.dot(b.cross(c)) / 6.0
+            })
+            .sum()
+    }
+    /// Sum of the triangle areas.
+    pub fn area(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|v| self.positions[v as usize]);
+                0.5 * (b - a).cross(c - a).length()
+            })
+            .sum()
+    }
+}
+
+/// No vertex in this cell.
+const NONE: u32 = u32::MAX;
+
+/// The triangulated iso level `iso` of `grid` (naive surface nets, see the module docs).
+/// Samples equal to the level, and NaN samples, count as outside.
+pub fn surface_nets(grid: &ScalarGrid, iso: f32, inside: Inside) -> IsoSurface {
+    let [nx, ny, nz] = grid.dims;
+    let (cx, cy, cz) = (nx - 1, ny - 1, nz - 1);
+    let is_in = |v: f32| match inside {
+        Inside::Below => v < iso,
+        Inside::Above => v > iso,
+    };
+    let values = &grid.values;
+    // cell vertices, one z layer of cells per task; local indices first
+    let layer = cx * cy;
+    let mut cell_vertex = vec![NONE; layer * cz];
+    let layers: Vec<Vec<DVec3>> = cell_vertex
+        .par_chunks_mut(layer)
+        .enumerate()
+        .map(|(k, slots)| {
+            let mut out = Vec::new();
+            for j in 0..cy {
+                for i in 0..cx {
+                    let mut val = [0f32; 8];
+                    let mut mask = 0u8;
+                    for (c, v) in val.iter_mut().enumerate() {
+                        *v = values[grid.index(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2))];
+                        if is_in(*v) {
+                            mask |= 1 << c;
+                        }
+                    }
+                    if mask == 0 || mask == 0xFF {
+                        continue;
+                    }
+                    let mut sum = DVec3::ZERO;
+                    let mut n = 0u32;
+                    for a in 0..8usize {
+                        for bit in [1usize, 2, 4] {
+                            let b = a | bit;
+                            if a & bit != 0 || ((mask >> a) & 1) == ((mask >> b) & 1) {
+                                continue;
+                            }
+                            let t = ((iso - val[a]) / (val[b] - val[a])) as f64;
+                            let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.5 };
+                            let pa = corner(a);
+                            sum += pa + (corner(b) - pa) * t;
+                            n += 1;
+                        }
+                    }
+                    slots[i + cx * j] = out.len() as u32;
+                    let local = sum / n as f64;
+                    out.push(grid.point(i, j, k) + local * grid.spacing);
+                }
+            }
+            out
+        })
+        .collect();
+    let mut offsets = Vec::with_capacity(layers.len());
+    let mut total = 0u32;
+    for l in &layers {
+        offsets.push(total);
+        total += l.len() as u32;
+    }
+    cell_vertex
+        .par_chunks_mut(layer)
+        .zip(offsets.par_iter())
+        .for_each(|(slots, &off)| {
+            for s in slots.iter_mut().filter(|s| **s != NONE) {
+                *s += off;
+            }
+        });
+    let positions: Vec<DVec3> = layers.into_iter().flatten().collect();
+    let cell = |i: usize, j: usize, k: usize| cell_vertex[i + cx * (j + cy * k)];
+    // one quad per crossed grid edge, one z layer of grid points per task
+    let tris: Vec<Vec<[u32; 3]>> = (0..nz)
+        .into_par_iter()
+        .map(|k| {
+            let mut out = Vec::new();
+            for j in 0..ny {
+                for i in 0..nx {
+                    let p = [i, j, k];
+                    let here = is_in(values[grid.index(i, j, k)]);
+                    for a in 0..3 {
+                        let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+                        // the edge from p along a, with the four cells around it
+                        if p[a] + 1 >= grid.dims[a] || p[b] == 0 || p[c] == 0 {
+                            continue;
+                        }
+                        if p[b] >= grid.dims[b] - 1 || p[c] >= grid.dims[c] - 1 {
+                            continue;
+                        }
+                        let mut q = p;
+                        q[a] += 1;
+                        let there = is_in(values[grid.index(q[0], q[1], q[2])]);
+                        if here == there {
+                            continue;
+                        }
+                        // cells at (b, c) offsets (-1,-1), (0,-1), (0,0), (-1,0): counter-
+                        // clockwise seen from +a, since b x c = a for cyclic (a, b, c)
+                        let at = |db: usize, dc: usize| {
+                            let mut m = p;
+                            m[b] -= db;
+                            m[c] -= dc;
+                            cell(m[0], m[1], m[2])
+                        };
+                        let mut quad = [at(1, 1), at(0, 1), at(0, 0), at(1, 0)];
+                        if there {
+                            // inside at the far end: the outward normal points along -a
+                            quad.reverse();
+                        }
+                        let [q0, q1, q2, q3] = quad;
+                        let d02 = positions[q0 as usize].distance_squared(positions[q2 as usize]);
+                        let d13 = positions[q1 as usize].distance_squared(positions[q3 as usize]);
+                        if d02 <= d13 {
+                            out.push([q0, q1, q2]);
+                            out.push([q0, q2, q3]);
+                        } else {
+                            out.push([q0, q1, q3]);
+                            out.push([q1, q2, q3]);
+                        }
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    IsoSurface {
+        positions,
+        triangles: tris.into_iter().flatten().collect(),
+    }
+}
+
+/// Offset of cell corner `c` (bit 0: +x, bit 1: +y, bit 2: +z) in cell units.
+#[inline]
+fn corner(c: usize) -> DVec3 {
+    DVec3::new((c & 1) as f64, ((c >> 1) & 1) as f64, (c >> 2) as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::PolyMesh;
+    use crate::mesh::metrics::topology;
+
+    /// A grid of `n` samples per axis, `h` apart, centred on the origin, sampling `f`.
+    fn sample(n: usize, h: f64, f: impl Fn(DVec3) -> f64) -> ScalarGrid {
+        let origin = DVec3::splat(-(n as f64 - 1.0) * h / 2.0);
+        let mut values = Vec::with_capacity(n * n * n);
+        for k in 0..n {
+            for j in 0..n {
+                for i in 0..n {
+                    let p = origin + DVec3::new(i as f64, j as f64, k as f64) * h;
+                    values.push(f(p) as f32);
+                }
+            }
+        }
+        ScalarGrid::new(origin, h, [n; 3], values).unwrap()
+    }
+
+    fn check_closed_manifold(s: &IsoSurface) -> crate::mesh::metrics::Topology {
+        let mesh = PolyMesh {
+            positions: s.positions.clone(),
+            triangles: s.triangles.clone(),
+            quads: Vec::new(),
+        };
+        let t = topology(&mesh);
+        assert_eq!(t.boundary_edges, 0, "{t:?}");
+        assert_eq!(t.nonmanifold_edges, 0, "{t:?}");
+        assert_eq!(t.nonmanifold_vertices, 0, "{t:?}");
+        assert_eq!(t.misoriented_edges, 0, "{t:?}");
+        assert_eq!(t.components, 1, "{t:?}");
+        // every edge shared by exactly two faces: 3F = 2E
+        assert_eq!(3 * t.faces, 2 * t.edges);
+        t
+    }
+
+    #[test]
+    fn sphere_area_volume_and_euler_characteristic() {
+        // radius 1 sampled 0.1 apart: 10 cells per radius
+        let r = 1.0;
+        let s = surface_nets(&sample(27, 0.1, |p| p.length() - r), 0.0, Inside::Below);
+        let t = check_closed_manifold(&s);
+        assert_eq!(t.euler, 2);
+        let area = 4.0 * std::f64::consts::PI * r * r;
+        let volume = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+        eprintln!(
+            "sphere: area ratio {:.5}, volume ratio {:.5}",
+            s.area() / area,
+            s.volume() / volume
+        );
+        // vertices are means of edge crossings, slightly inside the sphere: 2 % at 10 cells per radius
+        assert!((s.area() / area - 1.0).abs() < 0.02, "area {}", s.area());
+        assert!((s.volume() / volume - 1.0).abs() < 0.02, "volume {}", s.volume());
+    }
+
+    #[test]
+    fn torus_has_euler_characteristic_zero() {
+        let (big, small) = (1.0, 0.4);
+        let f = |p: DVec3| {
+            let q = (p.x * p.x + p.y * p.y).sqrt() - big;
+            (q * q + p.z * p.z).sqrt() - small
+        };
+        let s = surface_nets(&sample(37, 0.08, f), 0.0, Inside::Below);
+        let t = check_closed_manifold(&s);
+        assert_eq!(t.euler, 0);
+        let volume = 2.0 * std::f64::consts::PI.powi(2) * big * small * small;
+        eprintln!("torus: volume ratio {:.5}", s.volume() / volume);
+        assert!((s.volume() / volume - 1.0).abs() < 0.03, "volume {}", s.volume());
+    }
+
+    #[test]
+    fn inside_above_flips_nothing_but_the_side() {
+        // a density bump: inside above the level gives the same sphere, outward wound
+        let g = sample(21, 0.1, |p| 1.0 - p.length());
+        let s = surface_nets(&g, 0.3, Inside::Above);
+        check_closed_manifold(&s);
+        assert!(s.volume() > 0.0);
+    }
+
+    #[test]
+    fn padding_closes_a_level_set_cut_by_the_grid() {
+        // a half space cut by the grid: open without padding, a closed box with it
+        let g = sample(8, 0.1, |p| p.z);
+        let open = surface_nets(&g, 0.0, Inside::Below);
+        let closed = surface_nets(&g.padded(1.0), 0.0, Inside::Below);
+        let t = topology(&PolyMesh {
+            positions: open.positions.clone(),
+            triangles: open.triangles.clone(),
+            quads: Vec::new(),
+        });
+        assert!(t.boundary_edges > 0);
+        assert_eq!(check_closed_manifold(&closed).euler, 2);
+    }
+
+    #[test]
+    fn bad_grids_are_refused() {
+        assert!(matches!(
+            ScalarGrid::new(DVec3::ZERO, 1.0, [2, 2, 2], vec![0.0; 7]),
+            Err(GridError::Size { .. })
+        ));
+        assert!(ScalarGrid::new(DVec3::ZERO, 0.0, [2, 2, 2], vec![0.0; 8]).is_err());
+        assert!(ScalarGrid::new(DVec3::ZERO, 1.0, [1, 2, 2], vec![0.0; 4]).is_err());
+    }
+}
