@@ -218,7 +218,11 @@ pub fn surface_nets(grid: &ScalarGrid, iso: f32, inside: Inside) -> IsoSurface {
                                 continue;
                             }
                             let t = ((iso - val[a]) / (val[b] - val[a])) as f64;
-                            let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.5 };
+                            let t = if t.is_finite() {
+                                t.clamp(0.0, 1.0)
+                            } else {
+                                0.5
+                            };
                             let pa = corner(a);
                             sum += pa + (corner(b) - pa) * t;
                             n += 1;
@@ -367,7 +371,11 @@ mod tests {
         );
         // vertices are means of edge crossings, slightly inside the sphere: 2 % at 10 cells per radius
         assert!((s.area() / area - 1.0).abs() < 0.02, "area {}", s.area());
-        assert!((s.volume() / volume - 1.0).abs() < 0.02, "volume {}", s.volume());
+        assert!(
+            (s.volume() / volume - 1.0).abs() < 0.02,
+            "volume {}",
+            s.volume()
+        );
     }
 
     #[test]
@@ -382,7 +390,11 @@ mod tests {
         assert_eq!(t.euler, 0);
         let volume = 2.0 * std::f64::consts::PI.powi(2) * big * small * small;
         eprintln!("torus: volume ratio {:.5}", s.volume() / volume);
-        assert!((s.volume() / volume - 1.0).abs() < 0.03, "volume {}", s.volume());
+        assert!(
+            (s.volume() / volume - 1.0).abs() < 0.03,
+            "volume {}",
+            s.volume()
+        );
     }
 
     #[test]

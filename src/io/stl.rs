@@ -7,9 +7,16 @@ use std::path::Path;
 
 /// Write `mesh` as binary STL atomically; non-finite coordinates are refused.
 pub fn write_mesh_stl(path: &Path, mesh: &impl FaceMesh) -> Result<(), WriteError> {
+    write_atomic_with(path, |w| w.write_all(&encode_stl(mesh)?))
+}
+
+/// Encode `mesh` as binary STL bytes; non-finite coordinates are refused.
+pub fn encode_stl(mesh: &impl FaceMesh) -> std::io::Result<Vec<u8>> {
     let positions = mesh.positions();
     let triangles = mesh.split_triangles();
-    write_atomic_with(path, |w| {
+    let mut w = Vec::with_capacity(84 + 50 * triangles.len());
+    {
+        use std::io::Write;
         if let Some(i) = mesh.first_non_finite() {
             return Err(non_finite(i));
         }
@@ -29,6 +36,6 @@ pub fn write_mesh_stl(path: &Path, mesh: &impl FaceMesh) -> Result<(), WriteErro
             }
             w.write_all(&[0, 0])?;
         }
-        Ok(())
-    })
+    }
+    Ok(w)
 }

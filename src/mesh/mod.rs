@@ -1,5 +1,6 @@
 //! Surface reconstruction: mesh types, ball pivoting, normal orientation, cleaning, hole
-//! filling, quad remeshing, element quality, mesh metrics and a quality picture.
+//! filling, quad remeshing, element quality, mesh metrics, a quality picture, and the isomesh
+//! (shell and ribs fused into one closed mesh).
 //!
 //! The one call for a pipeline is [`stage::reconstruct`] (oriented cloud + [`stage::MeshParams`]
 //! -> mesh + [`stage::MeshReport`]).
@@ -10,6 +11,7 @@ pub mod cloud;
 pub mod edges;
 pub mod error;
 pub mod holes;
+pub mod isomesh;
 pub mod load;
 pub mod metrics;
 pub mod normals;
@@ -31,7 +33,7 @@ pub use stage::{MeshParams, MeshReport, reconstruct};
 pub use system::ShellMesh;
 pub use trimesh::TriMesh;
 
-/// Registers the `ReconstructMesh` stage system.
+/// Registers the `ReconstructMesh`, `LoadMesh` and `Isomesh` stage systems and their outputs.
 pub struct MeshPlugin;
 
 impl bevy_app::Plugin for MeshPlugin {
@@ -39,8 +41,11 @@ impl bevy_app::Plugin for MeshPlugin {
         use crate::sim::RegisterSim;
         app.add_sim_system::<MeshParams>();
         app.add_sim_system::<load::LoadMesh>();
+        app.add_sim_system::<isomesh::Isomesh>();
         use crate::sim::RegisterOutputs;
         app.add_output("mesh", outputs::mesh_files)
             .add_summary_section("mesh", outputs::mesh_section);
+        app.add_output("isomesh", outputs::isomesh_files)
+            .add_summary_section("isomesh", outputs::isomesh_section);
     }
 }

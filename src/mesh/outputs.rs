@@ -1,10 +1,12 @@
 //! The mesh stage's outputs: `mesh.ply`, `mesh.glb`, `mesh.png` (coloured by element
-//! quality), and the `mesh` summary section (the stage's report).
+//! quality), and the `mesh` summary section (the stage's report); the isomesh's
+//! `isomesh.stl`, `isomesh.glb` and its `isomesh` section.
 
 use super::ShellMesh;
 use super::render::{QualityPicture, quality_png};
 use crate::io::glb::encode_glb;
 use crate::io::ply::{PlyFormat, encode_mesh};
+use crate::io::stl::encode_stl;
 use crate::sim::outputs::{Files, OutputError};
 use bevy_ecs::prelude::*;
 use serde_json::Value;
@@ -29,5 +31,24 @@ pub fn mesh_files(world: &World) -> Result<Option<Files>, OutputError> {
 /// The `mesh` section: the mesh stage's report.
 pub fn mesh_section(world: &World) -> Option<Value> {
     let m = world.get_resource::<ShellMesh>()?;
+    serde_json::to_value(&m.report).ok()
+}
+
+/// `isomesh.stl` (binary) and `isomesh.glb` of the fused shell and ribs.
+pub fn isomesh_files(world: &World) -> Result<Option<Files>, OutputError> {
+    let Some(iso) = world.get_resource::<super::isomesh::ShellIsomesh>() else {
+        return Ok(None);
+    };
+    let stl = encode_stl(&iso.mesh).map_err(|e| OutputError::encode("isomesh.stl", e))?;
+    let glb = encode_glb(&iso.mesh).map_err(|e| OutputError::encode("isomesh.glb", e))?;
+    Ok(Some(vec![
+        ("isomesh.stl".into(), stl),
+        ("isomesh.glb".into(), glb),
+    ]))
+}
+
+/// The `isomesh` section: what the isomesh measured.
+pub fn isomesh_section(world: &World) -> Option<Value> {
+    let m = world.get_resource::<super::isomesh::ShellIsomesh>()?;
     serde_json::to_value(&m.report).ok()
 }

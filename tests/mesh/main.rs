@@ -7,6 +7,7 @@ mod ball_pivot;
 mod cli;
 mod glb;
 mod holes;
+mod isomesh;
 mod metrics;
 mod normals;
 mod quads;
