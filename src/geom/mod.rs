@@ -9,6 +9,8 @@
 //!   k-nearest-neighbour graph.
 //! - [`union_find`]: disjoint sets with a deterministic representative.
 //! - [`closest_point`]: the point of a triangle closest to a point.
+//! - [`surface_nets`]: the iso level of a scalar grid as a closed triangle mesh (naive
+//!   surface nets).
 //!
 //! The kernels are pure functions of their inputs; the stages call them, the kernels know
 //! nothing of the ECS.
@@ -18,6 +20,7 @@ pub mod eigen;
 pub mod normal;
 pub mod orient;
 pub mod point_index;
+pub mod surface_nets;
 pub mod union_find;
 
 pub use closest_point::closest_point_on_triangle;
@@ -25,4 +28,5 @@ pub use eigen::{scatter, symmetric_eigen};
 pub use normal::{PlaneFit, fit_plane};
 pub use orient::{orient_normals, riemannian_graph};
 pub use point_index::{GeomError, Hit, IndexPoint, PointIndex};
+pub use surface_nets::{GridError, Inside, IsoSurface, ScalarGrid, surface_nets};
 pub use union_find::UnionFind;
