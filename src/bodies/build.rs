@@ -52,11 +52,13 @@ impl SimSystem for BuildOrnament {
     }
     fn build(&self, _world: &mut World) -> Result<SystemConfig, SystemError> {
         let p = self.clone();
-        Ok(system(move |world: &mut World| match build_network(world, &p) {
-            Ok(net) => {
-                world.insert_resource(net);
+        Ok(system(move |world: &mut World| {
+            match build_network(world, &p) {
+                Ok(net) => {
+                    world.insert_resource(net);
+                }
+                Err(e) => world.resource_mut::<Fault>().raise(e),
             }
-            Err(e) => world.resource_mut::<Fault>().raise(e),
         }))
     }
 }
@@ -85,7 +87,11 @@ pub fn build_network(world: &mut World, p: &BuildOrnament) -> Result<OrnamentNet
                 let TipState::Locked(other) = tip.state else {
                     return None;
                 };
-                Some((*world.get::<StableId>(e)?, *world.get::<StableId>(other)?, tip.position))
+                Some((
+                    *world.get::<StableId>(e)?,
+                    *world.get::<StableId>(other)?,
+                    tip.position,
+                ))
             })
             .collect();
         locked.sort_by_key(|l| l.0);

@@ -40,7 +40,9 @@ impl SimSystem for LockTips {
     fn build(&self, _world: &mut World) -> Result<SystemConfig, SystemError> {
         let distance = self.distance;
         Ok(system(
-            move |mut tips: TipQuery, cores: Query<&BodyCore>, surface: Option<Res<BodySurface>>| {
+            move |mut tips: TipQuery,
+                  cores: Query<&BodyCore>,
+                  surface: Option<Res<BodySurface>>| {
                 let Some(surface) = surface else { return };
                 let all = snapshot(&tips, &cores);
                 let mut locks = Vec::new();

@@ -48,30 +48,35 @@ impl SimSystem for MigrateTips {
     }
     fn build(&self, _world: &mut World) -> Result<SystemConfig, SystemError> {
         let p = self.clone();
-        Ok(system(move |mut tips: TipQuery, cores: Query<&BodyCore>| {
-            let all = snapshot(&tips, &cores);
-            // Positions of this step's start, so a pair's two moves see the same midpoint.
-            let position_of = |e: Entity| all.iter().find(|t| t.entity == e).map(|t| t.position);
-            let moves: Vec<(Entity, glam::Vec3)> = all
-                .iter()
-                .map(|t| {
-                    let to = match t.state {
-                        TipState::Seeking(other) => position_of(other).map_or(t.position, |q| {
-                            let d = 0.5 * (q - t.position);
-                            t.position + d.clamp_length_max(p.speed)
-                        }),
-                        TipState::Free => t.position + p.growth * t.direction,
-                        TipState::Locked(_) => t.position,
-                    };
-                    (t.entity, to)
-                })
-                .collect();
-            for (e, to) in moves {
-                if let Ok((.., mut tip)) = tips.get_mut(e) {
-                    tip.previous = tip.position;
-                    tip.position = to;
+        Ok(system(
+            move |mut tips: TipQuery, cores: Query<&BodyCore>| {
+                let all = snapshot(&tips, &cores);
+                // Positions of this step's start, so a pair's two moves see the same midpoint.
+                let position_of =
+                    |e: Entity| all.iter().find(|t| t.entity == e).map(|t| t.position);
+                let moves: Vec<(Entity, glam::Vec3)> = all
+                    .iter()
+                    .map(|t| {
+                        let to = match t.state {
+                            TipState::Seeking(other) => {
+                                position_of(other).map_or(t.position, |q| {
+                                    let d = 0.5 * (q - t.position);
+                                    t.position + d.clamp_length_max(p.speed)
+                                })
+                            }
+                            TipState::Free => t.position + p.growth * t.direction,
+                            TipState::Locked(_) => t.position,
+                        };
+                        (t.entity, to)
+                    })
+                    .collect();
+                for (e, to) in moves {
+                    if let Ok((.., mut tip)) = tips.get_mut(e) {
+                        tip.previous = tip.position;
+                        tip.position = to;
+                    }
                 }
-            }
-        }))
+            },
+        ))
     }
 }

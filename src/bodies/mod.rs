@@ -20,6 +20,11 @@
 //! `OrnamentAnalysis(...)` ([`ornament`]) then runs the bare shell's FE model again with the
 //! elements under the network as a thicker carbon-fibre part ([`carbon`]).
 
+#![allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "negated comparisons such as !(x > 0.0) deliberately reject NaN as well"
+)]
+
 pub mod build;
 pub mod carbon;
 pub mod components;

@@ -87,10 +87,9 @@ impl OrnamentNetwork {
                 lines.push(line);
             }
         };
-        for start in 0..n {
-            if adjacent[start].len() != 2 {
-                walk(start, &mut used, &mut lines);
-            }
+        let ends: Vec<usize> = (0..n).filter(|&i| adjacent[i].len() != 2).collect();
+        for start in ends {
+            walk(start, &mut used, &mut lines);
         }
         for start in 0..n {
             walk(start, &mut used, &mut lines);

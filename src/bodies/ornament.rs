@@ -122,8 +122,10 @@ impl SimSystem for OrnamentAnalysis {
     }
     fn validate(&self) -> Result<(), SystemError> {
         let m = &self.rib_material;
-        if !(m.density > 0.0 && m.youngs_modulus > 0.0)
-            || !(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5)
+        if !(m.density > 0.0
+            && m.youngs_modulus > 0.0
+            && m.poisson_ratio > -1.0
+            && m.poisson_ratio < 0.5)
         {
             return Err(SystemError::invalid(
                 "rib_material",
@@ -197,12 +199,7 @@ pub fn rib_elements(model: &Model, net: &OrnamentNetwork, half_width: f64) -> Ve
 }
 
 /// The ornamented model: `bare` with the `rib` elements in a new carbon part.
-pub fn ornamented_model(
-    bare: &Model,
-    rib: &[bool],
-    p: &OrnamentAnalysis,
-    thickness: f64,
-) -> Model {
+pub fn ornamented_model(bare: &Model, rib: &[bool], p: &OrnamentAnalysis, thickness: f64) -> Model {
     let mut m = bare.clone();
     let next = |ids: &mut dyn Iterator<Item = u32>| ids.max().unwrap_or(0) + 1;
     let part = next(&mut m.parts.iter().map(|x| x.id));
@@ -314,8 +311,16 @@ fn run_ornament(world: &mut World, p: &OrnamentAnalysis) -> Result<(), String> {
         displacement_reduction: if u_orn > 0.0 { u_bare / u_orn } else { 0.0 },
         max_von_mises_bare: vm_bare,
         max_von_mises_ornamented: vm_orn,
-        ornament_mass_fraction: if bare_mass > 0.0 { rib_mass / bare_mass } else { 0.0 },
-        stress_share_ornament: if energy > 0.0 { rib_energy / energy } else { 0.0 },
+        ornament_mass_fraction: if bare_mass > 0.0 {
+            rib_mass / bare_mass
+        } else {
+            0.0
+        },
+        stress_share_ornament: if energy > 0.0 {
+            rib_energy / energy
+        } else {
+            0.0
+        },
         rib_elements: rib.iter().filter(|r| **r).count(),
         rib_thickness: thickness,
         rib_material: [

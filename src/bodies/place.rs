@@ -248,10 +248,7 @@ impl Bodies {
             let e = cdf.partition_point(|&c| c <= u).min(cdf.len() - 1);
             let s = &stresses[e];
             let p = surface.closest(s.centre);
-            if cores
-                .iter()
-                .any(|c| c.0.distance(p.point) < self.spacing)
-            {
+            if cores.iter().any(|c| c.0.distance(p.point) < self.spacing) {
                 continue;
             }
             cores.push((p.point, p.normal, s.direction, s.magnitude));

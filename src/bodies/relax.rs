@@ -41,7 +41,9 @@ impl SimSystem for RelaxLocked {
     fn build(&self, _world: &mut World) -> Result<SystemConfig, SystemError> {
         let rate = self.rate;
         Ok(system(
-            move |mut tips: TipQuery, cores: Query<&BodyCore>, surface: Option<Res<BodySurface>>| {
+            move |mut tips: TipQuery,
+                  cores: Query<&BodyCore>,
+                  surface: Option<Res<BodySurface>>| {
                 let Some(surface) = surface else { return };
                 let all = snapshot(&tips, &cores);
                 let mut moves = Vec::new();
@@ -56,7 +58,9 @@ impl SimSystem for RelaxLocked {
                         continue;
                     }
                     let b = &all[j];
-                    let target = surface.closest(0.5 * (a.core_position + b.core_position)).point;
+                    let target = surface
+                        .closest(0.5 * (a.core_position + b.core_position))
+                        .point;
                     let m = surface.closest(a.position.lerp(target, rate)).point;
                     if m.distance(a.core_position) <= a.max_length
                         && m.distance(b.core_position) <= b.max_length

@@ -118,7 +118,10 @@ pub fn side_by_side_png(bare: &FeResults, orn: &OrnamentResults) -> Result<Vec<u
     out.text(
         10,
         h as i64 + 8,
-        &format!("bare shell: max displacement {:.3e} m", s.max_displacement_bare),
+        &format!(
+            "bare shell: max displacement {:.3e} m",
+            s.max_displacement_bare
+        ),
         INK,
         2,
     );

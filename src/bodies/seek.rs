@@ -60,50 +60,52 @@ impl SimSystem for SeekTips {
     fn build(&self, _world: &mut World) -> Result<SystemConfig, SystemError> {
         let range = self.range;
         let cos_half = (0.5 * self.field_of_view).to_radians().cos();
-        Ok(system(move |mut tips: TipQuery, cores: Query<&BodyCore>| {
-            let all = snapshot(&tips, &cores);
-            let free: Vec<usize> = (0..all.len())
-                .filter(|&i| !matches!(all[i].state, TipState::Locked(_)))
-                .collect();
-            let points: Vec<glam::Vec3> = free.iter().map(|&i| all[i].position).collect();
-            let Ok(index) = PointIndex::build(&points) else {
-                return;
-            };
-            // Every admissible pair once (a < b), then greedy matching by (distance, a, b): the
-            // closest pairs form first, and a tip whose nearest candidate was taken by a closer
-            // pair gets its next closest.
-            let mut pairs = Vec::new();
-            for (a, &i) in free.iter().enumerate() {
-                let ti = &all[i];
-                for h in index.within(ti.position, range) {
-                    let b = h.index as usize;
-                    let tj = &all[free[b]];
-                    if b <= a
-                        || tj.core == ti.core
-                        || !sees(ti.position, ti.direction, tj.position, cos_half)
-                        || !sees(tj.position, tj.direction, ti.position, cos_half)
-                    {
-                        continue;
+        Ok(system(
+            move |mut tips: TipQuery, cores: Query<&BodyCore>| {
+                let all = snapshot(&tips, &cores);
+                let free: Vec<usize> = (0..all.len())
+                    .filter(|&i| !matches!(all[i].state, TipState::Locked(_)))
+                    .collect();
+                let points: Vec<glam::Vec3> = free.iter().map(|&i| all[i].position).collect();
+                let Ok(index) = PointIndex::build(&points) else {
+                    return;
+                };
+                // Every admissible pair once (a < b), then greedy matching by (distance, a, b): the
+                // closest pairs form first, and a tip whose nearest candidate was taken by a closer
+                // pair gets its next closest.
+                let mut pairs = Vec::new();
+                for (a, &i) in free.iter().enumerate() {
+                    let ti = &all[i];
+                    for h in index.within(ti.position, range) {
+                        let b = h.index as usize;
+                        let tj = &all[free[b]];
+                        if b <= a
+                            || tj.core == ti.core
+                            || !sees(ti.position, ti.direction, tj.position, cos_half)
+                            || !sees(tj.position, tj.direction, ti.position, cos_half)
+                        {
+                            continue;
+                        }
+                        pairs.push((h.distance, a, b));
                     }
-                    pairs.push((h.distance, a, b));
                 }
-            }
-            pairs.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
-            let mut partner: Vec<Option<usize>> = vec![None; free.len()];
-            for (_, a, b) in pairs {
-                if partner[a].is_none() && partner[b].is_none() {
-                    partner[a] = Some(b);
-                    partner[b] = Some(a);
+                pairs.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+                let mut partner: Vec<Option<usize>> = vec![None; free.len()];
+                for (_, a, b) in pairs {
+                    if partner[a].is_none() && partner[b].is_none() {
+                        partner[a] = Some(b);
+                        partner[b] = Some(a);
+                    }
                 }
-            }
-            for (a, &i) in free.iter().enumerate() {
-                if let Ok((.., mut tip)) = tips.get_mut(all[i].entity) {
-                    tip.state = match partner[a] {
-                        Some(b) => TipState::Seeking(all[free[b]].entity),
-                        None => TipState::Free,
-                    };
+                for (a, &i) in free.iter().enumerate() {
+                    if let Ok((.., mut tip)) = tips.get_mut(all[i].entity) {
+                        tip.state = match partner[a] {
+                            Some(b) => TipState::Seeking(all[free[b]].entity),
+                            None => TipState::Free,
+                        };
+                    }
                 }
-            }
-        }))
+            },
+        ))
     }
 }

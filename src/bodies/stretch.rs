@@ -19,7 +19,8 @@ pub struct StretchLimit {}
 impl SimSystem for StretchLimit {
     const NAME: &'static str = "StretchLimit";
     const PHASE: Phase = Phase::Integrate;
-    const DOC: &'static str = "A tip beyond its tentacle's maximum length is pulled back along its move, on the surface.";
+    const DOC: &'static str =
+        "A tip beyond its tentacle's maximum length is pulled back along its move, on the surface.";
     fn needs(&self, _world: &World) -> Vec<Need> {
         bodies_need()
     }

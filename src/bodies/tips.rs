@@ -9,8 +9,17 @@ use bevy_ecs::prelude::*;
 use glam::Vec3;
 
 /// The query every behaviour walks: the tentacle entities with their tips.
-pub type TipQuery<'w, 's> =
-    Query<'w, 's, (Entity, &'static StableId, &'static Tentacle, &'static TentacleOf, &'static mut Tip)>;
+pub type TipQuery<'w, 's> = Query<
+    'w,
+    's,
+    (
+        Entity,
+        &'static StableId,
+        &'static Tentacle,
+        &'static TentacleOf,
+        &'static mut Tip,
+    ),
+>;
 
 /// One tip as the step found it.
 #[derive(Debug, Clone, Copy)]
@@ -73,13 +82,7 @@ pub fn bodies_need() -> Vec<Need> {
 /// `from` (on the surface, within the limit) toward `p`: the furthest of the surface points
 /// closest to from + s (p - from), s in [0, 1], that keeps the limit, found by bisection on s
 /// (20 halvings). `from` itself is returned when even small steps break the limit.
-pub fn limited(
-    surface: &BodySurface,
-    core: Vec3,
-    max_length: f32,
-    from: Vec3,
-    p: Vec3,
-) -> Vec3 {
+pub fn limited(surface: &BodySurface, core: Vec3, max_length: f32, from: Vec3, p: Vec3) -> Vec3 {
     let at = |s: f32| surface.closest(from.lerp(p, s)).point;
     let end = at(1.0);
     if end.distance(core) <= max_length {

@@ -82,11 +82,20 @@ fn strain_energy_per_part_matches_beam_theory() {
     let root_ref = q * q * (L.powi(5) - (L / 2.0).powi(5)) / (80.0 * E * i);
     let tip_ref = q * q * (L / 2.0).powi(5) / (40.0 * E * i);
     eprintln!("strain energy root {root:e} J vs {root_ref:e}, tip {tip:e} J vs {tip_ref:e}");
-    assert!((root / root_ref - 1.0).abs() < 0.03, "root half {root} vs {root_ref}");
-    assert!((tip / tip_ref - 1.0).abs() < 0.05, "tip half {tip} vs {tip_ref}");
+    assert!(
+        (root / root_ref - 1.0).abs() < 0.03,
+        "root half {root} vs {root_ref}"
+    );
+    assert!(
+        (tip / tip_ref - 1.0).abs() < 0.05,
+        "tip half {tip} vs {tip_ref}"
+    );
     let share = root / (root + tip);
     let share_ref = root_ref / (root_ref + tip_ref);
-    assert!((share - share_ref).abs() < 0.01, "share {share} vs {share_ref}");
+    assert!(
+        (share - share_ref).abs() < 0.01,
+        "share {share} vs {share_ref}"
+    );
     assert!((mass - RHO * T * L * B).abs() < 1e-9 * mass);
 }
 

@@ -1,6 +1,7 @@
 //! Tip seeking on constructed cases, on a flat plate (z = 0) and on a cylinder: bodies placed by
 //! hand with `Bodies(placement: At([...]))`, the behaviours of a scene stage, stepped.
 
+use bevy_ecs::entity::Entity;
 use deep_trails::bodies::{BodyCore, BodySurface, Tentacle, TentacleOf, Tip, TipState};
 use deep_trails::mesh::load::measure;
 use deep_trails::mesh::{MeshParams, PolyMesh, ShellMesh};
@@ -13,7 +14,10 @@ fn plate(n: usize, radius: Option<f64>) -> PolyMesh {
     let mut positions = Vec::new();
     for j in 0..=n {
         for i in 0..=n {
-            let (u, v) = (-2.0 + 4.0 * i as f64 / n as f64, -2.0 + 4.0 * j as f64 / n as f64);
+            let (u, v) = (
+                -2.0 + 4.0 * i as f64 / n as f64,
+                -2.0 + 4.0 * j as f64 / n as f64,
+            );
             positions.push(match radius {
                 None => DVec3::new(u, v, 0.0),
                 Some(r) => DVec3::new(r * (u / r).sin(), v, r * (u / r).cos() - r),
@@ -95,12 +99,17 @@ fn two_bodies_facing_each_other_lock_tip_to_tip_at_the_midpoint() {
     let mid = Vec3::new(-0.1, 0.3, 0.0);
     for (_, tip, state, ..) in &t {
         assert!(matches!(state, TipState::Locked(_)), "{state:?}");
-        assert!(tip.distance(mid) < 1e-3, "lock point {tip} vs midpoint {mid}");
+        assert!(
+            tip.distance(mid) < 1e-3,
+            "lock point {tip} vs midpoint {mid}"
+        );
     }
     assert_eq!(t[0].2, TipState::Locked(t[1].4));
     assert_eq!(t[1].2, TipState::Locked(t[0].4));
     // The share of locked tips stopped changing: the stage converged before its step cap.
-    let stats = sim.world().resource::<deep_trails::bodies::steady::BodiesStats>();
+    let stats = sim
+        .world()
+        .resource::<deep_trails::bodies::steady::BodiesStats>();
     assert_eq!(stats.locked, 2);
     assert!(stats.steps < 400, "{} steps", stats.steps);
 }
@@ -174,7 +183,10 @@ fn tentacles_never_exceed_their_maximum_length_and_tips_stay_on_the_surface() {
     let bodies: Vec<String> = (0..8)
         .map(|k| {
             let (u, v) = (-1.2 + 0.8 * (k % 4) as f32, if k < 4 { -0.9 } else { 0.9 });
-            let (x, z) = (radius * (u / radius).sin(), radius * (u / radius).cos() - radius);
+            let (x, z) = (
+                radius * (u / radius).sin(),
+                radius * (u / radius).cos() - radius,
+            );
             format!("(at: ({x}, {v}, {z}), axis: (1.0, 0.3, 0.0))")
         })
         .collect();
@@ -191,17 +203,21 @@ fn tentacles_never_exceed_their_maximum_length_and_tips_stay_on_the_surface() {
     for _ in 0..40 {
         sim.step().unwrap();
         let world = sim.world_mut();
-        let surface = world.resource::<BodySurface>();
         let mut far: f32 = 0.0;
         let mut worst_band: f32 = 0.0;
         let rows: Vec<(Vec3, Vec3, f32)> = {
             let mut q = world.query::<(&Tentacle, &TentacleOf, &Tip)>();
             q.iter(world)
                 .map(|(t, of, tip)| {
-                    (world.get::<BodyCore>(of.0).unwrap().position, tip.position, t.max_length)
+                    (
+                        world.get::<BodyCore>(of.0).unwrap().position,
+                        tip.position,
+                        t.max_length,
+                    )
                 })
                 .collect()
         };
+        let surface = world.resource::<BodySurface>();
         for (core, tip, max) in rows {
             let len = core.distance(tip);
             assert!(len <= max + 1e-5, "tentacle {len} m > {max} m");
@@ -221,7 +237,10 @@ fn tentacles_never_exceed_their_maximum_length_and_tips_stay_on_the_surface() {
             worst_band = worst_band.max(radius - rho);
         }
         assert!(far < 1e-5, "a tip is {far} m off the mesh");
-        assert!(worst_band <= sag + 1e-5, "a tip is {worst_band} m off the cylinder (sag {sag})");
+        assert!(
+            worst_band <= sag + 1e-5,
+            "a tip is {worst_band} m off the cylinder (sag {sag})"
+        );
     }
     assert!(longest > 0.69, "the limit was reached: longest {longest} m");
 }
