@@ -133,11 +133,13 @@ fn outputs_keep_the_plugins_registration_order() {
         .build_str(SCENE, "pour.ron")
         .unwrap();
     let reg = sim.world().resource::<OutputRegistry>();
-    // Built-in plugins first (field, trails, planes, mesh, fe), then the user's.
+    // Built-in plugins first (field, trails, planes, mesh, fe, bodies), then the user's.
     let sections: Vec<_> = reg.sections().collect();
     assert_eq!(
         sections,
-        ["trails", "network", "planes", "mesh", "fe", "pour"]
+        [
+            "trails", "network", "planes", "mesh", "isomesh", "fe", "bodies", "ornament", "pour"
+        ]
     );
     assert_eq!(reg.outputs().next(), Some("field"));
     assert_eq!(reg.outputs().last(), Some("pour"));
