@@ -15,6 +15,7 @@
 //! - [`fe`]: explicit Belytschko-Tsay shell solver and LS-DYNA keyword decks
 //! - [`io`]: writers and readers
 //! - [`render`]: PNG pictures
+//! - [`study`]: the design study (cue layouts, filter, criteria, ranking, sharding)
 //! - [`cli`]: the command line
 
 pub mod cli;
@@ -29,4 +30,5 @@ pub mod prelude;
 pub mod render;
 pub mod scene;
 pub mod sim;
+pub mod study;
 pub mod trails;

@@ -10,6 +10,7 @@ pub mod logging;
 pub mod mesh;
 pub mod progress;
 pub mod run;
+pub mod study;
 pub mod validate;
 
 use clap::{Parser, Subcommand};
@@ -46,6 +47,8 @@ pub enum Command {
     Mesh(mesh::MeshArgs),
     /// Run an LS-DYNA keyword deck (the supported subset) with the explicit shell solver.
     Fe(fe::FeArgs),
+    /// Run a design study (cue layouts of a base scene, ranked), or `study collect DIR`.
+    Study(study::StudyArgs),
 }
 
 /// A command failure with its process exit code.
@@ -119,6 +122,7 @@ pub fn main() -> u8 {
         Command::ListSystems => list_systems::run(),
         Command::Mesh(args) => mesh::run(args),
         Command::Fe(args) => fe::run(args, threads),
+        Command::Study(args) => study::run(args, threads),
     };
     match result {
         Ok(()) => 0,

@@ -1,4 +1,5 @@
 //! `deep-trails validate SCENE.ron`: parse and build the scene (schedules included), no steps.
+//! A study file is checked with its base scene and its variants listed.
 
 use super::CliError;
 use std::path::PathBuf;
@@ -15,6 +16,23 @@ pub struct ValidateArgs {
 
 /// Run the command: prints the stage plan on success.
 pub fn run(args: ValidateArgs) -> Result<(), CliError> {
+    let text = std::fs::read_to_string(&args.scene).unwrap_or_default();
+    if crate::study::spec::is_study(&text) {
+        let p = crate::study::prepare(&args.scene).map_err(|e| CliError::input(e.to_string()))?;
+        let filtered = p
+            .plan
+            .variants
+            .iter()
+            .filter(|v| crate::study::filter::shared_coordinate(&v.cues, p.plan.tolerance).is_some())
+            .count();
+        super::print(&format!(
+            "{}: ok (study of {} variants of {}, {filtered} rejected by the cue filter)\n",
+            args.scene.display(),
+            p.plan.variants.len(),
+            p.context.base_file,
+        ));
+        return Ok(());
+    }
     let sim = super::run::load(&args.scene, None, args.memory_budget)?;
     let mut out = format!("{}: ok\n", args.scene.display());
     for (name, cap) in sim.stage_plan() {

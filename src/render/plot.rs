@@ -39,6 +39,8 @@ const MARGIN_LEFT: i64 = 78;
 const MARGIN_RIGHT: i64 = 24;
 const MARGIN_TOP: i64 = 44;
 const MARGIN_BOTTOM: i64 = 54;
+/// Radius of scatter markers in pixels.
+const MARKER_SIZE: f32 = 4.0;
 
 /// One named curve: `(x, y)` points drawn in order. Non-finite points break the curve and are
 /// left out of the axis ranges.
@@ -50,6 +52,8 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Line colour.
     pub colour: [u8; 3],
+    /// Drawn as this marker at each point instead of a line (a scatter series), if set.
+    pub marker: Option<super::Marker>,
 }
 
 /// A line chart: several named series, a title, axis labels, nice ticks with labels and a
@@ -117,7 +121,17 @@ impl LinePlot {
             name: name.to_string(),
             points,
             colour,
+            marker: None,
         });
+    }
+
+    /// Add a scatter series: `marker` at each point, no line, coloured like [`LinePlot::series`].
+    pub fn markers(mut self, name: &str, points: Vec<(f64, f64)>, marker: super::Marker) -> LinePlot {
+        self.add_series(name, points);
+        if let Some(s) = self.series.last_mut() {
+            s.marker = Some(marker);
+        }
+        self
     }
 
     /// The series added so far.
@@ -203,6 +217,12 @@ impl LinePlot {
                     }
                 })
                 .collect();
+            if let Some(m) = s.marker {
+                for p in pts.iter().filter(|p| p[0].is_finite()) {
+                    c.marker_2d(p[0], p[1], m, MARKER_SIZE, s.colour);
+                }
+                continue;
+            }
             if pts.len() == 1 && pts[0][0].is_finite() {
                 c.marker_2d(pts[0][0], pts[0][1], super::Marker::Dot, 2.5, s.colour);
             }
@@ -249,6 +269,12 @@ impl LinePlot {
         c.rect_2d(bx, by, bw, bh, [160, 160, 160]);
         for (k, s) in self.series.iter().enumerate() {
             let cy = by + 4 + row_h * k as i64 + 5;
+            if let Some(m) = s.marker {
+                let cx = (bx + 8 + sample_w / 2) as f32;
+                c.marker_2d(cx, cy as f32, m, MARKER_SIZE, s.colour);
+                c.text(bx + 8 + sample_w + 6, cy - 3, &s.name, INK, 1);
+                continue;
+            }
             c.line_2d(
                 (bx + 8) as f32,
                 cy as f32,

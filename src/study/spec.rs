@@ -1,0 +1,291 @@
+//! The study file: a base scene, the cue layouts to try, the filter, the orientations per mesh,
+//! the criteria's thresholds and the ranking weights.
+//!
+//! ```ron
+//! Study(
+//!     name: "study",
+//!     base: "study_base.ron",            // relative to this file
+//!     cue_radius: 0.05,                  // each cue a Sphere of this radius (0: a Point)
+//!     layouts: [
+//!         Listed([[(1.0, 1.6, 0.4), (0.4, 0.5, 0.5), (1.6, 0.5, 0.3)]]),
+//!         Random(count: 4, cues: 3, min: (0.3, 0.3, 0.3), max: (1.7, 1.7, 0.6), seed: 7),
+//!         Grid(fixed: [(0.4, 0.5, 0.4), (1.6, 0.6, 0.5)], min: (0.8, 1.4, 0.3),
+//!              max: (1.2, 1.6, 0.6), counts: (2, 1, 2)),
+//!     ],
+//!     filter: Filter(tolerance: None),   // None: half a voxel of the base scene's field
+//!     orientations: AsBuilt,
+//!     criteria: Criteria(angle_deg: 15.0, elevation: None, doubly_curved_min: 1.0),
+//!     weights: Weights(area: 1.0, max_von_mises: 1.0, max_displacement: 1.0, horizontality: 1.0),
+//! )
+//! ```
+
+use super::StudyError;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A study file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Study")]
+pub struct StudySpec {
+    /// A name for the study (summary.json `scene.name`).
+    pub name: String,
+    /// The base scene whose `Cues(...)` spawner each variant replaces; relative to the study
+    /// file's folder.
+    pub base: PathBuf,
+    /// Radius of each cue sphere in m; 0 makes each cue a `Point` (default 0.05).
+    #[serde(default = "default_cue_radius")]
+    pub cue_radius: f64,
+    /// Cue layouts, generators concatenated in order; each layout is one variant.
+    pub layouts: Vec<LayoutSource>,
+    /// The validity filter on layouts.
+    #[serde(default)]
+    pub filter: Filter,
+    /// Which orientations of each mesh are analysed.
+    #[serde(default)]
+    pub orientations: Orientations,
+    /// Thresholds of the criteria.
+    #[serde(default)]
+    pub criteria: CriteriaSettings,
+    /// Ranking weights (the four paper criteria equal by default; mass and doubly curved share
+    /// reported but unweighted).
+    #[serde(default)]
+    pub weights: Weights,
+}
+
+fn default_cue_radius() -> f64 {
+    0.05
+}
+
+/// One source of cue layouts (positions in world metres).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum LayoutSource {
+    /// Layouts written out, one list of cue positions each.
+    Listed(Vec<Vec<[f64; 3]>>),
+    /// `count` layouts of `cues` cues drawn uniformly in the box `min`..`max` from the random
+    /// stream of `seed` (positions rounded to the millimetre).
+    Random {
+        /// Layouts drawn.
+        count: usize,
+        /// Cues per layout.
+        cues: usize,
+        /// Box minimum corner, m.
+        min: [f64; 3],
+        /// Box maximum corner, m.
+        max: [f64; 3],
+        /// Seed of the draws.
+        seed: u64,
+    },
+    /// The `fixed` cues plus one more cue moving over a regular grid of `counts` points in the
+    /// box `min`..`max` (one layout per grid point, X fastest; a count of 1 takes the box centre).
+    Grid {
+        /// Cues shared by every layout of the grid.
+        fixed: Vec<[f64; 3]>,
+        /// Box minimum corner, m.
+        min: [f64; 3],
+        /// Box maximum corner, m.
+        max: [f64; 3],
+        /// Grid points along X, Y, Z.
+        counts: [usize; 3],
+    },
+}
+
+/// The layout filter.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct Filter {
+    /// Three cues whose X, Y or Z coordinates all lie within this distance (m) share that
+    /// coordinate and the layout is rejected; `None`: half a voxel of the base scene's field.
+    pub tolerance: Option<f64>,
+}
+
+/// Which orientations of a mesh are analysed. Today the structure stage gives one: the base
+/// scene's supports as written (`AsBuilt`); an orientation finder that lists every coplanar
+/// boundary plane as a ground plane adds `All` and `Best(n)` here.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Orientations {
+    /// The mesh as the chain builds it, with the structure stage's supports.
+    #[default]
+    AsBuilt,
+}
+
+/// Thresholds of the criteria.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default, rename = "Criteria")]
+pub struct CriteriaSettings {
+    /// Largest angle between a face normal and the vertical for the face to count as parallel to
+    /// the XY plane, degrees (default 15).
+    pub angle_deg: f64,
+    /// Elevation band (low, high) of the face centroids counted, m above the lowest point of the
+    /// oriented mesh (its ground plane); `None`: every height.
+    pub elevation: Option<(f64, f64)>,
+    /// A vertex counts as doubly curved where its discrete Gaussian curvature magnitude is at
+    /// least this, 1/m^2 (default 1: a sphere of radius 1 m).
+    pub doubly_curved_min: f64,
+}
+
+impl Default for CriteriaSettings {
+    fn default() -> Self {
+        Self {
+            angle_deg: 15.0,
+            elevation: None,
+            doubly_curved_min: 1.0,
+        }
+    }
+}
+
+/// Weights of the min-max normalised criteria in the score.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Weights {
+    /// Surface area (maximised).
+    pub area: f64,
+    /// Maximum von Mises stress (minimised).
+    pub max_von_mises: f64,
+    /// Maximum displacement (minimised).
+    pub max_displacement: f64,
+    /// Horizontality (maximised).
+    pub horizontality: f64,
+    /// Mass (minimised; default 0).
+    pub mass: f64,
+    /// Share of doubly curved area (maximised; default 0).
+    pub doubly_curved: f64,
+}
+
+impl Default for Weights {
+    fn default() -> Self {
+        Self {
+            area: 1.0,
+            max_von_mises: 1.0,
+            max_displacement: 1.0,
+            horizontality: 1.0,
+            mass: 0.0,
+            doubly_curved: 0.0,
+        }
+    }
+}
+
+/// True when a RON text is a study file (its first item, after comments, is `Study(`).
+pub fn is_study(text: &str) -> bool {
+    let mut rest = text.trim_start();
+    while let Some(r) = rest.strip_prefix("//") {
+        rest = r.split_once('\n').map_or("", |(_, after)| after).trim_start();
+    }
+    rest.starts_with("Study")
+}
+
+impl StudySpec {
+    /// Parse a study file's text; `file` names it in errors (file:line:column).
+    pub fn parse(text: &str, file: &str) -> Result<Self, StudyError> {
+        let options = ron::Options::default()
+            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+        let spec: StudySpec = options.from_str(text).map_err(|e| {
+            StudyError::Input(crate::scene::SceneError::at(
+                file,
+                text,
+                e.span.start.line,
+                e.span.start.col,
+                e.code.to_string(),
+            ))
+        })?;
+        spec.check()
+            .map_err(|m| StudyError::Input(crate::scene::SceneError::whole(file, m)))?;
+        Ok(spec)
+    }
+
+    /// Read and parse a study file.
+    pub fn load(path: &Path) -> Result<Self, StudyError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            StudyError::Input(crate::scene::SceneError::whole(
+                &file,
+                format!("cannot read the study file: {e}"),
+            ))
+        })?;
+        Self::parse(&text, &file)
+    }
+
+    /// Range checks that need no base scene.
+    fn check(&self) -> Result<(), String> {
+        if !(self.cue_radius.is_finite() && self.cue_radius >= 0.0) {
+            return Err(format!("cue_radius: expected >= 0 m, got {}", self.cue_radius));
+        }
+        if let Some(t) = self.filter.tolerance
+            && !(t.is_finite() && t >= 0.0)
+        {
+            return Err(format!("filter tolerance: expected >= 0 m, got {t}"));
+        }
+        let c = &self.criteria;
+        if !(c.angle_deg.is_finite() && (0.0..=90.0).contains(&c.angle_deg)) {
+            return Err(format!(
+                "criteria angle_deg: expected 0..=90 degrees, got {}",
+                c.angle_deg
+            ));
+        }
+        if let Some((lo, hi)) = c.elevation
+            && !(lo.is_finite() && hi.is_finite() && lo <= hi)
+        {
+            return Err(format!(
+                "criteria elevation: expected (low, high) with low <= high in m, got ({lo}, {hi})"
+            ));
+        }
+        if !(c.doubly_curved_min.is_finite() && c.doubly_curved_min >= 0.0) {
+            return Err("criteria doubly_curved_min: expected >= 0 1/m^2".into());
+        }
+        let w = &self.weights;
+        let all = [
+            w.area,
+            w.max_von_mises,
+            w.max_displacement,
+            w.horizontality,
+            w.mass,
+            w.doubly_curved,
+        ];
+        if all.iter().any(|x| !(x.is_finite() && *x >= 0.0)) || all.iter().sum::<f64>() <= 0.0 {
+            return Err("weights: expected >= 0 each and a positive sum".into());
+        }
+        if self.layouts.is_empty() {
+            return Err("layouts: give at least one layout source".into());
+        }
+        for l in &self.layouts {
+            match l {
+                LayoutSource::Listed(ls) => {
+                    if let Some(bad) = ls.iter().find(|c| c.is_empty()) {
+                        return Err(format!("Listed layouts: a layout has no cue ({bad:?})"));
+                    }
+                }
+                LayoutSource::Random {
+                    count,
+                    cues,
+                    min,
+                    max,
+                    ..
+                } => {
+                    if *count == 0 || *cues == 0 {
+                        return Err("Random layouts: count and cues must be >= 1".into());
+                    }
+                    check_box(min, max)?;
+                }
+                LayoutSource::Grid {
+                    min, max, counts, ..
+                } => {
+                    if counts.contains(&0) {
+                        return Err("Grid layouts: counts must be >= 1 along each axis".into());
+                    }
+                    check_box(min, max)?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn check_box(min: &[f64; 3], max: &[f64; 3]) -> Result<(), String> {
+    if (0..3).all(|k| min[k].is_finite() && max[k].is_finite() && min[k] <= max[k]) {
+        Ok(())
+    } else {
+        Err(format!(
+            "layout box: expected finite min <= max, got {min:?} .. {max:?}"
+        ))
+    }
+}

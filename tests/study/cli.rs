@@ -1,0 +1,114 @@
+//! The `study` command line: bad study files exit 2 with file:line:column and write nothing,
+//! `--shard auto` reads a Slurm job array's variables, `study collect` refuses a folder with
+//! unfinished variants and merges a finished one.
+
+use std::path::Path;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_deep-trails"))
+}
+
+const BASE: &str = r#"Scene(
+    name: "base",
+    field: Field(dims: (20, 20, 10), voxel_size: 0.1),
+    stages: [Stage(name: "trails", spawn: [Cues(cues: [Point(at: (0.5, 0.5, 0.5))]), Agents()],
+        run: Steps(1), systems: [EmitCues()])],
+)
+"#;
+
+/// A study whose four layouts all have three cues on one coordinate (within half a voxel,
+/// 0.05 m): every variant is rejected by the filter before it runs.
+const FILTERED: &str = r#"Study(
+    name: "filtered",
+    base: "base.ron",
+    layouts: [
+        Listed([
+            [(0.5, 0.5, 0.5), (0.52, 1.0, 0.7), (0.54, 1.5, 0.3)],
+            [(0.3, 0.9, 0.5), (1.0, 0.91, 0.7), (1.5, 0.92, 0.3)],
+        ]),
+        Grid(fixed: [(0.3, 0.4, 0.6), (1.2, 1.1, 0.61)], min: (0.5, 1.5, 0.59), max: (1.5, 1.5, 0.59), counts: (2, 1, 1)),
+    ],
+)
+"#;
+
+fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn a_bad_study_file_exits_2_naming_file_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "base.ron", BASE);
+    let bad = FILTERED.replace("layouts:", "layuots:");
+    let study = write(dir.path(), "bad.ron", &bad);
+    let out = dir.path().join("out");
+    let o = bin().args(["-q", "study"]).arg(&study).arg("--out").arg(&out).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("bad.ron:4:5") && err.contains("layuots"), "{err}");
+    assert!(!out.exists(), "nothing may be written");
+    // a base scene without a Cues spawner
+    write(dir.path(), "nocues.ron", &BASE.replace("Cues(cues: [Point(at: (0.5, 0.5, 0.5))]), ", ""));
+    let study = write(dir.path(), "s.ron", &FILTERED.replace("base.ron", "nocues.ron"));
+    let o = bin().args(["-q", "study"]).arg(&study).arg("--out").arg(&out).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("nocues.ron") && err.contains("Cues(...)"), "{err}");
+    // a shard out of range
+    let study = write(dir.path(), "f.ron", FILTERED);
+    let o = bin().args(["-q", "study"]).arg(&study).arg("--out").arg(&out).args(["--shard", "3/3"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("0 <= I < N"));
+    assert!(!out.exists());
+}
+
+#[test]
+fn slurm_shards_then_collect_give_the_table_of_filtered_layouts() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "base.ron", BASE);
+    let study = write(dir.path(), "f.ron", FILTERED);
+    let out = dir.path().join("out");
+    // shard 0 of 2 alone: variants v000 and v002; collect refuses the unfinished folder
+    let run = |task: &str| {
+        bin().args(["-q", "study"]).arg(&study).arg("--out").arg(&out).args(["--shard", "auto"])
+            .env("SLURM_ARRAY_TASK_ID", task).env("SLURM_ARRAY_TASK_COUNT", "2").output().unwrap()
+    };
+    let o = run("0");
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("variants/v000/result.json").is_file());
+    assert!(out.join("variants/v002/result.json").is_file());
+    assert!(!out.join("variants/v001").exists() && !out.join("study.csv").exists());
+    let o = bin().args(["-q", "study", "collect"]).arg(&out).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("v001") && err.contains("v003"), "{err}");
+    // without the Slurm variables, `auto` is refused
+    let o = bin().args(["-q", "study"]).arg(&study).arg("--out").arg(&out).args(["--shard", "auto"])
+        .env_remove("SLURM_ARRAY_TASK_ID").output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    // shard 1 of 2 finishes the study, which then writes its table; collect writes the same
+    let o = run("1");
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("study.csv")).unwrap();
+    let o = bin().args(["-q", "study", "collect"]).arg(&out).output().unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    assert_eq!(std::fs::read_to_string(out.join("study.csv")).unwrap(), csv);
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 5, "{csv}");
+    assert!(lines[0].starts_with("variant,orientation,valid,reason,cues,area,max_von_mises,max_displacement,horizontality,mass,"));
+    assert!(lines[0].ends_with(",score,pareto,rank"));
+    let axes = ["X", "Y", "Z", "Z"];
+    for (k, line) in lines[1..].iter().enumerate() {
+        assert!(line.starts_with(&format!("v{k:03},,false,\"cues 0, 1 and 2 share {}", axes[k])), "{line}");
+        assert!(line.ends_with(",false,"), "{line}");
+    }
+    assert!(lines[1].contains(",0.5 0.5 0.5;0.52 1.0 0.7;0.54 1.5 0.3,"), "{}", lines[1]);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s = &summary["study"];
+    assert_eq!((s["variants"].as_u64(), s["valid"].as_u64(), s["rejected"].as_u64()), (Some(4), Some(0), Some(4)));
+    assert!(s["best"].is_null() && !out.join("best.ron").exists());
+}
