@@ -23,7 +23,9 @@ pub fn run(args: ValidateArgs) -> Result<(), CliError> {
             .plan
             .variants
             .iter()
-            .filter(|v| crate::study::filter::shared_coordinate(&v.cues, p.plan.tolerance).is_some())
+            .filter(|v| {
+                crate::study::filter::shared_coordinate(&v.cues, p.plan.tolerance).is_some()
+            })
             .count();
         super::print(&format!(
             "{}: ok (study of {} variants of {}, {filtered} rejected by the cue filter)\n",

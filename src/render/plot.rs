@@ -126,7 +126,12 @@ impl LinePlot {
     }
 
     /// Add a scatter series: `marker` at each point, no line, coloured like [`LinePlot::series`].
-    pub fn markers(mut self, name: &str, points: Vec<(f64, f64)>, marker: super::Marker) -> LinePlot {
+    pub fn markers(
+        mut self,
+        name: &str,
+        points: Vec<(f64, f64)>,
+        marker: super::Marker,
+    ) -> LinePlot {
         self.add_series(name, points);
         if let Some(s) = self.series.last_mut() {
             s.marker = Some(marker);

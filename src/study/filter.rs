@@ -53,10 +53,9 @@ impl std::fmt::Display for Rejection {
                 cues[2],
                 ["X", "Y", "Z"][*axis]
             ),
-            Rejection::NonManifold { edges, vertices } => write!(
-                f,
-                "non-manifold mesh ({edges} edges, {vertices} vertices)"
-            ),
+            Rejection::NonManifold { edges, vertices } => {
+                write!(f, "non-manifold mesh ({edges} edges, {vertices} vertices)")
+            }
             Rejection::Pieces(n) => write!(f, "mesh in {n} pieces"),
             Rejection::Empty => write!(f, "empty mesh"),
             Rejection::Failed(m) => write!(f, "chain failed: {m}"),

@@ -20,12 +20,21 @@ use serde_json::json;
 use std::path::Path;
 use std::time::Instant;
 
+/// One criterion of the study read from a row.
+type Value = fn(&Criteria) -> f64;
+
 /// The four ranked criteria: file-name key, axis label, value.
-const AXES: [(&str, &str, fn(&Criteria) -> f64); 4] = [
+const AXES: [(&str, &str, Value); 4] = [
     ("area", "area [m^2]", |c| c.area),
-    ("max_von_mises", "max von Mises [MPa]", |c| c.max_von_mises / 1e6),
-    ("max_displacement", "max displacement [mm]", |c| c.max_displacement * 1e3),
-    ("horizontality", "horizontality [% of faces]", |c| c.horizontality),
+    ("max_von_mises", "max von Mises [MPa]", |c| {
+        c.max_von_mises / 1e6
+    }),
+    ("max_displacement", "max displacement [mm]", |c| {
+        c.max_displacement * 1e3
+    }),
+    ("horizontality", "horizontality [% of faces]", |c| {
+        c.horizontality
+    }),
 ];
 
 /// Every study file, `summary.json` last.
@@ -45,23 +54,30 @@ pub fn study_files(
     };
     let mut shapes = Vec::new();
     for r in &analysed {
-        let p = variant_dir(out, &r.variant).join(format!("o{}", r.orientation.unwrap_or(0))).join("shape.json");
-        let text = std::fs::read_to_string(&p).map_err(|e| StudyError::Io(format!("{}: {e}", p.display())))?;
+        let p = variant_dir(out, &r.variant)
+            .join(format!("o{}", r.orientation.unwrap_or(0)))
+            .join("shape.json");
+        let text = std::fs::read_to_string(&p)
+            .map_err(|e| StudyError::Io(format!("{}: {e}", p.display())))?;
         let shape: Shape = serde_json::from_str(&text)
             .map_err(|e| StudyError::Io(format!("{}: {e}", p.display())))?;
         shapes.push(shape);
     }
-    files.push(("contact_sheet.png".into(), contact_sheet(&analysed, &shapes)));
-    for i in 0..AXES.len() {
-        for j in i + 1..AXES.len() {
-            let name = format!("plots/{}_vs_{}.png", AXES[i].0, AXES[j].0);
+    files.push((
+        "contact_sheet.png".into(),
+        contact_sheet(&analysed, &shapes),
+    ));
+    for (i, a) in AXES.iter().enumerate() {
+        for (j, b) in AXES.iter().enumerate().skip(i + 1) {
+            let name = format!("plots/{}_vs_{}.png", a.0, b.0);
             files.push((name, scatter(&rows, i, j)));
         }
     }
     let best = analysed.first();
     if let Some(b) = best {
         let p = variant_dir(out, &b.variant).join("scene.ron");
-        let scene = std::fs::read(&p).map_err(|e| StudyError::Io(format!("{}: {e}", p.display())))?;
+        let scene =
+            std::fs::read(&p).map_err(|e| StudyError::Io(format!("{}: {e}", p.display())))?;
         files.push(("best.ron".into(), scene));
     }
     let valid = results.iter().filter(|r| r.reason.is_none()).count();
@@ -150,9 +166,27 @@ fn contact_sheet(rows: &[&Row], shapes: &[Shape]) -> Vec<u8> {
     let top = LABEL_BAND + 44;
     let (w, h) = (cols * TILE.0, lines * TILE.1 + top);
     let mut sheet = Canvas::new(w, h, [255, 255, 255]);
-    let umax = shapes.iter().map(Shape::max_displacement).fold(0.0, f32::max);
-    sheet.text(8, 4, "final displacement magnitude [mm], one scale for all; #rank, P: Pareto front", [0, 0, 0], 1);
-    sheet.colorbar(8, 30, w.saturating_sub(16).min(400), 10, Colormap::Viridis, 0.0, umax * 1e3, "mm");
+    let umax = shapes
+        .iter()
+        .map(Shape::max_displacement)
+        .fold(0.0, f32::max);
+    sheet.text(
+        8,
+        4,
+        "final displacement magnitude [mm], one scale for all; #rank, P: Pareto front",
+        [0, 0, 0],
+        1,
+    );
+    sheet.colorbar(
+        8,
+        30,
+        w.saturating_sub(16).min(400),
+        10,
+        Colormap::Viridis,
+        0.0,
+        umax * 1e3,
+        "mm",
+    );
     for (k, (row, shape)) in rows.iter().zip(shapes).enumerate() {
         let tile = tile_canvas(shape, umax);
         let (ox, oy) = ((k as u32 % cols) * TILE.0, top + (k as u32 / cols) * TILE.1);
@@ -162,10 +196,24 @@ fn contact_sheet(rows: &[&Row], shapes: &[Shape]) -> Vec<u8> {
             }
         }
         let rank = row.ranked.map_or(0, |r| r.rank);
-        let pareto = if row.ranked.is_some_and(|r| r.pareto) { " P" } else { "" };
-        let label = format!("#{rank} {}{pareto}  {:.2} mm", row.label(), shape.max_displacement() * 1e3);
+        let pareto = if row.ranked.is_some_and(|r| r.pareto) {
+            " P"
+        } else {
+            ""
+        };
+        let label = format!(
+            "#{rank} {}{pareto}  {:.2} mm",
+            row.label(),
+            shape.max_displacement() * 1e3
+        );
         sheet.text(ox as i64 + 6, oy as i64 + 4, &label, [0, 0, 0], 1);
-        sheet.rect_2d(ox as i64, oy as i64, TILE.0 as i64, TILE.1 as i64, [200, 200, 200]);
+        sheet.rect_2d(
+            ox as i64,
+            oy as i64,
+            TILE.0 as i64,
+            TILE.1 as i64,
+            [200, 200, 200],
+        );
     }
     sheet.to_png_bytes()
 }
@@ -177,13 +225,24 @@ fn tile_canvas(s: &Shape, umax: f32) -> Canvas {
     if pts.is_empty() {
         return c;
     }
-    let (lo, hi) = pts.iter().fold((Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)), |(a, b), p| (a.min(*p), b.max(*p)));
+    let (lo, hi) = pts.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(a, b), p| (a.min(*p), b.max(*p)),
+    );
     let cam = Camera::fit(lo, hi, View::Iso, c.width(), c.height());
-    let mag: Vec<f32> = s.displacement.iter().map(|d| Vec3::from_array(*d).length()).collect();
+    let mag: Vec<f32> = s
+        .displacement
+        .iter()
+        .map(|d| Vec3::from_array(*d).length())
+        .collect();
     for f in &s.faces {
         let tri = f[2] == f[3];
         let k = if tri { 3 } else { 4 };
-        let u = f[..k].iter().map(|&v| mag.get(v as usize).copied().unwrap_or(0.0)).sum::<f32>() / k as f32;
+        let u = f[..k]
+            .iter()
+            .map(|&v| mag.get(v as usize).copied().unwrap_or(0.0))
+            .sum::<f32>()
+            / k as f32;
         let colour = Colormap::Viridis.rgb(if umax > 0.0 { u / umax } else { 0.0 });
         let v = f.map(|i| pts.get(i as usize).copied().unwrap_or(Vec3::ZERO));
         if tri {

@@ -12,6 +12,9 @@
 use super::criteria::Criteria;
 use super::spec::Weights;
 
+/// One criterion read from a row.
+type Value = fn(&Criteria) -> f64;
+
 /// The ranking of one row.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ranked {
@@ -47,7 +50,7 @@ pub fn rank(rows: &[Option<Criteria>], w: &Weights) -> Vec<Option<Ranked>> {
         .filter_map(|(i, r)| r.as_ref().map(|c| (i, c)))
         .collect();
     // (value, weight, maximised) per criterion
-    let columns: [(fn(&Criteria) -> f64, f64, bool); 6] = [
+    let columns: [(Value, f64, bool); 6] = [
         (|c| c.area, w.area, true),
         (|c| c.max_von_mises, w.max_von_mises, false),
         (|c| c.max_displacement, w.max_displacement, false),
@@ -64,9 +67,11 @@ pub fn rank(rows: &[Option<Criteria>], w: &Weights) -> Vec<Option<Ranked>> {
                 if *weight == 0.0 {
                     continue;
                 }
-                let (lo, hi) = valid.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |m, r| {
-                    (m.0.min(value(r.1)), m.1.max(value(r.1)))
-                });
+                let (lo, hi) = valid
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |m, r| {
+                        (m.0.min(value(r.1)), m.1.max(value(r.1)))
+                    });
                 let n = if hi > lo {
                     let t = (value(c) - lo) / (hi - lo);
                     if *maximised { t } else { 1.0 - t }

@@ -55,7 +55,10 @@ pub struct Prepared {
 /// step, and must hold one `Cues(...)` spawner), and list the variants.
 pub fn prepare(study_file: &Path) -> Result<Prepared, StudyError> {
     let spec = StudySpec::load(study_file)?;
-    let dir = study_file.parent().map(Path::to_path_buf).unwrap_or_default();
+    let dir = study_file
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
     let base_path = dir.join(&spec.base);
     let base_file = base_path.display().to_string();
     let base_bytes = std::fs::read(&base_path).map_err(|e| {
@@ -66,7 +69,10 @@ pub fn prepare(study_file: &Path) -> Result<Prepared, StudyError> {
     })?;
     let base_text = String::from_utf8_lossy(&base_bytes).into_owned();
     cues_entry(&base_text, &base_file).map_err(StudyError::Input)?;
-    let base_dir = base_path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let base_dir = base_path
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
     let sim = Simulation::builder()
         .base_dir(base_dir.clone())
         .build_str(&base_text, &base_file)
@@ -75,7 +81,13 @@ pub fn prepare(study_file: &Path) -> Result<Prepared, StudyError> {
         Some(t) => t,
         None => match sim.world().get_resource::<VoxelField>() {
             // the voxel size as written (0.05, not its f32 neighbour 0.0500000007)
-            Some(f) => 0.5 * f.voxel_size().to_string().parse::<f64>().unwrap_or_default(),
+            Some(f) => {
+                0.5 * f
+                    .voxel_size()
+                    .to_string()
+                    .parse::<f64>()
+                    .unwrap_or_default()
+            }
             None => {
                 return Err(StudyError::Input(crate::scene::SceneError::whole(
                     &base_file,
@@ -139,9 +151,11 @@ fn write_plan(out: &Path, plan: &Plan) -> Result<(), StudyError> {
     let path = out.join("study.json");
     let text = serde_json::to_string_pretty(plan).map_err(|e| StudyError::Io(e.to_string()))?;
     if let Ok(old) = std::fs::read_to_string(&path) {
-        let same = serde_json::from_str::<Plan>(&old)
-            .is_ok_and(|p| p.variants == plan.variants && p.spec == plan.spec
-                && p.base_fnv1a64 == plan.base_fnv1a64);
+        let same = serde_json::from_str::<Plan>(&old).is_ok_and(|p| {
+            p.variants == plan.variants
+                && p.spec == plan.spec
+                && p.base_fnv1a64 == plan.base_fnv1a64
+        });
         if !same {
             return Err(StudyError::Input(crate::scene::SceneError::whole(
                 &path.display().to_string(),
@@ -177,7 +191,12 @@ fn clean(out: &Path, ids: &[&str]) -> Result<(), StudyError> {
 }
 
 /// Write a variant's files into a temporary folder and rename it into place.
-fn write_variant(out: &Path, id: &str, files: &[(String, Vec<u8>)], seconds: f64) -> Result<(), StudyError> {
+fn write_variant(
+    out: &Path,
+    id: &str,
+    files: &[(String, Vec<u8>)],
+    seconds: f64,
+) -> Result<(), StudyError> {
     let vdir = out.join("variants");
     let tmp = vdir.join(format!(".{id}.tmp{}", std::process::id()));
     if tmp.exists() {

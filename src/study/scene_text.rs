@@ -80,7 +80,9 @@ pub fn cues_entry(text: &str, file: &str) -> Result<std::ops::Range<usize>, Scen
                 text,
                 line,
                 col,
-                format!("the base scene of a study needs exactly one `Cues(...)` spawner; found {n}"),
+                format!(
+                    "the base scene of a study needs exactly one `Cues(...)` spawner; found {n}"
+                ),
             ))
         }
     }

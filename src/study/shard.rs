@@ -42,7 +42,8 @@ impl Shard {
     /// `SLURM_ARRAY_TASK_COUNT`, read through `var`.
     pub fn from_slurm(var: impl Fn(&str) -> Option<String>) -> Result<Self, String> {
         let get = |k: &str| {
-            var(k).ok_or_else(|| format!("--shard auto: {k} is not set (not in a Slurm job array?)"))
+            var(k)
+                .ok_or_else(|| format!("--shard auto: {k} is not set (not in a Slurm job array?)"))
         };
         let (id, count) = (get("SLURM_ARRAY_TASK_ID")?, get("SLURM_ARRAY_TASK_COUNT")?);
         Self::parse(&format!("{id}/{count}")).map_err(|e| {

@@ -169,7 +169,10 @@ impl Default for Weights {
 pub fn is_study(text: &str) -> bool {
     let mut rest = text.trim_start();
     while let Some(r) = rest.strip_prefix("//") {
-        rest = r.split_once('\n').map_or("", |(_, after)| after).trim_start();
+        rest = r
+            .split_once('\n')
+            .map_or("", |(_, after)| after)
+            .trim_start();
     }
     rest.starts_with("Study")
 }
@@ -208,7 +211,10 @@ impl StudySpec {
     /// Range checks that need no base scene.
     fn check(&self) -> Result<(), String> {
         if !(self.cue_radius.is_finite() && self.cue_radius >= 0.0) {
-            return Err(format!("cue_radius: expected >= 0 m, got {}", self.cue_radius));
+            return Err(format!(
+                "cue_radius: expected >= 0 m, got {}",
+                self.cue_radius
+            ));
         }
         if let Some(t) = self.filter.tolerance
             && !(t.is_finite() && t >= 0.0)

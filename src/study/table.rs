@@ -45,7 +45,11 @@ pub fn rows(results: &[VariantResult], weights: &Weights) -> Vec<Row> {
             out.push(Row {
                 variant: r.id.clone(),
                 orientation: None,
-                reason: Some(r.reason.clone().unwrap_or_else(|| "no orientation analysed".into())),
+                reason: Some(
+                    r.reason
+                        .clone()
+                        .unwrap_or_else(|| "no orientation analysed".into()),
+                ),
                 cues: r.cues.clone(),
                 criteria: None,
                 ranked: None,
@@ -92,7 +96,8 @@ pub fn csv(rows: &[Row]) -> String {
     let mut s = String::from(HEADER);
     s.push('\n');
     for r in rows {
-        let num = |f: fn(&Criteria) -> f64| r.criteria.map(|c| format!("{}", f(&c))).unwrap_or_default();
+        let num =
+            |f: fn(&Criteria) -> f64| r.criteria.map(|c| format!("{}", f(&c))).unwrap_or_default();
         let cells = [
             r.variant.clone(),
             r.orientation.map(|o| o.to_string()).unwrap_or_default(),

@@ -199,7 +199,10 @@ fn analyse(
             }
         }
     }
-    for (k, o) in orientations(ctx.spec.orientations, &sim)?.into_iter().enumerate() {
+    for (k, o) in orientations(ctx.spec.orientations, &sim)?
+        .into_iter()
+        .enumerate()
+    {
         let s = &o.results.summary;
         if !(s.max_von_mises.is_finite() && s.max_displacement.is_finite()) {
             return Err(Rejection::Failed(format!(

@@ -45,21 +45,54 @@ fn a_bad_study_file_exits_2_naming_file_line_and_column() {
     let bad = FILTERED.replace("layouts:", "layuots:");
     let study = write(dir.path(), "bad.ron", &bad);
     let out = dir.path().join("out");
-    let o = bin().args(["-q", "study"]).arg(&study).arg("--out").arg(&out).output().unwrap();
+    let o = bin()
+        .args(["-q", "study"])
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("bad.ron:4:5") && err.contains("layuots"), "{err}");
+    assert!(
+        err.contains("bad.ron:4:5") && err.contains("layuots"),
+        "{err}"
+    );
     assert!(!out.exists(), "nothing may be written");
     // a base scene without a Cues spawner
-    write(dir.path(), "nocues.ron", &BASE.replace("Cues(cues: [Point(at: (0.5, 0.5, 0.5))]), ", ""));
-    let study = write(dir.path(), "s.ron", &FILTERED.replace("base.ron", "nocues.ron"));
-    let o = bin().args(["-q", "study"]).arg(&study).arg("--out").arg(&out).output().unwrap();
+    write(
+        dir.path(),
+        "nocues.ron",
+        &BASE.replace("Cues(cues: [Point(at: (0.5, 0.5, 0.5))]), ", ""),
+    );
+    let study = write(
+        dir.path(),
+        "s.ron",
+        &FILTERED.replace("base.ron", "nocues.ron"),
+    );
+    let o = bin()
+        .args(["-q", "study"])
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("nocues.ron") && err.contains("Cues(...)"), "{err}");
+    assert!(
+        err.contains("nocues.ron") && err.contains("Cues(...)"),
+        "{err}"
+    );
     // a shard out of range
     let study = write(dir.path(), "f.ron", FILTERED);
-    let o = bin().args(["-q", "study"]).arg(&study).arg("--out").arg(&out).args(["--shard", "3/3"]).output().unwrap();
+    let o = bin()
+        .args(["-q", "study"])
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .args(["--shard", "3/3"])
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("0 <= I < N"));
     assert!(!out.exists());
@@ -73,27 +106,60 @@ fn slurm_shards_then_collect_give_the_table_of_filtered_layouts() {
     let out = dir.path().join("out");
     // shard 0 of 2 alone: variants v000 and v002; collect refuses the unfinished folder
     let run = |task: &str| {
-        bin().args(["-q", "study"]).arg(&study).arg("--out").arg(&out).args(["--shard", "auto"])
-            .env("SLURM_ARRAY_TASK_ID", task).env("SLURM_ARRAY_TASK_COUNT", "2").output().unwrap()
+        bin()
+            .args(["-q", "study"])
+            .arg(&study)
+            .arg("--out")
+            .arg(&out)
+            .args(["--shard", "auto"])
+            .env("SLURM_ARRAY_TASK_ID", task)
+            .env("SLURM_ARRAY_TASK_COUNT", "2")
+            .output()
+            .unwrap()
     };
     let o = run("0");
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     assert!(out.join("variants/v000/result.json").is_file());
     assert!(out.join("variants/v002/result.json").is_file());
     assert!(!out.join("variants/v001").exists() && !out.join("study.csv").exists());
-    let o = bin().args(["-q", "study", "collect"]).arg(&out).output().unwrap();
+    let o = bin()
+        .args(["-q", "study", "collect"])
+        .arg(&out)
+        .output()
+        .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("v001") && err.contains("v003"), "{err}");
     // without the Slurm variables, `auto` is refused
-    let o = bin().args(["-q", "study"]).arg(&study).arg("--out").arg(&out).args(["--shard", "auto"])
-        .env_remove("SLURM_ARRAY_TASK_ID").output().unwrap();
+    let o = bin()
+        .args(["-q", "study"])
+        .arg(&study)
+        .arg("--out")
+        .arg(&out)
+        .args(["--shard", "auto"])
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2));
     // shard 1 of 2 finishes the study, which then writes its table; collect writes the same
     let o = run("1");
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let csv = std::fs::read_to_string(out.join("study.csv")).unwrap();
-    let o = bin().args(["-q", "study", "collect"]).arg(&out).output().unwrap();
+    let o = bin()
+        .args(["-q", "study", "collect"])
+        .arg(&out)
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(0));
     assert_eq!(std::fs::read_to_string(out.join("study.csv")).unwrap(), csv);
     let lines: Vec<&str> = csv.lines().collect();
@@ -102,13 +168,30 @@ fn slurm_shards_then_collect_give_the_table_of_filtered_layouts() {
     assert!(lines[0].ends_with(",score,pareto,rank"));
     let axes = ["X", "Y", "Z", "Z"];
     for (k, line) in lines[1..].iter().enumerate() {
-        assert!(line.starts_with(&format!("v{k:03},,false,\"cues 0, 1 and 2 share {}", axes[k])), "{line}");
+        assert!(
+            line.starts_with(&format!(
+                "v{k:03},,false,\"cues 0, 1 and 2 share {}",
+                axes[k]
+            )),
+            "{line}"
+        );
         assert!(line.ends_with(",false,"), "{line}");
     }
-    assert!(lines[1].contains(",0.5 0.5 0.5;0.52 1.0 0.7;0.54 1.5 0.3,"), "{}", lines[1]);
+    assert!(
+        lines[1].contains(",0.5 0.5 0.5;0.52 1.0 0.7;0.54 1.5 0.3,"),
+        "{}",
+        lines[1]
+    );
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let s = &summary["study"];
-    assert_eq!((s["variants"].as_u64(), s["valid"].as_u64(), s["rejected"].as_u64()), (Some(4), Some(0), Some(4)));
+    assert_eq!(
+        (
+            s["variants"].as_u64(),
+            s["valid"].as_u64(),
+            s["rejected"].as_u64()
+        ),
+        (Some(4), Some(0), Some(4))
+    );
     assert!(s["best"].is_null() && !out.join("best.ron").exists());
 }

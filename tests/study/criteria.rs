@@ -13,13 +13,15 @@ fn grid(nu: usize, nv: usize, f: impl Fn(f64, f64) -> DVec3) -> PolyMesh {
     let mut m = PolyMesh::default();
     for j in 0..=nv {
         for i in 0..=nu {
-            m.positions.push(f(i as f64 / nu as f64, j as f64 / nv as f64));
+            m.positions
+                .push(f(i as f64 / nu as f64, j as f64 / nv as f64));
         }
     }
     let at = |i: usize, j: usize| (j * (nu + 1) + i) as u32;
     for j in 0..nv {
         for i in 0..nu {
-            m.quads.push([at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]);
+            m.quads
+                .push([at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]);
         }
     }
     m
@@ -34,7 +36,10 @@ fn horizontality_counts_faces_within_the_angle_and_the_elevation_band() {
     let t = 30f64.to_radians();
     let tilted = grid(4, 4, |u, v| DVec3::new(u * t.cos(), v, u * t.sin()));
     assert_eq!(horizontality_pct(&tilted, &s), 0.0);
-    let wide = CriteriaSettings { angle_deg: 45.0, ..s };
+    let wide = CriteriaSettings {
+        angle_deg: 45.0,
+        ..s
+    };
     assert_eq!(horizontality_pct(&tilted, &wide), 100.0);
     // two flat plates 1 m apart, 16 faces each, plus a vertical wall of 8 faces between them:
     // all heights -> 32 of 40 faces; the band 0.5..1.5 m above the lowest point -> the upper
@@ -45,10 +50,14 @@ fn horizontality_counts_faces_within_the_angle_and_the_elevation_band() {
     for m in [top, wall] {
         let base = two.positions.len() as u32;
         two.positions.extend(m.positions);
-        two.quads.extend(m.quads.iter().map(|q| q.map(|v| v + base)));
+        two.quads
+            .extend(m.quads.iter().map(|q| q.map(|v| v + base)));
     }
     assert!((horizontality_pct(&two, &s) - 80.0).abs() < 1e-9);
-    let band = CriteriaSettings { elevation: Some((0.5, 1.5)), ..s };
+    let band = CriteriaSettings {
+        elevation: Some((0.5, 1.5)),
+        ..s
+    };
     assert!((horizontality_pct(&two, &band) - 40.0).abs() < 1e-9);
 }
 
@@ -62,7 +71,11 @@ fn mass_of_a_plate_is_area_times_thickness_times_density() {
     let model = build_model(&plate.positions, &plate.quads, &p).unwrap();
     // 2 m^2 x 0.004 m x 1950 kg/m^3 (the paper's fibreglass, Table 1)
     let want = 2.0 * 0.004 * 1950.0;
-    assert!((model_mass(&model) - want).abs() < 1e-9 * want, "{}", model_mass(&model));
+    assert!(
+        (model_mass(&model) - want).abs() < 1e-9 * want,
+        "{}",
+        model_mass(&model)
+    );
 }
 
 #[test]
@@ -73,11 +86,19 @@ fn doubly_curved_share_is_zero_on_a_cylinder_and_all_on_a_sphere() {
         let a = std::f64::consts::PI * u;
         DVec3::new(r * a.cos(), v, r * a.sin())
     });
-    assert!(doubly_curved_pct(&cyl, 1e-6) < 1e-9, "{}", doubly_curved_pct(&cyl, 1e-6));
+    assert!(
+        doubly_curved_pct(&cyl, 1e-6) < 1e-9,
+        "{}",
+        doubly_curved_pct(&cyl, 1e-6)
+    );
     // a band of a sphere of radius 0.5 m (K = 4 1/m^2) between latitudes -60 and +60 degrees
     let sph = grid(24, 12, |u, v| {
         let (lon, lat) = (std::f64::consts::PI * u, (v - 0.5) * 120f64.to_radians());
-        DVec3::new(r * lat.cos() * lon.cos(), r * lat.cos() * lon.sin(), r * lat.sin())
+        DVec3::new(
+            r * lat.cos() * lon.cos(),
+            r * lat.cos() * lon.sin(),
+            r * lat.sin(),
+        )
     });
     assert_eq!(doubly_curved_pct(&sph, 1.0), 100.0);
     // the same band read against K >= 8 1/m^2 (radius 0.354 m): none of it

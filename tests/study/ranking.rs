@@ -77,7 +77,11 @@ fn weights_change_the_order_as_computed_by_hand() {
     let front: Vec<bool> = r.iter().flatten().map(|k| k.pareto).collect();
     assert_eq!(front, [false, true, false, true]);
     // mass weighted alone (minimised, mass = 10 area): C (60 kg) first, n = 1; A and D 0.
-    let w = Weights { max_displacement: 0.0, mass: 1.0, ..w };
+    let w = Weights {
+        max_displacement: 0.0,
+        mass: 1.0,
+        ..w
+    };
     let r = rank(&table(), &w);
     assert_eq!(r[2].unwrap().rank, 1);
     assert!((r[1].unwrap().score - 0.5).abs() < 1e-12);

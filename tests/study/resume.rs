@@ -38,7 +38,11 @@ fn setup(dir: &Path) -> PathBuf {
 }
 
 fn in_pool<R: Send>(threads: usize, f: impl FnOnce() -> R + Send) -> R {
-    rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(f)
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
 }
 
 /// Every file under `dir/variants` but `timing.json`: relative path -> (bytes, mtime).
@@ -78,7 +82,10 @@ fn one_run_shards_and_a_resumed_run_give_the_same_table_at_1_and_2_threads() {
     let study = setup(tmp.path());
     let prepared = prepare(&study).unwrap();
     assert_eq!(prepared.plan.variants.len(), 4);
-    assert_eq!(prepared.context.tolerance, 0.025, "half of the 0.05 m voxel");
+    assert_eq!(
+        prepared.context.tolerance, 0.025,
+        "half of the 0.05 m voxel"
+    );
     let silent = Progress::default();
 
     // one run, one thread
@@ -88,44 +95,90 @@ fn one_run_shards_and_a_resumed_run_give_the_same_table_at_1_and_2_threads() {
     assert!(report.collected && report.skipped.is_empty());
     let csv_a = std::fs::read(a.join("study.csv")).unwrap();
     let text = String::from_utf8(csv_a.clone()).unwrap();
-    let rows: Vec<Vec<&str>> = text.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
     assert_eq!(rows.len(), 4, "{text}");
-    assert!(text.contains("v001,,false,\"cues 0, 1 and 2 share Z"), "{text}");
+    assert!(
+        text.contains("v001,,false,\"cues 0, 1 and 2 share Z"),
+        "{text}"
+    );
     let valid: Vec<&Vec<&str>> = rows.iter().filter(|r| r[2] == "true").collect();
-    assert!(valid.len() >= 2, "at least two layouts of the tiny chain give a valid mesh:\n{text}");
-    let mut ranks: Vec<usize> = valid.iter().map(|r| r[r.len() - 1].parse().unwrap()).collect();
+    assert!(
+        valid.len() >= 2,
+        "at least two layouts of the tiny chain give a valid mesh:\n{text}"
+    );
+    let mut ranks: Vec<usize> = valid
+        .iter()
+        .map(|r| r[r.len() - 1].parse().unwrap())
+        .collect();
     ranks.sort_unstable();
     assert_eq!(ranks, (1..=valid.len()).collect::<Vec<_>>());
-    assert!(valid.iter().any(|r| r[r.len() - 2] == "true"), "someone is on the Pareto front");
+    assert!(
+        valid.iter().any(|r| r[r.len() - 2] == "true"),
+        "someone is on the Pareto front"
+    );
     for r in &valid {
         let num = |k: usize| r[k].parse::<f64>().unwrap();
         // area m^2, von Mises Pa, displacement m, horizontality %, mass kg: physical ranges
         assert!(num(5) > 0.1 && num(6) > 0.0 && num(7) > 0.0 && (0.0..=100.0).contains(&num(8)));
         // mass = area x 4 mm x 1950 kg/m^3 (one piece, nothing dropped), 1e-9 relative
-        assert!((num(9) - num(5) * 0.004 * 1950.0).abs() < 1e-9 * num(9), "{r:?}");
+        assert!(
+            (num(9) - num(5) * 0.004 * 1950.0).abs() < 1e-9 * num(9),
+            "{r:?}"
+        );
     }
-    for f in ["summary.json", "contact_sheet.png", "plots/area_vs_horizontality.png", "best.ron"] {
+    for f in [
+        "summary.json",
+        "contact_sheet.png",
+        "plots/area_vs_horizontality.png",
+        "best.ron",
+    ] {
         assert!(a.join(f).is_file(), "{f}");
     }
     // each analysed orientation has its LS-DYNA deck
     for r in &valid {
-        assert!(a.join(format!("variants/{}/o0/structure.k", r[0])).is_file());
+        assert!(
+            a.join(format!("variants/{}/o0/structure.k", r[0]))
+                .is_file()
+        );
     }
     let best = std::fs::read_to_string(a.join("best.ron")).unwrap();
     let best_id = valid.iter().find(|r| r[r.len() - 1] == "1").unwrap()[0];
-    assert_eq!(best, std::fs::read_to_string(a.join(format!("variants/{best_id}/scene.ron"))).unwrap());
+    assert_eq!(
+        best,
+        std::fs::read_to_string(a.join(format!("variants/{best_id}/scene.ron"))).unwrap()
+    );
 
     // three shards at two threads, then collect
     let b = tmp.path().join("b");
     for i in 0..3 {
-        let r = in_pool(2, || run(&prepared, &b, Shard { index: i, count: 3 }, 2, &silent)).unwrap();
+        let r = in_pool(2, || {
+            run(&prepared, &b, Shard { index: i, count: 3 }, 2, &silent)
+        })
+        .unwrap();
         assert_eq!(r.collected, i == 2);
     }
     std::fs::remove_file(b.join("study.csv")).unwrap();
     collect(&b, 2).unwrap();
-    assert_eq!(std::fs::read(b.join("study.csv")).unwrap(), csv_a, "3 shards + collect");
-    assert_eq!(variant_files(&a).into_iter().map(|(k, v)| (k, v.0)).collect::<Vec<_>>(),
-        variant_files(&b).into_iter().map(|(k, v)| (k, v.0)).collect::<Vec<_>>(), "variant files");
+    assert_eq!(
+        std::fs::read(b.join("study.csv")).unwrap(),
+        csv_a,
+        "3 shards + collect"
+    );
+    assert_eq!(
+        variant_files(&a)
+            .into_iter()
+            .map(|(k, v)| (k, v.0))
+            .collect::<Vec<_>>(),
+        variant_files(&b)
+            .into_iter()
+            .map(|(k, v)| (k, v.0))
+            .collect::<Vec<_>>(),
+        "variant files"
+    );
 
     // killed midway: v002 missing, v003 half-written, a temporary folder of v002 left behind
     let c = tmp.path().join("c");
@@ -134,13 +187,21 @@ fn one_run_shards_and_a_resumed_run_give_the_same_table_at_1_and_2_threads() {
     std::fs::remove_dir_all(c.join("variants/v002")).unwrap();
     std::fs::remove_file(c.join("variants/v003/result.json")).unwrap();
     std::fs::create_dir_all(c.join("variants/.v002.tmp999999/o0")).unwrap();
-    std::fs::write(c.join("variants/.v002.tmp999999/o0/structure.k"), "*KEYWORD\n").unwrap();
+    std::fs::write(
+        c.join("variants/.v002.tmp999999/o0/structure.k"),
+        "*KEYWORD\n",
+    )
+    .unwrap();
     let before = variant_files(&c);
     std::thread::sleep(std::time::Duration::from_millis(20));
     let r = in_pool(2, || run(&prepared, &c, Shard::default(), 2, &silent)).unwrap();
     assert_eq!(r.ran, ["v002", "v003"]);
     assert_eq!(r.skipped, ["v000", "v001"]);
-    assert_eq!(std::fs::read(c.join("study.csv")).unwrap(), csv_a, "resumed run");
+    assert_eq!(
+        std::fs::read(c.join("study.csv")).unwrap(),
+        csv_a,
+        "resumed run"
+    );
     assert!(!c.join("variants/.v002.tmp999999").exists());
     let after = variant_files(&c);
     for (k, v) in &before {

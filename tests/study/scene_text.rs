@@ -31,7 +31,10 @@ fn the_cues_entry_is_replaced_and_the_rest_kept() {
     let mut sim = deep_trails::sim::Simulation::from_scene_str(&text).unwrap();
     sim.step().unwrap();
     let mut q = sim.world_mut().query::<&deep_trails::trails::Cue>();
-    let centres: Vec<[f32; 3]> = q.iter(sim.world()).map(|c| c.spec.centre().to_array()).collect();
+    let centres: Vec<[f32; 3]> = q
+        .iter(sim.world())
+        .map(|c| c.spec.centre().to_array())
+        .collect();
     assert_eq!(centres, [[0.25, 0.5, 0.3], [1.0, 1.25, 0.5]]);
     // radius 0: points
     let pts = variant_scene(BASE, "base.ron", &cues, 0.0).unwrap();
@@ -42,7 +45,10 @@ fn the_cues_entry_is_replaced_and_the_rest_kept() {
 fn a_base_scene_without_or_with_two_cues_entries_is_refused() {
     let none = BASE.replace("Cues(cues: [Point", "Agents(cues: [Point");
     let e = cues_entry(&none, "base.ron").unwrap_err().to_string();
-    assert!(e.starts_with("base.ron: ") && e.contains("found none"), "{e}");
+    assert!(
+        e.starts_with("base.ron: ") && e.contains("found none"),
+        "{e}"
+    );
     let two = BASE.replace("Agents(count: 10)", "Cues(cues: [])");
     let e = cues_entry(&two, "base.ron").unwrap_err();
     assert_eq!((e.line, e.col), (7, 9), "{e}");
