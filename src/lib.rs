@@ -16,6 +16,7 @@
 //! - [`bodies`]: agent bodies with tentacles on a shell, the ornament network of carbon ribs
 //! - [`io`]: writers and readers
 //! - [`render`]: PNG pictures
+//! - [`study`]: the design study (cue layouts, filter, criteria, ranking, sharding)
 //! - [`cli`]: the command line
 
 pub mod bodies;
@@ -31,4 +32,5 @@ pub mod prelude;
 pub mod render;
 pub mod scene;
 pub mod sim;
+pub mod study;
 pub mod trails;
