@@ -60,6 +60,7 @@ pub fn measure(mesh: &PolyMesh, p: &MeshParams) -> MeshReport {
         holes_filled: 0,
         hole_triangles_added: 0,
         quad_remeshing: None,
+        sheet: None,
     }
 }
 

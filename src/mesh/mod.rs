@@ -19,6 +19,7 @@ pub mod quadmesh;
 pub mod quality;
 pub mod radius;
 pub mod render;
+pub mod sheet;
 pub mod stage;
 pub mod system;
 pub mod trimesh;
@@ -27,7 +28,7 @@ pub mod vertex_faces;
 pub use cloud::OrientedCloud;
 pub use error::MeshError;
 pub use quadmesh::{PolyMesh, QuadMesh};
-pub use stage::{MeshParams, MeshReport, reconstruct};
+pub use stage::{MeshMethod, MeshParams, MeshReport, reconstruct};
 pub use system::ShellMesh;
 pub use trimesh::TriMesh;
 

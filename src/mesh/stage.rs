@@ -15,6 +15,7 @@ use super::normals::{
 use super::quad::{QuadParams, QuadStats, remesh_quads};
 use super::quality::{QualityReport, QualityThresholds};
 use super::radius::{DENSITY_NEIGHBOURS, auto_radii_from_knn};
+use super::sheet::{SheetParams, SheetStats, sheet_quads};
 use super::{MeshError, OrientedCloud, PolyMesh};
 use crate::geom::PointIndex;
 use std::time::Instant;
@@ -26,6 +27,17 @@ pub enum Radii {
     Auto,
     /// Absolute radii (model units), increasing.
     List(Vec<f64>),
+}
+
+/// How the cloud becomes a mesh.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum MeshMethod {
+    /// Ball pivoting, cleaning, hole filling and the optional quad remeshing (default): any
+    /// surface, closed or open, if the cloud samples it evenly.
+    BallPivoting,
+    /// Resampling onto an even quad grid over the cloud's principal plane (see
+    /// [`super::sheet`]): one manifold all-quad piece from an uneven cloud of one open sheet.
+    Sheet(SheetParams),
 }
 
 /// What to do with the cloud's normals.
@@ -45,6 +57,9 @@ crate::sim_params! {
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MeshParams {
+    /// `BallPivoting` or `Sheet(cell: .., min_density: .., closing: .., smoothing: ..)`, the
+    /// even quad grid over the principal plane (always quads) [-].
+    pub method: MeshMethod,
     /// Ball radii: `Auto` or `Fixed([r1, r2, ...])` [m].
     pub radii: Radii,
     /// Multiples of the point spacing used by `Auto` radii: one radius that closes evenly spaced
@@ -71,6 +86,7 @@ pub struct MeshParams {
 impl Default for MeshParams {
     fn default() -> Self {
         Self {
+            method: MeshMethod::BallPivoting,
             radii: Radii::Auto,
             radius_factors: vec![1.8, 2.7],
             normals: NormalMode::Auto,
@@ -129,6 +145,8 @@ pub struct MeshReport {
     pub hole_triangles_added: usize,
     /// Quad remeshing counts (if quads were made).
     pub quad_remeshing: Option<QuadStats>,
+    /// Sheet remeshing counts (method `Sheet`).
+    pub sheet: Option<SheetStats>,
 }
 
 /// Check parameters before work.
@@ -159,6 +177,9 @@ pub fn validate_params(p: &MeshParams) -> Result<(), MeshError> {
             ),
         );
     }
+    if let MeshMethod::Sheet(s) = &p.method {
+        super::sheet::validate(s)?;
+    }
     if !(0.0..1.0).contains(&p.clean.min_component_area_fraction) {
         return bad(
             "clean.min_component_area_fraction",
@@ -182,6 +203,17 @@ pub fn reconstruct(
     let start = Instant::now();
     validate_params(p)?;
     cloud.validate()?;
+    if let MeshMethod::Sheet(s) = &p.method {
+        let (quads, sheet) = sheet_quads(&cloud, s, &p.quality)?;
+        let mesh = PolyMesh::from(quads);
+        let measured = super::load::measure(&mesh, p);
+        let report = MeshReport {
+            seconds: start.elapsed().as_secs_f64(),
+            sheet: Some(sheet),
+            ..measured
+        };
+        return Ok((mesh, report));
+    }
     let index = PointIndex::build(&cloud.points)?;
     // one k-NN pass shared by normal checks, estimation, orientation and the spacing
     let knn = index.all_nearest(&cloud.points, DENSITY_NEIGHBOURS.max(NORMAL_NEIGHBOURS));
