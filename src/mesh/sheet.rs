@@ -19,12 +19,13 @@
 //!    be one piece: a piece joined to the rest by no edge carries no load to a support) and
 //!    interior gaps are filled (a sheet sampled by planes is continuous; a gap is missing
 //!    samples);
-//! 4. the height of each grid node is the Gaussian-weighted mean of the heights of the points
-//!    around it, reweighted once against outliers (a moving-least-squares fit of degree 0,
-//!    Levin, "Mesh-independent surface interpolation", 2003), nodes without points take the mean
+//! 4. the height of each grid node is a Gaussian-weighted least-squares plane through the
+//!    points around it, reweighted once against outliers (a moving-least-squares fit of degree
+//!    1, Levin, "Mesh-independent surface interpolation", 2003), nodes without points take the mean
 //!    of their neighbours, and `smoothing` Laplacian passes (weight 1/2) fair the sheet;
 //! 5. up to `fairing` more passes run over the corners of the quads that still fail an element
-//!    quality threshold (warped by the cloud's noise), until every quad meets them.
+//!    quality threshold (warped by the cloud's noise) and their neighbours, until every quad
+//!    meets them.
 //!
 //! The mesh is a height field over the principal plane: a sheet that folds back over that plane
 //! (a tube, a closed dome) is flattened to its mean height there; such clouds need ball
@@ -50,7 +51,7 @@ pub struct SheetParams {
     /// Laplacian smoothing passes over the node heights (default 4).
     pub smoothing: usize,
     /// Most extra passes over the corners of quads that still fail a quality threshold
-    /// (default 200).
+    /// (default 1000).
     pub fairing: usize,
 }
 
@@ -61,7 +62,7 @@ impl Default for SheetParams {
             min_density: 0.25,
             closing: 1,
             smoothing: 4,
-            fairing: 200,
+            fairing: 1000,
         }
     }
 }
@@ -432,7 +433,7 @@ pub fn sheet_quads(
                 0.0,
             );
             index.within_into(q, reach, &mut hits);
-            weighted_height(&hits, &local, cell)
+            weighted_height(&hits, &local, (q.x, q.y), cell)
         })
         .collect();
     // neighbours of each node along the grid lines of kept cells
@@ -454,8 +455,7 @@ pub fn sheet_quads(
             if j + 1 < mv && edge_used(k, k + mu) && (cell_on(ii - 1, jj) || cell_on(ii, jj)) {
                 out.push(node[k + mu]);
             }
-            if j > 0 && edge_used(k, k - mu) && (cell_on(ii - 1, jj - 1) || cell_on(ii, jj - 1))
-            {
+            if j > 0 && edge_used(k, k - mu) && (cell_on(ii - 1, jj - 1) || cell_on(ii, jj - 1)) {
                 out.push(node[k - mu]);
             }
             out
@@ -520,6 +520,7 @@ pub fn sheet_quads(
     // fairing where the sheet stays too warped: Laplacian passes over the corners of the quads
     // that fail a threshold, until none does (a flat grid meets every one)
     let mut fairing_passes = 0;
+    let mut grown = vec![false; ids.len()];
     while fairing_passes < p.fairing {
         let positions = place(&h);
         let mut marked = vec![false; ids.len()];
@@ -536,6 +537,16 @@ pub fn sheet_quads(
         if !any {
             break;
         }
+        // and their neighbours, so a warped corner is not pulled back by its own ring
+        for v in 0..ids.len() {
+            if marked[v] {
+                for &w in &neighbours[v] {
+                    grown[w as usize] = true;
+                }
+                grown[v] = true;
+            }
+        }
+        let marked = std::mem::replace(&mut grown, vec![false; ids.len()]);
         h = (0..ids.len())
             .map(|v| {
                 let nb = &neighbours[v];
@@ -590,30 +601,71 @@ pub fn sheet_quads(
     Ok((QuadMesh { positions, quads }, stats))
 }
 
-/// Height at a node from the points `hits` around it: Gaussian weights exp(-(d / cell)^2), then
-/// once more with Cauchy weights 1 / (1 + (r / sigma)^2) on the residuals r, sigma the weighted
-/// spread (at least a quarter cell), so a fold or a stray plane does not drag the node.
-fn weighted_height(hits: &[crate::geom::Hit<f64>], local: &[DVec3], cell: f64) -> Option<f64> {
+/// Height at a node from the points `hits` around it (`d` their offsets from the node in the
+/// plane): a weighted least-squares plane h = a + b du + c dv evaluated at the node (a
+/// moving-least-squares fit of degree 1, Levin 2003: exact for a sloped plane even where the
+/// points lie on one side, as on the rim). Weights are Gaussian, exp(-(d / cell)^2), then once
+/// more times Cauchy weights 1 / (1 + (r / sigma)^2) on the residuals r, sigma their weighted
+/// spread (at least a quarter cell), so a fold or a stray plane does not drag the node. Falls
+/// back to the weighted mean where the points do not span the plane.
+fn weighted_height(
+    hits: &[crate::geom::Hit<f64>],
+    local: &[DVec3],
+    node: (f64, f64),
+    cell: f64,
+) -> Option<f64> {
     if hits.is_empty() {
         return None;
     }
+    let pts: Vec<DVec3> = hits
+        .iter()
+        .map(|h| {
+            let l = local[h.index as usize];
+            DVec3::new(l.x - node.0, l.y - node.1, l.z)
+        })
+        .collect();
     let w0: Vec<f64> = hits
         .iter()
         .map(|h| (-(h.distance / cell).powi(2)).exp())
         .collect();
-    let z = |k: usize| local[hits[k].index as usize].z;
+    let fit = |w: &[f64]| -> [f64; 3] {
+        let sw: f64 = w.iter().sum();
+        let mean = pts.iter().zip(w).map(|(p, w)| w * p.z).sum::<f64>() / sw;
+        // normal equations of the weighted plane fit, in units of the cell for conditioning
+        let mut m = [[0.0f64; 3]; 3];
+        let mut r = [0.0f64; 3];
+        for (p, &wk) in pts.iter().zip(w) {
+            let b = [1.0, p.x / cell, p.y / cell];
+            for a in 0..3 {
+                for c in 0..3 {
+                    m[a][c] += wk * b[a] * b[c];
+                }
+                r[a] += wk * b[a] * p.z;
+            }
+        }
+        let det = glam::DMat3::from_cols_array_2d(&m).determinant();
+        if pts.len() < 3 || det.abs() < 1e-6 * sw * sw * sw {
+            return [mean, 0.0, 0.0];
+        }
+        let sol = glam::DMat3::from_cols_array_2d(&m).inverse() * DVec3::from_array(r);
+        [sol.x, sol.y / cell, sol.z / cell]
+    };
+    let residual = |c: [f64; 3], p: &DVec3| p.z - (c[0] + c[1] * p.x + c[2] * p.y);
+    let c0 = fit(&w0);
     let sw: f64 = w0.iter().sum();
-    let mean = (0..hits.len()).map(|k| w0[k] * z(k)).sum::<f64>() / sw;
-    let var = (0..hits.len())
-        .map(|k| w0[k] * (z(k) - mean).powi(2))
+    let var = pts
+        .iter()
+        .zip(&w0)
+        .map(|(p, w)| w * residual(c0, p).powi(2))
         .sum::<f64>()
         / sw;
     let sigma = var.sqrt().max(0.25 * cell);
-    let w1: Vec<f64> = (0..hits.len())
-        .map(|k| w0[k] / (1.0 + ((z(k) - mean) / sigma).powi(2)))
+    let w1: Vec<f64> = pts
+        .iter()
+        .zip(&w0)
+        .map(|(p, w)| w / (1.0 + (residual(c0, p) / sigma).powi(2)))
         .collect();
-    let sw1: f64 = w1.iter().sum();
-    Some((0..hits.len()).map(|k| w1[k] * z(k)).sum::<f64>() / sw1)
+    Some(fit(&w1)[0])
 }
 
 #[cfg(test)]

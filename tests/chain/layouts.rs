@@ -68,7 +68,12 @@ fn scene(cues: &[DVec3], seed: u64) -> String {
         .collect();
     let agents: Vec<String> = cues
         .iter()
-        .map(|c| format!("Agents(count: 150, region: Sphere(center: {}, radius: 0.5))", f(c)))
+        .map(|c| {
+            format!(
+                "Agents(count: 150, region: Sphere(center: {}, radius: 0.5))",
+                f(c)
+            )
+        })
         .collect();
     format!(
         r#"Scene(name: "chain", seed: {seed},
@@ -125,19 +130,27 @@ fn check_chain(cues: &[DVec3], seed: u64, what: &str) {
     for s in &model.spcs {
         match s.target {
             SpcTarget::Node(id) => supports.push(z_of(id)),
-            SpcTarget::Set(set) => supports.extend(model.node_sets[&set].iter().map(|&id| z_of(id))),
+            SpcTarget::Set(set) => {
+                supports.extend(model.node_sets[&set].iter().map(|&id| z_of(id)))
+            }
         }
     }
     let zmin = supports.iter().copied().fold(f64::INFINITY, f64::min);
     let zmax = supports.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    assert!(zmax - zmin <= 0.05 + 1e-9, "{what}: supports span {zmin}..{zmax}");
+    assert!(
+        zmax - zmin <= 0.05 + 1e-9,
+        "{what}: supports span {zmin}..{zmax}"
+    );
     let lowest = shell
         .mesh
         .positions
         .iter()
         .map(|p| p.z)
         .fold(f64::INFINITY, f64::min);
-    assert!(lowest.is_finite() && zmin >= lowest - 1e-9, "{what}: supports on the mesh");
+    assert!(
+        lowest.is_finite() && zmin >= lowest - 1e-9,
+        "{what}: supports on the mesh"
+    );
 }
 
 #[test]

@@ -21,7 +21,11 @@ pub fn assert_fe_ready(r: &MeshReport, what: &str) {
     assert_eq!(r.components, 1, "{what}: components {r:#?}");
     assert_eq!(r.nonmanifold_edges, 0, "{what}: non-manifold edges");
     assert_eq!(r.nonmanifold_vertices, 0, "{what}: non-manifold vertices");
-    assert!(r.quads > 0 && r.triangles == 0, "{what}: all quads ({} triangles)", r.triangles);
+    assert!(
+        r.quads > 0 && r.triangles == 0,
+        "{what}: all quads ({} triangles)",
+        r.triangles
+    );
     assert!(
         q.passing_pct >= MIN_PASSING_PCT,
         "{what}: {:.1} % within the thresholds, {MIN_PASSING_PCT} % needed: {q:#?}",

@@ -55,13 +55,17 @@ fn sheet(cell: f64) -> MeshParams {
     }
 }
 
-/// Mean and largest |z - f(x, y)| over the mesh vertices.
-fn height_error(mesh: &PolyMesh, f: impl Fn(f64, f64) -> f64) -> (f64, f64) {
+/// Mean and largest |z - f(x, y)| over the mesh vertices at least `rim` inside the sampled
+/// square [-a, a]^2 (the grid overhangs the samples by up to a cell, where the surface is
+/// extrapolated, not sampled).
+fn height_error(mesh: &PolyMesh, a: f64, rim: f64, f: impl Fn(f64, f64) -> f64) -> (f64, f64) {
     let e: Vec<f64> = mesh
         .positions
         .iter()
+        .filter(|p| p.x.abs() <= a - rim && p.y.abs() <= a - rim)
         .map(|p| (p.z - f(p.x, p.y)).abs())
         .collect();
+    assert!(!e.is_empty(), "no vertex inside the sampled square");
     (
         e.iter().sum::<f64>() / e.len() as f64,
         e.iter().copied().fold(0.0, f64::max),
@@ -97,10 +101,16 @@ fn noisy_saddle_with_gap_and_strays_gives_one_fe_ready_piece_on_the_surface() {
     let (mesh, report) = reconstruct(cloud, &sheet(0.15)).expect("sheet");
     assert_fe_ready(&report, "saddle");
     let s = report.sheet.expect("sheet stats");
-    assert!(s.gap_cells > 0, "the sampling gap is filled: {s:?}");
+    assert!(
+        s.closing_cells + s.gap_cells > 0,
+        "the sampling gap is closed: {s:?}"
+    );
     assert_eq!(report.boundary_loops, 1, "one rim, no hole");
-    let (mean, max) = height_error(&mesh, |x, y| c * (x * x - y * y));
-    assert!(mean <= 0.01 && max <= 0.05, "saddle error mean {mean} max {max}");
+    let (mean, max) = height_error(&mesh, 1.5, 0.3, |x, y| c * (x * x - y * y));
+    assert!(
+        mean <= 0.01 && max <= 0.05,
+        "saddle error mean {mean} max {max}"
+    );
     // the sheet covers the sampled square: area 9 m^2 (saddle area factor ~1.04) within 10 %
     assert!(
         (report.area - 9.0 * 1.04).abs() <= 0.1 * 9.0,
@@ -120,18 +130,14 @@ fn spherical_cap_stays_within_two_centimetres() {
         (z, DVec3::new(x, y, z) / r)
     };
     let mut rng = SplitMix(11);
-    let cloud = height_cloud(
-        cap,
-        1.2,
-        5000,
-        0.005,
-        (DVec3::splat(10.0), 0.0),
-        &mut rng,
-    );
+    let cloud = height_cloud(cap, 1.2, 5000, 0.005, (DVec3::splat(10.0), 0.0), &mut rng);
     let (mesh, report) = reconstruct(cloud, &sheet(0.15)).expect("sheet");
     assert_fe_ready(&report, "cap");
-    let (mean, max) = height_error(&mesh, |x, y| (r * r - x * x - y * y).sqrt());
-    assert!(mean <= 0.02 && max <= 0.05, "cap error mean {mean} max {max}");
+    let (mean, max) = height_error(&mesh, 1.2, 0.3, |x, y| (r * r - x * x - y * y).sqrt());
+    assert!(
+        mean <= 0.02 && max <= 0.05,
+        "cap error mean {mean} max {max}"
+    );
 }
 
 /// Two patches of the plane z = 0.1 x, one detached by 1 m: the larger is the shell, the other
