@@ -40,8 +40,8 @@ pub enum GridError {
     /// The sample spacing is not a positive finite number.
     #[error("grid spacing must be > 0 and finite, got {0}")]
     Spacing(f64),
-    /// A dimension is below two samples (no cell).
-    #[error("grid needs at least 2 samples along each axis, got {0:?}")]
+    /// A dimension has no sample.
+    #[error("grid needs at least 1 sample along each axis, got {0:?}")]
     TooSmall([usize; 3]),
 }
 
@@ -66,7 +66,7 @@ impl ScalarGrid {
         if !(spacing.is_finite() && spacing > 0.0) {
             return Err(GridError::Spacing(spacing));
         }
-        if dims.iter().any(|&n| n < 2) {
+        if dims.contains(&0) {
             return Err(GridError::TooSmall(dims));
         }
         let expected = dims[0] * dims[1] * dims[2];
@@ -113,22 +113,47 @@ impl ScalarGrid {
     /// The same grid with one more layer of samples of `value` on every face (origin moved
     /// back by one spacing), so a level set reaching the faces closes on the new layer.
     pub fn padded(&self, value: f32) -> Self {
-        let [nx, ny, nz] = self.dims;
+        Self::with_padding(self.origin, self.spacing, self.dims, &self.values, value)
+            .expect("a valid grid pads to a valid grid")
+    }
+    /// The grid of [`ScalarGrid::new`] with one more layer of samples of `pad` on every face,
+    /// copied once from `values` (origin moved back by one spacing).
+    pub fn with_padding(
+        origin: DVec3,
+        spacing: f64,
+        dims: [usize; 3],
+        values: &[f32],
+        pad: f32,
+    ) -> Result<Self, GridError> {
+        if !(spacing.is_finite() && spacing > 0.0) {
+            return Err(GridError::Spacing(spacing));
+        }
+        if dims.contains(&0) {
+            return Err(GridError::TooSmall(dims));
+        }
+        let [nx, ny, nz] = dims;
+        if values.len() != nx * ny * nz {
+            return Err(GridError::Size {
+                dims,
+                expected: nx * ny * nz,
+                got: values.len(),
+            });
+        }
         let d = [nx + 2, ny + 2, nz + 2];
-        let mut values = vec![value; d[0] * d[1] * d[2]];
+        let mut out = vec![pad; d[0] * d[1] * d[2]];
         for k in 0..nz {
             for j in 0..ny {
-                let src = self.index(0, j, k);
+                let src = nx * (j + ny * k);
                 let dst = 1 + d[0] * (j + 1 + d[1] * (k + 1));
-                values[dst..dst + nx].copy_from_slice(&self.values[src..src + nx]);
+                out[dst..dst + nx].copy_from_slice(&values[src..src + nx]);
             }
         }
-        Self {
-            origin: self.origin - DVec3::splat(self.spacing),
-            spacing: self.spacing,
+        Ok(Self {
+            origin: origin - DVec3::splat(spacing),
+            spacing,
             dims: d,
-            values,
-        }
+            values: out,
+        })
     }
 }
 
@@ -179,9 +204,13 @@ impl IsoSurface {
 const NONE: u32 = u32::MAX;
 
 /// The triangulated iso level `iso` of `grid` (naive surface nets, see the module docs).
-/// Samples equal to the level, and NaN samples, count as outside.
+/// Samples equal to the level, and NaN samples, count as outside. A grid one sample thin along
+/// an axis has no cell and gives an empty mesh.
 pub fn surface_nets(grid: &ScalarGrid, iso: f32, inside: Inside) -> IsoSurface {
     let [nx, ny, nz] = grid.dims;
+    if grid.dims.contains(&1) {
+        return IsoSurface::default();
+    }
     let (cx, cy, cz) = (nx - 1, ny - 1, nz - 1);
     let is_in = |v: f32| match inside {
         Inside::Below => v < iso,
@@ -428,6 +457,11 @@ mod tests {
             Err(GridError::Size { .. })
         ));
         assert!(ScalarGrid::new(DVec3::ZERO, 0.0, [2, 2, 2], vec![0.0; 8]).is_err());
-        assert!(ScalarGrid::new(DVec3::ZERO, 1.0, [1, 2, 2], vec![0.0; 4]).is_err());
+        assert!(ScalarGrid::new(DVec3::ZERO, 1.0, [0, 2, 2], vec![]).is_err());
+        // one sample thin: no cell, no surface; padded, a closed one around the inside sample
+        let thin = ScalarGrid::new(DVec3::ZERO, 1.0, [1, 1, 1], vec![-1.0]).unwrap();
+        assert!(surface_nets(&thin, 0.0, Inside::Below).triangles.is_empty());
+        let t = check_closed_manifold(&surface_nets(&thin.padded(1.0), 0.0, Inside::Below));
+        assert_eq!(t.euler, 2);
     }
 }

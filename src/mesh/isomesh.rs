@@ -36,17 +36,17 @@ crate::sim_params! {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Isomesh {
-    /// Shell thickness; the surface is offset by half of it to each side (default 0.004, the
+    /// Shell thickness; the surface is offset by half of it to each side (the default is the
     /// structure stage's fibreglass shell) [m].
     pub thickness: f64,
     /// Grid sample spacing; 0 picks a third of the thinnest feature, min(thickness, 2 x rib
     /// radius) / 3 [m].
     pub spacing: f64,
     /// Blend radius of the smooth union of shell and ribs, as a multiple of the rib radius;
-    /// 0 gives the sharp union (default 0.5) [x rib radius].
+    /// 0 gives the sharp union [x rib radius].
     pub blend: f64,
-    /// Largest grid; a larger one is refused with the spacing that fits (default 2e7, about
-    /// 240 MB) [samples].
+    /// Largest grid, about 12 bytes per sample; a larger one is refused with the spacing that
+    /// fits [samples].
     pub max_samples: u64,
 }
 }

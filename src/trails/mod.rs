@@ -1,5 +1,5 @@
 //! Physarum trails: 3D Jones-type agents, cues, sensing, motor, deposition, trail recording and
-//! network analysis of the converged field.
+//! network analysis of the converged field, and its 3D picture ([`picture`]).
 //!
 //! One step with the usual scene systems: `EmitCues` (cues feed the field), `Sense` (17-sensor
 //! cone, turn toward the best sensor), `Move` (step into a free voxel, one agent per voxel),
@@ -14,6 +14,7 @@ pub mod layout;
 mod motor;
 pub mod network;
 pub mod outputs;
+pub mod picture;
 mod record;
 pub mod sense;
 pub mod sensor;
@@ -53,6 +54,7 @@ impl bevy_app::Plugin for TrailsPlugin {
         app.add_output("trails", outputs::trails_obj)
             .add_output("network", outputs::network_obj)
             .add_output("projections", outputs::field_projections)
+            .add_output("trails_picture", outputs::trails_picture)
             .add_summary_section("trails", outputs::trails_section)
             .add_summary_section("network", outputs::network_section);
     }

@@ -1,8 +1,11 @@
 //! The trails stage's outputs: field projections with the cues marked, `trails.obj`,
-//! `network.obj`, and the `trails` and `network` summary sections.
+//! `network.obj`, the 3D picture `trails.png` with its surface `trails_iso.ply`, and the
+//! `trails` and `network` summary sections.
 
+use super::picture::{TrailsPicture, trails_canvas, trails_surface};
 use super::{Agent, Cue, Network, Trails, TrailsStats};
 use crate::field::VoxelField;
+use crate::io::ply::{PlyFormat, encode_mesh};
 use crate::io::polyline_obj::polylines_obj;
 use crate::render::heatmap::{Heatmap, Scale, max_intensity_projection};
 use crate::sim::StageStats;
@@ -89,6 +92,31 @@ fn projection_png(field: &VoxelField, axis: usize, cues: &[Vec3]) -> Result<Vec<
         .title(&format!("attractant, max along {along} (cues +)"))
         .label("attractant");
     Ok(map.render().to_png_bytes())
+}
+
+/// `trails.png` and `trails_iso.ply`: the field's surface at the network analysis threshold,
+/// drawn and as a mesh (see [`super::picture`]); only after a network analysis.
+pub fn trails_picture(world: &World) -> Result<Option<Files>, OutputError> {
+    let (Some(field), Some(net)) = (
+        world.get_resource::<VoxelField>(),
+        world.get_resource::<Network>(),
+    ) else {
+        return Ok(None);
+    };
+    let cues: Vec<Vec3> = world
+        .iter_entities()
+        .filter_map(|e| e.get::<Cue>())
+        .map(|c| c.spec.centre())
+        .collect();
+    let surface = trails_surface(field, net.0.threshold);
+    let png = trails_canvas(&surface, field, &cues, &TrailsPicture::default()).to_png_bytes();
+    let mut ply = Vec::new();
+    encode_mesh(&mut ply, &surface, PlyFormat::Binary)
+        .map_err(|e| OutputError::encode("trails_iso.ply", e))?;
+    Ok(Some(vec![
+        ("trails.png".into(), png),
+        ("trails_iso.ply".into(), ply),
+    ]))
 }
 
 /// The `trails` section: `agents`, `steps`, `agent_steps_per_second` (over the trails

@@ -1,9 +1,9 @@
 //! The isomesh: a flat plate (offset by half its thickness) fused with one rib (a capsule
 //! around a segment on the plate's mid-surface) is one closed manifold piece whose volume is
-//! the plate slab plus the part of the capsule outside it, by the Steiner formula for the
-//! slab (parallel body of a flat rectangle: 2 rho A + (pi / 2) P rho^2 + (4 / 3) pi rho^3,
-//! e.g. Santalo, "Integral Geometry and Geometric Probability", 1976, sec. 13.3) and the
-//! circle and sphere slices for the capsule.
+//! the plate slab plus the part of the capsule outside it: the slab by Steiner's formula for
+//! parallel bodies (Steiner 1840; for a flat convex plate of area A and perimeter P at
+//! distance rho: 2 rho A + (pi / 2) P rho^2 + (4 / 3) pi rho^3), the capsule less its circle
+//! and ball slices inside the slab.
 
 use deep_trails::bodies::OrnamentNetwork;
 use deep_trails::mesh::isomesh::{Isomesh, Ribs, ShellIsomesh, isomesh};

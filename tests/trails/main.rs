@@ -9,4 +9,5 @@ mod convergence;
 mod network_steiner;
 mod network_synthetic;
 mod steiner;
+mod trails_picture;
 mod user_edits;
