@@ -137,7 +137,9 @@ fn outputs_keep_the_plugins_registration_order() {
     let sections: Vec<_> = reg.sections().collect();
     assert_eq!(
         sections,
-        ["trails", "network", "planes", "mesh", "fe", "pour"]
+        [
+            "trails", "network", "planes", "mesh", "isomesh", "fe", "pour"
+        ]
     );
     assert_eq!(reg.outputs().next(), Some("field"));
     assert_eq!(reg.outputs().last(), Some("pour"));
