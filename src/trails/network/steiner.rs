@@ -6,7 +6,15 @@
 //! - 4 points: the minimum over the three full Steiner topologies (each solved by Smith's
 //!   iteration, a convex problem) and every degenerate topology (the spanning trees, and a
 //!   3-point Steiner tree with the fourth point hung on its nearest terminal).
-//! - 5 or more points: minimum spanning tree + iterative Steiner point insertion (Dreyer &
+//! - 5 to [`EXACT_UP_TO`] points: every full Steiner topology, grown by inserting one terminal
+//!   at a time into an edge and relaxed by Smith's iteration, with branch and bound on the
+//!   partial trees' lengths (Smith 1992, "How to find Steiner minimal trees in Euclidean
+//!   d-space", Algorithmica 7): adding a terminal never shortens a relatively minimal tree, so
+//!   a partial tree already longer than the best complete one is not grown further. Degenerate
+//!   trees (a Steiner point on a terminal or on another Steiner point) are limits of full
+//!   topologies, so the minimum over full topologies is the Steiner minimal tree; exact up to
+//!   the convergence of the iteration (relative 1e-9 of the length).
+//! - More points: minimum spanning tree + iterative Steiner point insertion (Dreyer &
 //!   Overton 1998, "Two heuristics for the Euclidean Steiner tree problem"): repeatedly replace
 //!   the pair of edges meeting at less than 120 degrees whose replacement by a Fermat point
 //!   saves the most, then re-optimise all Steiner points by Smith's iteration. The result is a
@@ -20,16 +28,27 @@ use super::mst::{minimum_spanning_tree, minimum_spanning_tree_length};
 const ITERATION_TOLERANCE: f64 = 1e-13;
 /// Iteration cap of Smith's iteration.
 const MAX_ITERATIONS: usize = 20_000;
+/// Most terminals solved exactly by topology enumeration; the insertion heuristic above.
+/// 8 terminals have 10395 full topologies (`(2n - 5)!!`), a fraction of a second with
+/// branch and bound.
+pub const EXACT_UP_TO: usize = 8;
+/// Sweeps of Smith's iteration per partial topology of the enumeration.
+const ENUMERATION_SWEEPS: usize = 3000;
+/// Relative slack on the branch-and-bound cut: a partial tree is cut only when it is longer
+/// than the best complete tree by more than this fraction (the iteration stops short of the
+/// exact relatively minimal length).
+const BOUND_SLACK: f64 = 1e-7;
 
 /// Length of a Steiner minimal tree of `points` (same unit as the points). Exact for
-/// `points.len() <= 4`, the insertion heuristic (see the module docs) above; 0 for fewer than 2.
+/// `points.len() <= EXACT_UP_TO`, the insertion heuristic (see the module docs) above; 0 for
+/// fewer than 2.
 pub fn steiner_minimal_tree_length(points: &[DVec3]) -> f64 {
     match points.len() {
         0 | 1 => 0.0,
         2 => points[0].distance(points[1]),
         3 => fermat_torricelli_length(points[0], points[1], points[2]),
         4 => four_point_length([points[0], points[1], points[2], points[3]]),
-        _ => insertion_heuristic_length(points),
+        _ => steiner_minimal_tree(points).length(),
     }
 }
 
@@ -119,7 +138,13 @@ pub fn steiner_minimal_tree(points: &[DVec3]) -> SteinerTree {
                 });
             }
         }
-        n if n >= 5 => candidates.push(insertion_heuristic(points).into_tree()),
+        n if n >= 5 => {
+            let heuristic = insertion_heuristic(points).into_tree();
+            if n <= EXACT_UP_TO {
+                candidates.extend(enumerate_full_topologies(points, heuristic.length()));
+            }
+            candidates.push(heuristic);
+        }
         _ => {}
     }
     candidates
@@ -260,6 +285,7 @@ fn fermat_point(p: [DVec3; 3]) -> DVec3 {
 }
 
 /// A tree over terminals (the first `terminals` points) and Steiner points (the rest).
+#[derive(Clone)]
 struct Growing {
     points: Vec<DVec3>,
     terminals: usize,
@@ -303,8 +329,13 @@ impl Growing {
     /// `1 / distance`-weighted mean of its neighbours (a Weiszfeld step, which never lengthens
     /// the tree).
     fn relax_steiner_points(&mut self, scale: f64) {
+        self.relax_sweeps(scale, MAX_ITERATIONS);
+    }
+
+    /// At most `sweeps` sweeps of [`relax_steiner_points`](Self::relax_steiner_points).
+    fn relax_sweeps(&mut self, scale: f64, sweeps: usize) {
         let eps = 1e-12 * scale.max(f64::MIN_POSITIVE);
-        for _ in 0..MAX_ITERATIONS {
+        for _ in 0..sweeps {
             let mut moved: f64 = 0.0;
             for s in self.terminals..self.points.len() {
                 let (mut num, mut den) = (DVec3::ZERO, 0.0);
@@ -327,8 +358,102 @@ impl Growing {
 }
 
 /// MST + iterative Steiner point insertion (Dreyer & Overton 1998); see the module docs.
-fn insertion_heuristic_length(points: &[DVec3]) -> f64 {
-    insertion_heuristic(points).length()
+/// The shortest full Steiner topology of `points` (3 or more) by Smith's enumeration with
+/// branch and bound (see the module docs); `bound` is the length of a known tree (the cut
+/// starts from it). Terminals are inserted in the order of a farthest-first sweep, so that
+/// the partial trees are long early and the cut bites. `None` when no full topology is
+/// shorter than `bound`.
+fn enumerate_full_topologies(points: &[DVec3], bound: f64) -> Option<SteinerTree> {
+    let n = points.len();
+    let order = farthest_first(points);
+    let scale = bound.max(f64::MIN_POSITIVE);
+    let [a, b, c] = [order[0], order[1], order[2]];
+    let mut start = Growing {
+        points: points.to_vec(),
+        terminals: n,
+        adjacency: vec![Vec::new(); n],
+    };
+    start.points.push((points[a] + points[b] + points[c]) / 3.0);
+    start.adjacency.push(Vec::new());
+    for t in [a, b, c] {
+        start.add_edge(n, t);
+    }
+    start.relax_sweeps(scale, ENUMERATION_SWEEPS);
+    let mut best: Option<(f64, Growing)> = None;
+    let mut cut = bound;
+    grow(&start, &order, 3, scale, &mut cut, &mut best);
+    best.map(|(_, tree)| tree.into_tree())
+}
+
+/// Depth-first growth of the topologies of `tree` with `order[k..]` still to insert.
+fn grow(
+    tree: &Growing,
+    order: &[usize],
+    k: usize,
+    scale: f64,
+    cut: &mut f64,
+    best: &mut Option<(f64, Growing)>,
+) {
+    let length = tree.length();
+    if length > *cut * (1.0 + BOUND_SLACK) {
+        return;
+    }
+    if k == order.len() {
+        if best.as_ref().is_none_or(|(l, _)| length < *l) {
+            *cut = cut.min(length);
+            *best = Some((length, tree.clone()));
+        }
+        return;
+    }
+    let t = order[k];
+    let mut edges = Vec::new();
+    for (i, nbrs) in tree.adjacency.iter().enumerate() {
+        edges.extend(nbrs.iter().filter(|&&j| j > i).map(|&j| (i, j)));
+    }
+    for (u, v) in edges {
+        let mut next = tree.clone();
+        next.remove_edge(u, v);
+        next.points
+            .push((tree.points[u] + tree.points[v] + tree.points[t]) / 3.0);
+        next.adjacency.push(Vec::new());
+        let s = next.points.len() - 1;
+        for w in [u, v, t] {
+            next.add_edge(s, w);
+        }
+        next.relax_sweeps(scale, ENUMERATION_SWEEPS);
+        grow(&next, order, k + 1, scale, cut, best);
+    }
+}
+
+/// Point indices in farthest-first order: the two farthest apart, then each time the point
+/// farthest from those taken (first index on ties).
+fn farthest_first(points: &[DVec3]) -> Vec<usize> {
+    let n = points.len();
+    let mut pair = (0, 1);
+    for i in 0..n {
+        for j in i + 1..n {
+            if points[i].distance(points[j]) > points[pair.0].distance(points[pair.1]) {
+                pair = (i, j);
+            }
+        }
+    }
+    let mut order = vec![pair.0, pair.1];
+    while order.len() < n {
+        let next = (0..n)
+            .filter(|i| !order.contains(i))
+            .max_by(|&i, &j| {
+                let d = |p: usize| {
+                    order
+                        .iter()
+                        .map(|&o| points[o].distance(points[p]))
+                        .fold(f64::INFINITY, f64::min)
+                };
+                d(i).total_cmp(&d(j)).then(j.cmp(&i))
+            })
+            .expect("a point left");
+        order.push(next);
+    }
+    order
 }
 
 /// The tree grown by the insertion heuristic.
@@ -401,6 +526,35 @@ mod tests {
         ];
         let expected = 2.0 + DVec3::new(-1.0, 0.1, 0.0).length();
         assert!((fermat_torricelli_length(p[0], p[1], p[2]) - expected).abs() < 1e-12);
+    }
+
+    #[test]
+    fn enumeration_matches_the_closed_forms_on_three_and_four_points() {
+        // SplitMix64-style scrambling for reproducible points without a generator crate.
+        let mut state = 7u64;
+        let mut unit = || {
+            state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..40 {
+            let p: Vec<DVec3> = (0..4)
+                .map(|_| DVec3::new(unit(), unit(), 0.5 * unit()) * 10.0)
+                .collect();
+            let exact = four_point_length([p[0], p[1], p[2], p[3]]);
+            let mst = minimum_spanning_tree_length(&p);
+            let t = enumerate_full_topologies(&p, mst * (1.0 + 1e-6)).expect("a tree");
+            assert!(
+                (t.length() - exact).abs() < 1e-4 * exact,
+                "{} vs {exact}",
+                t.length()
+            );
+            let t = enumerate_full_topologies(&p[..3], mst).expect("a tree");
+            let f = fermat_torricelli_length(p[0], p[1], p[2]);
+            assert!((t.length() - f).abs() < 1e-4 * f, "{} vs {f}", t.length());
+        }
     }
 
     #[test]
