@@ -9,7 +9,7 @@ use super::mst::minimum_spanning_tree_length;
 use super::prune::{VoxelCue, clean};
 use super::report::measure;
 use super::steiner::steiner_minimal_tree_length;
-use super::thinning::thin;
+use super::thinning::thin_anchored;
 use super::threshold::{binary_mask, reference_level};
 use super::{CueSite, NetworkError, NetworkParams, NetworkReport};
 
@@ -68,7 +68,8 @@ pub fn analyse(
         .collect();
     keep_components(&mut mask, &grid, &reach, params.keep);
     let foreground = mask.iter().filter(|m| **m).count();
-    let sweeps = thin(&mut mask, dims);
+    let anchors = cue_anchors(&mask, &grid, &reach);
+    let sweeps = thin_anchored(&mut mask, dims, &anchors);
     let mut graph = SkeletonGraph::from_skeleton(&mask, &grid);
     tracing::debug!(
         threshold,
@@ -107,6 +108,25 @@ pub fn analyse(
         graph: m.graph,
         threshold,
     })
+}
+
+/// Per cue, the mask voxel nearest its centre within `reach` (centre, radius in voxels; the
+/// lowest index on a tie), kept through thinning. A trail that runs into a cue or passes it a
+/// voxel or two off, within the thresholded tube, then has a skeleton branch that reaches the
+/// cue: without the anchor, thinning of a tube whose end or side bulges toward the cue leaves
+/// no branch there, or one that stops short and is pruned as a spur.
+fn cue_anchors(mask: &[bool], grid: &Grid, reach: &[(DVec3, f64)]) -> Vec<usize> {
+    reach
+        .iter()
+        .filter_map(|&(centre, r)| {
+            grid.voxels_within(centre, r)
+                .into_iter()
+                .filter(|&i| mask[i])
+                .map(|i| (Grid::centre(grid.coords(i)).distance(centre), i))
+                .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+                .map(|(_, i)| i)
+        })
+        .collect()
 }
 
 /// Check the grid, the field values, the cues and the parameters.

@@ -19,6 +19,15 @@ use super::simple_point::{CENTRE, FACE_BITS, is_simple, neighbour_count};
 /// Thin `mask` (dims `[nx, ny, nz]`, x fastest) in place to its curve skeleton; voxels outside
 /// the grid count as background. Returns the number of full sweeps done.
 pub fn thin(mask: &mut [bool], dims: [usize; 3]) -> usize {
+    thin_anchored(mask, dims, &[])
+}
+
+/// [`thin`] with anchor voxels (indices into `mask`) that are never deleted: the skeleton
+/// keeps them and, since thinning preserves connectivity, a path from each anchor to the rest
+/// of its component. Anchors outside the mask are ignored. Constrained thinning with fixed
+/// points is the usual way to make a skeleton reach given sites (Lee, Kashyap & Chu 1994 keep
+/// end points the same way).
+pub fn thin_anchored(mask: &mut [bool], dims: [usize; 3], anchors: &[usize]) -> usize {
     let padded_dims = [dims[0] + 2, dims[1] + 2, dims[2] + 2];
     let (px, pxy) = (padded_dims[0], padded_dims[0] * padded_dims[1]);
     let mut img = vec![0u8; padded_dims[0] * padded_dims[1] * padded_dims[2]];
@@ -37,6 +46,10 @@ pub fn thin(mask: &mut [bool], dims: [usize; 3]) -> usize {
             img[p] = 1;
             active.push(p);
         }
+    }
+    let mut anchored = vec![false; img.len()];
+    for &a in anchors.iter().filter(|&&a| a < mask.len() && mask[a]) {
+        anchored[to_padded(a)] = true;
     }
     // Index offsets of the 27 neighbourhood bits in the padded image.
     let mut offsets = [0isize; 27];
@@ -63,7 +76,7 @@ pub fn thin(mask: &mut [bool], dims: [usize; 3]) -> usize {
         for face in FACE_BITS {
             candidates.clear();
             for &p in &active {
-                if img[p] == 0 {
+                if img[p] == 0 || anchored[p] {
                     continue;
                 }
                 let nb = gather(&img, p);
@@ -138,6 +151,29 @@ mod tests {
         assert!(deg.iter().all(|&d| d == 2), "a closed curve: {deg:?}");
         // Its length is about the ring's circumference (2 pi 9 = 56.5).
         assert!((45..=70).contains(&after), "{after}");
+    }
+
+    #[test]
+    fn an_anchor_off_the_axis_stays_on_the_skeleton() {
+        let g = Grid {
+            dims: [30, 11, 11],
+            origin: DVec3::ZERO,
+            voxel_size: 1.0,
+        };
+        let mut mask: Vec<bool> = (0..g.len())
+            .map(|i| {
+                let p = Grid::centre(g.coords(i));
+                (3.0..27.0).contains(&p.x) && (p.y - 5.5).hypot(p.z - 5.5) < 3.2
+            })
+            .collect();
+        let anchor = g.index(14, 5, 8);
+        assert!(mask[anchor]);
+        thin_anchored(&mut mask, g.dims, &[anchor]);
+        assert!(mask[anchor]);
+        let (_, sizes) = label_components(&mask, &g);
+        assert_eq!(sizes.len(), 2, "one component");
+        let deg = degrees(&mask, &g);
+        assert_eq!(deg.iter().filter(|&&d| d == 1).count(), 3, "{deg:?}");
     }
 
     #[test]
