@@ -11,16 +11,26 @@
 //!    [`Steering`]:
 //!    [`CurveCohesion`] (toward the closest point on the nearest trajectory),
 //!    [`FrameAlignment`] (tripod toward the trajectory frame there), [`SurfaceCohesion`]
-//!    (along Z toward the neighbours' mean, Z toward their normal), [`Separation`] (even spacing).
+//!    (onto the quadric surface fitted to the neighbours and nearby curve samples, Z toward its
+//!    normal), [`Separation`] (even spacing).
 //! 2. `Integrate`: [`PlaneIntegrate`] gathers again (edits made since are honoured), applies
 //!    damping and caps, writes the [`AgentPlane`] and [`PlaneVelocity`] components, rebuilds the
-//!    k-d tree and ends an `Until` stage at equilibrium.
+//!    k-d tree and ends an `Until` stage at equilibrium: the mean displacement per step stays
+//!    below `tolerance` for `window` steps; the stage's `max_steps` is the cap. The `planes`
+//!    summary section says which of the two ended the stage.
 //! 3. `Finish` (once): [`PlaneCloud`] orients the normals consistently (Hoppe et al. 1992,
 //!    [`crate::geom::orient_normals`]; the only orientation pass of a scene) and inserts the
 //!    [`PointCloud`] for the mesh stage.
 //!
 //! Every planes system needs a `Planes(...)` spawner in its stage or an earlier one; the curve
 //! behaviours also a `Trajectories(...)`. Without them the scene does not build.
+//!
+//! # Planes that wrap the trajectories
+//! Planes are born anywhere in the trajectories' bounding volume. Those out of range of every
+//! curve are pulled to the nearest curve by [`CurveCohesion`]'s `fallback_weight` (not culled
+//! and respawned: see there why). Near the curves, [`SurfaceCohesion`]'s quadric fit puts them
+//! on the surface the curves span, without the inward pull of centroid averaging on convex
+//! sheets (Taubin 1995), and [`CurveCohesion`]'s `slack` lets them spread between curves.
 //!
 //! Spawn with `Trajectories(source: Trails | Obj("curves.obj"), spacing)` then `Planes(count)`.
 //!
@@ -39,6 +49,7 @@ mod curve_cohesion;
 mod curve_hits;
 mod frame_alignment;
 mod integrate;
+mod local_quadric;
 pub mod obj_curves;
 pub mod outputs;
 mod plane;
@@ -63,7 +74,7 @@ pub use render::planes_png;
 pub use separation::Separation;
 pub use spawn::{LoadTrajectories, Planes, TrajectorySource, random_rotation, refresh_state};
 pub use stats::{PlanesStats, planes_section};
-pub use surface_cohesion::SurfaceCohesion;
+pub use surface_cohesion::{SurfaceCohesion, SurfaceFit};
 pub use trajectories::{CurveHit, FrameSample, Trajectories};
 
 use crate::sim::registry::RegisterSim;
