@@ -136,6 +136,8 @@ impl SimSystem for PlaneIntegrate {
                     0.0
                 };
                 stats.steps += 1;
+                stats.tolerance = p.tolerance as f64;
+                stats.window = p.window;
                 stats.last_mean_displacement = mean;
                 calm = if mean < p.tolerance as f64 {
                     calm + 1

@@ -16,6 +16,10 @@ pub struct PlanesStats {
     pub last_mean_displacement: f64,
     /// Normals flipped by the consistent orientation.
     pub flipped_normals_fixed: u64,
+    /// Equilibrium tolerance on the mean displacement, m/step.
+    pub tolerance: f64,
+    /// Consecutive steps the mean displacement must stay below the tolerance.
+    pub window: u64,
 }
 
 /// Coefficient of variation (standard deviation / mean) of nearest-neighbour distances of the
@@ -58,8 +62,10 @@ pub fn mean_distance_to_trajectories(state: &PlaneState, tr: &Trajectories) -> O
     Some(sum / state.len() as f64)
 }
 
-/// The `planes` summary section: `count`, `steps`, `converged`, `mean_distance_to_trajectories`,
-/// `spacing_cv`, `flipped_normals_fixed`; `None` when no planes ran. [`super::PlanesPlugin`]
+/// The `planes` summary section: `count`, `steps`, `converged`, `stopped_by` (`"equilibrium"`
+/// or `"step cap"`), `equilibrium` (`tolerance` m/step, `window` steps,
+/// `last_mean_displacement` m/step), `mean_distance_to_trajectories`, `spacing_cv`,
+/// `flipped_normals_fixed`; `None` when no planes ran. [`super::PlanesPlugin`]
 /// registers it as the `planes` section.
 pub fn planes_section(world: &World) -> Option<Value> {
     let stats = world.get_resource::<PlanesStats>()?;
@@ -71,6 +77,12 @@ pub fn planes_section(world: &World) -> Option<Value> {
         "count": state.len(),
         "steps": stats.steps,
         "converged": stats.converged,
+        "stopped_by": if stats.converged { "equilibrium" } else { "step cap" },
+        "equilibrium": {
+            "tolerance": stats.tolerance,
+            "window": stats.window,
+            "last_mean_displacement": stats.last_mean_displacement,
+        },
         "mean_distance_to_trajectories": mean_distance,
         "spacing_cv": spacing_cv(state),
         "flipped_normals_fixed": stats.flipped_normals_fixed,
