@@ -39,6 +39,10 @@ pub struct LocalSurface {
 /// radius` (Wendland, "Piecewise polynomial, positive definite and compactly supported radial
 /// functions of minimal degree", Adv. Comput. Math. 4, 1995). `None` with fewer than six
 /// points, points along a line, or a singular system.
+#[allow(
+    clippy::needless_range_loop,
+    reason = "the subscripts are the normal equations' row and column"
+)]
 pub fn fit_local_surface(
     o: DVec3,
     up: DVec3,
@@ -76,7 +80,7 @@ pub fn fit_local_surface(
         }
     }
     let scale = (0..6).map(|i| a[i][i]).sum::<f64>() / 6.0;
-    if !(scale > 0.0) {
+    if scale.is_nan() || scale <= 0.0 {
         return None;
     }
     for (i, row) in a.iter_mut().enumerate() {
@@ -99,7 +103,7 @@ fn weighted_frame(points: &[(DVec3, f64)]) -> Option<(DVec3, DVec3)> {
     let (sw, sum) = points
         .iter()
         .fold((0.0, DVec3::ZERO), |(w, s), &(p, pw)| (w + pw, s + p * pw));
-    if !(sw > 0.0) {
+    if sw.is_nan() || sw <= 0.0 {
         return None;
     }
     let c = sum / sw;
@@ -123,13 +127,17 @@ fn weighted_frame(points: &[(DVec3, f64)]) -> Option<(DVec3, DVec3)> {
 /// (Golub and Van Loan, "Matrix Computations", 4th ed., 2013, Algorithm 4.2.1); `None` when a
 /// pivot is not positive. Written out because one fixed-size solve per plane and step does not
 /// justify a linear-algebra crate beside glam.
+#[allow(
+    clippy::needless_range_loop,
+    reason = "the subscripts follow Golub and Van Loan's algorithm"
+)]
 fn cholesky_solve(mut a: [[f64; 6]; 6], mut b: [f64; 6]) -> Option<[f64; 6]> {
     for j in 0..6 {
         let mut d = a[j][j];
         for k in 0..j {
             d -= a[j][k] * a[j][k];
         }
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return None;
         }
         let l = d.sqrt();
@@ -180,7 +188,11 @@ mod tests {
         let (r, o) = (1.2, DVec3::new(0.0, 0.0, 1.1));
         let s = fit_local_surface(o, DVec3::Z, 0.6, &cap(r, 0.4)).unwrap();
         let foot = o + s.normal * s.offset;
-        assert!((foot.length() - r).abs() < 1e-3, "foot at {}", foot.length());
+        assert!(
+            (foot.length() - r).abs() < 1e-3,
+            "foot at {}",
+            foot.length()
+        );
         assert!(s.normal.dot(DVec3::Z) > 0.9999, "normal {}", s.normal);
         assert!((s.offset - 0.1).abs() < 1e-3, "offset {}", s.offset);
     }
@@ -191,7 +203,12 @@ mod tests {
         let t = n.any_orthonormal_vector();
         let s = n.cross(t);
         let pts: Vec<_> = (0..49)
-            .map(|k| (t * ((k % 7) as f64 * 0.05 - 0.15) + s * ((k / 7) as f64 * 0.05 - 0.15), 2.0))
+            .map(|k| {
+                (
+                    t * ((k % 7) as f64 * 0.05 - 0.15) + s * ((k / 7) as f64 * 0.05 - 0.15),
+                    2.0,
+                )
+            })
             .collect();
         let fit = fit_local_surface(n * 0.07, -DVec3::Z, 0.4, &pts).unwrap();
         assert!((fit.normal + n).length() < 1e-9, "normal {}", fit.normal);

@@ -117,14 +117,12 @@ impl SimSystem for SurfaceCohesion {
                 let state = &*state;
                 let curves = trajectories.as_deref().filter(|_| p.curve_weight > 0.0);
                 match p.fit {
-                    SurfaceFit::Centroid => {
-                        add_steering::<Vec<Hit>>(&mut steering, |i, hits| {
-                            centroid(&p, state, i, hits)
-                        })
-                    }
-                    SurfaceFit::Quadric => {
-                        add_steering::<Scratch>(&mut steering, |i, s| quadric(&p, state, curves, i, s))
-                    }
+                    SurfaceFit::Centroid => add_steering::<Vec<Hit>>(&mut steering, |i, hits| {
+                        centroid(&p, state, i, hits)
+                    }),
+                    SurfaceFit::Quadric => add_steering::<Scratch>(&mut steering, |i, s| {
+                        quadric(&p, state, curves, i, s)
+                    }),
                 }
             },
         ))
@@ -134,7 +132,12 @@ impl SimSystem for SurfaceCohesion {
 /// Plane `i`'s (acceleration, spin). The neighbours' mean in the plane's frame is
 /// `m = Rᵀ (mean_j p_j − p_i)`; the move is along Z by `weight · m_z` (paper, "implicit surface
 /// cohesion"). Z turns toward the covariance normal of the neighbourhood (Hoppe et al. 1992, §3.2).
-fn centroid(p: &SurfaceCohesion, state: &PlaneState, i: usize, hits: &mut Vec<Hit>) -> (Vec3, Vec3) {
+fn centroid(
+    p: &SurfaceCohesion,
+    state: &PlaneState,
+    i: usize,
+    hits: &mut Vec<Hit>,
+) -> (Vec3, Vec3) {
     let o = state.origins[i];
     state.index.within_into(o, p.radius, hits);
     let neighbours = || {
