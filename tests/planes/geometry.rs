@@ -5,26 +5,9 @@
 use deep_trails::planes::{AgentPlane, PlaneState, PointCloud, stats::spacing_cv};
 use deep_trails::sim::Simulation;
 use glam::Vec3;
-use std::fmt::Write as _;
 use std::path::Path;
 
-/// OBJ text of polylines.
-fn obj(lines: &[Vec<Vec3>]) -> String {
-    let mut s = String::from("# test curves\n");
-    let mut next = 1;
-    for l in lines {
-        for p in l {
-            writeln!(s, "v {} {} {}", p.x, p.y, p.z).unwrap();
-        }
-        s.push('l');
-        for k in 0..l.len() {
-            write!(s, " {}", next + k).unwrap();
-        }
-        s.push('\n');
-        next += l.len();
-    }
-    s
-}
+use crate::support::surfaces::polylines_obj as obj;
 
 fn scene(obj_path: &Path, count: u32, max_steps: u32, systems: &str) -> String {
     format!(
@@ -83,8 +66,11 @@ fn parallel_lines() -> Vec<Vec<Vec3>> {
         .collect()
 }
 
+/// The paper's centroid cohesion: on a flat sheet it does not shrink, and with the quadric fit
+/// a plane beyond the outermost straight line can stand across the sheet (a line alone does not
+/// fix a tangent plane).
 const SHEET_SYSTEMS: &str = "CurveCohesion(weight: 0.02, radius: 0.5), FrameAlignment(rate: 0.2, radius: 0.5), \
-    SurfaceCohesion(weight: 0.1, radius: 0.3, align_rate: 0.3), SEPARATION \
+    SurfaceCohesion(fit: Centroid, weight: 0.1, radius: 0.3, align_rate: 0.3), SEPARATION \
     PlaneIntegrate(damping: 0.3, max_speed: 0.02, tolerance: 2e-5, window: 20), PlaneCloud(k: 8)";
 
 fn run_sheet(separation: &str) -> (Simulation, u64) {

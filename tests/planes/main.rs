@@ -1,4 +1,5 @@
-//! Planes stage: geometry against known surfaces, determinism, bad trajectory input.
+//! Planes stage: geometry against known surfaces, wrapping constructed curve sets, determinism,
+//! bad trajectory input.
 
 #[path = "../support/mod.rs"]
 mod support;
@@ -7,3 +8,4 @@ mod bad_input;
 mod components;
 mod determinism;
 mod geometry;
+mod wrap;
