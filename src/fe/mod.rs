@@ -39,6 +39,7 @@ pub mod render;
 pub mod shell;
 pub mod solver;
 pub mod stage;
+pub mod supports;
 pub mod state;
 pub mod system;
 pub mod timestep;

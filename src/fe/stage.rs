@@ -3,7 +3,8 @@
 //! This is the entry point the pipeline hands the shell mesh to. Defaults follow
 //! the paper ("Structural simulation", Table 1): 4 mm fibreglass, `*MAT_PLASTIC_KINEMATIC`, two
 //! through-thickness points, gravity on all nodes released by a ramp, supports at the coplanar
-//! lowest boundary nodes (pinned).
+//! boundary points, their common plane turned into the ground plane (pinned; see
+//! [`supports`](super::supports)).
 
 use super::FeError;
 use super::loads::{BodyLoad, LoadCurve};
@@ -13,6 +14,7 @@ use super::model::{
     SpcTarget,
 };
 use super::output::FeResults;
+use super::supports::{GroundTrim, Grounded, OrientationChoice, SupportsError, boundary_vertices};
 use super::{constraints, solver};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -83,9 +85,15 @@ pub enum StageDamping {
 }
 
 /// Which nodes are supported.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub enum SupportSelection {
+    /// The paper's (default): boundary vertices lying in one plane with the whole mesh on one
+    /// side of it; the mesh is turned so that plane is the ground (height 0 against gravity,
+    /// z = 0 by default) and those vertices are pinned. Which plane: `orientation`; within what
+    /// distance: `plane_tolerance`; with no such plane the mesh is trimmed by `ground`.
+    #[default]
+    Coplanar,
     /// Boundary nodes whose height (along -gravity) is within `tolerance` (m) of the lowest
     /// boundary node: the paper's "coplanar lowest boundary points".
     LowestBoundary {
@@ -105,12 +113,6 @@ pub enum SupportSelection {
     },
     /// Explicit 0-based mesh node indices.
     Nodes(Vec<u32>),
-}
-
-impl Default for SupportSelection {
-    fn default() -> Self {
-        Self::LowestBoundary { tolerance: 1e-3 }
-    }
 }
 
 crate::sim_params! {
@@ -140,9 +142,22 @@ pub struct StructureParams {
     /// How the static state is reached: None, Global(1/s), KineticEnergy or
     /// DynamicRelaxation(factor, tolerance) [-].
     pub damping: StageDamping,
-    /// Supported nodes: LowestBoundary(tolerance), Lowest(tolerance), Below(height) or
-    /// Nodes([...]) [m].
+    /// Supported nodes: Coplanar (the paper's coplanar boundary points, the mesh turned onto
+    /// their plane), LowestBoundary(tolerance), Lowest(tolerance), Below(height) or Nodes([...])
+    /// on the mesh as it is [m].
     pub supports: SupportSelection,
+    /// With Coplanar supports, the plane the mesh stands on: Largest (most supports), Index(n),
+    /// Lowest (least height), Upright (least rotation) or Trim (always trim by `ground`) [-].
+    pub orientation: OrientationChoice,
+    /// With Coplanar supports, the largest distance of a support from its plane and of a vertex
+    /// behind it; None: 0.2 % of the mesh's bounding-box diagonal [m].
+    pub plane_tolerance: Option<f64>,
+    /// With Coplanar supports, the fewest boundary vertices a plane must add, as a fraction of
+    /// all boundary vertices (at least 3) [-].
+    pub min_support_fraction: f64,
+    /// With Coplanar supports and no plane found (or orientation Trim), the ground plane that
+    /// cuts the mesh: Fraction(f) of its height, Height(m) or Cues (through the lowest cues) [-].
+    pub ground: GroundTrim,
     /// Fix rotations at supports too (false: pinned, translations only) [bool].
     pub clamped: bool,
     /// Time between output frames [s].
@@ -177,6 +192,12 @@ impl Default for StructureParams {
             static_tolerance: 1e-6,
             damping: StageDamping::default(),
             supports: SupportSelection::default(),
+            orientation: OrientationChoice::default(),
+            plane_tolerance: None,
+            // A tenth of the boundary: a vault's end arch holds about a quarter, a few stray
+            // points where a free-form edge dips hold far less.
+            min_support_fraction: 0.1,
+            ground: GroundTrim::default(),
             clamped: false,
             output_interval: 0.05,
             hourglass_type: 4,
@@ -195,6 +216,9 @@ pub enum StageError {
     /// A parameter or the mesh is unusable.
     #[error("structure stage: {0}")]
     Invalid(String),
+    /// Supports or orientation could not be found.
+    #[error("structure stage: {0}")]
+    Supports(#[from] SupportsError),
     /// The FE run failed.
     #[error(transparent)]
     Fe(#[from] FeError),
@@ -216,28 +240,6 @@ impl Point3 for glam::DVec3 {
     }
 }
 
-/// Boundary nodes: nodes on an edge used by exactly one face (BTreeMap keeps the order fixed).
-fn boundary_nodes(quads: &[[u32; 4]]) -> Vec<bool> {
-    let mut edges: BTreeMap<(u32, u32), u32> = BTreeMap::new();
-    let mut n = 0;
-    for q in quads {
-        let k = if q[2] == q[3] { 3 } else { 4 };
-        for i in 0..k {
-            let (a, b) = (q[i], q[(i + 1) % k]);
-            *edges.entry((a.min(b), a.max(b))).or_insert(0) += 1;
-            n = n.max(a as usize + 1).max(b as usize + 1);
-        }
-    }
-    let mut out = vec![false; n];
-    for ((a, b), c) in edges {
-        if c == 1 {
-            out[a as usize] = true;
-            out[b as usize] = true;
-        }
-    }
-    out
-}
-
 /// Length of `p.gravity_direction`, checked non-zero and finite.
 fn gravity_length(p: &StructureParams) -> Result<f64, StageError> {
     let gl = p
@@ -254,7 +256,8 @@ fn gravity_length(p: &StructureParams) -> Result<f64, StageError> {
     Ok(gl)
 }
 
-/// The 0-based mesh nodes that `p.supports` selects (heights measured against gravity).
+/// The 0-based mesh nodes that `p.supports` selects on the mesh as it is (heights measured
+/// against gravity); `Coplanar` moves the mesh and goes through [`ground`].
 pub fn select_supports<P: Point3>(
     positions: &[P],
     quads: &[[u32; 4]],
@@ -275,11 +278,9 @@ pub fn select_supports<P: Point3>(
     let pts: Vec<[f64; 3]> = positions.iter().map(|q| q.xyz()).collect();
     let support: Vec<u32> = match &p.supports {
         SupportSelection::LowestBoundary { tolerance } => {
-            let b = boundary_nodes(quads);
+            let b = boundary_vertices(quads, pts.len());
             if !b.iter().any(|&x| x) {
-                return Err(bad(
-                    "supports LowestBoundary: the mesh has no boundary (it is closed); use Lowest(tolerance: ..) or Below(height: ..)".into(),
-                ));
+                return Err(SupportsError::NoBoundary.into());
             }
             let lowest = (0..pts.len())
                 .filter(|&i| b.get(i) == Some(&true))
@@ -310,6 +311,11 @@ pub fn select_supports<P: Point3>(
             }
             ids.clone()
         }
+        SupportSelection::Coplanar => {
+            return Err(bad(
+                "Coplanar supports move the mesh: ground it with stage::ground".into(),
+            ));
+        }
     };
     if support.is_empty() {
         return Err(bad("the support selection picked no nodes".into()));
@@ -317,7 +323,55 @@ pub fn select_supports<P: Point3>(
     Ok(support)
 }
 
-/// Build the FE model of a shell mesh (node id = index + 1, element id = index + 1).
+/// The mesh with its supports as `p.supports` asks: `Coplanar` orients (or trims) it onto the
+/// ground plane ([`supports::ground`](super::supports::ground); `cues` are the cue centres for
+/// `ground: Cues`), the other selections keep it as it is.
+pub fn ground<P: Point3>(
+    positions: &[P],
+    quads: &[[u32; 4]],
+    p: &StructureParams,
+    cues: &[glam::DVec3],
+) -> Result<Grounded, StageError> {
+    let pts: Vec<glam::DVec3> = positions
+        .iter()
+        .map(|q| glam::DVec3::from_array(q.xyz()))
+        .collect();
+    if p.supports != SupportSelection::Coplanar {
+        let supports = select_supports(positions, quads, p)?;
+        return Ok(Grounded {
+            vertex_map: (0..pts.len() as u32).collect(),
+            positions: pts,
+            faces: quads.to_vec(),
+            supports,
+            report: None,
+        });
+    }
+    let gl = gravity_length(p)?;
+    if let Some((i, _)) = quads
+        .iter()
+        .enumerate()
+        .find(|(_, q)| q.iter().any(|&n| n as usize >= pts.len()))
+    {
+        return Err(StageError::Invalid(format!(
+            "face {i} refers to a node beyond the {} positions",
+            pts.len()
+        )));
+    }
+    let up = -glam::DVec3::from_array(p.gravity_direction) / gl;
+    Ok(super::supports::ground(
+        &pts,
+        quads,
+        p.plane_tolerance,
+        p.min_support_fraction,
+        &p.orientation,
+        &p.ground,
+        up,
+        cues,
+    )?)
+}
+
+/// Build the FE model of a shell mesh (node id = index + 1, element id = index + 1 of the
+/// grounded mesh, which is the input mesh unless `Coplanar` supports trimmed it).
 pub fn build_model<P: Point3>(
     positions: &[P],
     quads: &[[u32; 4]],
@@ -330,8 +384,9 @@ pub fn build_model<P: Point3>(
             "ramp_time must be >= 0, end_time and output_interval > 0".into(),
         ));
     }
-    let support = select_supports(positions, quads, p)?;
-    let pts: Vec<[f64; 3]> = positions.iter().map(|q| q.xyz()).collect();
+    let g = ground(positions, quads, p, &[])?;
+    let (support, quads) = (g.supports, &g.faces[..]);
+    let pts: Vec<[f64; 3]> = g.positions.iter().map(|q| q.to_array()).collect();
     let history = if p.history_nodes.is_empty() {
         let far = (0..pts.len())
             .filter(|i| !support.contains(&(*i as u32)))
@@ -349,7 +404,15 @@ pub fn build_model<P: Point3>(
             .fold((f64::NEG_INFINITY, 0), |a, b| if b.0 > a.0 { b } else { a });
         vec![far.1 as u32 + 1]
     } else {
-        p.history_nodes.iter().map(|i| i + 1).collect()
+        p.history_nodes
+            .iter()
+            // Trimmed-away nodes are dropped; ids beyond the mesh stay for the model's check.
+            .filter_map(|&i| match g.vertex_map.get(i as usize) {
+                Some(&u32::MAX) => None,
+                Some(&v) => Some(v + 1),
+                None => Some(i + 1),
+            })
+            .collect()
     };
     let m = &p.material;
     let material = Material::PlasticKinematic(PlasticKinematic {

@@ -15,9 +15,11 @@
 
 use super::model::Model;
 use super::output::FeResults;
-use super::stage::{StructureParams, SupportSelection, build_model, select_supports};
+use super::stage::{StructureParams, SupportSelection, build_model, ground};
+use super::supports::{GroundReport, Grounded};
 use crate::geom::UnionFind;
-use crate::mesh::{PolyMesh, ShellMesh};
+use crate::mesh::ShellMesh;
+use crate::trails::Cue;
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Fault, Phase};
 use bevy_ecs::prelude::*;
@@ -34,6 +36,9 @@ pub struct StructureResults {
     pub dropped_elements: usize,
     /// Supported nodes.
     pub supported_nodes: usize,
+    /// How the mesh was put on the ground (orientations found, the one used, the rigid motion),
+    /// with `Coplanar` supports; the model's nodes are the oriented ones.
+    pub grounding: Option<GroundReport>,
 }
 
 impl StructureResults {
@@ -43,6 +48,9 @@ impl StructureResults {
         if let Some(m) = v.as_object_mut() {
             m.insert("dropped_elements".into(), self.dropped_elements.into());
             m.insert("supported_nodes".into(), self.supported_nodes.into());
+            if let Some(g) = &self.grounding {
+                m.insert("orientation".into(), g.summary());
+            }
         }
         v
     }
@@ -77,6 +85,18 @@ fn validate_params(p: &StructureParams) -> Result<(), String> {
         }
         _ => {}
     }
+    if let Some(t) = p.plane_tolerance
+        && !(t.is_finite() && t >= 0.0)
+    {
+        return Err(format!("plane_tolerance: expected >= 0 m, got {t}"));
+    }
+    if !(p.min_support_fraction >= 0.0 && p.min_support_fraction <= 1.0) {
+        return Err(format!(
+            "min_support_fraction: expected in [0, 1], got {}",
+            p.min_support_fraction
+        ));
+    }
+    p.ground.validate().map_err(|e| e.to_string())?;
     let square = [
         [0.0, 0.0, 0.0],
         [1.0, 0.0, 0.0],
@@ -120,70 +140,54 @@ impl SimSystem for StructureParams {
     }
 }
 
-/// The mesh reduced to the faces the model keeps: positions of used vertices, faces as quads
-/// (a triangle repeats its last node), and the map from model node index to mesh vertex.
+/// The grounded mesh reduced to the faces the model keeps: positions of used vertices, faces as
+/// quads (a triangle repeats its last node), and the map from model node index to grounded
+/// vertex.
 struct Structure {
     positions: Vec<DVec3>,
     faces: Vec<[u32; 4]>,
     vertex_of: Vec<u32>,
-    /// Supported mesh vertices (0-based, mesh numbering).
-    supports: Vec<u32>,
     dropped: usize,
 }
 
-/// Faces of `mesh` whose connected piece holds a support, renumbered compactly.
-fn supported_part(mesh: &PolyMesh, p: &StructureParams) -> Result<Structure, String> {
-    let faces: Vec<[u32; 4]> = mesh
-        .triangles
-        .iter()
-        .map(|t| [t[0], t[1], t[2], t[2]])
-        .chain(mesh.quads.iter().copied())
-        .collect();
-    if faces.is_empty() {
-        return Err("the shell mesh has no faces".into());
-    }
-    // Supports picked on the whole mesh, so that "lowest" means lowest of the structure.
-    let supports = select_supports(&mesh.positions, &faces, p).map_err(|e| e.to_string())?;
-    let mut supported = vec![false; mesh.positions.len()];
-    for &v in &supports {
-        supported[v as usize] = true;
-    }
-    let mut uf = UnionFind::new(mesh.positions.len());
-    for f in &faces {
+/// Faces of the grounded mesh whose connected piece holds a support, renumbered compactly.
+fn supported_part(g: &Grounded) -> Structure {
+    let n = g.positions.len();
+    let mut uf = UnionFind::new(n);
+    for f in &g.faces {
         for k in 1..4 {
             uf.union(f[0], f[k]);
         }
     }
-    let mut root_supported = vec![false; mesh.positions.len()];
-    for (v, &s) in supported.iter().enumerate() {
-        if s {
-            root_supported[uf.find(v as u32) as usize] = true;
-        }
+    let mut root_supported = vec![false; n];
+    for &v in &g.supports {
+        root_supported[uf.find(v) as usize] = true;
     }
     // Kept vertices in mesh order, so that node id = vertex index + 1 whenever every vertex is
     // used (outputs then name nodes as the mesh file does).
-    let keep: Vec<bool> = faces
+    let keep: Vec<bool> = g
+        .faces
         .iter()
         .map(|f| root_supported[uf.find(f[0]) as usize])
         .collect();
-    let mut used = vec![false; mesh.positions.len()];
-    for (f, _) in faces.iter().zip(&keep).filter(|(_, k)| **k) {
+    let mut used = vec![false; n];
+    for (f, _) in g.faces.iter().zip(&keep).filter(|(_, k)| **k) {
         f.iter().for_each(|&v| used[v as usize] = true);
     }
-    let mut index = vec![u32::MAX; mesh.positions.len()];
+    let mut index = vec![u32::MAX; n];
     let mut out = Structure {
         positions: Vec::new(),
         faces: Vec::new(),
         vertex_of: Vec::new(),
-        supports,
         dropped: keep.iter().filter(|k| !**k).count(),
     };
     for (v, _) in used.iter().enumerate().filter(|(_, u)| **u) {
         index[v] = out.positions.len() as u32;
-        out.positions.push(mesh.positions[v]);
+        out.positions.push(g.positions[v]);
         out.vertex_of.push(v as u32);
     }
-    out.faces = faces
+    out.faces = g
+        .faces
         .iter()
         .zip(&keep)
         .filter(|(_, k)| **k)
@@ -193,35 +197,71 @@ fn supported_part(mesh: &PolyMesh, p: &StructureParams) -> Result<Structure, Str
         tracing::warn!(
             "structure: {} of {} faces lie in pieces of the mesh with no support and are left out",
             out.dropped,
-            faces.len()
+            g.faces.len()
         );
     }
-    Ok(out)
+    out
 }
 
 /// `p` with the selections made on the mesh (supports, history nodes) as model node indices.
-fn remapped(p: &StructureParams, s: &Structure) -> StructureParams {
+fn remapped(p: &StructureParams, g: &Grounded, s: &Structure) -> StructureParams {
     let mut index = std::collections::BTreeMap::new();
     for (i, &v) in s.vertex_of.iter().enumerate() {
         index.insert(v, i as u32);
     }
     let map =
         |ids: &[u32]| -> Vec<u32> { ids.iter().filter_map(|v| index.get(v).copied()).collect() };
+    // History nodes name input-mesh vertices: through the grounding's map first.
+    let history: Vec<u32> = p
+        .history_nodes
+        .iter()
+        .filter_map(|&v| g.vertex_map.get(v as usize).copied())
+        .collect();
     StructureParams {
-        supports: SupportSelection::Nodes(map(&s.supports)),
-        history_nodes: map(&p.history_nodes),
+        supports: SupportSelection::Nodes(map(&g.supports)),
+        history_nodes: map(&history),
         ..p.clone()
     }
 }
 
 fn run_stage(world: &mut World, p: &StructureParams) -> Result<(), String> {
+    // Cue centres for `ground: Cues`, in entity order (spawn order, deterministic).
+    let cues: Vec<DVec3> = world
+        .query::<&Cue>()
+        .iter(world)
+        .map(|c| c.spec.centre().as_dvec3())
+        .collect();
     let Some(shell) = world.get_resource::<ShellMesh>() else {
         return Err(
             "Structure needs the shell mesh of a mesh stage (ReconstructMesh) before it".into(),
         );
     };
-    let structure = supported_part(&shell.mesh, p)?;
-    let q = remapped(p, &structure);
+    let mesh = &shell.mesh;
+    let faces: Vec<[u32; 4]> = mesh
+        .triangles
+        .iter()
+        .map(|t| [t[0], t[1], t[2], t[2]])
+        .chain(mesh.quads.iter().copied())
+        .collect();
+    if faces.is_empty() {
+        return Err("the shell mesh has no faces".into());
+    }
+    // Supports picked (and the mesh oriented) on the whole mesh, so that "lowest" means lowest
+    // of the structure.
+    let grounded = ground(&mesh.positions, &faces, p, &cues).map_err(|e| e.to_string())?;
+    if let Some(r) = &grounded.report {
+        let used = match r.used {
+            Some(i) => format!("orientation {i}"),
+            None => "a trim by the ground plane".into(),
+        };
+        tracing::info!(
+            "structure: {} orientations found, standing on {used} with {} supports",
+            r.orientations.len(),
+            grounded.supports.len()
+        );
+    }
+    let structure = supported_part(&grounded);
+    let q = remapped(p, &grounded, &structure);
     let model =
         build_model(&structure.positions, &structure.faces, &q).map_err(|e| e.to_string())?;
     let progress = crate::sim::Progress::of(world);
@@ -242,6 +282,7 @@ fn run_stage(world: &mut World, p: &StructureParams) -> Result<(), String> {
         results,
         dropped_elements: structure.dropped,
         supported_nodes,
+        grounding: grounded.report,
     });
     Ok(())
 }
