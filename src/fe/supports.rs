@@ -229,11 +229,8 @@ pub fn find_orientations(
         return Vec::new();
     }
     let min_spread = MIN_SPREAD * tolerance_scale(positions);
-    let index_of: BTreeMap<u32, usize> = boundary
-        .iter()
-        .enumerate()
-        .map(|(i, &v)| (v, i))
-        .collect();
+    let index_of: BTreeMap<u32, usize> =
+        boundary.iter().enumerate().map(|(i, &v)| (v, i)).collect();
     let p = |i: usize| positions[boundary[i] as usize];
     let mut claimed = vec![false; boundary.len()];
     let mut found: Vec<Orientation> = Vec::new();
@@ -640,16 +637,22 @@ pub fn ground_plane(
         GroundTrim::Cues => {
             let mut by_height: Vec<DVec3> = cues.to_vec();
             by_height.sort_by(|a, b| {
-                up.dot(*a)
-                    .total_cmp(&up.dot(*b))
-                    .then(a.to_array().partial_cmp(&b.to_array()).unwrap_or(std::cmp::Ordering::Equal))
+                up.dot(*a).total_cmp(&up.dot(*b)).then(
+                    a.to_array()
+                        .partial_cmp(&b.to_array())
+                        .unwrap_or(std::cmp::Ordering::Equal),
+                )
             });
             let Some(lowest) = by_height.first() else {
                 return Err(SupportsError::NoCues);
             };
             match fit_plane(by_height.iter().take(3).copied()) {
                 Some(fit) if by_height.len() >= 3 && !fit.is_line_like() => {
-                    let n = if fit.normal().dot(up) < 0.0 { -fit.normal() } else { fit.normal() };
+                    let n = if fit.normal().dot(up) < 0.0 {
+                        -fit.normal()
+                    } else {
+                        fit.normal()
+                    };
                     (n, n.dot(fit.centroid))
                 }
                 _ => (up, up.dot(*lowest)),
@@ -663,7 +666,10 @@ pub fn ground_plane(
 /// so that plane is height 0 along `up` with the mesh above it. Supports land exactly on the
 /// plane and vertices within the tolerance behind it are lifted onto it, so every vertex ends at
 /// height >= 0.
-#[allow(clippy::too_many_arguments, reason = "the stage's parameters, each plain")]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the stage's parameters, each plain"
+)]
 pub fn ground(
     positions: &[DVec3],
     faces: &[[u32; 4]],
@@ -740,7 +746,9 @@ pub fn ground(
     report.rotation = rotation;
     report.translation = translation;
     let mut on_ground = vec![false; out.positions.len()];
-    out.supports.iter().for_each(|&s| on_ground[s as usize] = true);
+    out.supports
+        .iter()
+        .for_each(|&s| on_ground[s as usize] = true);
     for (x, &s) in out.positions.iter_mut().zip(&on_ground) {
         *x = rotation * *x + translation;
         let h = up.dot(*x);

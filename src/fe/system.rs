@@ -19,9 +19,9 @@ use super::stage::{StructureParams, SupportSelection, build_model, ground};
 use super::supports::{GroundReport, Grounded};
 use crate::geom::UnionFind;
 use crate::mesh::ShellMesh;
-use crate::trails::Cue;
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Fault, Phase};
+use crate::trails::Cue;
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 

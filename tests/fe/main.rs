@@ -8,6 +8,7 @@ mod benchmarks;
 mod cli;
 mod deck;
 mod material;
+mod orientation;
 mod patch;
 mod render;
 mod structure_cli;

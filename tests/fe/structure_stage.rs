@@ -46,7 +46,7 @@ fn strip(nx: usize, ny: usize) -> PolyMesh {
 }
 
 /// A scene with one stage running `Structure(<params>)`, the mesh inserted before stepping.
-fn run(mesh: PolyMesh, params: &str) -> Result<Simulation, String> {
+pub(crate) fn run(mesh: PolyMesh, params: &str) -> Result<Simulation, String> {
     let scene = format!(
         "Scene(name: \"structure\", seed: 1, stages: [Stage(name: \"structure\", run: Once, systems: [Structure({params})])])"
     );
