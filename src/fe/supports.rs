@@ -190,7 +190,7 @@ pub fn default_tolerance(positions: &[DVec3]) -> f64 {
 const MIN_SPREAD: f64 = 0.05;
 
 /// RANSAC seed: fixed, so the search is a pure function of the mesh.
-const SEED: u64 = 0x5eed_0f_91a7e;
+const SEED: u64 = 0x05ee_d0f9_1a7e;
 
 /// Signed distances of `positions` to the plane `n . x = d`: (lowest, highest).
 fn side_range(positions: &[DVec3], n: DVec3, d: f64) -> (f64, f64) {
