@@ -41,6 +41,7 @@ pub mod solver;
 pub mod stage;
 pub mod state;
 pub mod strain_energy;
+pub mod supports;
 pub mod system;
 pub mod timestep;
 pub mod warping;
