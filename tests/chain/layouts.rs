@@ -2,7 +2,7 @@
 //! 4.8 x 4.8 x 1.6 m volume, 150 agents per cue, 400 steps, 500 planes, 0.3 m quads, 0.3 s of
 //! structure) on the flagship's cue layout, read from `scenes/deep_trails.ron`, and on seeded
 //! other valid layouts: each gives an FE-ready shell, a finite displacement under gravity and
-//! supports on the lowest boundary.
+//! supports on the coplanar boundary, turned into the z = 0 ground.
 
 use crate::assert_fe_ready;
 use crate::support::split_mix::SplitMix;
@@ -95,7 +95,7 @@ fn scene(cues: &[DVec3], seed: u64) -> String {
         Stage(name: "mesh", run: Once,
             systems: [ReconstructMesh(method: Sheet(cell: 0.3), quads: true)]),
         Stage(name: "structure", run: Once, systems: [Structure(
-            supports: LowestBoundary(tolerance: 0.05), ramp_time: 0.1, end_time: 0.3,
+            ramp_time: 0.1, end_time: 0.3,
             output_interval: 0.1)]),
     ])"#,
         cue_list.join(", "),
@@ -116,7 +116,8 @@ fn check_chain(cues: &[DVec3], seed: u64, what: &str) {
     assert!(fe.supported_nodes >= 1, "{what}: supports");
     let max = fe.results.summary.max_displacement;
     assert!(max.is_finite(), "{what}: max displacement {max}");
-    // supports: boundary nodes within the 0.05 m tolerance of the lowest boundary node
+    // supports as the paper tags them: coplanar boundary points, their plane turned into the
+    // z = 0 ground with the whole mesh above it (or the cut line of the ground trim)
     let model = &fe.model;
     let z_of = |id: u32| {
         model
@@ -135,22 +136,11 @@ fn check_chain(cues: &[DVec3], seed: u64, what: &str) {
             }
         }
     }
-    let zmin = supports.iter().copied().fold(f64::INFINITY, f64::min);
-    let zmax = supports.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    assert!(
-        zmax - zmin <= 0.05 + 1e-9,
-        "{what}: supports span {zmin}..{zmax}"
-    );
-    let lowest = shell
-        .mesh
-        .positions
-        .iter()
-        .map(|p| p.z)
-        .fold(f64::INFINITY, f64::min);
-    assert!(
-        lowest.is_finite() && zmin >= lowest - 1e-9,
-        "{what}: supports on the mesh"
-    );
+    assert!(supports.len() >= 3, "{what}: {} supports", supports.len());
+    let off = supports.iter().fold(0.0f64, |m, z| m.max(z.abs()));
+    assert!(off <= 1e-9, "{what}: supports {off} m off the z = 0 ground");
+    let lowest = model.nodes.iter().map(|n| n.x[2]).fold(f64::INFINITY, f64::min);
+    assert!(lowest >= -1e-9, "{what}: the mesh reaches {lowest} m below the ground");
 }
 
 #[test]
