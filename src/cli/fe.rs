@@ -22,14 +22,20 @@ pub struct FeArgs {
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Treat unknown keywords and fields read but not honoured as errors.
+    /// Run past unknown keywords and field values read but not honoured, with a warning for
+    /// each (by default they are errors: the results would differ from what the deck asks).
     #[arg(long)]
-    pub strict: bool,
+    pub lenient: bool,
 }
 
 /// Run the command.
 pub fn run(args: FeArgs, threads: usize) -> Result<(), CliError> {
-    let deck = deck::read_deck_file(&args.deck, args.strict).map_err(CliError::input)?;
+    let unsupported = if args.lenient {
+        deck::Unsupported::Warn
+    } else {
+        deck::Unsupported::Error
+    };
+    let deck = deck::read_deck_file(&args.deck, unsupported).map_err(CliError::input)?;
     for w in &deck.warnings {
         tracing::warn!("{w}");
     }

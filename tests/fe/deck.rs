@@ -1,8 +1,8 @@
-//! Keyword-deck reader and writer: fixed and free format, warnings, strictness, round trip.
+//! Keyword-deck reader and writer: fixed and free format, unsupported input as errors or (lenient) warnings, round trip.
 
 use crate::support::fe_models as fe_common;
 
-use deep_trails::fe::deck::{read_deck, read_deck_file, write_deck};
+use deep_trails::fe::deck::{Unsupported, read_deck, read_deck_file, write_deck};
 use deep_trails::fe::model::SpcTarget;
 use deep_trails::fe::run_model;
 
@@ -13,7 +13,7 @@ fn scene() -> std::path::PathBuf {
 #[test]
 fn reads_the_fixed_format_cantilever_deck() {
     let d =
-        read_deck_file(&scene(), true).expect("the example deck reads cleanly even in strict mode");
+        read_deck_file(&scene(), Unsupported::Error).expect("the example deck reads cleanly");
     let m = &d.model;
     assert_eq!((m.nodes.len(), m.shells.len()), (63, 40));
     assert_eq!(m.nodes[20].x, [0.5, 0.0, 0.0]);
@@ -61,8 +61,8 @@ p
 ";
 
 #[test]
-fn free_format_unknown_keyword_warns_and_strict_fails() {
-    let d = read_deck("free.k", FREE, false).unwrap();
+fn free_format_unknown_keyword_fails_and_lenient_warns() {
+    let d = read_deck("free.k", FREE, Unsupported::Warn).unwrap();
     assert_eq!(d.model.nodes[2].x, [1.0, 1.0, 0.0]);
     assert_eq!(d.model.sections[0].thickness, 0.01);
     assert_eq!(d.warnings.len(), 1);
@@ -71,11 +71,12 @@ fn free_format_unknown_keyword_warns_and_strict_fails() {
         "{:?}",
         d.warnings
     );
-    let e = read_deck("free.k", FREE, true).unwrap_err();
+    let e = read_deck("free.k", FREE, Unsupported::Error).unwrap_err();
     assert_eq!(e.line, 21);
+    assert!(e.to_string().contains("--lenient"), "{e}");
     // A field read but not honoured (DTMIN) is listed too.
     let t = FREE.replace("0.1,0\n", "0.1,0,1e-9\n");
-    let d = read_deck("free.k", &t, false).unwrap();
+    let d = read_deck("free.k", &t, Unsupported::Warn).unwrap();
     assert!(
         d.warnings
             .iter()
@@ -100,7 +101,7 @@ fn malformed_fields_name_file_line_and_field() {
     ];
     for (from, to, line, field) in cases {
         let t = FREE.replace(from, to);
-        let e = read_deck("bad.k", &t, false).expect_err(to);
+        let e = read_deck("bad.k", &t, Unsupported::Warn).expect_err(to);
         let msg = e.to_string();
         assert_eq!(e.line, line, "{msg}");
         assert!(
@@ -121,8 +122,8 @@ fn written_deck_reads_back_to_the_same_model_and_result() {
         scale: [1.0; 6],
     });
     let text = write_deck(&m);
-    let back = read_deck("w.k", &text, true)
-        .expect("our own deck reads in strict mode")
+    let back = read_deck("w.k", &text, Unsupported::Error)
+        .expect("our own deck reads with unsupported input as errors")
         .model;
     assert_eq!(back, m);
     let a = run_model(&m).unwrap();

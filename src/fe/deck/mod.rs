@@ -4,19 +4,20 @@
 //! Conventions: fixed format is 8 fields of 10 columns (`*NODE`: 8 + 3 x 16 + 8 + 8,
 //! `*ELEMENT_SHELL`: 8-column fields, curve points 2 x 20); a card containing a comma is free
 //! format; `$` starts a comment line. `*LOAD_BODY_Z` with `SF = 9.81` is gravity toward -Z
-//! (LS-DYNA base-acceleration convention, see [`crate::fe::loads`]). Unknown keywords and fields
-//! read but not honoured are reported as [`DeckWarning`]s (errors in strict mode).
+//! (LS-DYNA base-acceleration convention, see [`crate::fe::loads`]). Unknown keywords and field
+//! values read but not honoured are errors naming the line (and the closest known keyword);
+//! with [`Unsupported::Warn`] (`deep-trails fe --lenient`) they are [`DeckWarning`]s instead.
 
 pub mod lexer;
 pub mod reader;
 pub mod writer;
 
-pub use reader::{Deck, read_deck, read_deck_file};
+pub use reader::{Deck, KNOWN_KEYWORDS, Unsupported, read_deck, read_deck_file};
 pub use writer::write_deck;
 
 /// A malformed deck: file, line, column, field and what was expected.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}:{line}:{column}: {}{message}", if field.is_empty() { String::new() } else { format!("field {field}: ") })]
+#[error("{file}{}: {}{message}", place(*line, *column), if field.is_empty() { String::new() } else { format!("field {field}: ") })]
 pub struct DeckError {
     /// File name.
     pub file: String,
@@ -30,7 +31,20 @@ pub struct DeckError {
     pub message: String,
 }
 
+/// `:line:column`, `:line` or nothing, as far as the place is known.
+fn place(line: usize, column: usize) -> String {
+    match (line, column) {
+        (0, _) => String::new(),
+        (l, 0) => format!(":{l}"),
+        (l, c) => format!(":{l}:{c}"),
+    }
+}
+
 impl DeckError {
+    /// An error about the file as a whole (it cannot be read): no line or column.
+    pub fn whole(file: &str, message: impl Into<String>) -> Self {
+        Self::at(file, 0, 0, "", message)
+    }
     /// Build an error.
     pub fn at(
         file: &str,

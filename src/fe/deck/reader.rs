@@ -9,6 +9,7 @@ use crate::fe::material::{Elastic, Material, PlasticKinematic};
 use crate::fe::model::{
     DynamicRelaxation, GlobalDamping, Hourglass, Model, Node, Part, Section, Shell, Spc, SpcTarget,
 };
+use std::collections::BTreeMap;
 use std::path::Path;
 
 /// A deck read into a model, with the warnings found on the way.
@@ -25,23 +26,75 @@ const NODE_W: [usize; 6] = [8, 16, 16, 16, 8, 8];
 const ELEM_W: [usize; 10] = [8; 10];
 const POINT_W: [usize; 2] = [20, 20];
 
-/// Read a deck file. `strict` turns warnings into errors.
-pub fn read_deck_file(path: &Path, strict: bool) -> Result<Deck, DeckError> {
-    let name = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| DeckError::at(&name, 0, 0, "", format!("cannot read the deck: {e}")))?;
-    read_deck(&name, &text, strict)
+/// What the reader does with an unknown keyword or a field value it reads but does not honour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Unsupported {
+    /// An error naming the file, the line and (for keywords) the closest known one: the
+    /// results would otherwise silently differ from what the deck asks for (the default).
+    #[default]
+    Error,
+    /// A [`DeckWarning`]; the run goes on without it (`deep-trails fe --lenient`).
+    Warn,
 }
 
-/// Read a deck from text; `file` names it in messages. `strict` turns warnings into errors.
-pub fn read_deck(file: &str, text: &str, strict: bool) -> Result<Deck, DeckError> {
+/// Every keyword the reader knows (without the `*`), for suggestions.
+pub const KNOWN_KEYWORDS: &[&str] = &[
+    "KEYWORD",
+    "END",
+    "TITLE",
+    "CONTROL_TERMINATION",
+    "CONTROL_TIMESTEP",
+    "CONTROL_SHELL",
+    "CONTROL_HOURGLASS",
+    "CONTROL_DYNAMIC_RELAXATION",
+    "HOURGLASS",
+    "PART",
+    "SECTION_SHELL",
+    "MAT_ELASTIC",
+    "MAT_001",
+    "MAT_PLASTIC_KINEMATIC",
+    "MAT_003",
+    "NODE",
+    "ELEMENT_SHELL",
+    "SET_NODE_LIST",
+    "BOUNDARY_SPC_NODE",
+    "BOUNDARY_SPC_SET",
+    "DEFINE_CURVE",
+    "LOAD_BODY_X",
+    "LOAD_BODY_Y",
+    "LOAD_BODY_Z",
+    "LOAD_NODE_POINT",
+    "DAMPING_GLOBAL",
+    "DATABASE_HISTORY_NODE",
+    "DATABASE_GLSTAT",
+];
+
+/// Read a deck file (see [`read_deck`]).
+pub fn read_deck_file(path: &Path, unsupported: Unsupported) -> Result<Deck, DeckError> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| DeckError::whole(&name, format!("cannot read the deck: {e}")))?;
+    read_deck(&name, &text, unsupported)
+}
+
+/// Read a deck from text; `file` names it in messages. Unknown keywords and unhonoured field
+/// values are errors unless `unsupported` is [`Unsupported::Warn`]. Besides each field's
+/// syntax and range, the reader checks what it can place at a line: duplicate node and
+/// element ids, elements on nodes or parts the deck lacks, non-positive density, modulus
+/// and thickness, and a deck without nodes or elements.
+pub fn read_deck(file: &str, text: &str, unsupported: Unsupported) -> Result<Deck, DeckError> {
     let mut r = Reader {
         file,
-        strict,
+        strict: unsupported == Unsupported::Error,
         warnings: Vec::new(),
         model: Model::default(),
         dr: None,
         ended: false,
+        node_lines: Default::default(),
+        shell_lines: Vec::new(),
+        shell_ids: Default::default(),
+        part_lines: Default::default(),
+        last_line: text.lines().count().max(1),
     };
     let blocks = lexer::blocks(file, text)?;
     for b in &blocks {
@@ -134,6 +187,16 @@ struct Reader<'a> {
     model: Model,
     dr: Option<(DynamicRelaxation, i64, usize)>,
     ended: bool,
+    /// Node id -> (line, column) of its card.
+    node_lines: BTreeMap<u32, (usize, usize)>,
+    /// (line, column of N1, column of PID) of each shell card, in `model.shells` order.
+    shell_lines: Vec<(usize, [usize; 5])>,
+    /// Shell id -> line of its card.
+    shell_ids: BTreeMap<u32, usize>,
+    /// Part id -> line of its card.
+    part_lines: BTreeMap<u32, usize>,
+    /// Number of lines of the deck (where "missing" errors point).
+    last_line: usize,
 }
 
 impl<'a> Reader<'a> {
@@ -171,7 +234,7 @@ impl<'a> Reader<'a> {
                 line,
                 1,
                 "",
-                format!("{message} (--strict)"),
+                format!("{message} (give --lenient to run without it)"),
             ));
         }
         self.warnings.push(DeckWarning {
@@ -311,7 +374,17 @@ impl<'a> Reader<'a> {
                 self.unhonoured(&c, 3, 0.0)?;
                 self.extra_cards(b, 1)
             }
-            other => self.warn(b.line, format!("unknown keyword *{other} skipped")),
+            other => {
+                let hint = crate::sim::registry::suggest(other, KNOWN_KEYWORDS.iter().copied())
+                    .map(|k| format!("; did you mean *{k}?"))
+                    .unwrap_or_default();
+                let msg = if self.strict {
+                    format!("unknown keyword *{other}{hint}")
+                } else {
+                    format!("unknown keyword *{other} skipped{hint}")
+                };
+                self.warn(b.line, msg)
+            }
         }
     }
 
@@ -491,6 +564,9 @@ impl<'a> Reader<'a> {
             for i in [3, 5, 6, 7] {
                 self.unhonoured(&c, i, 0.0)?;
             }
+            if self.part_lines.insert(p.id, c.line).is_some() {
+                return Err(c.err(0, format!("part {} is defined twice", p.id)));
+            }
             self.model.parts.push(p);
         }
         Ok(())
@@ -579,8 +655,8 @@ impl<'a> Reader<'a> {
         );
         let m = Elastic {
             id: c.id(0)?,
-            ro: req(&c, 1)?,
-            e: req(&c, 2)?,
+            ro: positive(&c, 1, "a density > 0")?,
+            e: positive(&c, 2, "a Young's modulus > 0")?,
             pr: c.float_or(3, 0.0)?,
         };
         for i in 4..7 {
@@ -600,10 +676,10 @@ impl<'a> Reader<'a> {
         );
         let mut m = PlasticKinematic {
             id: c.id(0)?,
-            ro: req(&c, 1)?,
-            e: req(&c, 2)?,
+            ro: positive(&c, 1, "a density > 0")?,
+            e: positive(&c, 2, "a Young's modulus > 0")?,
             pr: c.float_or(3, 0.0)?,
-            sigy: req(&c, 4)?,
+            sigy: positive(&c, 4, "a yield stress > 0")?,
             etan: c.float_or(5, 0.0)?,
             beta: c.float_or(6, 0.0)?,
             src: 0.0,
@@ -652,6 +728,12 @@ impl<'a> Reader<'a> {
                     dofs: mask,
                 });
             }
+            if let Some((first, _)) = self.node_lines.insert(id, (c.line, c.fields[0].column)) {
+                return Err(c.err(
+                    0,
+                    format!("node {id} is defined twice (first on line {first})"),
+                ));
+            }
             self.model.nodes.push(Node { id, x });
         }
         Ok(())
@@ -672,8 +754,17 @@ impl<'a> Reader<'a> {
                     return Err(c.err(i, "8-node shells are not supported"));
                 }
             }
+            let id = c.id(0)?;
+            if let Some(first) = self.shell_ids.insert(id, c.line) {
+                return Err(c.err(
+                    0,
+                    format!("element {id} is defined twice (first on line {first})"),
+                ));
+            }
+            let cols = [2, 3, 4, 5, 1].map(|i| c.fields[i].column);
+            self.shell_lines.push((c.line, cols));
             self.model.shells.push(Shell {
-                id: c.id(0)?,
+                id,
                 part: c.id(1)?,
                 nodes,
             });
@@ -889,7 +980,50 @@ impl<'a> Reader<'a> {
         self.extra_cards(b, 1)
     }
 
+    /// Checks that need the whole deck, each placed at the card that refers to what is missing.
+    fn cross_check(&self) -> Result<(), DeckError> {
+        if self.model.shells.is_empty() {
+            return Err(DeckError::at(
+                self.file,
+                self.last_line,
+                1,
+                "",
+                "the deck has no *ELEMENT_SHELL cards; expected at least one shell element",
+            ));
+        }
+        for (s, (line, cols)) in self.model.shells.iter().zip(&self.shell_lines) {
+            for (k, n) in s.nodes.iter().enumerate() {
+                if !self.node_lines.contains_key(n) {
+                    return Err(DeckError::at(
+                        self.file,
+                        *line,
+                        cols[k],
+                        &format!("N{} of *ELEMENT_SHELL", k + 1),
+                        format!(
+                            "element {} uses node {n}, which no *NODE card defines",
+                            s.id
+                        ),
+                    ));
+                }
+            }
+            if !self.part_lines.contains_key(&s.part) {
+                return Err(DeckError::at(
+                    self.file,
+                    *line,
+                    cols[4],
+                    "PID of *ELEMENT_SHELL",
+                    format!(
+                        "element {} belongs to part {}, which no *PART card defines",
+                        s.id, s.part
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     fn finish(mut self) -> Result<Deck, DeckError> {
+        self.cross_check()?;
         if let Some((dr, idrflg, line)) = self.dr {
             let curves_ask = self.model.curves.iter().any(|c| c.sidr >= 1)
                 || self.model.body_loads.iter().any(|b| b.curve_dr != 0);
@@ -905,6 +1039,16 @@ impl<'a> Reader<'a> {
             model: self.model,
             warnings: self.warnings,
         })
+    }
+}
+
+/// A required number that must be positive (density, modulus, yield stress).
+fn positive(c: &Card, i: usize, expected: &str) -> Result<f64, DeckError> {
+    let v = req(c, i)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(c.err(i, format!("expected {expected}, found {v}")))
     }
 }
 
