@@ -62,12 +62,15 @@ impl TryFrom<RawFieldSpec> for FieldSpec {
         match bytes {
             Some(b) if b <= budget => {}
             _ => {
-                let shown = bytes.map_or("more than 2^64".to_string(), |b| b.to_string());
+                let shown = bytes.map_or("more than 16 EiB".to_string(), crate::scene::mib_gib);
                 return Err(format!(
-                    "a {}x{}x{} grid needs {shown} bytes ({BYTES_PER_VOXEL} per voxel: two f32 \
-                     buffers, occupancy and mask), over the memory budget of {budget} bytes \
-                     (raise it with --memory-budget MIB)",
-                    r.dims[0], r.dims[1], r.dims[2]
+                    "dims must fit the memory budget: a {}x{}x{} grid needs {shown} \
+                     ({BYTES_PER_VOXEL} bytes per voxel: two f32 buffers, occupancy and mask), \
+                     over the budget of {} (raise it with --memory-budget MIB)",
+                    r.dims[0],
+                    r.dims[1],
+                    r.dims[2],
+                    crate::scene::mib_gib(budget)
                 ));
             }
         }

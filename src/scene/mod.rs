@@ -6,6 +6,7 @@
 
 mod entry;
 mod error;
+mod message;
 mod region;
 mod schema;
 
@@ -14,7 +15,7 @@ pub use error::SceneError;
 pub use region::Region;
 pub use schema::{RunSpec, Scene, StageSpec};
 
-use crate::sim::registry::{SystemRegistry, suggest};
+use crate::sim::registry::SystemRegistry;
 use std::cell::Cell;
 use std::sync::Arc;
 
@@ -23,6 +24,16 @@ pub const DEFAULT_MEMORY_BUDGET: u64 = 4 << 30;
 
 thread_local! {
     static BUDGET: Cell<u64> = const { Cell::new(DEFAULT_MEMORY_BUDGET) };
+}
+
+/// A byte count in MiB below 1 GiB, else in GiB, one decimal ("774.9 GiB").
+pub fn mib_gib(bytes: u64) -> String {
+    let mib = bytes as f64 / (1u64 << 20) as f64;
+    if mib < 1024.0 {
+        format!("{mib:.1} MiB")
+    } else {
+        format!("{:.1} GiB", mib / 1024.0)
+    }
 }
 
 /// The memory budget in force for the scene being parsed (bytes).
@@ -45,51 +56,31 @@ pub fn parse_scene(
     let parsed = entry::with_registry(registry, || options.from_str::<Scene>(text));
     BUDGET.with(|b| b.set(prev));
     let scene = parsed.map_err(|e| {
-        let message = describe(&e.code);
-        SceneError::at(file, text, e.span.start.line, e.span.start.col, message)
+        let raw = describe(&e.code);
+        let offset = message::offset_of(text, e.span.start.line, e.span.start.col);
+        let r = message::rewrite(&raw, text, offset);
+        let (line, col) = message::line_col(text, r.offset);
+        SceneError::at(file, text, line, col, r.message)
     })?;
     check_scene(&scene, file, text)?;
     Ok(scene)
 }
 
+/// The parser's message as text (structured errors from the scene's own types and text
+/// messages from registered parameter types alike), for [`message::rewrite`].
 fn describe(code: &ron::Error) -> String {
-    match code {
-        ron::Error::NoSuchStructField {
-            expected,
-            found,
-            outer,
-        } => {
-            let hint = suggest(found, expected.iter().copied())
-                .map(|s| format!("; did you mean `{s}`?"))
-                .unwrap_or_default();
-            let owner = outer
-                .as_deref()
-                .map(|o| format!(" in `{o}`"))
-                .unwrap_or_default();
-            format!(
-                "unknown field `{found}`{owner}{hint} (expected one of: {})",
-                expected.join(", ")
-            )
-        }
-        ron::Error::Message(msg) => rewrite_unknown_field(msg).unwrap_or_else(|| msg.clone()),
-        other => other.to_string(),
-    }
+    code.to_string()
 }
 
-/// Errors from inside registered parameter types arrive as text (they pass through a type-erased
-/// deserializer); recognise RON's unknown-field message and add the suggestion.
-fn rewrite_unknown_field(msg: &str) -> Option<String> {
-    let rest = msg.strip_prefix("Unexpected field named `")?;
-    let ticks: Vec<&str> = rest.split('`').collect();
-    let found = ticks.first()?;
-    let expected: Vec<&str> = ticks.iter().skip(2).step_by(2).copied().collect();
-    let hint = suggest(found, expected.iter().copied())
-        .map(|s| format!("; did you mean `{s}`?"))
-        .unwrap_or_default();
-    Some(format!(
-        "unknown field `{found}`{hint} (expected one of: {})",
-        expected.join(", ")
-    ))
+/// Byte offset in `text` of the value of `field` in the entry starting at `entry_offset`, when
+/// the entry names it.
+pub(crate) fn field_value_offset(text: &str, entry_offset: usize, field: &str) -> Option<usize> {
+    let rest = text.get(entry_offset..)?;
+    let rest = &rest[..message::value_text(rest).len()];
+    let key = format!("{field}:");
+    let p = rest.find(&key)?;
+    let after = &rest[p + key.len()..];
+    Some(entry_offset + p + key.len() + (after.len() - after.trim_start().len()))
 }
 
 fn check_scene(scene: &Scene, file: &str, text: &str) -> Result<(), SceneError> {
@@ -124,6 +115,16 @@ fn check_scene(scene: &Scene, file: &str, text: &str) -> Result<(), SceneError> 
         }
     }
     Ok(())
+}
+
+/// Byte offset of the `nth` occurrence of `needle`.
+pub(crate) fn find_offset(text: &str, needle: &str, nth: usize) -> Option<usize> {
+    text.match_indices(needle).nth(nth - 1).map(|(o, _)| o)
+}
+
+/// 1-based line and column (in characters) of byte `offset` of `text`.
+pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    message::line_col(text, offset)
 }
 
 /// Line and column (1-based) of the `nth` occurrence of `needle`, or (0, 0).

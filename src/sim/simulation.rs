@@ -187,7 +187,17 @@ fn build_stages(
         provided.extend(spec.spawn.iter().map(|s| s.0.name()));
         provided.extend(spec.systems.iter().map(|s| s.0.name()));
         let at = |name: &str, nth: usize, msg: SystemError| {
-            let (line, col) = crate::scene::find(text, &format!("{name}("), nth);
+            let entry = crate::scene::find_offset(text, &format!("{name}("), nth);
+            // a range error points at the value it is about, when the entry names the field
+            let value = match (&msg, entry) {
+                (SystemError::Invalid { field, .. }, Some(o)) => {
+                    crate::scene::field_value_offset(text, o, field)
+                }
+                _ => None,
+            };
+            let (line, col) = value
+                .or(entry)
+                .map_or((0, 0), |o| crate::scene::line_col(text, o));
             SceneError::at(
                 file,
                 text,

@@ -52,8 +52,37 @@ impl SimSpawner for Agents {
         }
         Ok(self.region.as_ref().map_or(Ok(()), Region::validate)?)
     }
+    /// The field exists and, for a `count` or `fraction`, the region overlaps it with enough
+    /// free voxels: what spawning would reject, found when the scene loads (`validate` too).
+    /// Agents of earlier spawners are not counted (the field is still empty then).
     fn check(&self, world: &World) -> Result<(), SystemError> {
-        crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")
+        crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
+        if self.count.is_none() && self.fraction.is_none() {
+            return Ok(());
+        }
+        let field = world.resource::<VoxelField>();
+        let region = self.region.unwrap_or_default();
+        let free = field
+            .voxels_in(&region)
+            .into_iter()
+            .filter(|&i| field.is_inside(i))
+            .count();
+        if free == 0 {
+            let (lo, hi) = field.bounds();
+            return Err(SystemError::invalid(
+                "region",
+                format!("a region holding free voxels of the field ({lo} .. {hi} m)"),
+                format!("{region:?}, which holds none"),
+            ));
+        }
+        match self.count {
+            Some(c) if c as usize > free => Err(SystemError::invalid(
+                "count",
+                format!("at most {free}, the free voxels of the region inside the domain"),
+                c,
+            )),
+            _ => Ok(()),
+        }
     }
     fn spawn(&self, world: &mut World) -> Result<(), SystemError> {
         let n = world.resource::<VoxelField>().len();

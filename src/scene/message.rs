@@ -1,0 +1,317 @@
+//! Rewriting the RON parser's messages for people: each names the field it is about, what the
+//! field expects and, for names and enum variants, the closest valid one; and each points at
+//! the value, not at wherever the parser happened to stop.
+//!
+//! Messages from inside registered parameter types reach us as text (they pass through a
+//! type-erased deserializer), so the rewrite works on the message text of every error alike,
+//! with the scene text around the error position as context.
+
+use crate::sim::registry::suggest;
+
+/// A rewritten message and the byte offset in the scene text it points at.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Rewritten {
+    /// What was wrong and what was expected.
+    pub message: String,
+    /// Byte offset of the offending value.
+    pub offset: usize,
+}
+
+/// The field whose value holds the error position: its name and where its value starts.
+struct FieldAt<'a> {
+    name: &'a str,
+    value_offset: usize,
+    value: &'a str,
+}
+
+/// Byte offset of 1-based (line, column in characters) in `text`, clamped to its end.
+pub(crate) fn offset_of(text: &str, line: usize, col: usize) -> usize {
+    let mut start = 0;
+    for _ in 1..line.max(1) {
+        match text[start..].find('\n') {
+            Some(p) => start += p + 1,
+            None => return text.len(),
+        }
+    }
+    let rest = &text[start..];
+    start
+        + rest
+            .char_indices()
+            .nth(col.saturating_sub(1))
+            .map_or(rest.len(), |(i, _)| i)
+}
+
+/// 1-based (line, column in characters) of byte `offset` in `text`.
+pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = floor_char(text, offset.min(text.len()));
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |p| p + 1);
+    (line, text[line_start..offset].chars().count() + 1)
+}
+
+fn floor_char(text: &str, mut i: usize) -> usize {
+    while !text.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+fn is_ident(c: char) -> bool {
+    c.is_ascii_alphanumeric() || c == '_'
+}
+
+/// The nearest `name:` before `offset` (the field being read when the parser stopped).
+fn field_before(text: &str, offset: usize) -> Option<FieldAt<'_>> {
+    let head = &text[..floor_char(text, offset.min(text.len()))];
+    for (colon, _) in head.match_indices(':').rev() {
+        let name_end = head[..colon].trim_end().len();
+        let name_start = head[..name_end]
+            .rfind(|c: char| !is_ident(c))
+            .map_or(0, |p| p + 1);
+        let name = &head[name_start..name_end];
+        if name.is_empty() || name.starts_with(|c: char| c.is_ascii_digit()) {
+            continue;
+        }
+        let after = &text[colon + 1..];
+        let value_offset = colon + 1 + (after.len() - after.trim_start().len());
+        return Some(FieldAt {
+            name,
+            value_offset,
+            value: value_text(&text[value_offset..]),
+        });
+    }
+    None
+}
+
+/// The value at the start of `s`: a bracketed group, a string, or a bare token.
+pub(crate) fn value_text(s: &str) -> &str {
+    let mut depth = 0i32;
+    let mut in_str = false;
+    for (i, c) in s.char_indices() {
+        match c {
+            '"' => in_str = !in_str,
+            _ if in_str => {}
+            '(' | '[' => depth += 1,
+            ')' | ']' if depth > 0 => {
+                depth -= 1;
+                if depth == 0 {
+                    return &s[..i + 1];
+                }
+            }
+            ',' | ')' | ']' | '\n' if depth == 0 => return s[..i].trim_end(),
+            _ => {}
+        }
+    }
+    s.trim_end()
+}
+
+/// Names between backticks in `s`, in order.
+fn ticked(s: &str) -> Vec<&str> {
+    s.split('`').skip(1).step_by(2).collect()
+}
+
+fn hint(found: &str, names: &[&str]) -> String {
+    suggest(found, names.iter().copied())
+        .map(|s| format!("; did you mean `{s}`?"))
+        .unwrap_or_default()
+}
+
+fn looks_fractional(v: &str) -> bool {
+    let v = v.trim_start_matches(['-', '+']);
+    v.starts_with(|c: char| c.is_ascii_digit()) && (v.contains('.') || v.contains(['e', 'E']))
+}
+
+/// Rewrite the parser's `raw` message about the error at byte `offset` of `text`.
+pub(crate) fn rewrite(raw: &str, text: &str, offset: usize) -> Rewritten {
+    let field = field_before(text, offset);
+    let at_value = |f: &FieldAt, message: String| Rewritten {
+        message,
+        offset: f.value_offset,
+    };
+    let keep = |message: String| Rewritten { message, offset };
+
+    // Unknown enum variant: "Unexpected [enum ]variant named `X`[ in enum `E`], expected ...".
+    if let Some(rest) = raw
+        .strip_prefix("Unexpected variant named ")
+        .or_else(|| raw.strip_prefix("Unexpected enum variant named "))
+    {
+        let (head, alts) = rest.split_once(", ").unwrap_or((rest, ""));
+        let names = ticked(head);
+        let found = names.first().copied().unwrap_or("");
+        let owner = names
+            .get(1)
+            .map(|e| format!(" of `{e}`"))
+            .unwrap_or_default();
+        let expected = ticked(alts);
+        let place = field
+            .as_ref()
+            .map(|f| format!(" for `{}`", f.name))
+            .unwrap_or_default();
+        let message = format!(
+            "unknown variant `{found}`{owner}{place}{} (expected one of: {})",
+            hint(found, &expected),
+            expected.join(", ")
+        );
+        // point at the misspelt name itself
+        let head_text = &text[..floor_char(text, offset.min(text.len()))];
+        let at = head_text.rfind(found).unwrap_or(offset);
+        return Rewritten {
+            message,
+            offset: at,
+        };
+    }
+    // Unknown field: "Unexpected field named `x`[ in `Y`], expected ...".
+    if let Some(rest) = raw.strip_prefix("Unexpected field named ") {
+        let (head, alts) = rest.split_once(", ").unwrap_or((rest, ""));
+        let names = ticked(head);
+        let found = names.first().copied().unwrap_or("");
+        let owner = names
+            .get(1)
+            .map(|o| format!(" in `{o}`"))
+            .unwrap_or_default();
+        let expected = ticked(alts);
+        return keep(format!(
+            "unknown field `{found}`{owner}{} (expected one of: {})",
+            hint(found, &expected),
+            expected.join(", ")
+        ));
+    }
+    if let Some(rest) = raw.strip_prefix("Unexpected missing field named ") {
+        let names = ticked(rest);
+        let owner = names
+            .get(1)
+            .map(|o| format!(" in `{o}`"))
+            .unwrap_or_default();
+        return keep(format!(
+            "missing field `{}`{owner}: it has no default, give it a value",
+            names.first().copied().unwrap_or("")
+        ));
+    }
+    if let Some(rest) = raw.strip_prefix("Unexpected duplicate field named ") {
+        let names = ticked(rest);
+        return keep(format!(
+            "field `{}` is given twice; keep one",
+            names.first().copied().unwrap_or("")
+        ));
+    }
+    // A parameter's own range check ("offset must be > 0 (got -1)"): point at its value.
+    if let Some((name, _)) = raw.split_once(" must ")
+        && !name.is_empty()
+        && name.chars().all(is_ident)
+    {
+        let head = &text[..floor_char(text, offset.min(text.len()))];
+        let key = format!("{name}:");
+        if let Some(p) = head.rfind(&key) {
+            let after = &text[p + key.len()..];
+            let value_offset = p + key.len() + (after.len() - after.trim_start().len());
+            return Rewritten {
+                message: raw.to_string(),
+                offset: value_offset,
+            };
+        }
+        return keep(raw.to_string());
+    }
+    let Some(f) = field else {
+        return keep(plain(raw));
+    };
+    let (name, value) = (f.name, f.value);
+    match raw {
+        "Expected comma" if looks_fractional(value) => at_value(
+            &f,
+            format!("`{name}` expects a whole number, found `{value}`"),
+        ),
+        "Expected comma" => keep(format!(
+            "expected `,` or a closing bracket after `{name}: {value}`"
+        )),
+        "Integer is out of bounds" if value.starts_with('-') => at_value(
+            &f,
+            format!("`{name}` must be a whole number >= 0, found `{value}`"),
+        ),
+        "Integer is out of bounds" => at_value(
+            &f,
+            format!("`{name}`: `{value}` is too large for this whole number"),
+        ),
+        "Expected integer" => at_value(
+            &f,
+            format!("`{name}` expects a whole number, found `{value}`"),
+        ),
+        "Expected float" => at_value(
+            &f,
+            format!("`{name}` expects a number such as 1.0, found `{value}`"),
+        ),
+        "Expected boolean" => at_value(
+            &f,
+            format!("`{name}` expects true or false, found `{value}`"),
+        ),
+        "Expected string" => at_value(
+            &f,
+            format!("`{name}` expects a quoted string, found `{value}`"),
+        ),
+        _ => {
+            if let Some(rest) = raw.strip_prefix("Expected ")
+                && let Some((expected, found)) = rest.split_once(" but found ")
+            {
+                let found = found.trim_end_matches(" instead");
+                return at_value(
+                    &f,
+                    format!("`{name}` expects {expected}, found {found} (`{value}`)"),
+                );
+            }
+            keep(format!("{} (in `{name}`)", plain(raw)))
+        }
+    }
+}
+
+/// Messages that need no field context, in plain words.
+fn plain(raw: &str) -> String {
+    match raw {
+        "Unexpected end of RON" => {
+            "the file ends early: expected the rest of the scene (a value or a closing `)` or `]`)"
+                .into()
+        }
+        "Non-whitespace trailing characters" => {
+            "unexpected text after the end of the scene (expected nothing after the final `)`)"
+                .into()
+        }
+        "Expected opening `(`" => "expected `(`: a struct such as `Name(field: value)`".into(),
+        "Expected closing `)`" => "expected `)` closing the struct (or a `,` before the next field)".into(),
+        "Expected closing `]`" => "expected `]` closing the list (or a `,` before the next item)".into(),
+        "Expected opening `[`" => "expected `[`: a list such as `[a, b]`".into(),
+        "Expected identifier" => "expected a name (a field, system or variant name)".into(),
+        "Expected colon" => "expected `:` between a field name and its value".into(),
+        other => other.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn offsets_and_positions_round_trip() {
+        let t = "ab\ncdé\nf";
+        for off in [0, 1, 3, 5, 8] {
+            let (l, c) = line_col(t, off);
+            assert_eq!(offset_of(t, l, c), off);
+        }
+    }
+
+    #[test]
+    fn fractional_integer_names_the_field_and_value() {
+        let t = "Sense(sensors: 17.5, angle_deg: 3.0)";
+        let at = t.find(".5").unwrap();
+        let r = rewrite("Expected comma", t, at);
+        assert_eq!(r.offset, t.find("17.5").unwrap());
+        assert!(r.message.contains("`sensors` expects a whole number, found `17.5`"));
+    }
+
+    #[test]
+    fn misspelt_variant_gets_a_suggestion() {
+        let t = "Move(border: Clmap)";
+        let raw = "Unexpected variant named `Clmap` in enum `Border`, expected one of `Clamp`, `Wrap`, or `Bounce` instead";
+        let r = rewrite(raw, t, t.len() - 1);
+        assert!(r.message.contains("did you mean `Clamp`?"), "{}", r.message);
+        assert_eq!(r.offset, t.find("Clmap").unwrap());
+    }
+}
