@@ -321,6 +321,39 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
             ));
         }
     }
+    // Counts larger than the data: each item takes at least its fixed-size properties in a
+    // binary body, and at least two bytes (a value and a line break) in an ASCII one; a
+    // header that claims more is refused before anything is allocated.
+    let body_len = bytes.len() - pos;
+    let mut claimed: usize = 0;
+    for el in &elements {
+        let least = match format {
+            Format::Ascii if el.props.is_empty() => 0,
+            Format::Ascii => 2,
+            _ => el
+                .props
+                .iter()
+                .map(|p| match p {
+                    Property::Scalar(_, t) => t.size(),
+                    Property::List(_, c, _) => c.size(),
+                })
+                .sum(),
+        };
+        let need = el.count.checked_mul(least).and_then(|n| n.checked_add(claimed));
+        match need {
+            Some(n) if n <= body_len => claimed = n,
+            _ => {
+                return Err(err(
+                    el.line,
+                    Some(3),
+                    format!(
+                        "the header claims {} `{}` entries, more than the {body_len} bytes after the header can hold",
+                        el.count, el.name
+                    ),
+                ));
+            }
+        }
+    }
     let mut data = PlyData::default();
     data.points.reserve(vel.count);
     let face_list = |el: &Element| {
@@ -393,6 +426,16 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
                                         format!("list length `{c}` of `{n}` is not a count"),
                                     ));
                                 }
+                                if c as usize > fields.len() - f {
+                                    return Err(err(
+                                        line,
+                                        Some(f),
+                                        format!(
+                                            "list length {c} of `{n}` is more than the {} values left on the line",
+                                            fields.len() - f
+                                        ),
+                                    ));
+                                }
                                 let mut l = Vec::with_capacity(c as usize);
                                 for _ in 0..c as usize {
                                     l.push(num(&mut f, n)?);
@@ -433,6 +476,10 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
             let big = format == Format::BinaryBe;
             let mut at = pos;
             for el in &elements {
+                if el.props.is_empty() {
+                    // nothing to read, however many entries the header claims
+                    continue;
+                }
                 for item in 0..el.count {
                     values.clear();
                     let mut lists: Vec<Vec<f64>> = Vec::new();
@@ -469,7 +516,11 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
                                     ));
                                 }
                                 let len = len as usize;
-                                if at + len * t.size() > bytes.len() {
+                                if len
+                                    .checked_mul(t.size())
+                                    .and_then(|b| b.checked_add(at))
+                                    .is_none_or(|end| end > bytes.len())
+                                {
                                     return Err(short(n));
                                 }
                                 let l = (0..len)
