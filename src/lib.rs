@@ -27,6 +27,7 @@ pub mod planes;
 pub mod plugins;
 pub mod prelude;
 pub mod render;
+pub mod report;
 pub mod scene;
 pub mod sim;
 pub mod trails;

@@ -8,5 +8,6 @@ pub fn add_builtin_plugins(app: &mut bevy_app::App) {
         crate::planes::PlanesPlugin,
         crate::mesh::MeshPlugin,
         crate::fe::FePlugin,
+        crate::report::ReportPlugin,
     ));
 }

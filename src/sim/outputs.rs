@@ -39,6 +39,11 @@ pub type Files = Vec<(String, Vec<u8>)>;
 /// makes them did not run.
 pub type OutputFn = fn(&World) -> Result<Option<Files>, OutputError>;
 
+/// Builds a document about the whole run (e.g. `report.html`) from the finished world, the
+/// files of every plain output (in order) and the summary; documents are built after the
+/// plain outputs and before `summary.json` is written, and the summary lists them.
+pub type DocumentFn = fn(&World, &Files, &Value) -> Result<Vec<u8>, OutputError>;
+
 /// Builds one `summary.json` section from the finished world; `None` leaves the key out.
 pub type SectionFn = fn(&World) -> Option<Value>;
 
@@ -97,6 +102,7 @@ impl OutputError {
 #[derive(Resource, Default, Clone)]
 pub struct OutputRegistry {
     outputs: Vec<(&'static str, OutputFn)>,
+    documents: Vec<(&'static str, &'static str, DocumentFn)>,
     sections: Vec<(&'static str, SectionFn)>,
 }
 
@@ -123,6 +129,15 @@ impl OutputRegistry {
         );
         self.outputs.push((name, f));
     }
+    /// Register a document under `name`, written as `file`. Panics if the name is taken.
+    pub fn add_document(&mut self, name: &'static str, file: &'static str, f: DocumentFn) {
+        assert!(
+            self.outputs.iter().all(|(n, _)| *n != name)
+                && self.documents.iter().all(|(n, _, _)| *n != name),
+            "output `{name}` registered twice"
+        );
+        self.documents.push((name, file, f));
+    }
     /// Register a summary section under `key`. Panics if the key is taken or is one of
     /// [`ENGINE_KEYS`].
     pub fn add_summary_section(&mut self, key: &'static str, f: SectionFn) {
@@ -146,6 +161,9 @@ impl OutputRegistry {
 pub trait RegisterOutputs {
     /// Register an output (one or more files) under a unique `name`.
     fn add_output(&mut self, name: &'static str, f: OutputFn) -> &mut Self;
+    /// Register a document about the whole run, written as `file` (see [`DocumentFn`]).
+    fn add_document(&mut self, name: &'static str, file: &'static str, f: DocumentFn)
+    -> &mut Self;
     /// Register the `summary.json` section `key`.
     fn add_summary_section(&mut self, key: &'static str, f: SectionFn) -> &mut Self;
 }
@@ -155,6 +173,17 @@ impl RegisterOutputs for bevy_app::App {
         self.world_mut()
             .get_resource_or_init::<OutputRegistry>()
             .add_output(name, f);
+        self
+    }
+    fn add_document(
+        &mut self,
+        name: &'static str,
+        file: &'static str,
+        f: DocumentFn,
+    ) -> &mut Self {
+        self.world_mut()
+            .get_resource_or_init::<OutputRegistry>()
+            .add_document(name, file, f);
         self
     }
     fn add_summary_section(&mut self, key: &'static str, f: SectionFn) -> &mut Self {
@@ -307,7 +336,8 @@ pub fn summary(world: &World, threads: usize, wall_seconds: f64, files: &[&str])
     v
 }
 
-/// Every output of a finished run in registration order, `summary.json` last. Fails on the
+/// Every output of a finished run in registration order, then the documents, `summary.json`
+/// last. Fails on the
 /// first output that cannot be built, or when two outputs name the same file.
 pub fn collect(world: &World, threads: usize, wall_seconds: f64) -> Result<Files, OutputError> {
     let mut files = Files::new();
@@ -333,9 +363,29 @@ pub fn collect(world: &World, threads: usize, wall_seconds: f64) -> Result<Files
             "an output may not write the engine's summary file",
         ));
     }
+    let documents = world
+        .get_resource::<OutputRegistry>()
+        .map(|r| r.documents.clone())
+        .unwrap_or_default();
+    for (name, file, _) in &documents {
+        if let Some(i) = files.iter().position(|(n, _)| n == file) {
+            return Err(OutputError::Duplicate {
+                file: file.to_string(),
+                first: owner[i],
+                second: name,
+            });
+        }
+    }
     let mut names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+    names.extend(documents.iter().map(|(_, file, _)| *file));
     names.push("summary.json");
-    let text = serde_json::to_string_pretty(&summary(world, threads, wall_seconds, &names))?;
+    let summary = summary(world, threads, wall_seconds, &names);
+    let mut built = Files::new();
+    for (_, file, f) in &documents {
+        built.push((file.to_string(), f(world, &files, &summary)?));
+    }
+    let text = serde_json::to_string_pretty(&summary)?;
+    files.extend(built);
     files.push(("summary.json".into(), text.into_bytes()));
     Ok(files)
 }

@@ -5,12 +5,14 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod bad_scenes;
 mod cli_terminal;
 mod custom_system;
 mod determinism;
 mod params_doc;
 mod plugin_outputs;
 mod render_gallery;
+mod report_html;
 mod scene_errors;
 mod scene_needs;
 mod scenes_validate;
