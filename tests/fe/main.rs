@@ -4,6 +4,7 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod bad_decks;
 mod benchmarks;
 mod cli;
 mod deck;

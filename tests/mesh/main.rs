@@ -3,6 +3,7 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod bad_meshes;
 mod ball_pivot;
 mod cli;
 mod glb;

@@ -3,6 +3,7 @@
 #![allow(dead_code, reason = "each test binary uses a subset of the helpers")]
 
 pub mod fe_models;
+pub mod fuzz;
 pub mod networks;
 pub mod samples;
 pub mod split_mix;
