@@ -1,4 +1,7 @@
-//! `deep-trails validate SCENE.ron`: parse and build the scene (schedules included), no steps.
+//! `deep-trails validate SCENE.ron`: every check `run` makes before its first step, through the
+//! same function ([`super::run::load`]): parsing, parameter ranges, each spawner's check of the
+//! field (regions with enough free voxels), input files read, the inputs every system needs,
+//! the memory budget. Exit code 2 and the same `file:line:col` message as `run`.
 
 use super::CliError;
 use std::path::PathBuf;
