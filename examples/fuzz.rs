@@ -4,11 +4,11 @@
 //! that allocates more than 256 MiB at once (a header claiming 10^12 vertices must be refused,
 //! not reserved). The test suite runs a few thousand of each; this is the long run.
 
-#[path = "../tests/support/split_mix.rs"]
-mod split_mix;
 #[path = "../tests/support/fuzz.rs"]
 #[allow(dead_code, reason = "shared with the test binaries")]
 mod fuzz;
+#[path = "../tests/support/split_mix.rs"]
+mod split_mix;
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -40,16 +40,23 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static ALLOC: Counting = Counting;
 
+/// A reader under test: whether it accepted the input.
+type Target = Box<dyn FnMut(&[u8]) -> bool>;
+
 const MAX_TIME: Duration = Duration::from_secs(2);
 const MAX_ALLOC: usize = 256 << 20;
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let n: u64 = args.next().map_or(1_000_000, |a| a.parse().expect("N: a count of inputs"));
-    let seed: u64 = args.next().map_or(1, |a| a.parse().expect("SEED: a whole number"));
+    let n: u64 = args
+        .next()
+        .map_or(1_000_000, |a| a.parse().expect("N: a count of inputs"));
+    let seed: u64 = args
+        .next()
+        .map_or(1, |a| a.parse().expect("SEED: a whole number"));
     // a panic is reported by `fuzz::run` with its input; keep the default hook's line quiet
     std::panic::set_hook(Box::new(|_| {}));
-    let targets: Vec<(&str, Box<dyn FnMut(&[u8]) -> bool>)> = vec![
+    let targets: Vec<(&str, Target)> = vec![
         ("scene", Box::new(fuzz::scene_target())),
         ("deck", Box::new(fuzz::deck_target())),
         ("ply", Box::new(fuzz::ply_target())),

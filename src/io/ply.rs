@@ -339,7 +339,10 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
                 })
                 .sum(),
         };
-        let need = el.count.checked_mul(least).and_then(|n| n.checked_add(claimed));
+        let need = el
+            .count
+            .checked_mul(least)
+            .and_then(|n| n.checked_add(claimed));
         match need {
             Some(n) if n <= body_len => claimed = n,
             _ => {

@@ -79,7 +79,7 @@ pub fn report_html(world: &World, files: &Files, summary: &Value) -> Result<Vec<
             if matches!(key.as_str(), "files" | "version" | "schema_version") {
                 continue;
             }
-            let _ = write!(h, "<h3>{}</h3>\n", esc(key));
+            let _ = writeln!(h, "<h3>{}</h3>", esc(key));
             table(&mut h, v);
         }
     }
@@ -107,7 +107,11 @@ fn shell_view(h: &mut String, world: &World) {
             .triangles
             .iter()
             .copied()
-            .chain(m.quads.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]))
+            .chain(
+                m.quads
+                    .iter()
+                    .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]),
+            )
             .flatten()
             .flat_map(u32::to_le_bytes)
             .collect();
@@ -144,9 +148,9 @@ fn pictures(h: &mut String, files: &Files) {
     }
     h.push_str("<h2>Pictures</h2>\n<div class=\"pictures\">\n");
     for (name, bytes) in pngs {
-        let _ = write!(
+        let _ = writeln!(
             h,
-            "<figure><img alt=\"{0}\" src=\"data:image/png;base64,{1}\"><figcaption>{0}</figcaption></figure>\n",
+            "<figure><img alt=\"{0}\" src=\"data:image/png;base64,{1}\"><figcaption>{0}</figcaption></figure>",
             esc(name),
             b64(bytes)
         );
@@ -174,7 +178,11 @@ fn table(h: &mut String, v: &Value) {
                     h,
                     "<th>{}{}</th>",
                     esc(c),
-                    if u.is_empty() { String::new() } else { format!(" [{}]", esc(u)) }
+                    if u.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" [{}]", esc(u))
+                    }
                 );
             }
             h.push_str("</tr>\n");
@@ -193,7 +201,7 @@ fn table(h: &mut String, v: &Value) {
             h.push_str("</table>\n");
         }
         other => {
-            let _ = write!(h, "<p>{}</p>\n", esc(&scalar(other)));
+            let _ = writeln!(h, "<p>{}</p>", esc(&scalar(other)));
         }
     }
 }
@@ -202,7 +210,11 @@ fn rows(h: &mut String, prefix: &str, v: &Value) {
     match v {
         Value::Object(m) => {
             for (k, x) in m {
-                let key = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                let key = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
                 rows(h, &key, x);
             }
         }
@@ -214,9 +226,9 @@ fn rows(h: &mut String, prefix: &str, v: &Value) {
         _ => {
             let last = prefix.rsplit('.').next().unwrap_or(prefix);
             let last = last.split('[').next().unwrap_or(last);
-            let _ = write!(
+            let _ = writeln!(
                 h,
-                "<tr><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                "<tr><td>{}</td><td>{}</td><td>{}</td></tr>",
                 esc(prefix),
                 esc(&scalar(v)),
                 esc(unit_of(last))
@@ -242,7 +254,11 @@ fn scalar(v: &Value) -> String {
         Value::Bool(b) => b.to_string(),
         Value::Array(a) => {
             let parts: Vec<String> = a.iter().take(12).map(scalar).collect();
-            let more = if a.len() > 12 { format!(", … ({} in all)", a.len()) } else { String::new() };
+            let more = if a.len() > 12 {
+                format!(", … ({} in all)", a.len())
+            } else {
+                String::new()
+            };
             format!("[{}{more}]", parts.join(", "))
         }
         Value::Object(_) => v.to_string(),

@@ -12,8 +12,8 @@ pub fn unit_of(key: &str) -> &'static str {
         "dt" | "end_time" | "time" | "ramp_time" | "output_interval" => "s",
         "area" | "surface_area" => "m²",
         "voxel_size" | "thickness" | "spacing" | "radius" | "length" | "total_length"
-        | "max_displacement" | "displacement" | "mean_edge" | "min_edge" | "max_edge"
-        | "span" | "rise" | "tolerance" | "height" => "m",
+        | "max_displacement" | "displacement" | "mean_edge" | "min_edge" | "max_edge" | "span"
+        | "rise" | "tolerance" | "height" => "m",
         "max_von_mises" | "von_mises" | "stress" | "yield_stress" => "Pa",
         "mass" | "added_mass" | "total_mass" => "kg",
         "kinetic" | "internal" | "hourglass" | "external_work" | "energy" => "J",

@@ -258,7 +258,12 @@ pub(crate) fn rewrite(raw: &str, text: &str, offset: usize) -> Rewritten {
                     format!("`{name}` expects {expected}, found {found} (`{value}`)"),
                 );
             }
-            keep(format!("{} (in `{name}`)", plain(raw)))
+            let text = plain(raw);
+            if text != raw {
+                // a message about the file's structure: the field would mislead
+                return keep(text);
+            }
+            keep(format!("{raw} (in `{name}`)"))
         }
     }
 }
@@ -275,8 +280,12 @@ fn plain(raw: &str) -> String {
                 .into()
         }
         "Expected opening `(`" => "expected `(`: a struct such as `Name(field: value)`".into(),
-        "Expected closing `)`" => "expected `)` closing the struct (or a `,` before the next field)".into(),
-        "Expected closing `]`" => "expected `]` closing the list (or a `,` before the next item)".into(),
+        "Expected closing `)`" => {
+            "expected `)` closing the struct (or a `,` before the next field)".into()
+        }
+        "Expected closing `]`" => {
+            "expected `]` closing the list (or a `,` before the next item)".into()
+        }
         "Expected opening `[`" => "expected `[`: a list such as `[a, b]`".into(),
         "Expected identifier" => "expected a name (a field, system or variant name)".into(),
         "Expected colon" => "expected `:` between a field name and its value".into(),
@@ -303,7 +312,10 @@ mod tests {
         let at = t.find(".5").unwrap();
         let r = rewrite("Expected comma", t, at);
         assert_eq!(r.offset, t.find("17.5").unwrap());
-        assert!(r.message.contains("`sensors` expects a whole number, found `17.5`"));
+        assert!(
+            r.message
+                .contains("`sensors` expects a whole number, found `17.5`")
+        );
     }
 
     #[test]

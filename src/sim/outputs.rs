@@ -162,8 +162,7 @@ pub trait RegisterOutputs {
     /// Register an output (one or more files) under a unique `name`.
     fn add_output(&mut self, name: &'static str, f: OutputFn) -> &mut Self;
     /// Register a document about the whole run, written as `file` (see [`DocumentFn`]).
-    fn add_document(&mut self, name: &'static str, file: &'static str, f: DocumentFn)
-    -> &mut Self;
+    fn add_document(&mut self, name: &'static str, file: &'static str, f: DocumentFn) -> &mut Self;
     /// Register the `summary.json` section `key`.
     fn add_summary_section(&mut self, key: &'static str, f: SectionFn) -> &mut Self;
 }
@@ -175,12 +174,7 @@ impl RegisterOutputs for bevy_app::App {
             .add_output(name, f);
         self
     }
-    fn add_document(
-        &mut self,
-        name: &'static str,
-        file: &'static str,
-        f: DocumentFn,
-    ) -> &mut Self {
+    fn add_document(&mut self, name: &'static str, file: &'static str, f: DocumentFn) -> &mut Self {
         self.world_mut()
             .get_resource_or_init::<OutputRegistry>()
             .add_document(name, file, f);

@@ -30,9 +30,14 @@ struct Outcome {
 
 fn cli(command: &str, text: &str) -> Outcome {
     let dir = tempfile::tempdir().unwrap();
-    let scene = dir.path().join("bad.ron");
+    cli_in(dir.path(), command, text)
+}
+
+/// `command` on `text` written as `dir/bad.ron` (output folder `dir/out`).
+fn cli_in(dir: &Path, command: &str, text: &str) -> Outcome {
+    let scene = dir.join("bad.ron");
     std::fs::write(&scene, text).unwrap();
-    let out = dir.path().join("out");
+    let out = dir.join("out");
     let mut c = Command::new(env!("CARGO_BIN_EXE_deep-trails"));
     c.args(["-q", command, scene.to_str().unwrap()]);
     if command == "run" {
@@ -54,8 +59,9 @@ fn mutant(from: &str, to: &str) -> String {
 
 /// Both commands exit 2 with one message at `bad.ron:line:col`, the caret in that column.
 fn assert_rejected(text: &str, line: usize, col: usize, needles: &[&str]) {
-    let v = cli("validate", text);
-    let r = cli("run", text);
+    let dir = tempfile::tempdir().unwrap();
+    let v = cli_in(dir.path(), "validate", text);
+    let r = cli_in(dir.path(), "run", text);
     for o in [&v, &r] {
         assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
         assert!(!o.wrote, "no output may be written");
@@ -99,21 +105,40 @@ fn the_good_scene_validates_and_runs() {
 fn fractional_count_names_the_field_and_the_whole_number_it_expects() {
     let t = mutant("sensors: 9", "sensors: 17.5");
     let (l, c) = place(&t, "17.5");
-    assert_rejected(&t, l, c, &["`sensors` expects a whole number, found `17.5`"]);
+    assert_rejected(
+        &t,
+        l,
+        c,
+        &["`sensors` expects a whole number, found `17.5`"],
+    );
 }
 
 #[test]
 fn negative_count_is_a_range_error_at_the_value() {
     let t = mutant("count: 50", "count: -700");
     let (l, c) = place(&t, "-700");
-    assert_rejected(&t, l, c, &["`count` must be a whole number >= 0, found `-700`"]);
+    assert_rejected(
+        &t,
+        l,
+        c,
+        &["`count` must be a whole number >= 0, found `-700`"],
+    );
 }
 
 #[test]
 fn misspelt_variant_suggests_the_closest() {
     let t = mutant("border: Clamp", "border: Clmap");
     let (l, c) = place(&t, "Clmap");
-    assert_rejected(&t, l, c, &["unknown variant `Clmap`", "did you mean `Clamp`?", "Reflect"]);
+    assert_rejected(
+        &t,
+        l,
+        c,
+        &[
+            "unknown variant `Clmap`",
+            "did you mean `Clamp`?",
+            "Reflect",
+        ],
+    );
 }
 
 #[test]
@@ -130,7 +155,12 @@ fn agents_outside_the_field_are_rejected_by_validate_too() {
         "Agents(count: 50, region: Box(min: (5.0, 5.0, 5.0), max: (6.0, 6.0, 6.0)))",
     );
     let (l, c) = place(&t, "Box(min");
-    assert_rejected(&t, l, c, &["region must be a region holding free voxels of the field"]);
+    assert_rejected(
+        &t,
+        l,
+        c,
+        &["region must be a region holding free voxels of the field"],
+    );
 }
 
 #[test]
@@ -143,12 +173,17 @@ fn more_agents_than_free_voxels_are_rejected_by_validate_too() {
 
 #[test]
 fn truncated_and_empty_scenes_name_the_place() {
+    // cut after the spawn list: the parser stops after its last token, line 7
     let cut = &GOOD[..GOOD.find("run: Steps").unwrap()];
-    let lines = cut.lines().count();
     let v = cli("validate", cut);
     assert_eq!((v.code, v.wrote), (2, false), "{}", v.stderr);
-    assert!(v.stderr.contains(&format!("bad.ron:{lines}:")), "{}", v.stderr);
+    assert!(v.stderr.contains("bad.ron:7:"), "{}", v.stderr);
     assert!(v.stderr.contains("the file ends early"), "{}", v.stderr);
+    assert!(
+        !v.stderr.contains("(in `"),
+        "no field for an early end: {}",
+        v.stderr
+    );
     let e = cli("validate", "");
     assert_eq!(e.code, 2, "{}", e.stderr);
     assert!(e.stderr.contains("bad.ron:1:1: "), "{}", e.stderr);
@@ -156,7 +191,14 @@ fn truncated_and_empty_scenes_name_the_place() {
 
 #[test]
 fn fuzzed_scenes_never_panic() {
-    let s = fuzz::run("scene", &fuzz::corpus("scene"), 3000, 14, fuzz::scene_target(), |_| {});
+    let s = fuzz::run(
+        "scene",
+        &fuzz::corpus("scene"),
+        3000,
+        14,
+        fuzz::scene_target(),
+        |_| {},
+    );
     assert_eq!(s.inputs, 3000);
     assert!(s.rejected > 0, "mutants must reach the error paths: {s:?}");
 }

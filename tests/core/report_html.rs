@@ -22,7 +22,13 @@ fn run_vault(dir: &Path) -> PathBuf {
     .unwrap();
     let out = dir.join("out");
     let o = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args(["-q", "run", scene.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args([
+            "-q",
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -36,13 +42,24 @@ fn report_is_self_contained_and_lists_every_picture() {
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    let files: Vec<&str> = summary["files"].as_array().unwrap().iter().map(|f| f.as_str().unwrap()).collect();
+    let files: Vec<&str> = summary["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap())
+        .collect();
     assert!(files.contains(&"report.html"), "{files:?}");
     assert_eq!(files.last(), Some(&"summary.json"));
     for f in files.iter().filter(|f| f.ends_with(".png")) {
-        assert!(html.contains(&format!("<figcaption>{f}</figcaption>")), "picture {f}");
+        assert!(
+            html.contains(&format!("<figcaption>{f}</figcaption>")),
+            "picture {f}"
+        );
     }
-    assert!(html.contains("src=\"data:image/png;base64,iVBORw0KGgo"), "inlined PNG");
+    assert!(
+        html.contains("src=\"data:image/png;base64,iVBORw0KGgo"),
+        "inlined PNG"
+    );
     for net in ["http://", "https://", "//cdn", "src=\"/", "@import"] {
         assert!(!html.contains(net), "network reference `{net}`");
     }
@@ -57,8 +74,15 @@ fn report_is_self_contained_and_lists_every_picture() {
         })
         .sum();
     let area = summary["mesh"]["area"].as_f64().unwrap();
-    assert!((area - 3.0 * chords).abs() < 1e-3, "area {area} vs {}", 3.0 * chords);
-    assert!(html.contains("<td>mesh</td>") || html.contains("<td>area</td>"), "mesh table");
+    assert!(
+        (area - 3.0 * chords).abs() < 1e-3,
+        "area {area} vs {}",
+        3.0 * chords
+    );
+    assert!(
+        html.contains("<td>mesh</td>") || html.contains("<td>area</td>"),
+        "mesh table"
+    );
     assert!(html.contains("<td>m²</td>"), "area in m²");
 }
 
@@ -91,7 +115,11 @@ fn report_renders_in_headless_chromium() {
         .output()
         .expect("chromium runs");
     let dom = String::from_utf8_lossy(&o.stdout);
-    assert!(o.status.success() && !dom.is_empty(), "chromium: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success() && !dom.is_empty(),
+        "chromium: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let errors = dom
         .split("<ul id=\"errors\">")
         .nth(1)

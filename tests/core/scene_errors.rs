@@ -74,7 +74,7 @@ fn syntax_error() {
     assert_bad(
         &broken("name: \"trails\"", "name \"trails\""),
         6,
-        &["Expected"],
+        &["expected `:` between a field name and its value"],
     );
 }
 
@@ -106,7 +106,7 @@ fn wrong_type() {
     assert_bad(
         &broken("Sense(offset: 3.0)", "Sense(offset: \"far\")"),
         9,
-        &["float"],
+        &["`offset` expects a number such as 1.0, found `\"far\"`"],
     );
 }
 
@@ -132,7 +132,11 @@ fn out_of_range_parameter() {
 fn grid_over_the_memory_budget_states_the_bytes() {
     let text = broken("dims: (16, 16, 8)", "dims: (4000, 4000, 4000)");
     // 64e9 voxels x 13 bytes = 832e9 B = 774.860 GiB, against the default 4 GiB.
-    assert_bad(&text, 3, &["774.9 GiB", "budget of 4.0 GiB", "memory budget"]);
+    assert_bad(
+        &text,
+        3,
+        &["774.9 GiB", "budget of 4.0 GiB", "memory budget"],
+    );
 }
 
 #[test]

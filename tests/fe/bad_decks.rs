@@ -23,7 +23,13 @@ fn run_fe(text: &str, extra: &[&str]) -> Outcome {
     std::fs::write(&deck, text).unwrap();
     let out = dir.path().join("out");
     let o = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args(["-q", "fe", deck.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args([
+            "-q",
+            "fe",
+            deck.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .args(extra)
         .output()
         .unwrap();
@@ -36,14 +42,20 @@ fn run_fe(text: &str, extra: &[&str]) -> Outcome {
 
 /// 1-based line of the first occurrence of `needle` in `text`.
 fn line_of(text: &str, needle: &str) -> usize {
-    let at = text.find(needle).unwrap_or_else(|| panic!("`{needle}` in the deck"));
+    let at = text
+        .find(needle)
+        .unwrap_or_else(|| panic!("`{needle}` in the deck"));
     text[..at].matches('\n').count() + 1
 }
 
 /// `from` replaced by `to` once in the seed deck; the deck and the line of the change.
 fn mutant(from: &str, to: &str) -> (String, usize) {
     let seed = seed_deck();
-    assert_eq!(seed.matches(from).count(), 1, "`{from}` once in the seed deck");
+    assert_eq!(
+        seed.matches(from).count(),
+        1,
+        "`{from}` once in the seed deck"
+    );
     (seed.replacen(from, to, 1), line_of(&seed, from))
 }
 
@@ -72,13 +84,18 @@ fn misspelt_keyword_is_an_error_with_the_closest_keyword_unless_lenient() {
     assert_rejected(
         &text,
         2,
-        &["unknown keyword *CONTROL_HOURGLAS", "did you mean *CONTROL_HOURGLASS?", "--lenient"],
+        &[
+            "unknown keyword *CONTROL_HOURGLAS",
+            "did you mean *CONTROL_HOURGLASS?",
+            "--lenient",
+        ],
     );
     let o = run_fe(&text, &["--lenient"]);
     assert_eq!(o.code, 0, "{}", o.stderr);
     assert!(o.wrote);
     assert!(
-        o.stderr.contains("bad.k:2: unknown keyword *CONTROL_HOURGLAS skipped"),
+        o.stderr
+            .contains("bad.k:2: unknown keyword *CONTROL_HOURGLAS skipped"),
         "the warning names the place: {}",
         o.stderr
     );
@@ -96,13 +113,29 @@ fn unhonoured_field_value_is_an_error_unless_lenient() {
 fn numeric_faults_name_their_line() {
     let cases: [(&str, &str, &str); 8] = [
         ("2,1,0,0\n", "2,NaN,0,0\n", "finite number"),
-        ("2,1,2,5,6,3\n", "2,1,2,5,9,3\n", "uses node 9, which no *NODE card defines"),
+        (
+            "2,1,2,5,6,3\n",
+            "2,1,2,5,9,3\n",
+            "uses node 9, which no *NODE card defines",
+        ),
         ("5,2,0,0\n", "4,2,0,0\n", "node 4 is defined twice"),
-        ("2,1,2,5,6,3\n", "1,1,2,5,6,3\n", "element 1 is defined twice"),
-        ("2,1,2,5,6,3\n", "2,7,2,5,6,3\n", "part 7, which no *PART card defines"),
+        (
+            "2,1,2,5,6,3\n",
+            "1,1,2,5,6,3\n",
+            "element 1 is defined twice",
+        ),
+        (
+            "2,1,2,5,6,3\n",
+            "2,7,2,5,6,3\n",
+            "part 7, which no *PART card defines",
+        ),
         ("0.01\n", "-0.01\n", "positive thickness"),
         ("1,1000.0,1e9,0.3\n", "1,-1000.0,1e9,0.3\n", "density > 0"),
-        ("1,1000.0,1e9,0.3\n", "1,1000.0,0,0.3\n", "Young's modulus > 0"),
+        (
+            "1,1000.0,1e9,0.3\n",
+            "1,1000.0,0,0.3\n",
+            "Young's modulus > 0",
+        ),
     ];
     for (from, to, needle) in cases {
         let (text, line) = mutant(from, to);
@@ -125,7 +158,11 @@ fn truncated_and_empty_decks_are_rejected_with_a_place() {
     );
     // cut inside an element card: its N3 is empty
     let end = seed.find("2,1,2,5,6,3").unwrap() + "2,1,2,5,".len();
-    assert_rejected(&seed[..end], line_of(&seed, "2,1,2,5,6,3"), &["N3 of *ELEMENT_SHELL"]);
+    assert_rejected(
+        &seed[..end],
+        line_of(&seed, "2,1,2,5,6,3"),
+        &["N3 of *ELEMENT_SHELL"],
+    );
     assert_rejected("", 1, &["no *ELEMENT_SHELL"]);
 }
 
@@ -137,13 +174,23 @@ fn missing_deck_names_the_file_without_a_position() {
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("/nonexistent/missing.k: cannot read the deck"), "{err}");
+    assert!(
+        err.contains("/nonexistent/missing.k: cannot read the deck"),
+        "{err}"
+    );
     assert!(!err.contains(":0"), "{err}");
 }
 
 #[test]
 fn fuzzed_decks_never_panic() {
-    let s = fuzz::run("deck", &fuzz::corpus("deck"), 3000, 14, fuzz::deck_target(), |_| {});
+    let s = fuzz::run(
+        "deck",
+        &fuzz::corpus("deck"),
+        3000,
+        14,
+        fuzz::deck_target(),
+        |_| {},
+    );
     assert_eq!(s.inputs, 3000);
     assert!(s.rejected > 0, "mutants must reach the error paths: {s:?}");
 }

@@ -12,8 +12,7 @@ fn scene() -> std::path::PathBuf {
 
 #[test]
 fn reads_the_fixed_format_cantilever_deck() {
-    let d =
-        read_deck_file(&scene(), Unsupported::Error).expect("the example deck reads cleanly");
+    let d = read_deck_file(&scene(), Unsupported::Error).expect("the example deck reads cleanly");
     let m = &d.model;
     assert_eq!((m.nodes.len(), m.shells.len()), (63, 40));
     assert_eq!(m.nodes[20].x, [0.5, 0.0, 0.0]);

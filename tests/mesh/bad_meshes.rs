@@ -20,7 +20,13 @@ fn mesh_cli(bytes: &[u8]) -> Outcome {
     std::fs::write(&cloud, bytes).unwrap();
     let out = dir.path().join("m.ply");
     let o = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args(["-q", "mesh", cloud.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args([
+            "-q",
+            "mesh",
+            cloud.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     Outcome {
@@ -44,7 +50,13 @@ fn load_mesh_scene(ext: &str, bytes: &[u8]) -> Outcome {
     .unwrap();
     let out = dir.path().join("out");
     let o = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args(["-q", "run", scene.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args([
+            "-q",
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     Outcome {
@@ -71,7 +83,9 @@ fn seed(name: &str) -> Vec<u8> {
 
 fn replaced(bytes: &[u8], from: &str, to: &str) -> Vec<u8> {
     let text = String::from_utf8_lossy(bytes);
-    let at = text.find(from).unwrap_or_else(|| panic!("`{from}` in the seed"));
+    let at = text
+        .find(from)
+        .unwrap_or_else(|| panic!("`{from}` in the seed"));
     let mut v = bytes[..at].to_vec();
     v.extend_from_slice(to.as_bytes());
     v.extend_from_slice(&bytes[at + from.len()..]);
@@ -80,7 +94,11 @@ fn replaced(bytes: &[u8], from: &str, to: &str) -> Vec<u8> {
 
 #[test]
 fn the_seed_meshes_load() {
-    for (ext, name) in [("ply", "ply/quad_ascii.ply"), ("ply", "ply/quad_binary.ply"), ("obj", "obj/grid.obj")] {
+    for (ext, name) in [
+        ("ply", "ply/quad_ascii.ply"),
+        ("ply", "ply/quad_binary.ply"),
+        ("obj", "obj/grid.obj"),
+    ] {
         let o = load_mesh_scene(ext, &seed(name));
         assert_eq!(o.code, 0, "{name}: {}", o.stderr);
     }
@@ -92,7 +110,11 @@ fn ply_header_claiming_a_trillion_vertices_fails_cleanly() {
         ("ply/quad_ascii.ply", 4, "element face 3"),
         ("ply/quad_binary.ply", 3, "element face 2"),
     ] {
-        let bytes = replaced(&seed(name), "element vertex 5", "element vertex 1000000000000");
+        let bytes = replaced(
+            &seed(name),
+            "element vertex 5",
+            "element vertex 1000000000000",
+        );
         let o = mesh_cli(&bytes);
         let at = format!("bad.ply:{line}:3");
         assert_rejected(&o, &at, &["claims 1000000000000 `vertex` entries"]);
@@ -127,13 +149,23 @@ fn ply_defects_name_their_line() {
 #[test]
 fn obj_defects_name_their_line() {
     let obj = seed("obj/grid.obj");
-    let o = load_mesh_scene("obj", &replaced(&obj, "v 0.500 0.000 0.2000", "v 0.500 nan 0.2000"));
+    let o = load_mesh_scene(
+        "obj",
+        &replaced(&obj, "v 0.500 0.000 0.2000", "v 0.500 nan 0.2000"),
+    );
     assert_rejected(&o, "bad.obj:4", &["vertex coordinate y `nan`"]);
     let o = load_mesh_scene("obj", &replaced(&obj, "f 1 2 6 5", "f 1 2 6 99"));
-    assert_rejected(&o, "bad.obj:", &["vertex index 99 is out of range (the file has 12 vertices)"]);
+    assert_rejected(
+        &o,
+        "bad.obj:",
+        &["vertex index 99 is out of range (the file has 12 vertices)"],
+    );
     let o = load_mesh_scene("obj", &replaced(&obj, "f 1 2 6 5", "f 1 0 6 5"));
     assert_rejected(&o, "bad.obj:", &["index 0"]);
-    let o = load_mesh_scene("obj", &replaced(&obj, "f 1 2 6 5", "f 1 99999999999999999999 6 5"));
+    let o = load_mesh_scene(
+        "obj",
+        &replaced(&obj, "f 1 2 6 5", "f 1 99999999999999999999 6 5"),
+    );
     assert_rejected(&o, "bad.obj:", &["is not a vertex index"]);
     let text = String::from_utf8_lossy(&obj).into_owned();
     // cut after the x of the second vertex
@@ -146,7 +178,21 @@ fn obj_defects_name_their_line() {
 
 #[test]
 fn fuzzed_ply_and_obj_never_panic() {
-    let p = fuzz::run("ply", &fuzz::corpus("ply"), 3000, 14, fuzz::ply_target(), |_| {});
-    let o = fuzz::run("obj", &fuzz::corpus("obj"), 3000, 14, fuzz::obj_target(), |_| {});
+    let p = fuzz::run(
+        "ply",
+        &fuzz::corpus("ply"),
+        3000,
+        14,
+        fuzz::ply_target(),
+        |_| {},
+    );
+    let o = fuzz::run(
+        "obj",
+        &fuzz::corpus("obj"),
+        3000,
+        14,
+        fuzz::obj_target(),
+        |_| {},
+    );
     assert!(p.rejected > 0 && o.rejected > 0, "{p:?} {o:?}");
 }

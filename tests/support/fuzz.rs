@@ -15,12 +15,53 @@ use std::sync::Arc;
 /// Tokens spliced into inputs: numbers at the edge of their types, non-finite values,
 /// separators, keywords.
 const TOKENS: &[&str] = &[
-    "0", "-1", "-700", "17.5", "1e308", "-1e308", "NaN", "nan", "inf", "-inf", "1e-320",
-    "4294967296", "18446744073709551616", "1000000000000", "99999999999999999999", ",", "(",
-    ")", "[", "]", ":", "\"", "\n", "*", "$", "#", "\\", "/", "-", ".", "e", " ", "\0", "\u{feff}",
-    "Some(", "None", "true", "element vertex 1000000000000\n", "element face 1000000000000\n",
-    "property list uint uint vertex_indices\n", "*NODE\n", "*ELEMENT_SHELL\n", "*END\n",
-    "v 1 2 3\n", "f 1 2 3\n", "f -2147483648 1 2\n", "end_header\n",
+    "0",
+    "-1",
+    "-700",
+    "17.5",
+    "1e308",
+    "-1e308",
+    "NaN",
+    "nan",
+    "inf",
+    "-inf",
+    "1e-320",
+    "4294967296",
+    "18446744073709551616",
+    "1000000000000",
+    "99999999999999999999",
+    ",",
+    "(",
+    ")",
+    "[",
+    "]",
+    ":",
+    "\"",
+    "\n",
+    "*",
+    "$",
+    "#",
+    "\\",
+    "/",
+    "-",
+    ".",
+    "e",
+    " ",
+    "\0",
+    "\u{feff}",
+    "Some(",
+    "None",
+    "true",
+    "element vertex 1000000000000\n",
+    "element face 1000000000000\n",
+    "property list uint uint vertex_indices\n",
+    "*NODE\n",
+    "*ELEMENT_SHELL\n",
+    "*END\n",
+    "v 1 2 3\n",
+    "f 1 2 3\n",
+    "f -2147483648 1 2\n",
+    "end_header\n",
 ];
 
 /// Where the seeds of `target` live.
@@ -155,8 +196,7 @@ pub fn deck_target() -> impl FnMut(&[u8]) -> bool {
         let Ok(text) = std::str::from_utf8(bytes) else {
             return false;
         };
-        read_deck("fuzz.k", text, Unsupported::Error)
-            .is_ok_and(|d| d.model.validate().is_ok())
+        read_deck("fuzz.k", text, Unsupported::Error).is_ok_and(|d| d.model.validate().is_ok())
     }
 }
 
