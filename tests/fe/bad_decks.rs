@@ -22,14 +22,15 @@ fn run_fe(text: &str, extra: &[&str]) -> Outcome {
     let deck = dir.path().join("bad.k");
     std::fs::write(&deck, text).unwrap();
     let out = dir.path().join("out");
+    // -q hides warnings: keep them for the lenient runs, which are to show them
+    let quiet: &[&str] = if extra.contains(&"--lenient") {
+        &[]
+    } else {
+        &["-q"]
+    };
     let o = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args([
-            "-q",
-            "fe",
-            deck.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
+        .args(quiet)
+        .args(["fe", deck.to_str().unwrap(), "--out", out.to_str().unwrap()])
         .args(extra)
         .output()
         .unwrap();
