@@ -9,5 +9,6 @@ pub fn add_builtin_plugins(app: &mut bevy_app::App) {
         crate::mesh::MeshPlugin,
         crate::fe::FePlugin,
         crate::bodies::BodiesPlugin,
+        crate::report::ReportPlugin,
     ));
 }

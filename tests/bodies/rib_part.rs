@@ -5,7 +5,7 @@
 
 use crate::support::fe_models::{base, fix, grid, grid_id};
 use deep_trails::fe::Solver;
-use deep_trails::fe::deck::{read_deck, write_deck};
+use deep_trails::fe::deck::{Unsupported, read_deck, write_deck};
 use deep_trails::fe::loads::{BodyLoad, LoadCurve};
 use deep_trails::fe::material::{Elastic, Material};
 use deep_trails::fe::model::{Model, Part, Section};
@@ -102,7 +102,7 @@ fn strain_energy_per_part_matches_beam_theory() {
 #[test]
 fn a_two_part_model_reads_back_from_its_deck() {
     let m = two_part_cantilever();
-    let back = read_deck("two_parts.k", &write_deck(&m), false)
+    let back = read_deck("two_parts.k", &write_deck(&m), Unsupported::Error)
         .expect("our own deck reads")
         .model;
     assert_eq!(back.parts, m.parts);

@@ -139,8 +139,15 @@ fn check_chain(cues: &[DVec3], seed: u64, what: &str) {
     assert!(supports.len() >= 3, "{what}: {} supports", supports.len());
     let off = supports.iter().fold(0.0f64, |m, z| m.max(z.abs()));
     assert!(off <= 1e-9, "{what}: supports {off} m off the z = 0 ground");
-    let lowest = model.nodes.iter().map(|n| n.x[2]).fold(f64::INFINITY, f64::min);
-    assert!(lowest >= -1e-9, "{what}: the mesh reaches {lowest} m below the ground");
+    let lowest = model
+        .nodes
+        .iter()
+        .map(|n| n.x[2])
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        lowest >= -1e-9,
+        "{what}: the mesh reaches {lowest} m below the ground"
+    );
 }
 
 #[test]

@@ -11,7 +11,7 @@
 //!   oriented nodes and pins exactly the supports.
 
 use deep_trails::fe::StructureResults;
-use deep_trails::fe::deck::read_deck;
+use deep_trails::fe::deck::{Unsupported, read_deck};
 use deep_trails::fe::outputs::fe_files;
 use deep_trails::fe::supports::{
     GroundTrim, OrientationChoice, boundary_vertices, default_tolerance, find_orientations, ground,
@@ -442,9 +442,13 @@ fn structure_deck_holds_the_oriented_mesh_and_its_supports() {
         .iter()
         .find(|(n, _)| n == "fe/structure.k")
         .expect("deck written");
-    let model = read_deck("structure.k", std::str::from_utf8(deck).unwrap(), true)
-        .expect("the deck reads back")
-        .model;
+    let model = read_deck(
+        "structure.k",
+        std::str::from_utf8(deck).unwrap(),
+        Unsupported::Error,
+    )
+    .expect("the deck reads back")
+    .model;
     assert_eq!(model.nodes.len(), p.len());
     // Node id = mesh vertex + 1; the deck's coordinates are the oriented ones.
     let x: Vec<DVec3> = model.nodes.iter().map(|n| DVec3::from_array(n.x)).collect();
