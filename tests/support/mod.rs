@@ -1,6 +1,6 @@
-//! Helpers shared by the test binaries: analytic sample clouds, the FE benchmark models and
-//! synthetic trail networks. Each binary includes this module and uses a subset of it.
-#![allow(dead_code, reason = "each test binary uses a subset of the helpers")]
+//! Helpers shared by the test suite and the benches: analytic sample clouds, the FE benchmark
+//! models and synthetic trail networks. Benches include single files of it by `#[path]`.
+#![allow(dead_code, reason = "each bench includes a subset of the helpers")]
 
 pub mod fe_models;
 pub mod networks;

@@ -1,9 +1,6 @@
 //! Trails stage: agents, sensing and motion rules, the network analysis on synthetic fields, and
 //! Steiner-tree convergence of whole scenes.
 
-#[path = "../support/mod.rs"]
-mod support;
-
 mod agents;
 mod convergence;
 mod network_steiner;

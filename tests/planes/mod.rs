@@ -1,8 +1,5 @@
 //! Planes stage: geometry against known surfaces, determinism, bad trajectory input.
 
-#[path = "../support/mod.rs"]
-mod support;
-
 mod bad_input;
 mod components;
 mod determinism;

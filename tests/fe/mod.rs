@@ -1,9 +1,6 @@
 //! Explicit shell solver: patch and material tests, the published benchmarks, decks, pictures,
 //! thread independence, the FE model in its world, and the structure stage in scenes and on the command line.
 
-#[path = "../support/mod.rs"]
-mod support;
-
 mod benchmarks;
 mod cli;
 mod deck;

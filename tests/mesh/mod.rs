@@ -1,8 +1,5 @@
 //! Mesh stage: ball pivoting, normals, holes, quads, metrics, the .glb writer and the `mesh` command.
 
-#[path = "../support/mod.rs"]
-mod support;
-
 mod ball_pivot;
 mod cli;
 mod glb;

@@ -2,9 +2,6 @@
 //! progress reporting, the CLI contract, determinism across thread counts, and the
 //! rasteriser's pictures.
 
-#[path = "../support/mod.rs"]
-mod support;
-
 mod cli_terminal;
 mod custom_system;
 mod determinism;
