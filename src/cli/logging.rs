@@ -3,7 +3,8 @@
 //! [`super::progress::suspend`]) and carry colour codes only when stderr is a terminal.
 
 use std::io::{IsTerminal, Write};
-use tracing_subscriber::EnvFilter;
+use tracing_subscriber::filter::Targets;
+use tracing_subscriber::prelude::*;
 
 /// A stderr writer that prints each log line with the progress bars suspended.
 pub struct AboveBars;
@@ -27,11 +28,15 @@ pub fn init(verbose: u8, quiet: bool) {
         (_, 2) => "debug",
         _ => "trace",
     };
-    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new(default));
-    let _ = tracing_subscriber::fmt()
-        .with_env_filter(filter)
+    // `RUST_LOG` as `level` or `target=level,...` (the `Targets` syntax, without the regular
+    // expressions of `EnvFilter`, whose regex engine was a tenth of a fresh build).
+    let filter = std::env::var("RUST_LOG")
+        .ok()
+        .and_then(|s| s.parse::<Targets>().ok())
+        .unwrap_or_else(|| default.parse().expect("a plain level is a valid filter"));
+    let fmt = tracing_subscriber::fmt::layer()
         .with_writer(|| AboveBars)
         .with_ansi(std::io::stderr().is_terminal())
-        .with_target(false)
-        .try_init();
+        .with_target(false);
+    let _ = tracing_subscriber::registry().with(fmt).with(filter).try_init();
 }

@@ -281,6 +281,32 @@ impl Canvas {
         write_atomic_with(path, |w| encode_png(w, self.width, self.height, &self.rgb))
     }
 
+    /// Read an 8-bit RGB PNG (as [`Canvas::save_png`] writes it) back into a canvas with an empty
+    /// depth buffer, e.g. to compare a picture with a rendering; other colour types are an error.
+    pub fn read_png(path: &Path) -> std::io::Result<Canvas> {
+        let file = std::io::BufReader::new(std::fs::File::open(path)?);
+        let mut reader = png::Decoder::new(file)
+            .read_info()
+            .map_err(std::io::Error::other)?;
+        let size = reader
+            .output_buffer_size()
+            .ok_or_else(|| std::io::Error::other("PNG too large for memory"))?;
+        let mut rgb = vec![0; size];
+        let info = reader.next_frame(&mut rgb).map_err(std::io::Error::other)?;
+        if info.color_type != png::ColorType::Rgb || info.bit_depth != png::BitDepth::Eight {
+            return Err(std::io::Error::other(format!(
+                "{}: expected 8-bit RGB, found {:?} {:?}",
+                path.display(),
+                info.bit_depth,
+                info.color_type
+            )));
+        }
+        rgb.truncate(info.buffer_size());
+        let mut canvas = Canvas::new(info.width, info.height, [0; 3]);
+        canvas.rgb = rgb;
+        Ok(canvas)
+    }
+
     /// Lambert-shaded colour for a face with (unnormalised) normal `n`.
     ///
     /// Lambert's cosine law, two-sided (Foley et al., *Computer Graphics*, 2nd ed., §16.1).
@@ -459,9 +485,12 @@ fn encode_png(
     height: u32,
     rgb: &[u8],
 ) -> std::io::Result<()> {
-    use image::ImageEncoder;
-    image::codecs::png::PngEncoder::new(w)
-        .write_image(rgb, width, height, image::ExtendedColorType::Rgb8)
+    let mut encoder = png::Encoder::new(w, width, height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder
+        .write_header()
+        .and_then(|mut writer| writer.write_image_data(rgb))
         .map_err(std::io::Error::other)
 }
 
@@ -715,9 +744,9 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("a.png");
         c.save_png(&path).unwrap();
-        let img = image::open(&path).unwrap().to_rgb8();
-        assert_eq!(img.dimensions(), (w, h));
-        assert_eq!(img.as_raw().as_slice(), c.as_rgb());
+        let back = Canvas::read_png(&path).unwrap();
+        assert_eq!((back.width(), back.height()), (w, h));
+        assert_eq!(back.as_rgb(), c.as_rgb());
         assert_eq!(std::fs::read(&path).unwrap(), c.to_png_bytes());
     }
 }

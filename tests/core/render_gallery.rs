@@ -123,9 +123,9 @@ fn plot_of_a_damped_oscillation() {
         .series("envelope", e);
     let path = dir.join("plot_displacement.png");
     plot.save_png(&path).unwrap();
-    let img = image::open(&path).unwrap().to_rgb8();
-    assert_eq!(img.dimensions(), (800, 500));
-    assert_eq!(img.as_raw().as_slice(), plot.render().as_rgb());
+    let back = Canvas::read_png(&path).unwrap();
+    assert_eq!((back.width(), back.height()), (800, 500));
+    assert_eq!(back.as_rgb(), plot.render().as_rgb());
 }
 
 #[test]
