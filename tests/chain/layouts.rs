@@ -4,7 +4,7 @@
 //! other valid layouts: each gives an FE-ready shell, a finite displacement under gravity and
 //! supports on the coplanar boundary, turned into the z = 0 ground.
 
-use crate::assert_fe_ready;
+use super::assert_fe_ready;
 use crate::support::split_mix::SplitMix;
 use deep_trails::fe::StructureResults;
 use deep_trails::fe::model::SpcTarget;

@@ -1,7 +1,7 @@
 //! Sheet remeshing of constructed clouds: uneven, noisy samples of known surfaces, with stray
 //! points, a sampling gap and a detached patch, give one FE-ready quad piece on the surface.
 
-use crate::assert_fe_ready;
+use super::assert_fe_ready;
 use crate::support::split_mix::SplitMix;
 use deep_trails::mesh::load::measure;
 use deep_trails::mesh::sheet::{SheetParams, sheet_quads};

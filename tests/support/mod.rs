@@ -1,6 +1,7 @@
-//! Helpers shared by the test binaries: analytic sample clouds, analytic surfaces with curve
-//! sets, the FE benchmark models and synthetic trail networks. Each binary includes this module and uses a subset of it.
-#![allow(dead_code, reason = "each test binary uses a subset of the helpers")]
+//! Helpers shared by the test suite and the benches: analytic sample clouds, analytic surfaces
+//! with curve sets, the FE benchmark models, synthetic trail networks and the fuzzing driver.
+//! Benches include single files of it by `#[path]`.
+#![allow(dead_code, reason = "each bench includes a subset of the helpers")]
 
 pub mod fe_models;
 pub mod fuzz;

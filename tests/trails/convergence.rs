@@ -309,7 +309,7 @@ fn generated_layouts_converge() {
 /// The study at full size: 20 generated layouts of 3 to 8 cues in a 96 x 96 x 48 field, three
 /// at a time, each checked against its exact Steiner tree; the target is 80 % passing. About
 /// 20 minutes on 2 cores, so not part of the test run:
-/// `cargo test --release --test trails full_size_study -- --ignored --nocapture`.
+/// `cargo test --release --test suite full_size_study -- --ignored --nocapture`.
 #[test]
 #[ignore = "full-size study, about 20 minutes on 2 cores"]
 fn full_size_study() {

@@ -95,7 +95,7 @@ fn picture_shows_the_shaded_surface() {
         ..TrailsPicture::default()
     };
     let canvas = trails_canvas(&surface, &field, &[], &pic);
-    // to look at it: DEEP_TRAILS_PICTURES=/some/dir cargo test --test trails picture
+    // to look at it: DEEP_TRAILS_PICTURES=/some/dir cargo test --test suite trails_picture
     if let Ok(dir) = std::env::var("DEEP_TRAILS_PICTURES") {
         canvas
             .save_png(&std::path::Path::new(&dir).join("trails_tube.png"))

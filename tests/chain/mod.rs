@@ -2,9 +2,6 @@
 //! analytic surfaces, and trails -> planes -> quad shell -> structure at test size on the
 //! flagship's cue layout and on seeded other layouts.
 
-#[path = "../support/mod.rs"]
-mod support;
-
 mod layouts;
 mod sheet;
 
