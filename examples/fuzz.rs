@@ -54,8 +54,6 @@ fn main() {
     let seed: u64 = args
         .next()
         .map_or(1, |a| a.parse().expect("SEED: a whole number"));
-    // a panic is reported by `fuzz::run` with its input; keep the default hook's line quiet
-    std::panic::set_hook(Box::new(|_| {}));
     let targets: Vec<(&str, Target)> = vec![
         ("scene", Box::new(fuzz::scene_target())),
         ("deck", Box::new(fuzz::deck_target())),

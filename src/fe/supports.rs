@@ -80,7 +80,8 @@ pub enum OrientationChoice {
 #[serde(deny_unknown_fields)]
 pub enum GroundTrim {
     /// A horizontal plane (normal "up") through the lowest fraction `f` of the mesh height:
-    /// height = lowest + f (highest - lowest); `f` in (0, 1).
+    /// height = lowest + f (highest - lowest); `f` in (0, 1). Raised in steps of `f` (up to
+    /// half the height) while the cut line holds fewer than the minimum support count.
     Fraction(f64),
     /// A horizontal plane at this height along "up", m.
     Height(f64),
@@ -717,8 +718,21 @@ pub fn ground(
             (o.normal, o.offset, g)
         }
         None => {
-            let (n, d) = ground_plane(positions, trim_plane, up, cues)?;
-            let t = trim(positions, faces, n, d, 0.1 * mean_edge(positions, faces));
+            let snap = 0.1 * mean_edge(positions, faces);
+            let (n, mut d) = ground_plane(positions, trim_plane, up, cues)?;
+            let mut t = trim(positions, faces, n, d, snap);
+            // A fractional cut through a corner of a leaning sheet crosses two or three edges:
+            // a hinge, not a support line. Raise it by the same fraction (up to half the
+            // height) until the cut line holds `min_supports` points.
+            if let GroundTrim::Fraction(f) = *trim_plane {
+                let (lo, hi) = side_range(positions, up, 0.0);
+                let mut k = 1.0;
+                while t.supports.len() < min_supports && (k + 1.0) * f <= 0.5 {
+                    k += 1.0;
+                    d = lo + k * f * (hi - lo);
+                    t = trim(positions, faces, n, d, snap);
+                }
+            }
             if t.supports.is_empty() {
                 return Err(SupportsError::NothingOnGround(format!(
                     "(normal {:?}, offset {d} m)",

@@ -806,6 +806,8 @@ mod tests {
     fn truncated_binary_is_an_error() {
         let src = b"ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n\0\0\0\0";
         let e = parse_ply(Path::new("t.ply"), src).unwrap_err().to_string();
-        assert!(e.contains("ends inside vertex 0"), "{e}");
+        // refused from the header, before reading: 2 vertices of 12 bytes need 24
+        assert!(e.contains("claims 2 `vertex` entries"), "{e}");
+        assert!(e.contains("4 bytes after the header"), "{e}");
     }
 }

@@ -212,7 +212,9 @@ mod tests {
             .collect();
         let fit = fit_local_surface(n * 0.07, -DVec3::Z, 0.4, &pts).unwrap();
         assert!((fit.normal + n).length() < 1e-9, "normal {}", fit.normal);
-        assert!((fit.offset - 0.07).abs() < 1e-9, "offset {}", fit.offset);
+        // 1 um: the normal equations of the 6-term quadric square the condition number of
+        // the 0.3 m patch (about 1e8), so f64 keeps some 1e-8 m of the offset
+        assert!((fit.offset - 0.07).abs() < 1e-6, "offset {}", fit.offset);
     }
 
     #[test]

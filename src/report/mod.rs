@@ -76,7 +76,12 @@ pub fn report_html(world: &World, files: &Files, summary: &Value) -> Result<Vec<
     h.push_str("<h2>Summary</h2>\n");
     if let Value::Object(m) = summary {
         for (key, v) in m {
-            if matches!(key.as_str(), "files" | "version" | "schema_version") {
+            // `timing` (seconds, rates, thread count) is left to summary.json, so that the
+            // report, like every other output, is the same for the same scene and seed
+            if matches!(
+                key.as_str(),
+                "files" | "version" | "schema_version" | "timing"
+            ) {
                 continue;
             }
             let _ = writeln!(h, "<h3>{}</h3>", esc(key));

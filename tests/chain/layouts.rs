@@ -95,7 +95,7 @@ fn scene(cues: &[DVec3], seed: u64) -> String {
         Stage(name: "mesh", run: Once,
             systems: [ReconstructMesh(method: Sheet(cell: 0.3), quads: true)]),
         Stage(name: "structure", run: Once, systems: [Structure(
-            ramp_time: 0.1, end_time: 0.3,
+            ground: Cues, ramp_time: 0.1, end_time: 0.3,
             output_interval: 0.1)]),
     ])"#,
         cue_list.join(", "),

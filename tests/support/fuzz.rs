@@ -165,11 +165,16 @@ pub fn run(
         match r {
             Ok(true) => stats.accepted += 1,
             Ok(false) => stats.rejected += 1,
-            Err(_) => panic!(
-                "{name}: the reader panicked on this input ({} bytes):\n{}",
-                input.len(),
-                String::from_utf8_lossy(&input)
-            ),
+            Err(_) => {
+                let msg = format!(
+                    "{name}: the reader panicked on this input ({} bytes):\n{}",
+                    input.len(),
+                    String::from_utf8_lossy(&input)
+                );
+                // printed before panicking: a caller may have silenced the panic hook
+                eprintln!("{msg}");
+                panic!("{msg}")
+            }
         }
         each(&input);
         stats.inputs += 1;
