@@ -1,7 +1,8 @@
 //! `report.html` in a real browser: a run writes one self-contained page (pictures inlined,
 //! summary tables with units, the shell in a WebGL view, no network references); headless
 //! Chromium loads it, and the page's own read-back of the canvas must find the shell drawn
-//! and no script error. Chromium missing is a failure (CI installs it), not a skip.
+//! and no script error. Chromium missing is installed with apt-get when possible, else a
+//! failure, never a skip.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -86,8 +87,23 @@ fn report_is_self_contained_and_lists_every_picture() {
     assert!(html.contains("<td>m²</td>"), "area in m²");
 }
 
+/// Install Debian's Chromium when it is missing and apt-get is at hand (as root on a fresh
+/// machine), so that `cargo test` alone sets up what it needs; otherwise the test fails below.
+fn ensure_chromium() {
+    if Path::new(CHROMIUM).exists() || !Path::new("/usr/bin/apt-get").exists() {
+        return;
+    }
+    let _ = Command::new("sh")
+        .args([
+            "-c",
+            "apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium",
+        ])
+        .status();
+}
+
 #[test]
 fn report_renders_in_headless_chromium() {
+    ensure_chromium();
     assert!(
         Path::new(CHROMIUM).exists(),
         "{CHROMIUM} is missing: install it (apt-get install -y chromium; .ci/run does)"
