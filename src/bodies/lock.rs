@@ -2,7 +2,7 @@
 
 use super::components::{BodyCore, TipState};
 use super::surface::BodySurface;
-use super::tips::{TipQuery, bodies_need, snapshot};
+use super::tips::{TipQuery, bodies_need, partner_pairs, snapshot};
 use crate::sim::Phase;
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use bevy_ecs::prelude::*;
@@ -46,16 +46,13 @@ impl SimSystem for LockTips {
                 let Some(surface) = surface else { return };
                 let all = snapshot(&tips, &cores);
                 let mut locks = Vec::new();
-                for (i, a) in all.iter().enumerate() {
-                    let TipState::Seeking(other) = a.state else {
-                        continue;
-                    };
-                    let Some(j) = all.iter().position(|t| t.entity == other) else {
-                        continue;
-                    };
-                    let b = &all[j];
-                    if j <= i
-                        || b.state != TipState::Seeking(a.entity)
+                let seeking = |s| match s {
+                    TipState::Seeking(e) => Some(e),
+                    _ => None,
+                };
+                for (i, j) in partner_pairs(&all, seeking) {
+                    let (a, b) = (&all[i], &all[j]);
+                    if b.state != TipState::Seeking(a.entity)
                         || a.position.distance(b.position) > distance
                     {
                         continue;

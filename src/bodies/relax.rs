@@ -3,7 +3,7 @@
 
 use super::components::{BodyCore, TipState};
 use super::surface::BodySurface;
-use super::tips::{TipQuery, bodies_need, snapshot};
+use super::tips::{TipQuery, bodies_need, partner_pairs, snapshot};
 use crate::sim::Phase;
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use bevy_ecs::prelude::*;
@@ -47,17 +47,12 @@ impl SimSystem for RelaxLocked {
                 let Some(surface) = surface else { return };
                 let all = snapshot(&tips, &cores);
                 let mut moves = Vec::new();
-                for (i, a) in all.iter().enumerate() {
-                    let TipState::Locked(other) = a.state else {
-                        continue;
-                    };
-                    let Some(j) = all.iter().position(|t| t.entity == other) else {
-                        continue;
-                    };
-                    if j <= i {
-                        continue;
-                    }
-                    let b = &all[j];
+                let locked = |s| match s {
+                    TipState::Locked(e) => Some(e),
+                    _ => None,
+                };
+                for (i, j) in partner_pairs(&all, locked) {
+                    let (a, b) = (&all[i], &all[j]);
                     let target = surface
                         .closest(0.5 * (a.core_position + b.core_position))
                         .point;

@@ -70,6 +70,23 @@ pub fn snapshot(tips: &TipQuery, cores: &Query<&BodyCore>) -> Vec<TipView> {
     v.into_iter().map(|(_, t)| t).collect()
 }
 
+/// Index pairs `(i, j)`, `i < j`, of `all` where tip `i`'s `partner` (e.g. the entity it seeks
+/// or is locked with) is tip `j`, in snapshot order; one lookup table instead of a scan per tip.
+pub fn partner_pairs(
+    all: &[TipView],
+    partner: impl Fn(TipState) -> Option<Entity>,
+) -> Vec<(usize, usize)> {
+    let index: std::collections::HashMap<Entity, usize> =
+        all.iter().enumerate().map(|(i, t)| (t.entity, i)).collect();
+    all.iter()
+        .enumerate()
+        .filter_map(|(i, a)| {
+            let j = *index.get(&partner(a.state)?)?;
+            (j > i).then_some((i, j))
+        })
+        .collect()
+}
+
 /// Needs of every bodies behaviour: the `Bodies` spawner.
 pub fn bodies_need() -> Vec<Need> {
     vec![Need {
