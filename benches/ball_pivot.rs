@@ -1,7 +1,7 @@
 //! Ball pivoting of a 200 000-point evenly spaced torus (target <= 0.7 s, one tenth of
 //! Open3D 0.20's 7.25 s on the same cloud), and quad remeshing of the resulting mesh (printed as seconds
 //! per 100 000 triangles). For the ratio against Open3D on the same file in one run, write the
-//! clouds with `DT_CLOUD_DIR=dir cargo bench --bench ball_pivot` (writes them and exits), mesh
+//! clouds with `DT_CLOUD_DIR=dir cargo bench --features bench --bench ball_pivot` (writes them and exits), mesh
 //! `dir/torus_200k.ply` with Open3D's `create_from_point_cloud_ball_pivoting` (radii 2x the
 //! mean nearest-neighbour distance) and time it next to
 //! `deep-trails mesh dir/torus_200k.ply --out ours.ply`.

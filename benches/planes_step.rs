@@ -2,7 +2,7 @@
 //! that step issues (same radii, same points), measured in the same run. Throughput is in
 //! plane-steps per second; the step should reach at least half the queries' rate.
 //!
-//! `cargo bench --bench planes_step`
+//! `cargo bench --features bench --bench planes_step`
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use deep_trails::geom::Hit;
