@@ -66,9 +66,12 @@ fn field_before(text: &str, offset: usize) -> Option<FieldAt<'_>> {
     let head = &text[..floor_char(text, offset.min(text.len()))];
     for (colon, _) in head.match_indices(':').rev() {
         let name_end = head[..colon].trim_end().len();
+        // the character before the name may be wider than a byte
         let name_start = head[..name_end]
-            .rfind(|c: char| !is_ident(c))
-            .map_or(0, |p| p + 1);
+            .char_indices()
+            .rev()
+            .find(|&(_, c)| !is_ident(c))
+            .map_or(0, |(p, c)| p + c.len_utf8());
         let name = &head[name_start..name_end];
         if name.is_empty() || name.starts_with(|c: char| c.is_ascii_digit()) {
             continue;

@@ -129,11 +129,6 @@ pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
 
 /// Line and column (1-based) of the `nth` occurrence of `needle`, or (0, 0).
 pub(crate) fn find(text: &str, needle: &str, nth: usize) -> (usize, usize) {
-    let Some((off, _)) = text.match_indices(needle).nth(nth - 1) else {
-        return (0, 0);
-    };
-    let before = &text[..off];
-    let line = before.matches('\n').count() + 1;
-    let col = off - before.rfind('\n').map_or(0, |p| p + 1) + 1;
-    (line, col)
+    // columns in characters, as every other scene error counts them
+    find_offset(text, needle, nth).map_or((0, 0), |off| line_col(text, off))
 }
