@@ -140,6 +140,12 @@ impl<'a> Card<'a> {
     fn int_or(&self, i: usize, d: i64) -> Result<i64, DeckError> {
         Ok(self.int(i)?.unwrap_or(d))
     }
+    /// A type number or count that must fit `T` (IHQ, ELFORM, NRCYCK): a larger value is an
+    /// error at the field, never wrapped into a valid one.
+    fn int_in<T: TryFrom<i64>>(&self, i: usize, d: i64) -> Result<T, DeckError> {
+        let v = self.int_or(i, d)?;
+        T::try_from(v).map_err(|_| self.err(i, format!("{v} is out of range for this field")))
+    }
     fn float(&self, i: usize) -> Result<Option<f64>, DeckError> {
         let t = self.fields[i].text;
         if t.is_empty() {
@@ -320,7 +326,7 @@ impl<'a> Reader<'a> {
                 let c = self.card(b, &b.cards[0], &W10, &["IHQ", "QH"]);
                 self.model.control.hourglass = Hourglass {
                     id: 0,
-                    ihq: c.int_or(0, 1)?.max(1) as i32,
+                    ihq: c.int_in::<i32>(0, 1)?.max(1),
                     qm: c.float_or(1, 0.1)?,
                 };
                 self.extra_cards(b, 1)
@@ -486,12 +492,12 @@ impl<'a> Reader<'a> {
             ],
         );
         let d = DynamicRelaxation::default();
-        let n = c.int_or(0, d.nrcyck as i64)?;
-        if n <= 0 {
+        let n: u32 = c.int_in(0, d.nrcyck as i64)?;
+        if n == 0 {
             return Err(c.err(0, "expected a positive cycle count"));
         }
         let dr = DynamicRelaxation {
-            nrcyck: n as u32,
+            nrcyck: n,
             drtol: Some(c.float_or(1, d.drtol)?)
                 .filter(|&v| v != 0.0)
                 .unwrap_or(d.drtol),
@@ -518,7 +524,7 @@ impl<'a> Reader<'a> {
             );
             let h = Hourglass {
                 id: c.id(0)?,
-                ihq: c.int_or(1, 1)?.max(1) as i32,
+                ihq: c.int_in::<i32>(1, 1)?.max(1),
                 qm: c.float_or(2, 0.1)?,
             };
             for (i, d) in [(3, 0.0), (4, 1.5), (5, 0.06), (6, 0.1), (7, 0.1)] {
@@ -599,7 +605,7 @@ impl<'a> Reader<'a> {
                 &W10,
                 &["T1", "T2", "T3", "T4", "NLOC", "MAREA", "IDOF", "EDGSET"],
             );
-            let elform = c.int_or(1, 2)? as i32;
+            let elform: i32 = c.int_in(1, 2)?;
             if elform != 2 && elform != 0 {
                 self.warn(c.line, format!("*SECTION_SHELL ELFORM = {elform} is read but not honoured: every shell runs as Belytschko-Tsay (ELFORM 2)"))?;
             }
