@@ -1,8 +1,10 @@
 //! A seeded mutation fuzzer for the readers, on the stable toolchain: inputs are made from a
-//! committed seed corpus (`tests/fuzz_corpus/<target>/`) by byte flips, insertions, deletions,
-//! duplications, truncation, splices of two seeds and tokens chosen to hit the readers'
-//! limits (huge counts, NaN, negative values, separators). Each input runs under
-//! `catch_unwind`: a panic is a failure, reported with the input that caused it.
+//! committed seed corpus (`tests/fuzz_corpus/<target>/`, files the reader accepts) by byte
+//! flips, insertions, deletions, duplications, truncation, splices of two seeds and tokens
+//! chosen to hit the readers' limits (huge counts, NaN, negative values, separators). Each
+//! input runs under `catch_unwind`: a panic is a failure, reported with the input that caused
+//! it. Inputs that once made a reader panic, minimised, live in
+//! `tests/fuzz_corpus/found/<target>/`; every run feeds them first.
 //!
 //! The targets are the scene parser, the keyword-deck reader (with the model check the
 //! solver runs before work) and the PLY and OBJ readers. `cargo run --release --example fuzz
@@ -71,19 +73,37 @@ pub fn corpus_dir(target: &str) -> PathBuf {
         .join(target)
 }
 
-/// The seed inputs of `target`, sorted by file name.
-pub fn corpus(target: &str) -> Vec<Vec<u8>> {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(corpus_dir(target))
-        .expect("fuzz corpus folder")
+/// The files of `dir`, sorted by file name (none when it does not exist).
+fn files_of(dir: &Path) -> Vec<Vec<u8>> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut paths: Vec<PathBuf> = entries
         .map(|e| e.expect("corpus entry").path())
+        .filter(|p| p.is_file())
         .collect();
     paths.sort();
-    let seeds: Vec<Vec<u8>> = paths
+    paths
         .iter()
         .map(|p| std::fs::read(p).expect("corpus file"))
-        .collect();
+        .collect()
+}
+
+/// The seed inputs of `target`, sorted by file name.
+pub fn corpus(target: &str) -> Vec<Vec<u8>> {
+    let seeds = files_of(&corpus_dir(target));
     assert!(!seeds.is_empty(), "no seeds for {target}");
     seeds
+}
+
+/// The inputs that once made `target` panic, hang or over-allocate (minimised), sorted by
+/// file name.
+pub fn found(target: &str) -> Vec<Vec<u8>> {
+    files_of(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/fuzz_corpus/found")
+            .join(target),
+    )
 }
 
 fn below(rng: &mut SplitMix, n: usize) -> usize {
@@ -144,8 +164,9 @@ pub struct Stats {
     pub rejected: u64,
 }
 
-/// Run `n` mutants of `seeds` (seeded by `seed`) through `target`, which returns whether
-/// the input was accepted. Panics, with the offending input, if `target` panics.
+/// Run the [`found`] inputs of `name` and then `n` mutants of `seeds` (seeded by `seed`)
+/// through `target`, which returns whether the input was accepted. Panics, with the offending
+/// input, if `target` panics. The counts are of the mutants.
 pub fn run(
     name: &str,
     seeds: &[Vec<u8>],
@@ -159,12 +180,15 @@ pub fn run(
     for s in seeds {
         assert!(target(s), "{name}: a seed of the corpus is rejected");
     }
-    for _ in 0..n {
-        let input = mutate(seeds, &mut rng);
+    let found = found(name);
+    for i in 0..found.len() as u64 + n {
+        let input = match found.get(i as usize) {
+            Some(f) => f.clone(),
+            None => mutate(seeds, &mut rng),
+        };
         let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| target(&input)));
-        match r {
-            Ok(true) => stats.accepted += 1,
-            Ok(false) => stats.rejected += 1,
+        let accepted = match r {
+            Ok(ok) => ok,
             Err(_) => {
                 let msg = format!(
                     "{name}: the reader panicked on this input ({} bytes):\n{}",
@@ -175,6 +199,14 @@ pub fn run(
                 eprintln!("{msg}");
                 panic!("{msg}")
             }
+        };
+        if (i as usize) < found.len() {
+            continue;
+        }
+        if accepted {
+            stats.accepted += 1;
+        } else {
+            stats.rejected += 1;
         }
         each(&input);
         stats.inputs += 1;
