@@ -4,9 +4,8 @@
 //! no output folder. Raw parser messages are rewritten to name the field and what it expects.
 //! Then a short fuzz run of the scene parser.
 
+use crate::support::cli::Workdir;
 use crate::support::fuzz;
-use std::path::Path;
-use std::process::Command;
 
 const GOOD: &str = r#"Scene(
     name: "ok",
@@ -22,32 +21,11 @@ const GOOD: &str = r#"Scene(
 )
 "#;
 
-struct Outcome {
-    code: i32,
-    stderr: String,
-    wrote: bool,
-}
-
-fn cli(command: &str, text: &str) -> Outcome {
-    let dir = tempfile::tempdir().unwrap();
-    cli_in(dir.path(), command, text)
-}
-
-/// `command` on `text` written as `dir/bad.ron` (output folder `dir/out`).
-fn cli_in(dir: &Path, command: &str, text: &str) -> Outcome {
-    let scene = dir.join("bad.ron");
-    std::fs::write(&scene, text).unwrap();
-    let out = dir.join("out");
-    let mut c = Command::new(env!("CARGO_BIN_EXE_deep-trails"));
-    c.args(["-q", command, scene.to_str().unwrap()]);
-    if command == "run" {
-        c.args(["--out", out.to_str().unwrap()]);
-    }
-    let o = c.output().unwrap();
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-        wrote: Path::new(&out).exists(),
+/// `command` (`validate` or `run`) on `text` written as `bad.ron` in `w` (output folder `out`).
+fn args(command: &str) -> Vec<&str> {
+    match command {
+        "run" => vec!["-q", "run", "bad.ron", "--out", "out"],
+        _ => vec!["-q", command, "bad.ron"],
     }
 }
 
@@ -59,21 +37,13 @@ fn mutant(from: &str, to: &str) -> String {
 
 /// Both commands exit 2 with one message at `bad.ron:line:col`, the caret in that column.
 fn assert_rejected(text: &str, line: usize, col: usize, needles: &[&str]) {
-    let dir = tempfile::tempdir().unwrap();
-    let v = cli_in(dir.path(), "validate", text);
-    let r = cli_in(dir.path(), "run", text);
-    for o in [&v, &r] {
-        assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
-        assert!(!o.wrote, "no output may be written");
-        assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
-    }
+    let w = Workdir::new();
+    w.write("bad.ron", text);
+    let at = format!("bad.ron:{line}:{col}: ");
+    let v = w.expect_rejected(&args("validate"), &at, needles);
+    let r = w.expect_rejected(&args("run"), &at, needles);
     assert_eq!(v.stderr, r.stderr, "validate and run report the same");
     let e = &v.stderr;
-    let at = format!("bad.ron:{line}:{col}: ");
-    assert!(e.contains(&at), "expected `{at}` in:\n{e}");
-    for n in needles {
-        assert!(e.contains(n), "expected `{n}` in:\n{e}");
-    }
     // the caret sits under column `col` of the quoted source line
     let lines: Vec<&str> = e.lines().collect();
     let src = lines
@@ -95,10 +65,12 @@ fn place(text: &str, needle: &str) -> (usize, usize) {
 
 #[test]
 fn the_good_scene_validates_and_runs() {
-    assert_eq!(cli("validate", GOOD).code, 0);
-    let r = cli("run", GOOD);
+    let w = Workdir::new();
+    w.write("bad.ron", GOOD);
+    assert_eq!(w.run(&args("validate")).code, 0);
+    let r = w.run(&args("run"));
     assert_eq!(r.code, 0, "{}", r.stderr);
-    assert!(r.wrote);
+    assert!(w.path("out").exists());
 }
 
 #[test]
@@ -174,31 +146,19 @@ fn more_agents_than_free_voxels_are_rejected_by_validate_too() {
 #[test]
 fn truncated_and_empty_scenes_name_the_place() {
     // cut after the spawn list: the parser stops after its last token, line 7
-    let cut = &GOOD[..GOOD.find("run: Steps").unwrap()];
-    let v = cli("validate", cut);
-    assert_eq!((v.code, v.wrote), (2, false), "{}", v.stderr);
-    assert!(v.stderr.contains("bad.ron:7:"), "{}", v.stderr);
-    assert!(v.stderr.contains("the file ends early"), "{}", v.stderr);
+    let w = Workdir::new();
+    w.write("bad.ron", &GOOD[..GOOD.find("run: Steps").unwrap()]);
+    let v = w.expect_rejected(&args("validate"), "bad.ron:7:", &["the file ends early"]);
     assert!(
         !v.stderr.contains("(in `"),
         "no field for an early end: {}",
         v.stderr
     );
-    let e = cli("validate", "");
-    assert_eq!(e.code, 2, "{}", e.stderr);
-    assert!(e.stderr.contains("bad.ron:1:1: "), "{}", e.stderr);
+    w.write("bad.ron", "");
+    w.expect_rejected(&args("validate"), "bad.ron:1:1: ", &[]);
 }
 
 #[test]
 fn fuzzed_scenes_never_panic() {
-    let s = fuzz::run(
-        "scene",
-        &fuzz::corpus("scene"),
-        3000,
-        14,
-        fuzz::scene_target(),
-        |_| {},
-    );
-    assert_eq!(s.inputs, 3000);
-    assert!(s.rejected > 0, "mutants must reach the error paths: {s:?}");
+    fuzz::short_run("scene", fuzz::scene_target());
 }

@@ -6,7 +6,6 @@
 
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::process::Command;
 
 const SCENE: &str = r#"Scene(
     name: "determinism",
@@ -26,18 +25,16 @@ const SCENE: &str = r#"Scene(
 
 fn run(dir: &Path, scene: &Path, threads: u32) -> BTreeMap<String, Vec<u8>> {
     let out = dir.join(format!("out{threads}"));
-    let o = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args([
-            "run",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--threads",
-            &threads.to_string(),
-        ])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let t = threads.to_string();
+    let args = [
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--threads",
+        &t,
+    ];
+    crate::support::cli::expect_ok(dir, &args);
     let mut files = BTreeMap::new();
     for e in std::fs::read_dir(&out).unwrap() {
         let p = e.unwrap().path();

@@ -1,8 +1,7 @@
 //! Bad scenes exit with code 2, name file:line:column and what was expected, suggest the right
 //! name for misspelt systems and fields, and write no output.
 
-use std::path::Path;
-use std::process::Command;
+use crate::support::cli::Workdir;
 
 const GOOD: &str = r#"Scene(
     name: "ok",
@@ -18,31 +17,10 @@ const GOOD: &str = r#"Scene(
 )
 "#;
 
-struct Outcome {
-    code: i32,
-    stderr: String,
-    out_exists: bool,
-}
-
-fn run_scene(text: &str) -> Outcome {
-    let dir = tempfile::tempdir().unwrap();
-    let scene = dir.path().join("bad.ron");
-    std::fs::write(&scene, text).unwrap();
-    let out = dir.path().join("out");
-    let o = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args([
-            "run",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-        out_exists: Path::new(&out).exists(),
-    }
+/// `deep-trails run bad.ron --out out` on `text`, in a fresh folder.
+fn run_scene(w: &Workdir, text: &str) -> crate::support::cli::Outcome {
+    w.write("bad.ron", text);
+    w.run(&["run", "bad.ron", "--out", "out"])
 }
 
 /// Replace `from` by `to` in the good scene (exactly once).
@@ -52,21 +30,21 @@ fn broken(from: &str, to: &str) -> String {
 }
 
 fn assert_bad(text: &str, line: usize, needles: &[&str]) {
-    let o = run_scene(text);
-    assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
-    assert!(!o.out_exists, "no output folder may be written");
-    let at = format!("bad.ron:{line}:");
-    assert!(o.stderr.contains(&at), "expected `{at}` in: {}", o.stderr);
-    for n in needles {
-        assert!(o.stderr.contains(n), "expected `{n}` in: {}", o.stderr);
-    }
+    let w = Workdir::new();
+    w.write("bad.ron", text);
+    w.expect_rejected(
+        &["run", "bad.ron", "--out", "out"],
+        &format!("bad.ron:{line}:"),
+        needles,
+    );
 }
 
 #[test]
 fn the_good_scene_runs() {
-    let o = run_scene(GOOD);
+    let w = Workdir::new();
+    let o = run_scene(&w, GOOD);
     assert_eq!(o.code, 0, "{}", o.stderr);
-    assert!(o.out_exists);
+    assert!(w.path("out").exists());
 }
 
 #[test]
@@ -141,10 +119,9 @@ fn grid_over_the_memory_budget_states_the_bytes() {
 
 #[test]
 fn missing_file_is_an_input_error() {
-    let o = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args(["validate", "/nonexistent/scene.ron"])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent/scene.ron"));
+    Workdir::new().expect_rejected(
+        &["validate", "/nonexistent/scene.ron"],
+        "/nonexistent/scene.ron",
+        &[],
+    );
 }

@@ -3,42 +3,34 @@
 //! or density, truncated and empty files) exits 2 naming file and line and writes nothing;
 //! `--lenient` turns the unsupported ones into warnings. Then a short fuzz run of the reader.
 
+use crate::support::cli::{Outcome, Workdir};
 use crate::support::fuzz;
-use std::path::Path;
-use std::process::Command;
 
 fn seed_deck() -> String {
     std::fs::read_to_string(fuzz::corpus_dir("deck").join("free.k")).unwrap()
 }
 
-struct Outcome {
-    code: i32,
-    stderr: String,
-    wrote: bool,
+/// A folder holding `text` as `bad.k`, and the arguments of `deep-trails fe` on it with
+/// `extra` (output folder `out`).
+fn fe_on(text: &str, extra: &[&'static str]) -> (Workdir, Vec<&'static str>) {
+    let w = Workdir::new();
+    w.write("bad.k", text);
+    // -q hides warnings: keep them for the lenient runs, which are to show them
+    let mut args = if extra.contains(&"--lenient") {
+        vec![]
+    } else {
+        vec!["-q"]
+    };
+    args.extend(["fe", "bad.k", "--out", "out"]);
+    args.extend(extra);
+    (w, args)
 }
 
-fn run_fe(text: &str, extra: &[&str]) -> Outcome {
-    let dir = tempfile::tempdir().unwrap();
-    let deck = dir.path().join("bad.k");
-    std::fs::write(&deck, text).unwrap();
-    let out = dir.path().join("out");
-    // -q hides warnings: keep them for the lenient runs, which are to show them
-    let quiet: &[&str] = if extra.contains(&"--lenient") {
-        &[]
-    } else {
-        &["-q"]
-    };
-    let o = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args(quiet)
-        .args(["fe", deck.to_str().unwrap(), "--out", out.to_str().unwrap()])
-        .args(extra)
-        .output()
-        .unwrap();
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-        wrote: Path::new(&out).exists(),
-    }
+/// `deep-trails fe` on `text` with `extra`: its outcome and whether it wrote its folder.
+fn run_fe(text: &str, extra: &[&'static str]) -> (Outcome, bool) {
+    let (w, args) = fe_on(text, extra);
+    let o = w.run(&args);
+    (o, w.path("out").exists())
 }
 
 /// 1-based line of the first occurrence of `needle` in `text`.
@@ -61,22 +53,15 @@ fn mutant(from: &str, to: &str) -> (String, usize) {
 }
 
 fn assert_rejected(text: &str, line: usize, needles: &[&str]) {
-    let o = run_fe(text, &[]);
-    assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
-    assert!(!o.wrote, "nothing may be written: {}", o.stderr);
-    let at = format!("bad.k:{line}");
-    assert!(o.stderr.contains(&at), "expected `{at}` in: {}", o.stderr);
-    for n in needles {
-        assert!(o.stderr.contains(n), "expected `{n}` in: {}", o.stderr);
-    }
-    assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
+    let (w, args) = fe_on(text, &[]);
+    w.expect_rejected(&args, &format!("bad.k:{line}"), needles);
 }
 
 #[test]
 fn the_seed_deck_runs() {
-    let o = run_fe(&seed_deck(), &[]);
+    let (o, wrote) = run_fe(&seed_deck(), &[]);
     assert_eq!(o.code, 0, "{}", o.stderr);
-    assert!(o.wrote);
+    assert!(wrote);
 }
 
 #[test]
@@ -91,9 +76,9 @@ fn misspelt_keyword_is_an_error_with_the_closest_keyword_unless_lenient() {
             "--lenient",
         ],
     );
-    let o = run_fe(&text, &["--lenient"]);
+    let (o, wrote) = run_fe(&text, &["--lenient"]);
     assert_eq!(o.code, 0, "{}", o.stderr);
-    assert!(o.wrote);
+    assert!(wrote);
     assert!(
         o.stderr
             .contains("bad.k:2: unknown keyword *CONTROL_HOURGLAS skipped"),
@@ -107,7 +92,7 @@ fn unhonoured_field_value_is_an_error_unless_lenient() {
     // ELFORM 16 (fully integrated) would silently run as Belytschko-Tsay.
     let (text, line) = mutant("1,2,0.8333,2\n", "1,16,0.8333,2\n");
     assert_rejected(&text, line, &["ELFORM = 16"]);
-    assert_eq!(run_fe(&text, &["--lenient"]).code, 0);
+    assert_eq!(run_fe(&text, &["--lenient"]).0.code, 0);
 }
 
 #[test]
@@ -149,14 +134,8 @@ fn truncated_and_empty_decks_are_rejected_with_a_place() {
     let seed = seed_deck();
     // cut inside *NODE: element 1 then uses node 3, which the file no longer defines
     let cut = &seed[..seed.find("3,1,1,0").unwrap()];
-    let o = run_fe(cut, &[]);
-    assert_eq!(o.code, 2, "{}", o.stderr);
-    assert!(!o.wrote);
-    assert!(
-        o.stderr.contains("bad.k:") && o.stderr.contains("no *ELEMENT_SHELL"),
-        "{}",
-        o.stderr
-    );
+    let (w, args) = fe_on(cut, &[]);
+    w.expect_rejected(&args, "bad.k:", &["no *ELEMENT_SHELL"]);
     // cut inside an element card: its N3 is empty
     let end = seed.find("2,1,2,5,6,3").unwrap() + "2,1,2,5,".len();
     assert_rejected(
@@ -169,29 +148,15 @@ fn truncated_and_empty_decks_are_rejected_with_a_place() {
 
 #[test]
 fn missing_deck_names_the_file_without_a_position() {
-    let o = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args(["fe", "/nonexistent/missing.k", "--out", "/nonexistent/out"])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("/nonexistent/missing.k: cannot read the deck"),
-        "{err}"
+    let o = Workdir::new().expect_rejected(
+        &["fe", "/nonexistent/missing.k", "--out", "out"],
+        "/nonexistent/missing.k: cannot read the deck",
+        &[],
     );
-    assert!(!err.contains(":0"), "{err}");
+    assert!(!o.stderr.contains(":0"), "{}", o.stderr);
 }
 
 #[test]
 fn fuzzed_decks_never_panic() {
-    let s = fuzz::run(
-        "deck",
-        &fuzz::corpus("deck"),
-        3000,
-        14,
-        fuzz::deck_target(),
-        |_| {},
-    );
-    assert_eq!(s.inputs, 3000);
-    assert!(s.rejected > 0, "mutants must reach the error paths: {s:?}");
+    fuzz::short_run("deck", fuzz::deck_target());
 }

@@ -1,14 +1,10 @@
 //! `deep-trails fe` end to end: outputs, thread-count determinism, bad decks exit 2 with file and
 //! line and write nothing.
 
+use crate::support::cli::{Workdir, expect_ok};
 use crate::support::fe_models as fe_common;
 
 use std::path::Path;
-use std::process::Command;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-}
 
 fn scene_text() -> String {
     std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/fe/cantilever.k"))
@@ -25,14 +21,9 @@ fn runs_a_deck_and_writes_every_output() {
     )
     .unwrap();
     let out = dir.path().join("out");
-    let st = bin()
-        .args(["fe", deck.to_str().unwrap(), "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        st.status.success(),
-        "{}",
-        String::from_utf8_lossy(&st.stderr)
+    expect_ok(
+        dir.path(),
+        &["fe", deck.to_str().unwrap(), "--out", out.to_str().unwrap()],
     );
     let nodout = std::fs::read_to_string(out.join("nodout.csv")).unwrap();
     assert!(nodout.starts_with("time,node,ux,uy,uz\n"));
@@ -113,22 +104,15 @@ fn outputs_are_identical_for_one_and_two_threads() {
     let mut outs = Vec::new();
     for t in ["1", "2"] {
         let out = dir.path().join(format!("t{t}"));
-        let st = bin()
-            .args([
-                "--threads",
-                t,
-                "fe",
-                deck.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-            ])
-            .output()
-            .unwrap();
-        assert!(
-            st.status.success(),
-            "{}",
-            String::from_utf8_lossy(&st.stderr)
-        );
+        let args = [
+            "--threads",
+            t,
+            "fe",
+            deck.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        expect_ok(dir.path(), &args);
         outs.push(out);
     }
     let mut names: Vec<_> = std::fs::read_dir(&outs[0])
@@ -192,46 +176,29 @@ fn malformed_decks_exit_2_with_file_and_line_and_write_nothing() {
             line_of("  0.833333         2"),
         ),
     ];
-    let dir = tempfile::tempdir().unwrap();
+    let w = Workdir::new();
     for (k, (from, to, line)) in cases.iter().enumerate() {
         assert!(base.contains(from), "case {k}");
-        let deck = dir.path().join(format!("bad{k}.k"));
-        std::fs::write(&deck, base.replacen(from, to, 1)).unwrap();
-        let out = dir.path().join(format!("out{k}"));
-        let st = bin()
-            .args(["fe", deck.to_str().unwrap(), "--out", out.to_str().unwrap()])
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&st.stderr);
-        assert_eq!(st.status.code(), Some(2), "case {k}: {err}");
-        assert!(
-            err.contains(&format!("bad{k}.k:{line}:")),
-            "case {k}: expected line {line}: {err}"
+        let deck = format!("bad{k}.k");
+        w.write(&deck, base.replacen(from, to, 1));
+        w.expect_rejected(
+            &["-q", "fe", &deck, "--out", "out"],
+            &format!("{deck}:{line}:"),
+            &[],
         );
-        assert!(!out.exists(), "case {k}: output written for a bad deck");
     }
     // A missing node reference is a model error: exit 2, no output.
-    let deck = dir.path().join("missing.k");
-    std::fs::write(
-        &deck,
+    w.write(
+        "missing.k",
         base.replacen(
             "       1       1       1       2      23      22",
             "       1       1       1       2      23     999",
             1,
         ),
-    )
-    .unwrap();
-    let out = dir.path().join("outm");
-    let st = bin()
-        .args(["fe", deck.to_str().unwrap(), "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert_eq!(
-        st.status.code(),
-        Some(2),
-        "{}",
-        String::from_utf8_lossy(&st.stderr)
     );
-    assert!(String::from_utf8_lossy(&st.stderr).contains("999"));
-    assert!(!out.exists());
+    w.expect_rejected(
+        &["-q", "fe", "missing.k", "--out", "out"],
+        "missing.k",
+        &["999"],
+    );
 }

@@ -2,6 +2,7 @@
 //! numbering as in the mesh, the written deck reproducing the run through `deep-trails fe`,
 //! identical outputs on 1 and 2 threads, and a bad mesh refused with exit code 2.
 
+use crate::support::cli::Workdir;
 use std::path::Path;
 use std::process::Command;
 
@@ -176,17 +177,12 @@ fn a_bad_mesh_file_exits_2_naming_it_and_writes_nothing() {
             "5 vertices; shells need triangles and quads",
         ),
     ] {
-        let tmp = tempfile::tempdir().unwrap();
-        let dir = tmp.path();
-        setup(dir, &obj);
-        let out = dir.join("out");
-        let r = run(dir, &out, 1);
-        let err = String::from_utf8_lossy(&r.stderr);
-        assert_eq!(r.status.code(), Some(2), "{expect}: {err}");
-        assert!(
-            err.contains("vault.obj") && err.contains(expect),
-            "{expect}: {err}"
+        let w = Workdir::new();
+        setup(w.dir(), &obj);
+        w.expect_rejected(
+            &["run", "vault.ron", "--out", "out"],
+            "vault.obj",
+            &[expect],
         );
-        assert!(!out.exists(), "{expect}: output written");
     }
 }

@@ -3,77 +3,34 @@
 //! empty files) exits 2 naming file and line and writes nothing, through `deep-trails mesh`
 //! (clouds) and a scene's `LoadMesh` (shell meshes). Then short fuzz runs of both readers.
 
+use crate::support::cli::Workdir;
 use crate::support::fuzz;
-use std::path::Path;
-use std::process::Command;
 
-struct Outcome {
-    code: i32,
-    stderr: String,
-    wrote: bool,
+/// `deep-trails mesh bad.ply --out m.ply` on `bytes`: rejected, naming `at` and `needles`.
+fn mesh_rejects(bytes: &[u8], at: &str, needles: &[&str]) {
+    let w = Workdir::new();
+    w.write("bad.ply", bytes);
+    w.expect_rejected(&["-q", "mesh", "bad.ply", "--out", "m.ply"], at, needles);
 }
 
-/// `deep-trails mesh bad.ply --out m.ply` on `bytes`.
-fn mesh_cli(bytes: &[u8]) -> Outcome {
-    let dir = tempfile::tempdir().unwrap();
-    let cloud = dir.path().join("bad.ply");
-    std::fs::write(&cloud, bytes).unwrap();
-    let out = dir.path().join("m.ply");
-    let o = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args([
-            "-q",
-            "mesh",
-            cloud.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-        wrote: Path::new(&out).exists(),
-    }
-}
-
-/// `deep-trails run` of a scene whose only stage loads `file` (named `bad.<ext>`) as its shell.
-fn load_mesh_scene(ext: &str, bytes: &[u8]) -> Outcome {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join(format!("bad.{ext}")), bytes).unwrap();
-    let scene = dir.path().join("s.ron");
-    std::fs::write(
-        &scene,
+/// A folder with `bad.<ext>` holding `bytes` and a scene `s.ron` whose only stage loads it as
+/// its shell; the arguments of `deep-trails run` on it.
+fn load_mesh_scene(ext: &str, bytes: &[u8]) -> (Workdir, [&'static str; 5]) {
+    let w = Workdir::new();
+    w.write(&format!("bad.{ext}"), bytes);
+    w.write(
+        "s.ron",
         format!(
             "Scene(name: \"m\", stages: [Stage(name: \"shell\", run: Once, systems: [LoadMesh(path: \"bad.{ext}\")])])"
         ),
-    )
-    .unwrap();
-    let out = dir.path().join("out");
-    let o = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args([
-            "-q",
-            "run",
-            scene.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    Outcome {
-        code: o.status.code().unwrap_or(-1),
-        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
-        wrote: Path::new(&out).exists(),
-    }
+    );
+    (w, ["-q", "run", "s.ron", "--out", "out"])
 }
 
-fn assert_rejected(o: &Outcome, at: &str, needles: &[&str]) {
-    assert_eq!(o.code, 2, "exit code; stderr: {}", o.stderr);
-    assert!(!o.wrote, "nothing may be written: {}", o.stderr);
-    assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
-    assert!(o.stderr.contains(at), "expected `{at}` in: {}", o.stderr);
-    for n in needles {
-        assert!(o.stderr.contains(n), "expected `{n}` in: {}", o.stderr);
-    }
+/// The scene loading `bad.<ext>` holding `bytes`: rejected, naming `at` and `needles`.
+fn scene_rejects(ext: &str, bytes: &[u8], at: &str, needles: &[&str]) {
+    let (w, args) = load_mesh_scene(ext, bytes);
+    w.expect_rejected(&args, at, needles);
 }
 
 fn seed(name: &str) -> Vec<u8> {
@@ -99,7 +56,8 @@ fn the_seed_meshes_load() {
         ("ply", "ply/quad_binary.ply"),
         ("obj", "obj/grid.obj"),
     ] {
-        let o = load_mesh_scene(ext, &seed(name));
+        let (w, args) = load_mesh_scene(ext, &seed(name));
+        let o = w.run(&args);
         assert_eq!(o.code, 0, "{name}: {}", o.stderr);
     }
 }
@@ -115,11 +73,13 @@ fn ply_header_claiming_a_trillion_vertices_fails_cleanly() {
             "element vertex 5",
             "element vertex 1000000000000",
         );
-        let o = mesh_cli(&bytes);
         let at = format!("bad.ply:{line}:3");
-        assert_rejected(&o, &at, &["claims 1000000000000 `vertex` entries"]);
-        let o = mesh_cli(&replaced(&seed(name), faces, "element face 1000000000000"));
-        assert_rejected(&o, "bad.ply:", &["claims 1000000000000 `face` entries"]);
+        mesh_rejects(&bytes, &at, &["claims 1000000000000 `vertex` entries"]);
+        mesh_rejects(
+            &replaced(&seed(name), faces, "element face 1000000000000"),
+            "bad.ply:",
+            &["claims 1000000000000 `face` entries"],
+        );
     }
 }
 
@@ -127,72 +87,82 @@ fn ply_header_claiming_a_trillion_vertices_fails_cleanly() {
 fn ply_defects_name_their_line() {
     let ascii = seed("ply/quad_ascii.ply");
     // NaN coordinate on the second vertex line (line 15)
-    let o = mesh_cli(&replaced(&ascii, "1 0 0 0 0 1", "1 NaN 0 0 0 1"));
-    assert_rejected(&o, "bad.ply:15:2", &["not a finite number"]);
+    mesh_rejects(
+        &replaced(&ascii, "1 0 0 0 0 1", "1 NaN 0 0 0 1"),
+        "bad.ply:15:2",
+        &["not a finite number"],
+    );
     // more vertices claimed than the body holds: the faces are read as vertices, then it ends
-    let o = mesh_cli(&replaced(&ascii, "element vertex 5", "element vertex 9"));
-    assert_rejected(&o, "bad.ply:", &["vertex"]);
+    mesh_rejects(
+        &replaced(&ascii, "element vertex 5", "element vertex 9"),
+        "bad.ply:",
+        &["vertex"],
+    );
     // a list longer than its line
-    let o = load_mesh_scene("ply", &replaced(&ascii, "3 0 1 4", "200 0 1 4"));
-    assert_rejected(&o, "bad.ply:20", &["list length 200"]);
+    scene_rejects(
+        "ply",
+        &replaced(&ascii, "3 0 1 4", "200 0 1 4"),
+        "bad.ply:20",
+        &["list length 200"],
+    );
     // a face on a vertex the file lacks
-    let o = load_mesh_scene("ply", &replaced(&ascii, "3 1 2 4", "3 1 2 7"));
-    assert_rejected(&o, "bad.ply:", &["uses vertex 7"]);
+    scene_rejects(
+        "ply",
+        &replaced(&ascii, "3 1 2 4", "3 1 2 7"),
+        "bad.ply:",
+        &["uses vertex 7"],
+    );
     // truncated binary body
     let bin = seed("ply/quad_binary.ply");
-    let o = mesh_cli(&bin[..bin.len() - 7]);
-    assert_rejected(&o, "bad.ply:", &["binary body ends inside face"]);
-    let o = mesh_cli(b"");
-    assert_rejected(&o, "bad.ply:1", &["empty file"]);
+    mesh_rejects(
+        &bin[..bin.len() - 7],
+        "bad.ply:",
+        &["binary body ends inside face"],
+    );
+    mesh_rejects(b"", "bad.ply:1", &["empty file"]);
 }
 
 #[test]
 fn obj_defects_name_their_line() {
     let obj = seed("obj/grid.obj");
-    let o = load_mesh_scene(
+    scene_rejects(
         "obj",
         &replaced(&obj, "v 0.500 0.000 0.2000", "v 0.500 nan 0.2000"),
+        "bad.obj:4",
+        &["vertex coordinate y `nan`"],
     );
-    assert_rejected(&o, "bad.obj:4", &["vertex coordinate y `nan`"]);
-    let o = load_mesh_scene("obj", &replaced(&obj, "f 1 2 6 5", "f 1 2 6 99"));
-    assert_rejected(
-        &o,
+    scene_rejects(
+        "obj",
+        &replaced(&obj, "f 1 2 6 5", "f 1 2 6 99"),
         "bad.obj:",
         &["vertex index 99 is out of range (the file has 12 vertices)"],
     );
-    let o = load_mesh_scene("obj", &replaced(&obj, "f 1 2 6 5", "f 1 0 6 5"));
-    assert_rejected(&o, "bad.obj:", &["index 0"]);
-    let o = load_mesh_scene(
+    scene_rejects(
+        "obj",
+        &replaced(&obj, "f 1 2 6 5", "f 1 0 6 5"),
+        "bad.obj:",
+        &["index 0"],
+    );
+    scene_rejects(
         "obj",
         &replaced(&obj, "f 1 2 6 5", "f 1 99999999999999999999 6 5"),
+        "bad.obj:",
+        &["is not a vertex index"],
     );
-    assert_rejected(&o, "bad.obj:", &["is not a vertex index"]);
     let text = String::from_utf8_lossy(&obj).into_owned();
     // cut after the x of the second vertex
     let cut = &text[..text.find("v 0.500 0.000").unwrap() + "v 0.500".len()];
-    let o = load_mesh_scene("obj", cut.as_bytes());
-    assert_rejected(&o, "bad.obj:4", &["vertex coordinate y `(missing)`"]);
-    let o = load_mesh_scene("obj", b"");
-    assert_rejected(&o, "bad.obj", &["no faces"]);
+    scene_rejects(
+        "obj",
+        cut.as_bytes(),
+        "bad.obj:4",
+        &["vertex coordinate y `(missing)`"],
+    );
+    scene_rejects("obj", b"", "bad.obj", &["no faces"]);
 }
 
 #[test]
 fn fuzzed_ply_and_obj_never_panic() {
-    let p = fuzz::run(
-        "ply",
-        &fuzz::corpus("ply"),
-        3000,
-        14,
-        fuzz::ply_target(),
-        |_| {},
-    );
-    let o = fuzz::run(
-        "obj",
-        &fuzz::corpus("obj"),
-        3000,
-        14,
-        fuzz::obj_target(),
-        |_| {},
-    );
-    assert!(p.rejected > 0 && o.rejected > 0, "{p:?} {o:?}");
+    fuzz::short_run("ply", fuzz::ply_target());
+    fuzz::short_run("obj", fuzz::obj_target());
 }

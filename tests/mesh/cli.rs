@@ -1,6 +1,7 @@
 //! `deep-trails mesh` end to end: outputs, report keys, determinism across thread counts, and
 //! bad input (exit code 2, no output file).
 
+use crate::support::cli::Workdir;
 use crate::support::samples;
 use deep_trails::io::ply::{PlyFormat, write_point_cloud_ply};
 use std::path::Path;
@@ -105,23 +106,9 @@ fn outputs_are_identical_with_one_and_two_threads() {
 }
 
 fn expect_input_error(name: &str, content: &[u8], needle: &str) {
-    let dir = tempfile::tempdir().unwrap();
-    let p = dir.path().join(name);
-    std::fs::write(&p, content).unwrap();
-    let out = dir.path().join("out.ply");
-    let (code, err) = run(&["mesh", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
-    assert_eq!(code, 2, "{name}: {err}");
-    assert!(
-        err.contains(name),
-        "{name}: message does not name the file: {err}"
-    );
-    assert!(
-        err.contains(needle),
-        "{name}: expected `{needle}` in: {err}"
-    );
-    assert!(!out.exists(), "{name}: an output file was written");
-    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
-    assert_eq!(left.len(), 1, "{name}: stray files {left:?}");
+    let w = Workdir::new();
+    w.write(name, content);
+    w.expect_rejected(&["mesh", name, "--out", "out.ply"], name, &[needle]);
 }
 
 const HEAD: &str = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n";
@@ -146,23 +133,12 @@ fn bad_inputs_are_clear_errors_with_exit_code_2() {
 
 #[test]
 fn bad_arguments_are_exit_code_2() {
-    let dir = tempfile::tempdir().unwrap();
-    let cloud = sphere_cloud(dir.path());
-    let (code, err) = run(&[
-        "mesh",
-        &cloud,
-        "--out",
-        dir.path().join("m.xyz").to_str().unwrap(),
-    ]);
-    assert_eq!(code, 2, "{err}");
-    let (code, err) = run(&[
-        "mesh",
-        &cloud,
-        "--out",
-        dir.path().join("m.ply").to_str().unwrap(),
-        "--radii",
-        "0.2,0.1",
-    ]);
-    assert_eq!(code, 2, "{err}");
-    assert!(err.contains("increasing"), "{err}");
+    let w = Workdir::new();
+    sphere_cloud(w.dir());
+    w.expect_rejected(&["mesh", "sphere.ply", "--out", "m.xyz"], "m.xyz", &[]);
+    w.expect_rejected(
+        &["mesh", "sphere.ply", "--out", "m.ply", "--radii", "0.2,0.1"],
+        "`radii`",
+        &["expected increasing radii"],
+    );
 }

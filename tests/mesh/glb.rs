@@ -8,7 +8,6 @@ use deep_trails::io::glb::{CHUNK_BIN, CHUNK_JSON, MAGIC, encode_glb};
 use deep_trails::io::ply::{PlyFormat, write_point_cloud_ply};
 use deep_trails::mesh::PolyMesh;
 use glam::DVec3;
-use std::process::Command;
 
 fn word(b: &[u8], at: usize) -> u32 {
     u32::from_le_bytes(b[at..at + 4].try_into().unwrap())
@@ -143,20 +142,12 @@ fn mesh_command_writes_glb_and_quality_png() {
     let out = dir.path().join("m.glb");
     let png = dir.path().join("q.png");
     let rep = dir.path().join("r.json");
-    let st = Command::new(env!("CARGO_BIN_EXE_deep-trails"))
-        .args(["mesh", cloud.to_str().unwrap(), "--quads", "--out"])
-        .arg(&out)
-        .arg("--png")
-        .arg(&png)
-        .arg("--report")
-        .arg(&rep)
-        .output()
-        .unwrap();
-    assert!(
-        st.status.success(),
-        "{}",
-        String::from_utf8_lossy(&st.stderr)
-    );
+    let arg = |p: &std::path::Path| p.to_str().unwrap().to_string();
+    let (cloud, out, png, rep) = (arg(&cloud), arg(&out), arg(&png), arg(&rep));
+    let args = [
+        "mesh", &cloud, "--quads", "--out", &out, "--png", &png, "--report", &rep,
+    ];
+    crate::support::cli::expect_ok(dir.path(), &args);
     let r: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&rep).unwrap()).unwrap();
     let (json, _) = parse(&std::fs::read(&out).unwrap());

@@ -2,6 +2,7 @@
 //! `--shard auto` reads a Slurm job array's variables, `study collect` refuses a folder with
 //! unfinished variants and merges a finished one.
 
+use crate::support::cli::Workdir;
 use std::path::Path;
 use std::process::Command;
 
@@ -40,62 +41,32 @@ fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
 
 #[test]
 fn a_bad_study_file_exits_2_naming_file_line_and_column() {
-    let dir = tempfile::tempdir().unwrap();
-    write(dir.path(), "base.ron", BASE);
-    let bad = FILTERED.replace("layouts:", "layuots:");
-    let study = write(dir.path(), "bad.ron", &bad);
-    let out = dir.path().join("out");
-    let o = bin()
-        .args(["-q", "study"])
-        .arg(&study)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("bad.ron:4:5") && err.contains("layuots"),
-        "{err}"
+    let w = Workdir::new();
+    w.write("base.ron", BASE);
+    w.write("bad.ron", FILTERED.replace("layouts:", "layuots:"));
+    w.expect_rejected(
+        &["-q", "study", "bad.ron", "--out", "out"],
+        "bad.ron:4:5",
+        &["layuots"],
     );
-    assert!(!out.exists(), "nothing may be written");
     // a base scene without a Cues spawner
-    write(
-        dir.path(),
+    w.write(
         "nocues.ron",
-        &BASE.replace("Cues(cues: [Point(at: (0.5, 0.5, 0.5))]), ", ""),
+        BASE.replace("Cues(cues: [Point(at: (0.5, 0.5, 0.5))]), ", ""),
     );
-    let study = write(
-        dir.path(),
-        "s.ron",
-        &FILTERED.replace("base.ron", "nocues.ron"),
-    );
-    let o = bin()
-        .args(["-q", "study"])
-        .arg(&study)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("nocues.ron") && err.contains("Cues(...)"),
-        "{err}"
+    w.write("s.ron", FILTERED.replace("base.ron", "nocues.ron"));
+    w.expect_rejected(
+        &["-q", "study", "s.ron", "--out", "out"],
+        "nocues.ron",
+        &["Cues(...)"],
     );
     // a shard out of range
-    let study = write(dir.path(), "f.ron", FILTERED);
-    let o = bin()
-        .args(["-q", "study"])
-        .arg(&study)
-        .arg("--out")
-        .arg(&out)
-        .args(["--shard", "3/3"])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("0 <= I < N"));
-    assert!(!out.exists());
+    w.write("f.ron", FILTERED);
+    w.expect_rejected(
+        &["-q", "study", "f.ron", "--out", "out", "--shard", "3/3"],
+        "--shard",
+        &["0 <= I < N"],
+    );
 }
 
 #[test]
