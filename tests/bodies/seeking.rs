@@ -3,38 +3,17 @@
 
 use bevy_ecs::entity::Entity;
 use deep_trails::bodies::{BodyCore, BodySurface, Tentacle, TentacleOf, Tip, TipState};
-use deep_trails::mesh::load::measure;
-use deep_trails::mesh::{MeshParams, PolyMesh, ShellMesh};
+use deep_trails::mesh::PolyMesh;
 use deep_trails::prelude::*;
 use glam::{DVec3, Vec3};
 
 /// An n x n quad plate on [-2, 2]^2 at z = 0, or the same grid wrapped on a cylinder of radius
 /// `radius` about the y axis (the x coordinate becomes arc length).
 fn plate(n: usize, radius: Option<f64>) -> PolyMesh {
-    let mut positions = Vec::new();
-    for j in 0..=n {
-        for i in 0..=n {
-            let (u, v) = (
-                -2.0 + 4.0 * i as f64 / n as f64,
-                -2.0 + 4.0 * j as f64 / n as f64,
-            );
-            positions.push(match radius {
-                None => DVec3::new(u, v, 0.0),
-                Some(r) => DVec3::new(r * (u / r).sin(), v, r * (u / r).cos() - r),
-            });
-        }
-    }
-    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
-    let mut quads = Vec::new();
-    for j in 0..n {
-        for i in 0..n {
-            quads.push([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    PolyMesh {
-        positions,
-        triangles: Vec::new(),
-        quads,
+    use crate::support::meshes;
+    match radius {
+        None => meshes::grid(n, n, |u, v| DVec3::new(-2.0 + 4.0 * u, -2.0 + 4.0 * v, 0.0)),
+        Some(r) => meshes::cylinder(n, 2.0, r),
     }
 }
 
@@ -47,12 +26,9 @@ fn build(mesh: PolyMesh, bodies: &str, extra: &str, behaviours: &str) -> Simulat
         "Scene(name: \"bodies\", seed: 1, stages: [Stage(name: \"bodies\", spawn: [Bodies(placement: At([{bodies}]), {extra})], run: Until(max_steps: 400), systems: [{behaviours}])])"
     );
     let mut builder = Simulation::builder();
-    let p = MeshParams::default();
-    builder.world_mut().insert_resource(ShellMesh {
-        report: measure(&mesh, &p),
-        mesh,
-        quality: p.quality,
-    });
+    builder
+        .world_mut()
+        .insert_resource(crate::support::meshes::shell(mesh));
     builder
         .build_str(&scene, "<string>")
         .unwrap_or_else(|e| panic!("{e}"))

@@ -7,8 +7,7 @@
 use deep_trails::fe::StructureResults;
 use deep_trails::fe::entities::{FeNode, ShellElement};
 use deep_trails::fe::state::FeState;
-use deep_trails::mesh::load::measure;
-use deep_trails::mesh::{MeshParams, PolyMesh, ShellMesh};
+use deep_trails::mesh::PolyMesh;
 use deep_trails::prelude::*;
 use glam::DVec3;
 
@@ -21,28 +20,7 @@ const G: f64 = 9.81;
 
 /// An nx x ny quad strip on [0, L] x [0, B] at z = 0, vertex (i, j) at index j (nx + 1) + i.
 fn strip(nx: usize, ny: usize) -> PolyMesh {
-    let mut positions = Vec::new();
-    for j in 0..=ny {
-        for i in 0..=nx {
-            positions.push(DVec3::new(
-                L * i as f64 / nx as f64,
-                B * j as f64 / ny as f64,
-                0.0,
-            ));
-        }
-    }
-    let v = |i: usize, j: usize| (j * (nx + 1) + i) as u32;
-    let mut quads = Vec::new();
-    for j in 0..ny {
-        for i in 0..nx {
-            quads.push([v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)]);
-        }
-    }
-    PolyMesh {
-        positions,
-        triangles: Vec::new(),
-        quads,
-    }
+    crate::support::meshes::plate(nx, ny, L, B)
 }
 
 /// A scene with one stage running `Structure(<params>)`, the mesh inserted before stepping.
@@ -52,12 +30,9 @@ pub(crate) fn run(mesh: PolyMesh, params: &str) -> Result<Simulation, String> {
     );
     // The mesh goes into the world before the scene is built, so `Structure` has its input.
     let mut builder = Simulation::builder();
-    let p = MeshParams::default();
-    builder.world_mut().insert_resource(ShellMesh {
-        report: measure(&mesh, &p),
-        mesh,
-        quality: p.quality,
-    });
+    builder
+        .world_mut()
+        .insert_resource(crate::support::meshes::shell(mesh));
     let mut sim = builder
         .build_str(&scene, "<string>")
         .map_err(|e| e.to_string())?;

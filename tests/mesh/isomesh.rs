@@ -6,10 +6,9 @@
 //! and ball slices inside the slab.
 
 use deep_trails::bodies::OrnamentNetwork;
+use deep_trails::mesh::PolyMesh;
 use deep_trails::mesh::isomesh::{Isomesh, Ribs, ShellIsomesh, isomesh};
-use deep_trails::mesh::load::measure;
 use deep_trails::mesh::metrics::topology;
-use deep_trails::mesh::{MeshParams, PolyMesh, ShellMesh};
 use deep_trails::prelude::*;
 use deep_trails::sim::Progress;
 use glam::{DVec3, Vec3};
@@ -27,29 +26,7 @@ const B: DVec3 = DVec3::new(0.24, 0.1, 0.0);
 
 /// The plate [0, LX] x [0, LY] at z = 0 as 3 x 2 quads.
 fn plate() -> PolyMesh {
-    let (nx, ny) = (3, 2);
-    let mut positions = Vec::new();
-    for j in 0..=ny {
-        for i in 0..=nx {
-            positions.push(DVec3::new(
-                LX * i as f64 / nx as f64,
-                LY * j as f64 / ny as f64,
-                0.0,
-            ));
-        }
-    }
-    let v = |i: usize, j: usize| (j * (nx + 1) + i) as u32;
-    let mut quads = Vec::new();
-    for j in 0..ny {
-        for i in 0..nx {
-            quads.push([v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)]);
-        }
-    }
-    PolyMesh {
-        positions,
-        triangles: Vec::new(),
-        quads,
-    }
+    crate::support::meshes::plate(3, 2, LX, LY)
 }
 
 /// Slab (parallel body of the plate at distance T / 2) plus the capsule outside it.
@@ -144,12 +121,9 @@ fn too_fine_a_grid_is_refused_with_a_spacing_that_fits() {
 fn scene_stage_fuses_the_ornament_network_and_writes_stl_and_glb() {
     let mesh = plate();
     let mut builder = Simulation::builder();
-    let p = MeshParams::default();
-    builder.world_mut().insert_resource(ShellMesh {
-        report: measure(&mesh, &p),
-        mesh,
-        quality: p.quality,
-    });
+    builder
+        .world_mut()
+        .insert_resource(crate::support::meshes::shell(mesh));
     builder.world_mut().insert_resource(OrnamentNetwork {
         nodes: vec![A.as_vec3(), B.as_vec3(), Vec3::new(0.15, 0.05, 0.0)],
         edges: vec![[0, 1], [1, 2]],

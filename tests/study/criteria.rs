@@ -3,29 +3,11 @@
 //! developable, angle deficit 0) and of a spherical band (all of it: K = 1/R^2).
 
 use deep_trails::fe::stage::{StructureParams, SupportSelection, build_model};
-use deep_trails::mesh::PolyMesh;
 use deep_trails::study::criteria::{doubly_curved_pct, horizontality_pct, model_mass};
 use deep_trails::study::spec::CriteriaSettings;
 use glam::DVec3;
 
-/// An `nu` x `nv` quad grid of `f(u, v)` for u, v in [0, 1].
-fn grid(nu: usize, nv: usize, f: impl Fn(f64, f64) -> DVec3) -> PolyMesh {
-    let mut m = PolyMesh::default();
-    for j in 0..=nv {
-        for i in 0..=nu {
-            m.positions
-                .push(f(i as f64 / nu as f64, j as f64 / nv as f64));
-        }
-    }
-    let at = |i: usize, j: usize| (j * (nu + 1) + i) as u32;
-    for j in 0..nv {
-        for i in 0..nu {
-            m.quads
-                .push([at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]);
-        }
-    }
-    m
-}
+use crate::support::meshes::grid;
 
 #[test]
 fn horizontality_counts_faces_within_the_angle_and_the_elevation_band() {
