@@ -1,7 +1,8 @@
 //! A seeded mutation fuzzer for the readers, on the stable toolchain: inputs are made from a
 //! committed seed corpus (`tests/fuzz_corpus/<target>/`, files the reader accepts) by byte
-//! flips, insertions, deletions, duplications, truncation, splices of two seeds and tokens
-//! chosen to hit the readers' limits (huge counts, NaN, negative values, separators). Each
+//! flips, insertions, deletions, duplications, repeated lines, truncation, splices of two seeds
+//! and tokens chosen to hit the readers' limits (huge counts, NaN, negative values, separators,
+//! multi-byte characters), spliced in or replacing a whole word. Each
 //! input runs under `catch_unwind`: a panic is a failure, reported with the input that caused
 //! it. Inputs that once made a reader panic, minimised, live in
 //! `tests/fuzz_corpus/found/<target>/`; every run feeds them first.
@@ -51,6 +52,13 @@ const TOKENS: &[&str] = &[
     " ",
     "\0",
     "\u{feff}",
+    "\t",
+    "\r",
+    "\r\n",
+    "é",
+    "€",
+    "\u{1F600}",
+    "\u{0301}",
     "Some(",
     "None",
     "true",
@@ -117,7 +125,7 @@ pub fn mutate(seeds: &[Vec<u8>], rng: &mut SplitMix) -> Vec<u8> {
     for _ in 0..edits {
         let len = v.len();
         let at = below(rng, len + 1);
-        match below(rng, 8) {
+        match below(rng, 10) {
             0 if len > 0 => {
                 let i = below(rng, len);
                 v[i] ^= 1 << below(rng, 8);
@@ -141,8 +149,34 @@ pub fn mutate(seeds: &[Vec<u8>], rng: &mut SplitMix) -> Vec<u8> {
                 v.truncate(at);
                 v.extend_from_slice(&other[cut..]);
             }
+            6 | 7 => {
+                // replace the whole word around `at` (a number, a name) with an edge-case token
+                let t = TOKENS[below(rng, TOKENS.len())].as_bytes();
+                let word = |b: &u8| b.is_ascii_alphanumeric() || b".+-_".contains(b);
+                let start = v[..at].iter().rposition(|b| !word(b)).map_or(0, |p| p + 1);
+                let end = v[at..]
+                    .iter()
+                    .position(|b| !word(b))
+                    .map_or(len, |p| at + p);
+                v.splice(start..end, t.iter().copied());
+            }
+            8 if len > 0 => {
+                // repeat the line around `at` up to 64 times (more items than a count says)
+                let start = v[..at]
+                    .iter()
+                    .rposition(|&b| b == b'\n')
+                    .map_or(0, |p| p + 1);
+                let end = v[at..]
+                    .iter()
+                    .position(|&b| b == b'\n')
+                    .map_or(len, |p| at + p + 1);
+                let line = v[start..end].to_vec();
+                for _ in 0..1 + below(rng, 64) {
+                    v.splice(end..end, line.iter().copied());
+                }
+            }
             _ => {
-                // replace a token-sized stretch (a number, often) with an edge-case token
+                // replace a token-sized stretch with an edge-case token
                 let t = TOKENS[below(rng, TOKENS.len())].as_bytes();
                 let end = (at + below(rng, 8)).min(len);
                 v.splice(at..end, t.iter().copied());
@@ -212,6 +246,18 @@ pub fn run(
         stats.inputs += 1;
     }
     stats
+}
+
+/// The suite's short run of `name` (its found inputs, then 3 000 mutants of its corpus at seed
+/// 14): no panic, and mutants that reach the error paths.
+pub fn short_run(name: &str, target: impl FnMut(&[u8]) -> bool) -> Stats {
+    let s = run(name, &corpus(name), 3000, 14, target, |_| {});
+    assert_eq!(s.inputs, 3000);
+    assert!(
+        s.rejected > 0,
+        "{name}: mutants must reach the error paths: {s:?}"
+    );
+    s
 }
 
 /// The scene-parser target: parse (schema, registry lookups, parameter checks) with a
