@@ -47,7 +47,7 @@ static PEAK: AtomicUsize = AtomicUsize::new(0);
 fn stop(why: &str, bytes: usize) -> ! {
     let mut e = std::io::stderr().lock();
     let name = NAMES[TARGET.load(Ordering::Relaxed)];
-    let _ = write!(e, "{name}: {why} ({bytes} bytes) on this input:\n");
+    let _ = writeln!(e, "{name}: {why} ({bytes} bytes) on this input:");
     if let Ok(input) = CURRENT.try_lock() {
         let _ = e.write_all(&input);
     }
