@@ -97,7 +97,13 @@ fn unhonoured_field_value_is_an_error_unless_lenient() {
 
 #[test]
 fn numeric_faults_name_their_line() {
-    let cases: [(&str, &str, &str); 8] = [
+    let cases: [(&str, &str, &str); 9] = [
+        // 2^32 + 2 would wrap to ELFORM 2 in an i32 and run silently
+        (
+            "1,2,0.8333,2\n",
+            "1,4294967298,0.8333,2\n",
+            "4294967298 is out of range for this field",
+        ),
         ("2,1,0,0\n", "2,NaN,0,0\n", "finite number"),
         (
             "2,1,2,5,6,3\n",
