@@ -1,8 +1,11 @@
 //! A seeded mutation fuzzer for the readers, on the stable toolchain: inputs are made from a
-//! committed seed corpus (`tests/fuzz_corpus/<target>/`) by byte flips, insertions, deletions,
-//! duplications, truncation, splices of two seeds and tokens chosen to hit the readers'
-//! limits (huge counts, NaN, negative values, separators). Each input runs under
-//! `catch_unwind`: a panic is a failure, reported with the input that caused it.
+//! committed seed corpus (`tests/fuzz_corpus/<target>/`, files the reader accepts) by byte
+//! flips, insertions, deletions, duplications, repeated lines, truncation, splices of two seeds
+//! and tokens chosen to hit the readers' limits (huge counts, NaN, negative values, separators,
+//! multi-byte characters), spliced in or replacing a whole word. Each
+//! input runs under `catch_unwind`: a panic is a failure, reported with the input that caused
+//! it. Inputs that once made a reader panic, minimised, live in
+//! `tests/fuzz_corpus/found/<target>/`; every run feeds them first.
 //!
 //! The targets are the scene parser, the keyword-deck reader (with the model check the
 //! solver runs before work) and the PLY and OBJ readers. `cargo run --release --example fuzz
@@ -49,6 +52,13 @@ const TOKENS: &[&str] = &[
     " ",
     "\0",
     "\u{feff}",
+    "\t",
+    "\r",
+    "\r\n",
+    "é",
+    "€",
+    "\u{1F600}",
+    "\u{0301}",
     "Some(",
     "None",
     "true",
@@ -71,19 +81,37 @@ pub fn corpus_dir(target: &str) -> PathBuf {
         .join(target)
 }
 
-/// The seed inputs of `target`, sorted by file name.
-pub fn corpus(target: &str) -> Vec<Vec<u8>> {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(corpus_dir(target))
-        .expect("fuzz corpus folder")
+/// The files of `dir`, sorted by file name (none when it does not exist).
+fn files_of(dir: &Path) -> Vec<Vec<u8>> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut paths: Vec<PathBuf> = entries
         .map(|e| e.expect("corpus entry").path())
+        .filter(|p| p.is_file())
         .collect();
     paths.sort();
-    let seeds: Vec<Vec<u8>> = paths
+    paths
         .iter()
         .map(|p| std::fs::read(p).expect("corpus file"))
-        .collect();
+        .collect()
+}
+
+/// The seed inputs of `target`, sorted by file name.
+pub fn corpus(target: &str) -> Vec<Vec<u8>> {
+    let seeds = files_of(&corpus_dir(target));
     assert!(!seeds.is_empty(), "no seeds for {target}");
     seeds
+}
+
+/// The inputs that once made `target` panic, hang or over-allocate (minimised), sorted by
+/// file name.
+pub fn found(target: &str) -> Vec<Vec<u8>> {
+    files_of(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/fuzz_corpus/found")
+            .join(target),
+    )
 }
 
 fn below(rng: &mut SplitMix, n: usize) -> usize {
@@ -97,7 +125,7 @@ pub fn mutate(seeds: &[Vec<u8>], rng: &mut SplitMix) -> Vec<u8> {
     for _ in 0..edits {
         let len = v.len();
         let at = below(rng, len + 1);
-        match below(rng, 8) {
+        match below(rng, 10) {
             0 if len > 0 => {
                 let i = below(rng, len);
                 v[i] ^= 1 << below(rng, 8);
@@ -121,8 +149,34 @@ pub fn mutate(seeds: &[Vec<u8>], rng: &mut SplitMix) -> Vec<u8> {
                 v.truncate(at);
                 v.extend_from_slice(&other[cut..]);
             }
+            6 | 7 => {
+                // replace the whole word around `at` (a number, a name) with an edge-case token
+                let t = TOKENS[below(rng, TOKENS.len())].as_bytes();
+                let word = |b: &u8| b.is_ascii_alphanumeric() || b".+-_".contains(b);
+                let start = v[..at].iter().rposition(|b| !word(b)).map_or(0, |p| p + 1);
+                let end = v[at..]
+                    .iter()
+                    .position(|b| !word(b))
+                    .map_or(len, |p| at + p);
+                v.splice(start..end, t.iter().copied());
+            }
+            8 if len > 0 => {
+                // repeat the line around `at` up to 64 times (more items than a count says)
+                let start = v[..at]
+                    .iter()
+                    .rposition(|&b| b == b'\n')
+                    .map_or(0, |p| p + 1);
+                let end = v[at..]
+                    .iter()
+                    .position(|&b| b == b'\n')
+                    .map_or(len, |p| at + p + 1);
+                let line = v[start..end].to_vec();
+                for _ in 0..1 + below(rng, 64) {
+                    v.splice(end..end, line.iter().copied());
+                }
+            }
             _ => {
-                // replace a token-sized stretch (a number, often) with an edge-case token
+                // replace a token-sized stretch with an edge-case token
                 let t = TOKENS[below(rng, TOKENS.len())].as_bytes();
                 let end = (at + below(rng, 8)).min(len);
                 v.splice(at..end, t.iter().copied());
@@ -144,8 +198,9 @@ pub struct Stats {
     pub rejected: u64,
 }
 
-/// Run `n` mutants of `seeds` (seeded by `seed`) through `target`, which returns whether
-/// the input was accepted. Panics, with the offending input, if `target` panics.
+/// Run the [`found`] inputs of `name` and then `n` mutants of `seeds` (seeded by `seed`)
+/// through `target`, which returns whether the input was accepted. Panics, with the offending
+/// input, if `target` panics. The counts are of the mutants.
 pub fn run(
     name: &str,
     seeds: &[Vec<u8>],
@@ -159,12 +214,15 @@ pub fn run(
     for s in seeds {
         assert!(target(s), "{name}: a seed of the corpus is rejected");
     }
-    for _ in 0..n {
-        let input = mutate(seeds, &mut rng);
+    let found = found(name);
+    for i in 0..found.len() as u64 + n {
+        let input = match found.get(i as usize) {
+            Some(f) => f.clone(),
+            None => mutate(seeds, &mut rng),
+        };
         let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| target(&input)));
-        match r {
-            Ok(true) => stats.accepted += 1,
-            Ok(false) => stats.rejected += 1,
+        let accepted = match r {
+            Ok(ok) => ok,
             Err(_) => {
                 let msg = format!(
                     "{name}: the reader panicked on this input ({} bytes):\n{}",
@@ -175,11 +233,31 @@ pub fn run(
                 eprintln!("{msg}");
                 panic!("{msg}")
             }
+        };
+        if (i as usize) < found.len() {
+            continue;
+        }
+        if accepted {
+            stats.accepted += 1;
+        } else {
+            stats.rejected += 1;
         }
         each(&input);
         stats.inputs += 1;
     }
     stats
+}
+
+/// The suite's short run of `name` (its found inputs, then 3 000 mutants of its corpus at seed
+/// 14): no panic, and mutants that reach the error paths.
+pub fn short_run(name: &str, target: impl FnMut(&[u8]) -> bool) -> Stats {
+    let s = run(name, &corpus(name), 3000, 14, target, |_| {});
+    assert_eq!(s.inputs, 3000);
+    assert!(
+        s.rejected > 0,
+        "{name}: mutants must reach the error paths: {s:?}"
+    );
+    s
 }
 
 /// The scene-parser target: parse (schema, registry lookups, parameter checks) with a
