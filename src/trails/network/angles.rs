@@ -40,6 +40,132 @@ pub(crate) fn branch_direction(pts: &[DVec3], window: [f64; 2]) -> DVec3 {
     if axis.dot(outward) < 0.0 { -axis } else { axis }
 }
 
+/// A junction's position and its branches' directions fitted together. A thick trail tube's
+/// skeleton puts the junction node off the trails' meeting point (a few voxels into one of
+/// the branches, where the thinning of the junction blob ended), and arc-length windows
+/// measured from that node then fall on the bend of the other branches. Here each branch is a
+/// line fitted (total least squares, Pearson 1901) to its points whose *distance* from the
+/// junction estimate lies in `window` (voxels; the run that leaves the window outward), the
+/// junction moves to the point of least summed squared distance to those lines, and this
+/// repeats until it moves less than a hundredth of a voxel (at most 8 times). A chain shorter
+/// than the window has it narrowed to 0.7 x its end-to-end distance, and one that ends at a
+/// cue (`to_cue`) closer than `window[1]` is the line through the junction and the cue
+/// centre (with `to_cue` all false, no chord is used). `chains` run from
+/// `start` (the skeleton node) outward. Returns the junction and the outward unit direction of
+/// each chain; a move farther than `window[1]` from `start` is refused (the lines are then
+/// near-parallel), and so is a singular system: `start` and the arc-length directions of
+/// [`branch_direction`] are returned.
+pub(crate) fn fit_junction(
+    chains: &[Vec<DVec3>],
+    to_cue: &[bool],
+    start: DVec3,
+    window: [f64; 2],
+) -> (DVec3, Vec<DVec3>) {
+    let fallback = || {
+        (
+            start,
+            chains
+                .iter()
+                .map(|c| branch_direction(c, window))
+                .collect::<Vec<_>>(),
+        )
+    };
+    let mut junction = start;
+    let mut lines = Vec::new();
+    for _ in 0..8 {
+        lines = chains
+            .iter()
+            .zip(to_cue)
+            .map(|(c, &cue)| {
+                let end = *c.last().expect("a branch has points");
+                if cue && end.distance(junction) < window[1] {
+                    // A short branch to a cue: the cue centre is exact, the skeleton between
+                    // the junction blob and the cue blob is mostly bend.
+                    (end, (end - junction).normalize_or_zero())
+                } else {
+                    line_around(c, junction, chain_window(c, window))
+                }
+            })
+            .collect::<Vec<_>>();
+        let mut a = glam::DMat3::ZERO;
+        let mut b = DVec3::ZERO;
+        for &(centre, dir) in &lines {
+            let proj = glam::DMat3::IDENTITY
+                - glam::DMat3::from_cols(dir * dir.x, dir * dir.y, dir * dir.z);
+            a += proj;
+            b += proj * centre;
+        }
+        if a.determinant().abs() < 1e-6 * lines.len().pow(3) as f64 {
+            return fallback();
+        }
+        let next = a.inverse() * b;
+        if !next.is_finite() || next.distance(start) > window[1] {
+            return fallback();
+        }
+        let moved = next.distance(junction);
+        junction = next;
+        if moved < 0.01 {
+            break;
+        }
+    }
+    let dirs = lines
+        .iter()
+        .zip(chains)
+        .map(|(&(centre, dir), chain)| {
+            let out = centre - junction;
+            let out = if out.length() > 1e-9 {
+                out
+            } else {
+                *chain.last().expect("a branch has points") - junction
+            };
+            if dir.dot(out) < 0.0 { -dir } else { dir }
+        })
+        .collect();
+    (junction, dirs)
+}
+
+/// `window` narrowed for a short chain: its outer radius at most 0.7 x the chain's end-to-end
+/// distance, so that the fit stays off the bend at the chain's other end (a neighbouring
+/// junction or a cue), and its inner radius at most half the outer one.
+fn chain_window(chain: &[DVec3], window: [f64; 2]) -> [f64; 2] {
+    let span = chain[0].distance(*chain.last().expect("a branch has points"));
+    let outer = window[1].min(0.7 * span).max(2.0);
+    [window[0].min(outer / 2.0), outer]
+}
+
+/// The line (a point on it and its unit direction) through the points of `chain` whose
+/// distance from `junction` lies in `window`, in the run of such points that leaves the
+/// window outward (points before the chain's last return inside `window[0]` are dropped);
+/// with fewer than two, the chord from `junction` to the last point within `window[1]` (or
+/// the chain's end).
+fn line_around(chain: &[DVec3], junction: DVec3, window: [f64; 2]) -> (DVec3, DVec3) {
+    let mut inside = Vec::new();
+    let mut chord_end = *chain.last().expect("a branch has points");
+    for p in chain {
+        let d = p.distance(junction);
+        if d > window[1] && !inside.is_empty() {
+            break;
+        }
+        if d < window[0] {
+            // Back inside the inner radius: the chain is still winding through the junction.
+            inside.clear();
+        }
+        if d >= window[0] && d <= window[1] {
+            inside.push(*p);
+        }
+        if d <= window[1] {
+            chord_end = *p;
+        }
+    }
+    if inside.len() < 2 {
+        let chord = (chord_end - junction).normalize_or_zero();
+        return (chord_end, chord);
+    }
+    let mean = inside.iter().sum::<DVec3>() / inside.len() as f64;
+    let (_, axes) = symmetric_eigen(scatter(inside.iter().map(|p| *p - mean)));
+    (mean, axes[2])
+}
+
 /// Angles (degrees) between cyclically adjacent branch directions around a junction.
 ///
 /// The directions are ordered by azimuth around the junction's mean plane (normal: the
@@ -111,6 +237,36 @@ mod tests {
                 (a - 90.0).abs() < 1e-9,
                 "adjacent, not opposite, branches: {a}"
             );
+        }
+    }
+
+    #[test]
+    fn junction_fit_finds_the_meeting_point_of_a_y_drawn_off_centre() {
+        // A planar Y meeting at the origin (arms at 90, 210 and 330 degrees, 30 voxels long);
+        // the skeleton node sits 5 voxels up the first arm, and the other two chains run from
+        // it down to the origin before leaving along their arms.
+        let arm = |deg: f64| {
+            let t = deg.to_radians();
+            DVec3::new(t.cos(), t.sin(), 0.0)
+        };
+        let node = arm(90.0) * 5.0;
+        let mut chains = Vec::new();
+        for deg in [90.0, 210.0, 330.0] {
+            let mut c = Vec::new();
+            if deg != 90.0 {
+                c.extend((0..5).map(|i| arm(90.0) * (5 - i) as f64));
+            }
+            let from = if deg == 90.0 { 5 } else { 0 };
+            c.extend((from..=30).map(|i| arm(deg) * i as f64));
+            chains.push(c);
+        }
+        let (j, dirs) = fit_junction(&chains, &[false; 3], node, [5.0, 20.0]);
+        assert!(j.length() < 1e-9, "junction at {j}");
+        for (d, deg) in dirs.iter().zip([90.0, 210.0, 330.0]) {
+            assert!(d.dot(arm(deg)) > 1.0 - 1e-12, "{d} vs {deg}");
+        }
+        for a in junction_angles(&dirs) {
+            assert!((a - 120.0).abs() < 1e-6, "{a}");
         }
     }
 
