@@ -28,6 +28,9 @@ pub struct Agents {
     /// Where: Box(min, max), Sphere(center, radius) or Field (the whole field); omitted: the
     /// whole field, or around the cues when `count` and `fraction` are omitted too [m].
     pub region: Option<Region>,
+    /// With the layout default (no `count`, `fraction` or `region`): radius of the spawn ball
+    /// around each cue; omitted: 10 voxels [voxels].
+    pub cue_radius: Option<f32>,
 }
 }
 
@@ -49,6 +52,21 @@ impl SimSpawner for Agents {
             }
             (Some(0), _) => return Err("count must be >= 1".into()),
             _ => {}
+        }
+        if let Some(r) = self.cue_radius {
+            if self.count.is_some() || self.fraction.is_some() || self.region.is_some() {
+                return Err(
+                    "cue_radius only applies to the layout default (no count, fraction or region)"
+                        .into(),
+                );
+            }
+            if !(r.is_finite() && r >= 1.0) {
+                return Err(SystemError::invalid(
+                    "cue_radius",
+                    "a radius >= 1 (voxels)",
+                    r,
+                ));
+            }
         }
         Ok(self.region.as_ref().map_or(Ok(()), Region::validate)?)
     }
@@ -99,7 +117,8 @@ impl SimSpawner for Agents {
 
 impl Agents {
     /// The layout default: [`CueLayout::agent_count`] agents, an equal share (the first cues
-    /// take the remainder) in a ball of [`SPAWN_RADIUS`] voxels around each cue, in cue id order.
+    /// take the remainder) in a ball of `cue_radius` (default [`SPAWN_RADIUS`]) voxels around
+    /// each cue, in cue id order.
     fn spawn_around_cues(&self, world: &mut World) -> Result<(), String> {
         let layout = CueLayout::of_world(world);
         if layout.centres.is_empty() {
@@ -107,7 +126,8 @@ impl Agents {
         }
         let total = layout.agent_count();
         let k = layout.centres.len();
-        let radius = (SPAWN_RADIUS * world.resource::<VoxelField>().voxel_size() as f64) as f32;
+        let in_voxels = self.cue_radius.map_or(SPAWN_RADIUS, f64::from);
+        let radius = (in_voxels * world.resource::<VoxelField>().voxel_size() as f64) as f32;
         for (i, c) in layout.centres.iter().enumerate() {
             let centre = {
                 let field = world.resource::<VoxelField>();
