@@ -1,6 +1,6 @@
 //! With fixed cues the trail network converges toward the Steiner minimal tree of the cues
-//! (Jones 2010, Artificial Life 16(2); Casalnuovo & Erioli, Deep Trails). Each criterion must hold for at least
-//! 4 of 5 seeds. Reference lengths are analytic: an equilateral triangle of side a has
+//! (Jones 2010, Artificial Life 16(2); Casalnuovo & Erioli, Deep Trails). On the shipped scenes
+//! each criterion must hold for at least 4 of 5 seeds; at test size, on the one seed run. Reference lengths are analytic: an equilateral triangle of side a has
 //! SMT = sqrt(3) a and MST = 2a; a square of side a has SMT = (1 + sqrt 3) a and MST = 3a; both
 //! Steiner trees meet at 120-degree junctions (one for the triangle, two for the square).
 
