@@ -1,9 +1,9 @@
 //! With fixed cues the trail network converges toward the Steiner minimal tree of the cues
 //! (Jones 2010, Artificial Life 16(2); Casalnuovo & Erioli, Deep Trails). On the shipped scenes
-//! each criterion must hold for at least 4 of 5 seeds; at test size, on the one seed run. Reference lengths are analytic: an equilateral triangle of side a has
-//! SMT = sqrt(3) a and MST = 2a; a square of side a has SMT = (1 + sqrt 3) a and MST = 3a; both
-//! Steiner trees meet at 120-degree junctions (one for the triangle, two for the square).
-
+//! each criterion must hold for at least 4 of 5 seeds; at test size, on the one seed run.
+//! Reference lengths are analytic: an equilateral triangle of side a has SMT = sqrt(3) a and
+//! MST = 2a; a square of side a has SMT = (1 + sqrt 3) a and MST = 3a; both Steiner trees meet
+//! at 120-degree junctions (one for the triangle, two for the square).
 //!
 //! The suite runs one seed of each at test size (side 40 voxels, a 64 x 64 x 24 field, the
 //! population, spawn balls, shrinkage window and run length left to the cue-layout defaults);
