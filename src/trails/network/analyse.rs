@@ -88,7 +88,6 @@ pub fn analyse(
         params.cue_tolerance,
         params.measure(),
         params.angle_window,
-        params.angle_chord_to_cues,
     );
     let centres: Vec<DVec3> = cues.iter().map(|c| c.centre).collect();
     let (steiner_length, mst_length) = if centres.len() >= 2 {

@@ -72,10 +72,6 @@ pub struct NetworkParams {
     /// where a thick junction bends the skeleton (calibrated on rasterised exact Steiner trees)
     /// [voxels].
     pub angle_window: [f64; 2],
-    /// A branch from a junction to a cue that ends closer than `angle_window[1]` to the
-    /// junction takes its direction from the line through the junction and the cue centre
-    /// (exact), not from its skeleton (mostly the bends of the two blobs it joins) [bool].
-    pub angle_chord_to_cues: bool,
 }
 }
 
@@ -95,7 +91,6 @@ impl Default for NetworkParams {
             smoothing: 3,
             simplify_tolerance: 1.0,
             angle_window: [5.0, 15.0],
-            angle_chord_to_cues: true,
         }
     }
 }

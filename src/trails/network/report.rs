@@ -3,7 +3,7 @@
 use glam::DVec3;
 use serde::Serialize;
 
-use super::angles::{branch_direction, fit_junction, junction_angles};
+use super::angles::{branch_direction, junction_angles};
 use super::graph::SkeletonGraph;
 use super::grid::Grid;
 use super::prune::VoxelCue;
@@ -81,8 +81,7 @@ pub(crate) struct Measured {
 
 /// Compact the cleaned graph (alive nodes with a branch), measure lengths (along
 /// `measure`'s polylines), junction angles and
-/// cue connectivity. `reach` is the cue tolerance (voxels); `chord_to_cues`: see
-/// [`NetworkParams::angle_chord_to_cues`](super::NetworkParams).
+/// cue connectivity. `reach` is the cue tolerance (voxels).
 pub(crate) fn measure(
     g: &SkeletonGraph,
     grid: &Grid,
@@ -90,7 +89,6 @@ pub(crate) fn measure(
     reach: f64,
     measure: Measure,
     angle_window: [f64; 2],
-    chord_to_cues: bool,
 ) -> Measured {
     let deg = g.degrees();
     let mut index = vec![usize::MAX; g.nodes.len()];
@@ -119,32 +117,19 @@ pub(crate) fn measure(
         });
     }
 
-    // Junctions off cues are placed where their branch lines meet, and their angles are taken
-    // between those lines; a junction on a cue stays on it.
     let mut junction_angles_deg = Vec::new();
     for n in (0..g.nodes.len()).filter(|&n| index[n] != usize::MAX && deg[n] >= 3) {
-        let mut chains = Vec::new();
-        let mut to_cue = Vec::new();
+        let mut dirs = Vec::new();
         for b in &alive {
             if b.a == n {
-                chains.push(smooth(&b.points_from(true), measure.smoothing));
-                to_cue.push(chord_to_cues && g.nodes[b.b].cue.is_some());
+                let pts = smooth(&b.points_from(true), measure.smoothing);
+                dirs.push(branch_direction(&pts, angle_window));
             }
             if b.b == n {
-                chains.push(smooth(&b.points_from(false), measure.smoothing));
-                to_cue.push(chord_to_cues && g.nodes[b.a].cue.is_some());
+                let pts = smooth(&b.points_from(false), measure.smoothing);
+                dirs.push(branch_direction(&pts, angle_window));
             }
         }
-        let dirs = if g.nodes[n].cue.is_none() {
-            let (at, dirs) = fit_junction(&chains, &to_cue, g.nodes[n].pos, angle_window);
-            graph.nodes[index[n]].position = grid.to_world(at);
-            dirs
-        } else {
-            chains
-                .iter()
-                .map(|c| branch_direction(c, angle_window))
-                .collect()
-        };
         junction_angles_deg.push(junction_angles(&dirs));
     }
 
