@@ -478,9 +478,40 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
         Format::BinaryLe | Format::BinaryBe => {
             let big = format == Format::BinaryBe;
             let mut at = pos;
-            for el in &elements {
+            for (ei, el) in elements.iter().enumerate() {
                 if el.props.is_empty() {
                     // nothing to read, however many entries the header claims
+                    continue;
+                }
+                if let Some(stride) = fixed_stride(el) {
+                    // Fixed-size entries (every vertex element of a cloud): decoded straight
+                    // from the slice, and elements other than the vertices skipped whole
+                    // (count * stride cannot overflow: the header check above multiplied it).
+                    let len = el.count * stride;
+                    if at + len > bytes.len() {
+                        let whole = (bytes.len() - at) / stride;
+                        return Err(err(
+                            header_end_line,
+                            None,
+                            format!(
+                                "binary body ends inside {} {whole} of {}; the header promises more data",
+                                el.name, el.count
+                            ),
+                        ));
+                    }
+                    if ei == vi {
+                        decode_vertices(
+                            &bytes[at..at + len],
+                            el,
+                            stride,
+                            big,
+                            [ix, iy, iz],
+                            normal_idx,
+                            &mut data,
+                        )
+                        .map_err(|m| err(header_end_line, None, m))?;
+                    }
+                    at += len;
                     continue;
                 }
                 for item in 0..el.count {
@@ -562,6 +593,75 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
         }
     }
     Ok(data)
+}
+
+/// Bytes per entry of an element whose properties are all scalars (`None` if it has a list).
+fn fixed_stride(el: &Element) -> Option<usize> {
+    el.props
+        .iter()
+        .map(|p| match p {
+            Property::Scalar(_, t) => Some(t.size()),
+            Property::List(..) => None,
+        })
+        .sum()
+}
+
+/// Decode the fixed-size vertex entries in `body` (`stride` bytes each) into `data`: positions
+/// from the `xyz` properties and normals from `nrm`, each at its byte offset in the entry;
+/// non-finite values are refused (as on the general path).
+fn decode_vertices(
+    body: &[u8],
+    el: &Element,
+    stride: usize,
+    big: bool,
+    xyz: [usize; 3],
+    nrm: Option<[usize; 3]>,
+    data: &mut PlyData,
+) -> Result<(), String> {
+    let mut offsets = Vec::with_capacity(el.props.len());
+    let mut types = Vec::with_capacity(el.props.len());
+    let mut off = 0;
+    for p in &el.props {
+        let Property::Scalar(_, t) = p else {
+            unreachable!("fixed-size entries have scalar properties only")
+        };
+        offsets.push(off);
+        types.push(*t);
+        off += t.size();
+    }
+    let field = |k: usize| (offsets[k], types[k]);
+    let vec3 = |entry: &[u8], ks: [usize; 3]| -> Result<DVec3, usize> {
+        let mut v = [0.0; 3];
+        for (c, &k) in ks.iter().enumerate() {
+            let (o, t) = field(k);
+            v[c] = t.read(&entry[o..], big);
+            if !v[c].is_finite() {
+                return Err(k);
+            }
+        }
+        Ok(DVec3::from_array(v))
+    };
+    let bad = |i: usize, entry: &[u8], k: usize| {
+        let (o, t) = field(k);
+        format!(
+            "vertex {i} has a non-finite `{}` ({}); expected finite numbers",
+            el.props[k].name(),
+            t.read(&entry[o..], big)
+        )
+    };
+    data.points.reserve(el.count);
+    if nrm.is_some() {
+        data.normals.reserve(el.count);
+    }
+    for (i, entry) in body.chunks_exact(stride).enumerate() {
+        data.points
+            .push(vec3(entry, xyz).map_err(|k| bad(i, entry, k))?);
+        if let Some(n) = nrm {
+            data.normals
+                .push(vec3(entry, n).map_err(|k| bad(i, entry, k))?);
+        }
+    }
+    Ok(())
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -662,10 +762,24 @@ pub fn encode_point_cloud(
         }
     }
     header(w, format, points.len(), true, None)?;
+    if format == PlyFormat::Binary {
+        let mut body = Vec::with_capacity(24 * points.len());
+        for (p, n) in points.iter().zip(normals) {
+            push_f32s(&mut body, [p.x, p.y, p.z, n.x, n.y, n.z]);
+        }
+        return w.write_all(&body);
+    }
     for (p, n) in points.iter().zip(normals) {
-        vertex(w, format, *p, Some(*n))?;
+        vertex(w, *p, Some(*n))?;
     }
     Ok(())
+}
+
+/// Append values as little-endian `float`s.
+fn push_f32s<const N: usize>(body: &mut Vec<u8>, values: [f64; N]) {
+    for v in values {
+        body.extend_from_slice(&(v as f32).to_le_bytes());
+    }
 }
 
 /// Write a triangle/quad mesh atomically (float x y z; face list uchar int).
@@ -693,25 +807,32 @@ pub fn encode_mesh(
         false,
         Some(mesh.face_count()),
     )?;
-    for p in mesh.positions() {
-        vertex(w, format, *p, None)?;
-    }
-    for f in mesh.faces() {
-        match format {
-            PlyFormat::Binary => {
-                w.write_all(&[f.len() as u8])?;
-                for &v in f {
-                    w.write_all(&(v as i32).to_le_bytes())?;
-                }
-            }
-            PlyFormat::Ascii => {
-                write!(w, "{}", f.len())?;
-                for &v in f {
-                    write!(w, " {v}")?;
-                }
-                writeln!(w)?;
+    if format == PlyFormat::Binary {
+        // the whole body in one buffer, written at once (no per-value calls through `dyn Write`)
+        let nv = mesh.positions().len();
+        let mut body = Vec::with_capacity(
+            12 * nv + 13 * mesh.triangles().len() + 17 * mesh.quads().len(),
+        );
+        for p in mesh.positions() {
+            push_f32s(&mut body, [p.x, p.y, p.z]);
+        }
+        for f in mesh.faces() {
+            body.push(f.len() as u8);
+            for &v in f {
+                body.extend_from_slice(&(v as i32).to_le_bytes());
             }
         }
+        return w.write_all(&body);
+    }
+    for p in mesh.positions() {
+        vertex(w, *p, None)?;
+    }
+    for f in mesh.faces() {
+        write!(w, "{}", f.len())?;
+        for &v in f {
+            write!(w, " {v}")?;
+        }
+        writeln!(w)?;
     }
     Ok(())
 }
@@ -744,26 +865,13 @@ fn header(
     writeln!(w, "end_header")
 }
 
-fn vertex(w: &mut dyn Write, format: PlyFormat, p: DVec3, n: Option<DVec3>) -> std::io::Result<()> {
-    let vals = [p.x, p.y, p.z];
-    match format {
-        PlyFormat::Binary => {
-            for v in vals
-                .iter()
-                .chain(n.as_ref().map(|n| [n.x, n.y, n.z]).iter().flatten())
-            {
-                w.write_all(&(*v as f32).to_le_bytes())?;
-            }
-        }
-        PlyFormat::Ascii => {
-            write!(w, "{} {} {}", p.x as f32, p.y as f32, p.z as f32)?;
-            if let Some(n) = n {
-                write!(w, " {} {} {}", n.x as f32, n.y as f32, n.z as f32)?;
-            }
-            writeln!(w)?;
-        }
+/// One ASCII vertex line (the binary body is written in one buffer).
+fn vertex(w: &mut dyn Write, p: DVec3, n: Option<DVec3>) -> std::io::Result<()> {
+    write!(w, "{} {} {}", p.x as f32, p.y as f32, p.z as f32)?;
+    if let Some(n) = n {
+        write!(w, " {} {} {}", n.x as f32, n.y as f32, n.z as f32)?;
     }
-    Ok(())
+    writeln!(w)
 }
 
 #[cfg(test)]

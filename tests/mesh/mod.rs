@@ -8,5 +8,6 @@ mod holes;
 mod isomesh;
 mod metrics;
 mod normals;
+mod ply;
 mod quads;
 mod radius;
