@@ -8,31 +8,12 @@
 //! one triangle, so an undirected edge with two triangles never appears in the front.
 
 use glam::DVec3;
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
-
-/// Hasher for the directed-edge keys `a << 32 | b`: one multiply by the 64-bit golden-ratio
-/// constant (Fibonacci hashing, Knuth, TAOCP vol. 3, sec. 6.4). Lookup only; the map is never
-/// iterated, so its order cannot reach results.
-#[derive(Default)]
-struct EdgeKeyHasher(u64);
-
-impl Hasher for EdgeKeyHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        }
-    }
-    fn write_u64(&mut self, k: u64) {
-        self.0 = (k ^ k >> 29).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    }
-}
 
 /// Index of an edge slot.
 pub type EdgeId = u32;
+
+/// No edge (end of a per-vertex list).
+const NONE: EdgeId = EdgeId::MAX;
 
 /// State of a front edge slot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -60,6 +41,8 @@ pub struct FrontEdge {
     pub prev: EdgeId,
     /// Next edge of the loop (starts at `b`).
     pub next: EdgeId,
+    /// Next front edge that also starts at `a` (the per-vertex list behind [`Front::find`]).
+    next_from: EdgeId,
     /// Status.
     pub status: EdgeStatus,
 }
@@ -74,18 +57,21 @@ impl FrontEdge {
             centre,
             prev: 0,
             next: 0,
+            next_from: NONE,
             status: EdgeStatus::Active,
         }
     }
 }
 
-/// The front: edge slots, a directed-edge lookup, per-vertex front-edge counts and the stack of
-/// active edges (last in, first pivoted).
+/// The front: edge slots, the front edges leaving each vertex (a list through the slots: a vertex
+/// starts about one front edge, so a lookup walks one or two slots and no hash map is needed),
+/// per-vertex front-edge counts and the stack of active edges (last in, first pivoted).
 #[derive(Debug, Default)]
 pub struct Front {
     edges: Vec<FrontEdge>,
     free: Vec<EdgeId>,
-    lookup: HashMap<u64, EdgeId, BuildHasherDefault<EdgeKeyHasher>>,
+    /// First front edge starting at each vertex (`NONE` if none).
+    first_from: Vec<EdgeId>,
     /// Batch number in which each slot was last taken by [`Front::pop_active_batch`].
     taken: Vec<u32>,
     batches: u32,
@@ -94,15 +80,12 @@ pub struct Front {
     active: Vec<EdgeId>,
 }
 
-fn key(a: u32, b: u32) -> u64 {
-    u64::from(a) << 32 | u64::from(b)
-}
-
 impl Front {
     /// An empty front over `n` vertices.
     pub fn new(n: usize) -> Self {
         Self {
             count: vec![0; n],
+            first_from: vec![NONE; n],
             ..Self::default()
         }
     }
@@ -114,7 +97,15 @@ impl Front {
 
     /// The front edge `a -> b`, if any.
     pub fn find(&self, a: u32, b: u32) -> Option<EdgeId> {
-        self.lookup.get(&key(a, b)).copied()
+        let mut e = self.first_from[a as usize];
+        while e != NONE {
+            let edge = &self.edges[e as usize];
+            if edge.b == b {
+                return Some(e);
+            }
+            e = edge.next_from;
+        }
+        None
     }
 
     /// True if vertex `v` touches the front.
@@ -147,9 +138,10 @@ impl Front {
         }
     }
 
-    fn alloc(&mut self, edge: FrontEdge) -> EdgeId {
+    fn alloc(&mut self, mut edge: FrontEdge) -> EdgeId {
         self.count[edge.a as usize] += 1;
         self.count[edge.b as usize] += 1;
+        edge.next_from = self.first_from[edge.a as usize];
         let id = if let Some(id) = self.free.pop() {
             self.edges[id as usize] = edge;
             id
@@ -157,7 +149,7 @@ impl Front {
             self.edges.push(edge);
             (self.edges.len() - 1) as EdgeId
         };
-        self.lookup.insert(key(edge.a, edge.b), id);
+        self.first_from[edge.a as usize] = id;
         self.active.push(id);
         id
     }
@@ -167,7 +159,17 @@ impl Front {
         debug_assert_ne!(edge.status, EdgeStatus::Free);
         self.count[edge.a as usize] -= 1;
         self.count[edge.b as usize] -= 1;
-        self.lookup.remove(&key(edge.a, edge.b));
+        // unlink from the list of edges starting at `a`
+        let head = &mut self.first_from[edge.a as usize];
+        if *head == e {
+            *head = edge.next_from;
+        } else {
+            let mut at = *head;
+            while self.edges[at as usize].next_from != e {
+                at = self.edges[at as usize].next_from;
+            }
+            self.edges[at as usize].next_from = edge.next_from;
+        }
         self.edges[e as usize].status = EdgeStatus::Free;
         self.free.push(e);
     }

@@ -22,6 +22,7 @@
 pub mod ball;
 pub mod front;
 pub mod grid;
+pub mod out_edges;
 pub mod pivot;
 pub mod seed;
 
@@ -30,6 +31,7 @@ use ball::{EMPTY_TOL, ball_centre};
 use front::Front;
 use glam::DVec3;
 use grid::Grid;
+use out_edges::OutEdges;
 
 /// Front edges pivoted in parallel per batch (fixed, so results do not depend on threads).
 pub const PIVOT_BATCH: usize = 256;
@@ -92,7 +94,7 @@ pub fn ball_pivot(
         grid: &grid,
         scratch: Vec::new(),
         used: vec![false; points.len()],
-        out: vec![Vec::new(); points.len()],
+        out: OutEdges::new(points.len()),
         triangles: Vec::with_capacity(2 * points.len()),
         front: Front::new(points.len()),
         stats: PivotStats {
@@ -150,7 +152,7 @@ struct Pivoter<'a> {
     /// Vertex used by a triangle.
     used: Vec<bool>,
     /// Directed mesh edges leaving each vertex (v -> w for every triangle side).
-    out: Vec<Vec<u32>>,
+    out: OutEdges,
     triangles: Vec<[u32; 3]>,
     front: Front,
     stats: PivotStats,
@@ -158,12 +160,12 @@ struct Pivoter<'a> {
 
 impl Pivoter<'_> {
     fn has_edge(&self, a: u32, b: u32) -> bool {
-        self.out[a as usize].contains(&b)
+        self.out.contains(a, b)
     }
 
     fn add_triangle(&mut self, t: [u32; 3]) {
         for k in 0..3 {
-            self.out[t[k] as usize].push(t[(k + 1) % 3]);
+            self.out.insert(t[k], t[(k + 1) % 3]);
             self.used[t[k] as usize] = true;
         }
         self.triangles.push(t);
