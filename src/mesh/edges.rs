@@ -27,35 +27,59 @@ pub struct EdgeTable {
 
 impl EdgeTable {
     /// Build the table for faces given as vertex-index slices.
+    ///
+    /// Linear in the number of face sides: the sides are bucketed by their lower vertex with a
+    /// counting sort (stable, so face order is kept), and only each vertex's few sides are
+    /// sorted by (higher vertex, face, side). The order is that of one global sort by
+    /// (low, high, face, side), without its n log n.
     pub fn build<'a>(faces: impl Iterator<Item = &'a [u32]>) -> Self {
-        let mut keyed: Vec<(u64, u32, u8, bool)> = Vec::new();
+        // (low, high, face, side, forward) of every face side
+        let mut sides: Vec<(u32, u32, u32, u8, bool)> = Vec::new();
         let mut face_offsets = vec![0u32];
+        let mut nv = 0usize;
         for (f, face) in faces.enumerate() {
             let n = face.len();
             face_offsets.push(face_offsets[f] + n as u32);
             for k in 0..n {
                 let (a, b) = (face[k], face[(k + 1) % n]);
                 let (lo, hi, forward) = if a < b { (a, b, true) } else { (b, a, false) };
-                keyed.push((
-                    u64::from(lo) << 32 | u64::from(hi),
-                    f as u32,
-                    k as u8,
-                    forward,
-                ));
+                nv = nv.max(hi as usize + 1);
+                sides.push((lo, hi, f as u32, k as u8, forward));
             }
         }
-        keyed.sort_unstable();
-        let mut edges = Vec::new();
-        let mut offsets = vec![0u32];
-        let mut uses = Vec::with_capacity(keyed.len());
-        let mut face_edge_ids = vec![0u32; keyed.len()];
+        let mut start = vec![0u32; nv + 1];
+        for s in &sides {
+            start[s.0 as usize + 1] += 1;
+        }
+        for v in 0..nv {
+            start[v + 1] += start[v];
+        }
+        let mut fill = start.clone();
+        let mut sorted = vec![(0u32, 0u32, 0u32, 0u8, false); sides.len()];
+        for s in &sides {
+            let at = &mut fill[s.0 as usize];
+            sorted[*at as usize] = *s;
+            *at += 1;
+        }
+        drop(sides);
+        for v in 0..nv {
+            let bucket = &mut sorted[start[v] as usize..start[v + 1] as usize];
+            if bucket.len() > 1 {
+                bucket.sort_unstable_by_key(|s| (s.1, s.2, s.3));
+            }
+        }
+        let mut edges = Vec::with_capacity(sorted.len() / 2 + 1);
+        let mut offsets = Vec::with_capacity(sorted.len() / 2 + 2);
+        offsets.push(0u32);
+        let mut uses = Vec::with_capacity(sorted.len());
+        let mut face_edge_ids = vec![0u32; sorted.len()];
         let mut i = 0;
-        while i < keyed.len() {
-            let key = keyed[i].0;
+        while i < sorted.len() {
+            let (lo, hi) = (sorted[i].0, sorted[i].1);
             let e = edges.len() as u32;
-            edges.push([(key >> 32) as u32, key as u32]);
-            while i < keyed.len() && keyed[i].0 == key {
-                let (_, f, k, forward) = keyed[i];
+            edges.push([lo, hi]);
+            while i < sorted.len() && (sorted[i].0, sorted[i].1) == (lo, hi) {
+                let (_, _, f, k, forward) = sorted[i];
                 uses.push(EdgeUse { face: f, forward });
                 face_edge_ids[(face_offsets[f as usize] + u32::from(k)) as usize] = e;
                 i += 1;
@@ -69,6 +93,21 @@ impl EdgeTable {
             face_offsets,
             face_edge_ids,
         }
+    }
+
+    /// The edge `[low, high]` (low < high), if present (binary search of the sorted edges).
+    pub fn find(&self, a: u32, b: u32) -> Option<usize> {
+        let key = [a.min(b), a.max(b)];
+        self.edges.binary_search(&key).ok()
+    }
+
+    /// Renumber the vertices by `map` (old -> new index), which must be increasing on every
+    /// vertex an edge uses (as [`super::TriMesh::compact`]'s is), so the edges stay sorted.
+    pub fn renumber(&mut self, map: &[u32]) {
+        for e in &mut self.edges {
+            *e = e.map(|v| map[v as usize]);
+        }
+        debug_assert!(self.edges.windows(2).all(|w| w[0] < w[1]));
     }
 
     /// Edge indices of the sides of face `f`, side `k` running from corner `k` to `k + 1`.
@@ -94,5 +133,53 @@ impl EdgeTable {
     /// True if there are no edges.
     pub fn is_empty(&self) -> bool {
         self.edges.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bucketed_build_matches_one_global_sort() {
+        // triangles and quads over 40 vertices from a SplitMix-like hash, with repeated faces
+        // (edges used three and more times) and both side directions
+        let h = |i: u64| {
+            let mut z = i.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) % 40) as u32
+        };
+        let mut faces: Vec<Vec<u32>> = (0..300u64)
+            .map(|f| (0..3 + f % 2).map(|k| h(4 * f + k)).collect())
+            .collect();
+        faces.extend(faces[..20].to_vec());
+        let t = EdgeTable::build(faces.iter().map(|f| f.as_slice()));
+        // reference: every side keyed (low, high, face, side), one sort
+        let mut keyed = Vec::new();
+        for (f, face) in faces.iter().enumerate() {
+            for k in 0..face.len() {
+                let (a, b) = (face[k], face[(k + 1) % face.len()]);
+                keyed.push((a.min(b), a.max(b), f as u32, k, a < b));
+            }
+        }
+        keyed.sort_unstable();
+        let mut edges: Vec<[u32; 2]> = keyed.iter().map(|s| [s.0, s.1]).collect();
+        edges.dedup();
+        assert_eq!(t.edges, edges);
+        let uses: Vec<EdgeUse> = keyed
+            .iter()
+            .map(|s| EdgeUse {
+                face: s.2,
+                forward: s.4,
+            })
+            .collect();
+        assert_eq!(t.uses, uses);
+        for s in &keyed {
+            let e = t.face_edges(s.2 as usize)[s.3];
+            assert_eq!(t.edges[e as usize], [s.0, s.1]);
+            assert_eq!(t.find(s.1, s.0), Some(e as usize));
+        }
+        assert_eq!(t.find(41, 42), None);
     }
 }
