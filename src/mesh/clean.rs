@@ -4,7 +4,7 @@
 use super::TriMesh;
 use super::edges::EdgeTable;
 use super::quality::element_quality;
-use super::vertex_faces::VertexFaces;
+use super::vertex_faces::{VertexFaces, fans_at};
 use crate::geom::UnionFind;
 use std::collections::HashSet;
 
@@ -55,33 +55,59 @@ pub struct CleanReport {
 
 /// Clean `mesh` in place.
 pub fn clean(mesh: &mut TriMesh, p: &CleanParams) -> CleanReport {
+    clean_with_edges(mesh, p).0
+}
+
+/// [`clean`], also returning the edge table of the cleaned mesh (in its renumbered vertices),
+/// so later passes need not build it again. The table is built once and rebuilt only after a
+/// step that changed the triangles.
+pub fn clean_with_edges(mesh: &mut TriMesh, p: &CleanParams) -> (CleanReport, EdgeTable) {
+    use rayon::prelude::*;
     let mut r = CleanReport::default();
-    // degenerate and duplicate triangles
-    let mean_area = mesh.total_area() / mesh.triangles.len().max(1) as f64;
-    let before = mesh.triangles.len();
-    let mut seen = HashSet::new();
-    let mut keep = Vec::with_capacity(before);
-    for t in 0..before {
-        let tri = mesh.triangles[t];
-        if tri[0] == tri[1]
-            || tri[1] == tri[2]
-            || tri[0] == tri[2]
-            || mesh.area(t) <= p.degenerate_area_fraction * mean_area
-        {
+    let build = |m: &TriMesh| EdgeTable::build(m.triangles.iter().map(|t| t.as_slice()));
+    let mut table = build(mesh);
+    // degenerate and duplicate triangles: a duplicate has the vertex set of an earlier
+    // non-degenerate triangle, and shares every edge with it, so the uses of its first edge
+    // hold every candidate
+    let areas: Vec<f64> = (0..mesh.triangles.len())
+        .into_par_iter()
+        .map(|t| mesh.area(t))
+        .collect();
+    let mean_area = areas.iter().sum::<f64>() / mesh.triangles.len().max(1) as f64;
+    let degenerate: Vec<bool> = mesh
+        .triangles
+        .iter()
+        .zip(&areas)
+        .map(|(t, &a)| {
+            t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || a <= p.degenerate_area_fraction * mean_area
+        })
+        .collect();
+    let sorted = |t: [u32; 3]| {
+        let mut k = t;
+        k.sort_unstable();
+        k
+    };
+    let mut drop = degenerate.clone();
+    for t in 0..mesh.triangles.len() {
+        if degenerate[t] {
             r.degenerate_removed += 1;
             continue;
         }
-        let mut key = tri;
-        key.sort_unstable();
-        if !seen.insert(key) {
+        let key = sorted(mesh.triangles[t]);
+        let e = table.face_edges(t)[0] as usize;
+        let dup = table.uses_of(e).iter().any(|u| {
+            let g = u.face as usize;
+            g < t && !degenerate[g] && sorted(mesh.triangles[g]) == key
+        });
+        if dup {
             r.duplicates_removed += 1;
-            continue;
+            drop[t] = true;
         }
-        keep.push(tri);
     }
-    mesh.triangles = keep;
+    if retain(mesh, &drop) > 0 {
+        table = build(mesh);
+    }
     // non-manifold edges: keep the two best-shaped faces of each over-used edge
-    let table = EdgeTable::build(mesh.triangles.iter().map(|t| t.as_slice()));
     let mut drop = vec![false; mesh.triangles.len()];
     for e in 0..table.len() {
         let uses = table.uses_of(e);
@@ -102,19 +128,15 @@ pub fn clean(mesh: &mut TriMesh, p: &CleanParams) -> CleanReport {
         }
     }
     r.nonmanifold_edge_faces_removed = retain(mesh, &drop);
-    let table = if r.nonmanifold_edge_faces_removed > 0 {
-        EdgeTable::build(mesh.triangles.iter().map(|t| t.as_slice()))
-    } else {
-        table
-    };
+    if r.nonmanifold_edge_faces_removed > 0 {
+        table = build(mesh);
+    }
     // non-manifold vertices: keep the largest fan at each
     let drop = nonmanifold_vertex_faces(mesh, &table);
     r.nonmanifold_vertex_faces_removed = retain(mesh, &drop);
-    let table = if r.nonmanifold_vertex_faces_removed > 0 {
-        EdgeTable::build(mesh.triangles.iter().map(|t| t.as_slice()))
-    } else {
-        table
-    };
+    if r.nonmanifold_vertex_faces_removed > 0 {
+        table = build(mesh);
+    }
     // small components by area
     let total = mesh.total_area();
     let mut uf = UnionFind::new(mesh.triangles.len());
@@ -138,16 +160,22 @@ pub fn clean(mesh: &mut TriMesh, p: &CleanParams) -> CleanReport {
         })
         .count();
     r.small_component_faces_removed = retain(mesh, &drop);
-    let table = if r.small_component_faces_removed > 0 {
-        EdgeTable::build(mesh.triangles.iter().map(|t| t.as_slice()))
-    } else {
-        table
-    };
+    if r.small_component_faces_removed > 0 {
+        table = build(mesh);
+    }
     r.slivers_flipped = flip_slivers(mesh, &table, p.sliver_angle_deg);
+    if r.slivers_flipped > 0 {
+        table = build(mesh);
+    }
     let before_v = mesh.positions.len();
-    mesh.compact();
+    let kept = mesh.compact();
     r.unreferenced_removed = before_v - mesh.positions.len();
-    r
+    let mut map = vec![u32::MAX; before_v];
+    for (new, &old) in kept.iter().enumerate() {
+        map[old as usize] = new as u32;
+    }
+    table.renumber(&map);
+    (r, table)
 }
 
 fn retain(mesh: &mut TriMesh, drop: &[bool]) -> usize {
@@ -160,50 +188,47 @@ fn retain(mesh: &mut TriMesh, drop: &[bool]) -> usize {
     before - mesh.triangles.len()
 }
 
-/// Faces outside the largest fan of each non-manifold vertex.
+/// Faces outside the largest fan of each non-manifold vertex (ties: the fan holding the
+/// earliest face). Vertices are examined in parallel; the drops are merged after.
 fn nonmanifold_vertex_faces(mesh: &TriMesh, table: &EdgeTable) -> Vec<bool> {
-    let mut drop = vec![false; mesh.triangles.len()];
+    use rayon::prelude::*;
     let n = mesh.positions.len();
     let around = VertexFaces::build(n, || mesh.triangles.iter().map(|t| t.as_slice()));
-    for v in 0..n {
-        let faces = around.of(v);
-        if faces.len() < 2 {
-            continue;
-        }
-        let mut uf = UnionFind::new(faces.len());
-        for (i, &f) in faces.iter().enumerate() {
-            for &e in table.face_edges(f as usize) {
-                let [a, b] = table.edges[e as usize];
-                if a as usize != v && b as usize != v {
-                    continue;
+    let dropped: Vec<u32> = (0..n)
+        .into_par_iter()
+        .with_min_len(4096)
+        .map_init(
+            || (Vec::new(), Vec::new()),
+            |(roots, sizes): &mut (Vec<u32>, Vec<(usize, u32)>), v| {
+                let faces = around.of(v);
+                if faces.len() < 2 || fans_at(v, faces, table, roots) < 2 {
+                    return Vec::new();
                 }
-                for u in table.uses_of(e as usize) {
-                    if let Some(j) = faces.iter().position(|&g| g == u.face) {
-                        uf.union(i as u32, j as u32);
+                sizes.clear();
+                for &r in roots.iter() {
+                    match sizes.iter_mut().find(|s| s.1 == r) {
+                        Some(s) => s.0 += 1,
+                        None => sizes.push((1, r)),
                     }
                 }
-            }
-        }
-        let roots: Vec<u32> = (0..faces.len() as u32).map(|i| uf.find(i)).collect();
-        let mut sizes: Vec<(usize, u32)> = Vec::new();
-        for &r in &roots {
-            match sizes.iter_mut().find(|s| s.1 == r) {
-                Some(s) => s.0 += 1,
-                None => sizes.push((1, r)),
-            }
-        }
-        if sizes.len() > 1 {
-            let best = sizes
-                .iter()
-                .max_by(|a, b| a.0.cmp(&b.0).then(b.1.cmp(&a.1)))
-                .expect("non-empty")
-                .1;
-            for (i, &f) in faces.iter().enumerate() {
-                if roots[i] != best {
-                    drop[f as usize] = true;
-                }
-            }
-        }
+                let best = sizes
+                    .iter()
+                    .max_by(|a, b| a.0.cmp(&b.0).then(b.1.cmp(&a.1)))
+                    .expect("non-empty")
+                    .1;
+                faces
+                    .iter()
+                    .zip(roots.iter())
+                    .filter(|&(_, &r)| r != best)
+                    .map(|(&f, _)| f)
+                    .collect()
+            },
+        )
+        .flatten_iter()
+        .collect();
+    let mut drop = vec![false; mesh.triangles.len()];
+    for f in dropped {
+        drop[f as usize] = true;
     }
     drop
 }
@@ -214,13 +239,18 @@ fn flip_slivers(mesh: &mut TriMesh, table: &EdgeTable, limit_deg: f64) -> usize 
     let min_angle = |m: &TriMesh, t: [u32; 3]| {
         element_quality(&t.map(|v| m.positions[v as usize])).min_angle_deg
     };
-    let slivers: Vec<usize> = (0..mesh.triangles.len())
-        .filter(|&t| min_angle(mesh, mesh.triangles[t]) < limit_deg)
-        .collect();
+    let slivers: Vec<usize> = {
+        use rayon::prelude::*;
+        (0..mesh.triangles.len())
+            .into_par_iter()
+            .filter(|&t| min_angle(mesh, mesh.triangles[t]) < limit_deg)
+            .collect()
+    };
     if slivers.is_empty() {
         return 0;
     }
-    let mut existing: HashSet<(u32, u32)> = table.edges.iter().map(|e| (e[0], e[1])).collect();
+    // edges made by earlier flips (the table holds the others)
+    let mut made: HashSet<(u32, u32)> = HashSet::new();
     let mut touched = vec![false; mesh.triangles.len()];
     let mut flips = 0;
     for t in slivers {
@@ -257,7 +287,7 @@ fn flip_slivers(mesh: &mut TriMesh, table: &EdgeTable, limit_deg: f64) -> usize 
             continue;
         };
         let key = (c.min(d), c.max(d));
-        if existing.contains(&key) {
+        if made.contains(&key) || table.find(c, d).is_some() {
             continue;
         }
         let n1 = [c, a, d];
@@ -266,7 +296,7 @@ fn flip_slivers(mesh: &mut TriMesh, table: &EdgeTable, limit_deg: f64) -> usize 
         if min_angle(mesh, n1).min(min_angle(mesh, n2)) <= old {
             continue;
         }
-        existing.insert(key);
+        made.insert(key);
         mesh.triangles[t] = n1;
         mesh.triangles[o] = n2;
         touched[t] = true;

@@ -11,7 +11,14 @@ use glam::DVec3;
 /// Boundary loops of a triangle mesh as vertex cycles, oriented so that a patch triangle
 /// (loop[k+1], loop[k], c) agrees with the mesh (each loop runs opposite to its faces' edges).
 pub fn boundary_loops(mesh: &TriMesh) -> Vec<Vec<u32>> {
-    let table = EdgeTable::build(mesh.triangles.iter().map(|t| t.as_slice()));
+    boundary_loops_with(
+        mesh,
+        &EdgeTable::build(mesh.triangles.iter().map(|t| t.as_slice())),
+    )
+}
+
+/// [`boundary_loops`] with the mesh's edge table given.
+pub fn boundary_loops_with(mesh: &TriMesh, table: &EdgeTable) -> Vec<Vec<u32>> {
     let n = mesh.positions.len();
     // boundary half-edge of a face a -> b; the hole runs b -> a
     let mut next = vec![u32::MAX; n];
@@ -58,8 +65,15 @@ pub fn boundary_loops(mesh: &TriMesh) -> Vec<Vec<u32>> {
 /// Fill every hole whose loop has at most `max_edges` edges with a faired patch; returns
 /// (holes filled, triangles added). See [`patch`].
 pub fn fill_holes(mesh: &mut TriMesh, max_edges: usize) -> (usize, usize) {
+    let table = EdgeTable::build(mesh.triangles.iter().map(|t| t.as_slice()));
+    fill_holes_with(mesh, max_edges, &table)
+}
+
+/// [`fill_holes`] with the mesh's edge table given (it is stale afterwards if triangles were
+/// added).
+pub fn fill_holes_with(mesh: &mut TriMesh, max_edges: usize, table: &EdgeTable) -> (usize, usize) {
     let (mut holes, mut added) = (0, 0);
-    for lp in boundary_loops(mesh) {
+    for lp in boundary_loops_with(mesh, table) {
         if lp.len() < 3 || lp.len() > max_edges {
             continue;
         }

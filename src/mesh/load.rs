@@ -3,7 +3,8 @@
 //! an earlier run. The file is read and checked when the scene loads; when the stage ends the
 //! mesh becomes the [`ShellMesh`] resource with its measured [`MeshReport`].
 
-use super::metrics::{area, horizontality, topology};
+use super::edges::EdgeTable;
+use super::metrics::{area, horizontality, topology_with};
 use super::quality::quality_report;
 use super::{MeshParams, MeshReport, PolyMesh, ShellMesh};
 use crate::sim::registry::{SimSystem, SystemConfig, SystemError, system};
@@ -37,7 +38,12 @@ impl Default for LoadMesh {
 /// The report of a mesh that did not come from ball pivoting: topology, area, horizontality
 /// and quality measured on it with the thresholds of `p`; the reconstruction counts stay zero.
 pub fn measure(mesh: &PolyMesh, p: &MeshParams) -> MeshReport {
-    let t = topology(mesh);
+    measure_with(mesh, p, &EdgeTable::build(mesh.faces()))
+}
+
+/// [`measure`] with the mesh's edge table given.
+pub fn measure_with(mesh: &PolyMesh, p: &MeshParams, table: &EdgeTable) -> MeshReport {
+    let t = topology_with(mesh, table);
     MeshReport {
         vertices: t.vertices,
         triangles: mesh.triangles.len(),

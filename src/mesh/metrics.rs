@@ -5,7 +5,7 @@
 
 use super::PolyMesh;
 use super::edges::EdgeTable;
-use super::vertex_faces::VertexFaces;
+use super::vertex_faces::{VertexFaces, fans_at};
 use crate::geom::UnionFind;
 use glam::DVec3;
 
@@ -45,7 +45,11 @@ impl Topology {
 
 /// Compute the topology of `mesh`.
 pub fn topology(mesh: &PolyMesh) -> Topology {
-    let table = EdgeTable::build(mesh.faces());
+    topology_with(mesh, &EdgeTable::build(mesh.faces()))
+}
+
+/// [`topology`] with the mesh's edge table given.
+pub fn topology_with(mesh: &PolyMesh, table: &EdgeTable) -> Topology {
     let n = mesh.positions.len();
     let mut referenced = vec![false; n];
     for f in mesh.faces() {
@@ -83,7 +87,7 @@ pub fn topology(mesh: &PolyMesh) -> Topology {
     }
     t.boundary_loops = count_roots(&mut boundary, &on_boundary);
     t.components = count_roots(&mut comps, &referenced);
-    t.nonmanifold_vertices = nonmanifold_vertices(mesh, &table);
+    t.nonmanifold_vertices = nonmanifold_vertices(mesh, table);
     t.euler = t.vertices as i64 - t.edges as i64 + t.faces as i64;
     if t.watertight() && t.components == 1 {
         t.genus = Some((2 - t.euler) / 2);
@@ -98,67 +102,35 @@ fn count_roots(uf: &mut UnionFind, member: &[bool]) -> usize {
 }
 
 /// Vertices whose incident faces, linked through shared edges at the vertex, form more than one
-/// group (Open3D `GetNonManifoldVertices`), or that sit on a non-manifold edge.
+/// group (Open3D `GetNonManifoldVertices`), or that sit on a non-manifold edge. Vertices are
+/// examined in parallel (a count: no order reaches the result).
 fn nonmanifold_vertices(mesh: &PolyMesh, table: &EdgeTable) -> usize {
+    use rayon::prelude::*;
     let n = mesh.positions.len();
     let around = VertexFaces::build(n, || mesh.faces());
-    // for every vertex: union its faces through edges incident to it
     let mut bad = vec![false; n];
-    let mut group: Vec<u32> = Vec::new();
-    let mut parent: Vec<usize> = Vec::new();
-    let find = |p: &mut Vec<usize>, mut x: usize| {
-        while p[x] != x {
-            x = p[x];
-        }
-        x
-    };
     for e in 0..table.len() {
         if table.valence(e) > 2 {
             bad[table.edges[e][0] as usize] = true;
             bad[table.edges[e][1] as usize] = true;
         }
     }
-    for (v, bad_v) in bad.iter_mut().enumerate() {
-        let faces = around.of(v);
-        if faces.len() < 2 || *bad_v {
-            continue;
-        }
-        group.clear();
-        group.extend_from_slice(faces);
-        parent.clear();
-        parent.extend(0..group.len());
-        for (gi, &f) in group.iter().enumerate() {
-            for (k, &e) in table.face_edges(f as usize).iter().enumerate() {
-                let [a, b] = table.edges[e as usize];
-                if a as usize != v && b as usize != v {
-                    continue;
-                }
-                let _ = k;
-                for u in table.uses_of(e as usize) {
-                    if let Some(gj) = group.iter().position(|&g| g == u.face) {
-                        let (ra, rb) = (find(&mut parent, gi), find(&mut parent, gj));
-                        if ra != rb {
-                            parent[ra.max(rb)] = ra.min(rb);
-                        }
-                    }
-                }
-            }
-        }
-        let roots = (0..group.len())
-            .filter(|&g| find(&mut parent, g) == g)
-            .count();
-        if roots > 1 {
-            *bad_v = true;
-        }
-    }
-    bad.iter().filter(|b| **b).count()
+    bad.par_iter()
+        .enumerate()
+        .with_min_len(4096)
+        .map_init(Vec::new, |roots, (v, &on_bad_edge)| {
+            let faces = around.of(v);
+            on_bad_edge || (faces.len() >= 2 && fans_at(v, faces, table, roots) > 1)
+        })
+        .filter(|b| *b)
+        .count()
 }
 
 /// Area and normal of every face: triangles exactly, quads as the two triangles of the 0-2
 /// diagonal; the normal is the unit vector area.
 pub fn face_areas_normals(mesh: &PolyMesh) -> Vec<(f64, DVec3)> {
-    mesh.faces()
-        .map(|f| {
+    use rayon::prelude::*;
+    let one = |f: &[u32]| {
             let p = |k: usize| mesh.positions[f[k] as usize];
             let mut va = (p(1) - p(0)).cross(p(2) - p(0));
             if f.len() == 4 {
@@ -173,8 +145,11 @@ pub fn face_areas_normals(mesh: &PolyMesh) -> Vec<(f64, DVec3)> {
                 0.5 * norm
             };
             (area, va.normalize_or_zero())
-        })
-        .collect()
+    };
+    // in parallel, collected in face order (triangles, then quads)
+    let mut out: Vec<(f64, DVec3)> = mesh.triangles.par_iter().map(|t| one(t)).collect();
+    out.par_extend(mesh.quads.par_iter().map(|q| one(q)));
+    out
 }
 
 /// Total face area.

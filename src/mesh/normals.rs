@@ -37,8 +37,18 @@ pub fn estimate_normals(points: &[DVec3], knn: &[Vec<Hit<f64>>]) -> Vec<DVec3> {
 /// Share of k-NN pairs (i, j) with n_i . n_j < 0: near zero for a consistently oriented,
 /// evenly sampled cloud, about one half for random signs.
 pub fn inconsistent_share(normals: &[DVec3], knn: &[Vec<Hit<f64>>]) -> f64 {
+    share_over(normals, knn.iter().enumerate())
+}
+
+/// [`inconsistent_share`] over sampled points: `knn[s]` are the neighbours of point
+/// `sample[s]`.
+pub fn inconsistent_share_sampled(normals: &[DVec3], sample: &[u32], knn: &[Vec<Hit<f64>>]) -> f64 {
+    share_over(normals, sample.iter().map(|&i| i as usize).zip(knn))
+}
+
+fn share_over<'a>(normals: &[DVec3], rows: impl Iterator<Item = (usize, &'a Vec<Hit<f64>>)>) -> f64 {
     let (mut bad, mut all) = (0usize, 0usize);
-    for (i, list) in knn.iter().enumerate() {
+    for (i, list) in rows {
         for h in &list[..list.len().min(8)] {
             all += 1;
             if normals[i].dot(normals[h.index as usize]) < 0.0 {

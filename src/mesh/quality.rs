@@ -73,12 +73,10 @@ fn angle_deg(a: DVec3, b: DVec3) -> f64 {
 /// Quality of the polygon with corners `p` (3 or 4, counter-clockwise).
 pub fn element_quality(p: &[DVec3]) -> ElementQuality {
     let n = p.len();
-    let edges: Vec<f64> = (0..n).map(|k| p[k].distance(p[(k + 1) % n])).collect();
-    let lmax = edges.iter().copied().fold(0.0, f64::max);
-    let lmin = edges.iter().copied().fold(f64::INFINITY, f64::min);
-    let angles: Vec<f64> = (0..n)
-        .map(|k| angle_deg(p[(k + 1) % n] - p[k], p[(k + n - 1) % n] - p[k]))
-        .collect();
+    let edges = (0..n).map(|k| p[k].distance(p[(k + 1) % n]));
+    let lmax = edges.clone().fold(0.0, f64::max);
+    let lmin = edges.fold(f64::INFINITY, f64::min);
+    let angles = (0..n).map(|k| angle_deg(p[(k + 1) % n] - p[k], p[(k + n - 1) % n] - p[k]));
     let mut q = ElementQuality {
         aspect: if lmin > 0.0 {
             lmax / lmin
@@ -88,8 +86,8 @@ pub fn element_quality(p: &[DVec3]) -> ElementQuality {
         warpage_deg: 0.0,
         skew_deg: 0.0,
         jacobian: 1.0,
-        min_angle_deg: angles.iter().copied().fold(180.0, f64::min),
-        max_angle_deg: angles.iter().copied().fold(0.0, f64::max),
+        min_angle_deg: angles.clone().fold(180.0, f64::min),
+        max_angle_deg: angles.fold(0.0, f64::max),
         taper: 0.0,
     };
     if n != 4 {
@@ -224,12 +222,19 @@ fn summary(mut v: Vec<f64>, threshold: f64, lower_is_bad: bool) -> MetricSummary
             }
         })
         .count();
-    v.sort_unstable_by(f64::total_cmp);
-    let pick = |i: usize| v.get(i).copied().unwrap_or(0.0);
+    // the order statistics of the sorted values, found in linear time (selection, not a sort)
+    let min = v.iter().copied().min_by(f64::total_cmp).unwrap_or(0.0);
+    let max = v.iter().copied().max_by(f64::total_cmp).unwrap_or(0.0);
+    let mid = v.len() / 2;
+    let median = if v.is_empty() {
+        0.0
+    } else {
+        *v.select_nth_unstable_by(mid, f64::total_cmp).1
+    };
     MetricSummary {
-        min: pick(0),
-        median: pick(v.len() / 2),
-        max: pick(v.len().saturating_sub(1)),
+        min,
+        median,
+        max,
         over_threshold: over,
         threshold,
     }
@@ -237,12 +242,22 @@ fn summary(mut v: Vec<f64>, threshold: f64, lower_is_bad: bool) -> MetricSummary
 
 /// Element quality of every face (triangles first, then quads).
 pub fn mesh_quality(mesh: &PolyMesh) -> Vec<ElementQuality> {
-    mesh.faces()
-        .map(|f| {
-            let p: Vec<DVec3> = f.iter().map(|&v| mesh.positions[v as usize]).collect();
-            element_quality(&p)
-        })
-        .collect()
+    use rayon::prelude::*;
+    let corners = |f: &[u32]| {
+        let mut p = [DVec3::ZERO; 4];
+        for (c, &v) in p.iter_mut().zip(f) {
+            *c = mesh.positions[v as usize];
+        }
+        element_quality(&p[..f.len()])
+    };
+    // in parallel, collected in face order
+    let mut q: Vec<ElementQuality> = mesh
+        .triangles
+        .par_iter()
+        .map(|t| corners(t))
+        .collect();
+    q.par_extend(mesh.quads.par_iter().map(|f| corners(f)));
+    q
 }
 
 /// Summarise quality against thresholds.

@@ -40,9 +40,9 @@ pub fn spacing_from_knn(knn: &[Vec<Hit<f64>>]) -> f64 {
     if s.is_empty() {
         return 0.0;
     }
-    s.sort_unstable_by(f64::total_cmp);
+    // the value a sort would put at the percentile's rank, found by selection (linear)
     let at = ((SPACING_PERCENTILE / 100.0) * (s.len() - 1) as f64).round() as usize;
-    s[at]
+    *s.select_nth_unstable_by(at, f64::total_cmp).1
 }
 
 /// Radii for ball pivoting: `factors` times the spacing.

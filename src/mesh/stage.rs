@@ -6,11 +6,12 @@
 //! fill small holes; optionally remesh to quads; measure.
 
 use super::ball_pivot::{PivotStats, ball_pivot};
-use super::clean::{CleanParams, CleanReport, clean};
-use super::holes::fill_holes;
+use super::clean::{CleanParams, CleanReport, clean_with_edges};
+use super::holes::fill_holes_with;
 use super::metrics::{Horizontality, HorizontalitySettings};
 use super::normals::{
-    INCONSISTENT_SHARE, NORMAL_NEIGHBOURS, estimate_normals, inconsistent_share, orient_normals,
+    INCONSISTENT_SHARE, NORMAL_NEIGHBOURS, estimate_normals, inconsistent_share_sampled,
+    orient_normals,
 };
 use super::quad::{QuadParams, QuadStats, remesh_quads};
 use super::quality::{QualityReport, QualityThresholds};
@@ -215,14 +216,24 @@ pub fn reconstruct(
         return Ok((mesh, report));
     }
     let index = PointIndex::build(&cloud.points)?;
-    // one k-NN pass shared by normal checks, estimation, orientation and the spacing
-    let knn = index.all_nearest(&cloud.points, DENSITY_NEIGHBOURS.max(NORMAL_NEIGHBOURS));
-    drop(index);
+    let k = DENSITY_NEIGHBOURS.max(NORMAL_NEIGHBOURS);
+    // the neighbour lists of the sampled points serve the normals check and the spacing; every
+    // point's lists only when normals are estimated or repaired
+    let sample = neighbour_sample(cloud.len());
+    let knn = nearest_of(&index, &cloud.points, &sample, k);
+    let all_knn = || {
+        if sample.len() == cloud.len() {
+            knn.clone()
+        } else {
+            index.all_nearest(&cloud.points, k)
+        }
+    };
     let mut normals_repaired = 0;
     match p.normals {
         NormalMode::Estimate => {
-            cloud.normals = estimate_normals(&cloud.points, &knn);
-            orient_normals(&cloud.points, &mut cloud.normals, &knn);
+            let all = all_knn();
+            cloud.normals = estimate_normals(&cloud.points, &all);
+            orient_normals(&cloud.points, &mut cloud.normals, &all);
             normals_repaired = cloud.points.len();
         }
         NormalMode::Auto | NormalMode::Keep => {
@@ -232,13 +243,14 @@ pub fn reconstruct(
                 ));
             }
             if p.normals == NormalMode::Auto {
-                let share = inconsistent_share(&cloud.normals, &knn);
+                let share = inconsistent_share_sampled(&cloud.normals, &sample, &knn);
                 if share > INCONSISTENT_SHARE {
                     tracing::info!(
                         "{:.1} % of neighbour normals disagree: re-orienting",
                         100.0 * share
                     );
-                    normals_repaired = orient_normals(&cloud.points, &mut cloud.normals, &knn);
+                    let all = all_knn();
+                    normals_repaired = orient_normals(&cloud.points, &mut cloud.normals, &all);
                 }
             }
         }
@@ -248,6 +260,7 @@ pub fn reconstruct(
         Radii::Auto => auto_radii_from_knn(&knn, &p.radius_factors),
     };
     drop(knn);
+    drop(index);
     tracing::info!("ball pivoting {} points with radii {radii:?}", cloud.len());
     let lap = |what: &str| {
         tracing::debug!(
@@ -259,19 +272,22 @@ pub fn reconstruct(
     lap("normals and radii");
     let (mut tri, stats) = ball_pivot(&cloud.points, &cloud.normals, &radii)?;
     lap("ball pivoting");
-    let cleaning = clean(&mut tri, &p.clean);
+    // one edge table serves cleaning, hole finding and the measures, unless a step changes
+    // the faces
+    let (cleaning, table) = clean_with_edges(&mut tri, &p.clean);
     lap("cleaning");
     let (holes_filled, hole_triangles_added) = if p.max_hole_edges >= 3 {
-        fill_holes(&mut tri, p.max_hole_edges)
+        fill_holes_with(&mut tri, p.max_hole_edges, &table)
     } else {
         (0, 0)
     };
     lap("hole filling");
-    let (mesh, quad_stats) = if p.quads {
+    let (mesh, quad_stats, table) = if p.quads {
         let (q, s) = remesh_quads(&tri, &p.quad);
-        (PolyMesh::from(q), Some(s))
+        (PolyMesh::from(q), Some(s), None)
     } else {
-        (PolyMesh::from(tri), None)
+        let table = (hole_triangles_added == 0).then_some(table);
+        (PolyMesh::from(tri), None, table)
     };
     if let Some(i) = mesh.positions.iter().position(|v| !v.is_finite()) {
         return Err(MeshError::Parameter {
@@ -280,7 +296,10 @@ pub fn reconstruct(
         });
     }
     lap("quads");
-    let measured = super::load::measure(&mesh, p);
+    let measured = match &table {
+        Some(t) => super::load::measure_with(&mesh, p, t),
+        None => super::load::measure(&mesh, p),
+    };
     lap("measures");
     let report = MeshReport {
         seconds: start.elapsed().as_secs_f64(),
@@ -294,6 +313,43 @@ pub fn reconstruct(
         ..measured
     };
     Ok((mesh, report))
+}
+
+/// Points sampled for the spacing and the normals check on large clouds: every point up to
+/// twice this many, else every `n / NEIGHBOUR_SAMPLE`-th, so at least this many. The 75th
+/// percentile of m = 16 384 samples sits at the whole cloud's 75 +- 0.34th (the standard error
+/// sqrt(p (1 - p) / m) of a sample quantile's rank; David & Nagaraja, "Order Statistics", 3rd
+/// ed., 2003, ch. 10), and the disagreeing share of 8 m pairs has a standard error below
+/// 0.04 % at the 1 % threshold (binomial, sqrt(q (1 - q) / 8 m)).
+pub const NEIGHBOUR_SAMPLE: usize = 16_384;
+
+/// Indices of the points sampled for the spacing and the normals check (see
+/// [`NEIGHBOUR_SAMPLE`]): a fixed stride, so the sample depends on the cloud only.
+pub fn neighbour_sample(n: usize) -> Vec<u32> {
+    let stride = (n / NEIGHBOUR_SAMPLE).max(1);
+    (0..n as u32).step_by(stride).collect()
+}
+
+/// The `k` nearest other points of each point `sample[s]` (rows in sample order), exactly as
+/// [`PointIndex::all_nearest`] gives them for those points; in parallel over fixed chunks.
+fn nearest_of(
+    index: &PointIndex<glam::DVec3>,
+    points: &[glam::DVec3],
+    sample: &[u32],
+    k: usize,
+) -> Vec<Vec<crate::geom::Hit<f64>>> {
+    use rayon::prelude::*;
+    sample
+        .par_chunks(4096)
+        .flat_map_iter(|chunk| {
+            chunk.iter().map(|&me| {
+                let mut v = index.nearest_n(points[me as usize], k + 1);
+                v.retain(|h| h.index != me);
+                v.truncate(k);
+                v
+            })
+        })
+        .collect()
 }
 
 /// CPU seconds used by this process so far (Linux `/proc/self/stat` utime + stime; 0 elsewhere),
