@@ -75,7 +75,9 @@ fn bench(c: &mut Criterion, dir: &Path) {
         .unwrap();
     let mut g = c.benchmark_group("mesh");
     g.sample_size(10);
-    g.bench_function("whole_process_torus_200k", |b| b.iter(|| whole(&file, &out)));
+    g.bench_function("whole_process_torus_200k", |b| {
+        b.iter(|| whole(&file, &out))
+    });
     g.bench_function("whole_process_torus_200k_1_thread", |b| {
         b.iter(|| one_thread.install(|| whole(&file, &out)))
     });
@@ -101,7 +103,9 @@ fn open3d_seconds(file: &Path, out: &Path) -> Result<(f64, String), String> {
         Some(script) => cmd.arg(script).arg(file).arg(out).args(["--mult", "2"]),
         None => cmd.args(["-c", OPEN3D_BPA]).arg(file).arg(out),
     };
-    let o = cmd.output().map_err(|e| format!("cannot start python3: {e}"))?;
+    let o = cmd
+        .output()
+        .map_err(|e| format!("cannot start python3: {e}"))?;
     if !o.status.success() {
         let err = String::from_utf8_lossy(&o.stderr);
         return Err(err.lines().last().unwrap_or("failed").to_string());

@@ -810,9 +810,8 @@ pub fn encode_mesh(
     if format == PlyFormat::Binary {
         // the whole body in one buffer, written at once (no per-value calls through `dyn Write`)
         let nv = mesh.positions().len();
-        let mut body = Vec::with_capacity(
-            12 * nv + 13 * mesh.triangles().len() + 17 * mesh.quads().len(),
-        );
+        let mut body =
+            Vec::with_capacity(12 * nv + 13 * mesh.triangles().len() + 17 * mesh.quads().len());
         for p in mesh.positions() {
             push_f32s(&mut body, [p.x, p.y, p.z]);
         }

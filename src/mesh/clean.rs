@@ -79,7 +79,10 @@ pub fn clean_with_edges(mesh: &mut TriMesh, p: &CleanParams) -> (CleanReport, Ed
         .iter()
         .zip(&areas)
         .map(|(t, &a)| {
-            t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || a <= p.degenerate_area_fraction * mean_area
+            t[0] == t[1]
+                || t[1] == t[2]
+                || t[0] == t[2]
+                || a <= p.degenerate_area_fraction * mean_area
         })
         .collect();
     let sorted = |t: [u32; 3]| {

@@ -131,20 +131,20 @@ fn nonmanifold_vertices(mesh: &PolyMesh, table: &EdgeTable) -> usize {
 pub fn face_areas_normals(mesh: &PolyMesh) -> Vec<(f64, DVec3)> {
     use rayon::prelude::*;
     let one = |f: &[u32]| {
-            let p = |k: usize| mesh.positions[f[k] as usize];
-            let mut va = (p(1) - p(0)).cross(p(2) - p(0));
-            if f.len() == 4 {
-                va += (p(2) - p(0)).cross(p(3) - p(0));
-            }
-            let norm = va.length();
-            // area of the two triangles (not of the vector area, which is smaller when warped)
-            let area = if f.len() == 4 {
-                0.5 * ((p(1) - p(0)).cross(p(2) - p(0)).length()
-                    + (p(2) - p(0)).cross(p(3) - p(0)).length())
-            } else {
-                0.5 * norm
-            };
-            (area, va.normalize_or_zero())
+        let p = |k: usize| mesh.positions[f[k] as usize];
+        let mut va = (p(1) - p(0)).cross(p(2) - p(0));
+        if f.len() == 4 {
+            va += (p(2) - p(0)).cross(p(3) - p(0));
+        }
+        let norm = va.length();
+        // area of the two triangles (not of the vector area, which is smaller when warped)
+        let area = if f.len() == 4 {
+            0.5 * ((p(1) - p(0)).cross(p(2) - p(0)).length()
+                + (p(2) - p(0)).cross(p(3) - p(0)).length())
+        } else {
+            0.5 * norm
+        };
+        (area, va.normalize_or_zero())
     };
     // in parallel, collected in face order (triangles, then quads)
     let mut out: Vec<(f64, DVec3)> = mesh.triangles.par_iter().map(|t| one(t)).collect();

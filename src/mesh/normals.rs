@@ -46,7 +46,10 @@ pub fn inconsistent_share_sampled(normals: &[DVec3], sample: &[u32], knn: &[Vec<
     share_over(normals, sample.iter().map(|&i| i as usize).zip(knn))
 }
 
-fn share_over<'a>(normals: &[DVec3], rows: impl Iterator<Item = (usize, &'a Vec<Hit<f64>>)>) -> f64 {
+fn share_over<'a>(
+    normals: &[DVec3],
+    rows: impl Iterator<Item = (usize, &'a Vec<Hit<f64>>)>,
+) -> f64 {
     let (mut bad, mut all) = (0usize, 0usize);
     for (i, list) in rows {
         for h in &list[..list.len().min(8)] {

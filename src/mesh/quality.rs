@@ -251,11 +251,7 @@ pub fn mesh_quality(mesh: &PolyMesh) -> Vec<ElementQuality> {
         element_quality(&p[..f.len()])
     };
     // in parallel, collected in face order
-    let mut q: Vec<ElementQuality> = mesh
-        .triangles
-        .par_iter()
-        .map(|t| corners(t))
-        .collect();
+    let mut q: Vec<ElementQuality> = mesh.triangles.par_iter().map(|t| corners(t)).collect();
     q.par_extend(mesh.quads.par_iter().map(|f| corners(f)));
     q
 }
