@@ -1,6 +1,17 @@
 //! `OrnamentAnalysis(...)`: the bare shell's FE model again, with the elements under the
-//! ornament network turned into a thicker carbon-fibre shell part (the ribs), run under the same
-//! supports and load; bare and ornamented results side by side.
+//! ornament network turned into a stiffened carbon-fibre shell part (the ribs), run under the
+//! same supports and load; bare and ornamented results side by side.
+//!
+//! A rib is a round carbon bar of radius r lying on the shell along a network line. The
+//! elements under the line (one strip, about one element of width w wide) carry shell and bar
+//! together as one equivalent plate, the stiffened-plate smearing of Timoshenko &
+//! Woinowsky-Krieger (Theory of Plates and Shells, 2nd ed. 1959, section 86: a plate with ribs
+//! a apart has rigidity E h^3 / 12 + E' I / a, I the rib's second moment about the section's
+//! neutral axis): the strip keeps the axial rigidity, the bending rigidity and the mass per
+//! area of shell plus bar, so a rib adds the weight of its carbon alone, and its stiffness.
+//! (An earlier model gave the strip the bar's diameter as a solid carbon plate: 20 times the
+//! bar's weight over an element's width; on a four-point canopy that weight, on ribs that did
+//! not bridge to the supports, pushed the shell through a fold, 0.33 m to 1.56 m.)
 
 use super::carbon::{Ply, T300_EPOXY_DENSITY};
 use super::network::OrnamentNetwork;
@@ -48,8 +59,8 @@ pub struct OrnamentAnalysis {
     /// Rib laminate, *MAT_ELASTIC (density kg/m^3, modulus Pa, Poisson's ratio); default
     /// quasi-isotropic T300 / epoxy [-].
     pub rib_material: RibMaterial,
-    /// Thickness of the rib elements; 0 takes the rib diameter of the network [m].
-    pub rib_thickness: f64,
+    /// Radius of the round carbon bar along every line; 0 takes the network's rib radius [m].
+    pub rib_radius: f64,
     /// An element is a rib element when its centre lies within this distance of a network
     /// line; 0 takes half of each element's size (square root of its area) [m].
     pub rib_half_width: f64,
@@ -60,7 +71,7 @@ impl Default for OrnamentAnalysis {
     fn default() -> Self {
         Self {
             rib_material: RibMaterial::default(),
-            rib_thickness: 0.0,
+            rib_radius: 0.0,
             rib_half_width: 0.0,
         }
     }
@@ -98,8 +109,13 @@ pub struct OrnamentSummary {
     pub stress_share_ornament: f64,
     /// Rib elements.
     pub rib_elements: usize,
-    /// Rib thickness [m].
+    /// Radius of the round carbon bar [m].
+    pub rib_radius: f64,
+    /// Thickness of the equivalent plate of shell and bar (the rib part's section) [m].
     pub rib_thickness: f64,
+    /// Strip width the bar is smeared over: the median size (square root of the area) of the
+    /// rib elements [m].
+    pub rib_strip_width: f64,
     /// Rib laminate density [kg/m^3], modulus [Pa] and Poisson's ratio.
     pub rib_material: [f64; 3],
 }
@@ -133,11 +149,11 @@ impl SimSystem for OrnamentAnalysis {
                 format!("{m:?}"),
             ));
         }
-        if !(self.rib_thickness >= 0.0 && self.rib_half_width >= 0.0) {
+        if !(self.rib_radius >= 0.0 && self.rib_half_width >= 0.0) {
             return Err(SystemError::invalid(
-                "rib_thickness, rib_half_width",
+                "rib_radius, rib_half_width",
                 ">= 0 m",
-                format!("{} and {}", self.rib_thickness, self.rib_half_width),
+                format!("{} and {}", self.rib_radius, self.rib_half_width),
             ));
         }
         Ok(())
@@ -198,14 +214,54 @@ pub fn rib_elements(model: &Model, net: &OrnamentNetwork, half_width: f64) -> Ve
         .collect()
 }
 
-/// The ornamented model: `bare` with the `rib` elements in a new carbon part.
-pub fn ornamented_model(bare: &Model, rib: &[bool], p: &OrnamentAnalysis, thickness: f64) -> Model {
+/// The equivalent plate of a shell (modulus `shell.1`, thickness `t`, density `shell.0`)
+/// stiffened by a round bar of radius `r` (modulus `bar.1`, density `bar.0`) lying on it,
+/// smeared over a strip of width `w` (Timoshenko & Woinowsky-Krieger 1959, section 86): axial
+/// rigidity S = E t + E' A / w, neutral axis z = (E' A e / w) / S with the bar's centre e =
+/// t / 2 + r above the mid-surface, bending rigidity
+/// D = E (t^3 / 12 + t z^2) + E' (pi r^4 / 4 + A (e - z)^2) / w, mass per area
+/// m = rho t + rho' A / w; the plate of thickness sqrt(12 D / S), modulus S / thickness and
+/// density m / thickness has all three.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StiffenedPlate {
+    /// Thickness [m].
+    pub thickness: f64,
+    /// Young's modulus [Pa].
+    pub modulus: f64,
+    /// Density [kg/m^3].
+    pub density: f64,
+}
+
+impl StiffenedPlate {
+    /// The equivalent plate; `shell` and `bar` are (density kg/m^3, modulus Pa) [m].
+    pub fn new(shell: (f64, f64), t: f64, bar: (f64, f64), r: f64, w: f64) -> Self {
+        let ((rho, e), (rho_b, e_b)) = (shell, bar);
+        let area = std::f64::consts::PI * r * r;
+        let ecc = 0.5 * t + r;
+        let s = e * t + e_b * area / w;
+        let z = e_b * area * ecc / w / s;
+        let d = e * (t.powi(3) / 12.0 + t * z * z)
+            + e_b * (std::f64::consts::PI * r.powi(4) / 4.0 + area * (ecc - z).powi(2)) / w;
+        let m = rho * t + rho_b * area / w;
+        let thickness = (12.0 * d / s).sqrt();
+        Self {
+            thickness,
+            modulus: s / thickness,
+            density: m / thickness,
+        }
+    }
+}
+
+/// The ornamented model: `bare` with the `rib` elements in a new part of section `plate`
+/// (Poisson's ratio `poisson`).
+pub fn ornamented_model(bare: &Model, rib: &[bool], plate: StiffenedPlate, poisson: f64) -> Model {
     let mut m = bare.clone();
     let next = |ids: &mut dyn Iterator<Item = u32>| ids.max().unwrap_or(0) + 1;
     let part = next(&mut m.parts.iter().map(|x| x.id));
     let section = next(&mut m.sections.iter().map(|x| x.id));
     let material = next(&mut m.materials.iter().map(Material::id));
     let shell_section = m.sections.first().cloned();
+    let thickness = plate.thickness;
     m.title = format!("{} with carbon-fibre ribs", bare.title);
     m.parts.push(Part {
         id: part,
@@ -227,9 +283,9 @@ pub fn ornamented_model(bare: &Model, rib: &[bool], p: &OrnamentAnalysis, thickn
     });
     m.materials.push(Material::Elastic(Elastic {
         id: material,
-        ro: p.rib_material.density,
-        e: p.rib_material.youngs_modulus,
-        pr: p.rib_material.poisson_ratio,
+        ro: plate.density,
+        e: plate.modulus,
+        pr: poisson,
     }));
     for (s, &r) in m.shells.iter_mut().zip(rib) {
         if r {
@@ -237,6 +293,43 @@ pub fn ornamented_model(bare: &Model, rib: &[bool], p: &OrnamentAnalysis, thickn
         }
     }
     m
+}
+
+/// The median size (square root of the area) of the `rib` elements of `model` [m].
+fn strip_width(model: &Model, rib: &[bool]) -> f64 {
+    let index = model.node_index().unwrap_or_default();
+    let mut sizes: Vec<f64> = model
+        .shells
+        .iter()
+        .zip(rib)
+        .filter(|(_, r)| **r)
+        .map(|(s, _)| {
+            let x: Vec<DVec3> = s
+                .nodes
+                .iter()
+                .map(|n| DVec3::from(model.nodes[index[n]].x))
+                .collect();
+            (0.5 * (x[2] - x[0]).cross(x[3] - x[1]).length()).sqrt()
+        })
+        .collect();
+    sizes.sort_by(f64::total_cmp);
+    sizes.get(sizes.len() / 2).copied().unwrap_or(0.0)
+}
+
+/// (density, modulus, Poisson's ratio) and thickness of the bare model's shell part.
+fn shell_of(model: &Model) -> Result<((f64, f64, f64), f64), String> {
+    let part = model.parts.first().ok_or("the bare model has no part")?;
+    let section = model
+        .sections
+        .iter()
+        .find(|s| s.id == part.section)
+        .ok_or("the bare model's part has no section")?;
+    let material = model
+        .materials
+        .iter()
+        .find(|m| m.id() == part.material)
+        .ok_or("the bare model's part has no material")?;
+    Ok((material.elastic_constants(), section.thickness))
 }
 
 /// Final-state largest displacement and von Mises stress of a run.
@@ -267,27 +360,45 @@ fn run_ornament(world: &mut World, p: &OrnamentAnalysis) -> Result<(), String> {
         .get_resource::<OrnamentNetwork>()
         .ok_or("needs the ornament network (a BuildOrnament entry)")?
         .clone();
-    let bare_mass: f64 = {
+    let bare_masses: Vec<f64> = {
         let s = world
             .get_resource::<FeState>()
             .ok_or("needs the bare shell's FE state")?;
-        (0..s.conn.len()).map(|e| element_mass(s, e)).sum()
+        (0..s.conn.len()).map(|e| element_mass(s, e)).collect()
     };
-    let thickness = if p.rib_thickness > 0.0 {
-        p.rib_thickness
+    let bare_mass: f64 = bare_masses.iter().sum();
+    let radius = if p.rib_radius > 0.0 {
+        p.rib_radius
     } else {
-        2.0 * f64::from(net.rib_radius)
+        f64::from(net.rib_radius)
     };
     let rib = rib_elements(&bare.model, &net, p.rib_half_width);
-    let model = ornamented_model(&bare.model, &rib, p, thickness);
+    let width = strip_width(&bare.model, &rib);
+    let ((rho, e, nu), t) = shell_of(&bare.model)?;
+    let m = &p.rib_material;
+    let plate = if width > 0.0 {
+        StiffenedPlate::new((rho, e), t, (m.density, m.youngs_modulus), radius, width)
+    } else {
+        StiffenedPlate {
+            thickness: t,
+            modulus: e,
+            density: rho,
+        }
+    };
+    let thickness = plate.thickness;
+    let model = ornamented_model(&bare.model, &rib, plate, nu);
     let progress = crate::sim::Progress::of(world);
     let mut fe_world = World::new();
     let solver = crate::fe::Solver::new(&mut fe_world, &model).map_err(|e| e.to_string())?;
     tracing::info!(
-        "ornament: {} of {} elements are carbon ribs, {:.4} m thick",
+        "ornament: {} of {} elements are carbon ribs ({:.4} m bars smeared over {:.4} m: {:.4} m, {:.3e} Pa, {:.1} kg/m^3)",
         rib.iter().filter(|r| **r).count(),
         rib.len(),
-        thickness
+        radius,
+        width,
+        thickness,
+        plate.modulus,
+        plate.density
     );
     progress.begin("ornament fe", 1000);
     let results = solver.run(|f| progress.advance((f * 1000.0) as u64));
@@ -300,7 +411,8 @@ fn run_ornament(world: &mut World, p: &OrnamentAnalysis) -> Result<(), String> {
         energy += u;
         if r {
             rib_energy += u;
-            rib_mass += element_mass(state, e);
+            // the carbon alone: the rib element's mass less the shell it replaces
+            rib_mass += element_mass(state, e) - bare_masses.get(e).copied().unwrap_or(0.0);
         }
     }
     let (u_bare, vm_bare) = final_maxima(&bare.results);
@@ -322,7 +434,9 @@ fn run_ornament(world: &mut World, p: &OrnamentAnalysis) -> Result<(), String> {
             0.0
         },
         rib_elements: rib.iter().filter(|r| **r).count(),
+        rib_radius: radius,
         rib_thickness: thickness,
+        rib_strip_width: width,
         rib_material: [
             p.rib_material.density,
             p.rib_material.youngs_modulus,

@@ -6,13 +6,15 @@
 //! ("Smooth minimum", iquilezles.org, 2013), and polygonised by naive surface nets
 //! ([`crate::geom::surface_nets`]) at level 0.
 //!
-//! Distances are computed in a narrow band only: every triangle and every segment visits the
-//! samples within its band (the largest offset plus the blend radius plus two samples) and
-//! keeps the smallest distance, z layer by z layer in parallel; farther samples keep the band
-//! value, which is outside. The minimum does not depend on the visiting order, so the field and
-//! the mesh are identical on any thread count. Memory is about 12 bytes per grid sample
-//! (two distance arrays and the cell vertex slots); grids above `max_samples` are refused with
-//! the spacing that would fit.
+//! The grid is sparse ([`crate::geom::surface_nets_sparse`]): only blocks of 16^3 cells whose
+//! centre lies within a primitive's band (the largest offset plus the blend radius plus two
+//! samples) plus the block's half diagonal are listed, found by rasterising every triangle's
+//! and segment's grown box into block keys; each block's samples take the smallest distance of
+//! the primitives that reach it, a triangle visiting only the samples within the band of its
+//! plane. Distances are clamped to the bands, so a sample is a function of its position alone
+//! and the field and the mesh are identical on any thread count. A 4 mm shell over square
+//! metres costs samples in proportion to its area; memory is that of the mesh plus one block of
+//! samples per thread. A band above `max_samples` samples is refused with a spacing that fits.
 //!
 //! The rib lines are the [`OrnamentNetwork`] of the bodies stage when one ran; without it the
 //! isomesh is the thickened shell alone.
@@ -21,7 +23,10 @@ use super::PolyMesh;
 use super::metrics::{area, topology};
 use super::quad::smooth::closest_point_on_triangle;
 use crate::bodies::OrnamentNetwork;
-use crate::geom::{GridError, Inside, ScalarGrid, surface_nets};
+use crate::geom::surface_nets_sparse::{
+    BLOCK, BLOCK_SAMPLES, BlockKey, SparseLattice, sample_index, sparse_surface_nets,
+};
+use crate::geom::{GridError, Inside};
 use crate::io::face_mesh::FaceMesh;
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Fault, Phase, Progress};
@@ -45,8 +50,8 @@ pub struct Isomesh {
     /// Blend radius of the smooth union of shell and ribs, as a multiple of the rib radius;
     /// 0 gives the sharp union [x rib radius].
     pub blend: f64,
-    /// Largest grid, about 12 bytes per sample; a larger one is refused with the spacing that
-    /// fits [samples].
+    /// Largest narrow band (sampled blocks x 16^3 samples, about 10 ns each); a larger one is
+    /// refused with a spacing that fits [samples].
     pub max_samples: u64,
 }
 }
@@ -57,7 +62,7 @@ impl Default for Isomesh {
             thickness: 0.004,
             spacing: 0.0,
             blend: 0.5,
-            max_samples: 20_000_000,
+            max_samples: 2_000_000_000,
         }
     }
 }
@@ -70,19 +75,17 @@ pub enum IsomeshError {
     EmptyShell,
     /// The grid would exceed the sample budget.
     #[error(
-        "isomesh grid of {dims:?} = {samples} samples at spacing {spacing} m exceeds max_samples = {max}; \
+        "isomesh band of about {samples} samples at spacing {spacing} m exceeds max_samples = {max}; \
          use spacing >= {fits:.3e} m or raise max_samples"
     )]
     Budget {
-        /// Samples along X, Y, Z.
-        dims: [u64; 3],
-        /// Their product.
+        /// Samples of the narrow band (blocks x 16^3, or the band's volume over spacing^3).
         samples: u64,
         /// Spacing asked for [m].
         spacing: f64,
         /// The budget [samples].
         max: u64,
-        /// A spacing whose grid fits the budget [m].
+        /// A spacing whose band about fits the budget [m].
         fits: f64,
     },
     /// The grid could not be built.
@@ -95,8 +98,12 @@ pub enum IsomeshError {
 pub struct IsomeshReport {
     /// Grid sample spacing [m].
     pub spacing: f64,
-    /// Grid samples along X, Y, Z.
+    /// Samples along X, Y, Z of the lattice's bounding box (most of it is never sampled).
     pub grid: [usize; 3],
+    /// Blocks of 16^3 cells sampled (those within the narrow band).
+    pub blocks: usize,
+    /// Samples computed: (16 + 1)^3 per block.
+    pub samples: u64,
     /// Rib segments fused with the shell.
     pub rib_segments: usize,
     /// Rib radius [m].
@@ -174,65 +181,179 @@ fn segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
     p.distance(a + ab * t)
 }
 
-/// The grid layout: origin, spacing, dims.
-struct Layout {
-    origin: DVec3,
-    h: f64,
-    dims: [usize; 3],
+/// One primitive's samples in a block: the smallest distance so far, per sample.
+/// `start` is the block's first sample index, `lo`/`hi` the primitive's box grown by its band.
+fn sample_range(
+    lattice: &SparseLattice,
+    start: [i64; 3],
+    lo: DVec3,
+    hi: DVec3,
+) -> [std::ops::Range<usize>; 3] {
+    std::array::from_fn(|a| {
+        let o = lattice.origin[a] + start[a] as f64 * lattice.spacing;
+        let first = ((lo[a] - o) / lattice.spacing).ceil().max(0.0) as usize;
+        let last = (((hi[a] - o) / lattice.spacing).floor() + 1.0).clamp(0.0, BLOCK_SAMPLES as f64)
+            as usize;
+        first..last.max(first)
+    })
 }
 
-impl Layout {
-    /// Sample index range along `axis` whose positions lie within [lo, hi].
-    fn range(&self, axis: usize, lo: f64, hi: f64) -> std::ops::Range<usize> {
-        let o = self.origin[axis];
-        let a = ((lo - o) / self.h).ceil().max(0.0) as usize;
-        let b = (((hi - o) / self.h).floor() + 1.0).clamp(0.0, self.dims[axis] as f64) as usize;
-        a..b.max(a)
-    }
-    fn point(&self, i: usize, j: usize, k: usize) -> DVec3 {
-        self.origin + DVec3::new(i as f64, j as f64, k as f64) * self.h
-    }
-}
-
-/// Smallest distance from every sample within `band` of a primitive to it (`band` elsewhere).
-/// `bounds` gives each primitive's box, `dist` its distance; z layers run in parallel.
-fn narrow_band(
-    g: &Layout,
-    count: usize,
+/// Lowers `values` (a block's samples) to the distance to triangle `t` wherever it is smaller,
+/// visiting only the samples within `band` of the triangle's plane inside its grown box: per
+/// column along the axis the normal is steepest on, the interval where |n . (q - a)| <= band.
+fn visit_triangle(
+    lattice: &SparseLattice,
+    start: [i64; 3],
+    t: &[DVec3; 3],
     band: f64,
-    bounds: impl Fn(usize) -> (DVec3, DVec3),
-    dist: impl Fn(usize, DVec3) -> f64 + Sync,
-) -> Vec<f32> {
-    let [nx, ny, nz] = g.dims;
-    let mut boxes = Vec::with_capacity(count);
-    let mut by_layer: Vec<Vec<u32>> = vec![Vec::new(); nz];
-    for n in 0..count {
-        let (lo, hi) = bounds(n);
-        let (lo, hi) = (lo - DVec3::splat(band), hi + DVec3::splat(band));
-        for layer in &mut by_layer[g.range(2, lo.z, hi.z)] {
-            layer.push(n as u32);
-        }
-        boxes.push((lo, hi));
+    values: &mut [f32],
+) {
+    let [a, b, c] = *t;
+    let grow = DVec3::splat(band);
+    let range = sample_range(
+        lattice,
+        start,
+        a.min(b).min(c) - grow,
+        a.max(b).max(c) + grow,
+    );
+    if range.iter().any(|r| r.is_empty()) {
+        return;
     }
-    let mut out = vec![band as f32; nx * ny * nz];
-    out.par_chunks_mut(nx * ny)
-        .zip(by_layer.par_iter())
-        .enumerate()
-        .for_each(|(k, (slab, prims))| {
-            for &n in prims {
-                let (lo, hi) = boxes[n as usize];
-                for j in g.range(1, lo.y, hi.y) {
-                    for i in g.range(0, lo.x, hi.x) {
-                        let d = dist(n as usize, g.point(i, j, k)) as f32;
-                        let s = &mut slab[i + nx * j];
-                        if d < *s {
-                            *s = d;
+    let n = (b - a).cross(c - a);
+    let h = lattice.spacing;
+    let at = |i: [usize; 3]| {
+        lattice.point(
+            start[0] + i[0] as i64,
+            start[1] + i[1] as i64,
+            start[2] + i[2] as i64,
+        )
+    };
+    let mut visit = |i: [usize; 3]| {
+        let q = at(i);
+        let d = q.distance(closest_point_on_triangle(q, a, b, c)) as f32;
+        let s = &mut values[sample_index(i[0], i[1], i[2])];
+        if d < *s {
+            *s = d;
+        }
+    };
+    if n.length() <= 1e-300 || n.length().is_nan() {
+        for k in range[2].clone() {
+            for j in range[1].clone() {
+                for i in range[0].clone() {
+                    visit([i, j, k]);
+                }
+            }
+        }
+        return;
+    }
+    let n = n.normalize();
+    let m = (0..3)
+        .max_by(|&x, &y| n[x].abs().total_cmp(&n[y].abs()))
+        .unwrap_or(2);
+    let (u, v) = ((m + 1) % 3, (m + 2) % 3);
+    let om = lattice.origin[m] + start[m] as f64 * h;
+    for iu in range[u].clone() {
+        for iv in range[v].clone() {
+            let mut idx = [0usize; 3];
+            idx[u] = iu;
+            idx[v] = iv;
+            let q = at(idx);
+            let s0 = n[u] * (q[u] - a[u]) + n[v] * (q[v] - a[v]);
+            let z0 = a[m] + (-band - s0) / n[m];
+            let z1 = a[m] + (band - s0) / n[m];
+            let (z0, z1) = (z0.min(z1), z0.max(z1));
+            let first = ((z0 - om) / h).ceil().max(range[m].start as f64) as usize;
+            let last = (((z1 - om) / h).floor() + 1.0).clamp(0.0, range[m].end as f64) as usize;
+            for im in first..last {
+                idx[m] = im;
+                visit(idx);
+            }
+        }
+    }
+}
+
+/// Lowers `values` to the distance to the segment `s` within its box grown by `band`.
+fn visit_segment(
+    lattice: &SparseLattice,
+    start: [i64; 3],
+    s: &[DVec3; 2],
+    band: f64,
+    values: &mut [f32],
+) {
+    let grow = DVec3::splat(band);
+    let range = sample_range(lattice, start, s[0].min(s[1]) - grow, s[0].max(s[1]) + grow);
+    for k in range[2].clone() {
+        for j in range[1].clone() {
+            for i in range[0].clone() {
+                let q = lattice.point(
+                    start[0] + i as i64,
+                    start[1] + j as i64,
+                    start[2] + k as i64,
+                );
+                let d = segment_distance(q, s[0], s[1]) as f32;
+                let v = &mut values[sample_index(i, j, k)];
+                if d < *v {
+                    *v = d;
+                }
+            }
+        }
+    }
+}
+
+/// Every block whose sample box may come within `band` of a primitive (its centre within
+/// `band` plus the box's half diagonal), with the primitives that reach it: the blocks in
+/// z-major key order and, per block, its primitives ascending (`starts[n]..starts[n + 1]`).
+fn blocks_of(
+    lattice: &SparseLattice,
+    count: usize,
+    bounds: impl Fn(usize) -> (DVec3, DVec3, f64) + Sync,
+    dist: impl Fn(usize, DVec3) -> f64 + Sync,
+) -> (Vec<BlockKey>, Vec<u32>, Vec<u32>) {
+    let h = lattice.spacing;
+    let reach = 0.5 * 3f64.sqrt() * BLOCK as f64 * h;
+    let mut pairs: Vec<(BlockKey, u32)> = (0..count)
+        .into_par_iter()
+        .flat_map_iter(|n| {
+            let (lo, hi, band) = bounds(n);
+            let key = |p: DVec3, round: fn(f64) -> f64| {
+                let s: [i64; 3] =
+                    std::array::from_fn(|a| round((p[a] - lattice.origin[a]) / h) as i64);
+                SparseLattice::block_of(s)
+            };
+            let (k0, k1) = (
+                key(lo - DVec3::splat(band), f64::floor),
+                key(hi + DVec3::splat(band), f64::ceil),
+            );
+            let mut out = Vec::new();
+            for bz in k0[2]..=k1[2] {
+                for by in k0[1]..=k1[1] {
+                    for bx in k0[0]..=k1[0] {
+                        let s = SparseLattice::block_start([bx, by, bz]);
+                        let half = 0.5 * BLOCK as f64;
+                        let centre = lattice.point(s[0], s[1], s[2]) + DVec3::splat(half * h);
+                        if dist(n, centre) <= band + reach {
+                            out.push(([bx, by, bz], n as u32));
                         }
                     }
                 }
             }
-        });
-    out
+            out
+        })
+        .collect();
+    pairs.par_sort_unstable_by_key(|&(k, n)| (k[2], k[1], k[0], n));
+    pairs.dedup();
+    let mut keys = Vec::new();
+    let mut starts = Vec::new();
+    let mut prims = Vec::with_capacity(pairs.len());
+    for (i, &(k, n)) in pairs.iter().enumerate() {
+        if i == 0 || pairs[i - 1].0 != k {
+            keys.push(k);
+            starts.push(prims.len() as u32);
+        }
+        prims.push(n);
+    }
+    starts.push(prims.len() as u32);
+    (keys, starts, prims)
 }
 
 /// The spacing `p` asks for (resolving 0 to a third of the thinnest feature) [m].
@@ -246,6 +367,12 @@ pub fn spacing(p: &Isomesh, rib_radius: f64) -> f64 {
         p.thickness
     };
     thinnest / 3.0
+}
+
+/// The spacing at which a band of `samples` samples at spacing `h` would hold `max`: the band's
+/// samples go as 1 / h^2 (blocks along a surface), so h sqrt(samples / max), 5 % over.
+fn spacing_that_fits(h: f64, samples: f64, max: u64) -> f64 {
+    1.05 * h * (samples / max as f64).sqrt()
 }
 
 /// Fuse `shell` (offset by half of `p.thickness`) and `ribs` into one closed mesh.
@@ -275,68 +402,91 @@ pub fn isomesh(
     }
     lo -= DVec3::splat(pad);
     hi += DVec3::splat(pad);
-    let dims_u = ((hi - lo) / h).ceil().as_u64vec3() + glam::U64Vec3::ONE;
-    let samples = dims_u.x.saturating_mul(dims_u.y).saturating_mul(dims_u.z);
-    if samples > p.max_samples {
-        let e = hi - lo;
-        // the spacing s whose grid (e / s + 1 per axis) just fits: solve with s = cbrt(V / N) and grow
-        let mut fits = (e.x * e.y * e.z / p.max_samples as f64).cbrt();
-        while ((e / fits).ceil() + DVec3::ONE).element_product() > p.max_samples as f64 {
-            fits *= 1.05;
-        }
-        return Err(IsomeshError::Budget {
-            dims: dims_u.to_array(),
-            samples,
-            spacing: h,
-            max: p.max_samples,
-            fits,
-        });
-    }
-    progress.begin("isomesh", 3);
-    let g = Layout {
-        origin: lo,
-        h,
-        dims: dims_u.to_array().map(|n| n as usize),
-    };
+    let bounding = ((hi - lo) / h).ceil().as_u64vec3() + glam::U64Vec3::ONE;
+    // samples closer to a primitive than its band get their distance; the band reaches two
+    // samples past the blend, so every cell the level crosses lies in a sampled block
+    let (band_s, band_r) = (half + k + 2.0 * h, r + k + 2.0 * h);
     let corners: Vec<[DVec3; 3]> = tris
         .iter()
         .map(|t| t.map(|v| shell.positions[v as usize]))
         .collect();
-    let mut field = narrow_band(
-        &g,
-        corners.len(),
-        half + k + 2.0 * h,
+    let seg = ribs.segments;
+    let budget = |samples: f64| IsomeshError::Budget {
+        samples: samples as u64,
+        spacing: h,
+        max: p.max_samples,
+        fits: spacing_that_fits(h, samples, p.max_samples),
+    };
+    // the band's own volume, before any block is listed: refuses hopeless spacings cheaply
+    let band_volume: f64 = corners
+        .iter()
+        .map(|[a, b, c]| (b - a).cross(c - a).length() * band_s)
+        .chain(
+            seg.iter()
+                .map(|[a, b]| std::f64::consts::PI * band_r * band_r * a.distance(*b)),
+        )
+        .sum();
+    if band_volume / h.powi(3) > p.max_samples as f64 {
+        return Err(budget(band_volume / h.powi(3)));
+    }
+    progress.begin("isomesh", 3);
+    let lattice = SparseLattice {
+        origin: lo,
+        spacing: h,
+    };
+    let nt = corners.len();
+    let (blocks, starts, prims) = blocks_of(
+        &lattice,
+        nt + seg.len(),
         |n| {
-            let [a, b, c] = corners[n];
-            (a.min(b).min(c), a.max(b).max(c))
+            if n < nt {
+                let [a, b, c] = corners[n];
+                (a.min(b).min(c), a.max(b).max(c), band_s)
+            } else {
+                let [a, b] = seg[n - nt];
+                (a.min(b), a.max(b), band_r)
+            }
         },
         |n, q| {
-            let [a, b, c] = corners[n];
-            q.distance(closest_point_on_triangle(q, a, b, c))
+            if n < nt {
+                let [a, b, c] = corners[n];
+                q.distance(closest_point_on_triangle(q, a, b, c))
+            } else {
+                let [a, b] = seg[n - nt];
+                segment_distance(q, a, b)
+            }
         },
     );
-    let half32 = half as f32;
-    if ribs.segments.is_empty() {
-        field.par_iter_mut().for_each(|d| *d -= half32);
-    } else {
-        let seg = ribs.segments;
-        let rib = narrow_band(
-            &g,
-            seg.len(),
-            r + k + 2.0 * h,
-            |n| (seg[n][0].min(seg[n][1]), seg[n][0].max(seg[n][1])),
-            |n, q| segment_distance(q, seg[n][0], seg[n][1]),
-        );
-        let (r32, k32) = (r as f32, k as f32);
-        field
-            .par_iter_mut()
-            .zip(rib.par_iter())
-            .for_each(|(d, &e)| *d = smooth_min(*d - half32, e - r32, k32));
+    let samples = (blocks.len() * BLOCK.pow(3)) as f64;
+    if samples > p.max_samples as f64 {
+        progress.finish();
+        return Err(budget(samples));
     }
     progress.advance(1);
-    let grid = ScalarGrid::new(g.origin, h, g.dims, field)?;
-    let surface = surface_nets(&grid, 0.0, Inside::Below);
-    drop(grid);
+    let (half32, r32, k32) = (half as f32, r as f32, k as f32);
+    let (bs32, br32) = (band_s as f32, band_r as f32);
+    let fill = |n: usize, key: BlockKey, values: &mut [f32]| {
+        let start = SparseLattice::block_start(key);
+        let mine = &prims[starts[n] as usize..starts[n + 1] as usize];
+        values.fill(bs32);
+        for &q in mine.iter().filter(|&&q| (q as usize) < nt) {
+            visit_triangle(&lattice, start, &corners[q as usize], band_s, values);
+        }
+        if seg.is_empty() {
+            values.iter_mut().for_each(|d| *d = d.min(bs32) - half32);
+            return;
+        }
+        let mut rib = vec![br32; values.len()];
+        for &q in mine.iter().filter(|&&q| (q as usize) >= nt) {
+            visit_segment(&lattice, start, &seg[q as usize - nt], band_r, &mut rib);
+        }
+        // clamped to the bands, every sample is a function of its position alone, whichever
+        // block computes it
+        for (d, e) in values.iter_mut().zip(rib) {
+            *d = smooth_min(d.min(bs32) - half32, e.min(br32) - r32, k32);
+        }
+    };
+    let surface = sparse_surface_nets(&lattice, &blocks, fill, 0.0, Inside::Below);
     progress.advance(2);
     let volume = surface.volume();
     let mesh = PolyMesh {
@@ -348,7 +498,9 @@ pub fn isomesh(
     progress.finish();
     let report = IsomeshReport {
         spacing: h,
-        grid: g.dims,
+        grid: bounding.to_array().map(|n| n as usize),
+        blocks: blocks.len(),
+        samples: blocks.len() as u64 * BLOCK_SAMPLES.pow(3) as u64,
         rib_segments: ribs.segments.len(),
         rib_radius: r,
         vertices: t.vertices,

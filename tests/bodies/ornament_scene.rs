@@ -1,11 +1,35 @@
-//! `scenes/ornament.ron` through the binary at `--threads 1` and `--threads 2` (run side by
-//! side): identical files and summaries outside `timing`, and the ornament's structural result:
-//! the largest displacement at least 5x smaller with carbon ribs weighing at most half the bare
-//! shell and holding the larger share of the strain energy.
+//! `scenes/ornament.ron` through the binary at test size: its `LoadMesh` pointed at the same
+//! vault at half the resolution (`meshes/vault_coarse.obj`, 16 x 12 quads) and its isomesh at a
+//! 30 mm thickness (a 4 mm one over the whole vault is some 1e7 triangles; the sparse grid
+//! itself is tested on thin shells in `mesh::isomesh`), at `--threads 1` and `--threads 2`
+//! (run side by side): identical files and summaries outside `timing`; the ornament's
+//! structural result: the largest displacement at least 5x smaller with carbon ribs weighing at
+//! most half the bare shell and holding the larger share of the strain energy; the isomesh one
+//! closed manifold piece. The same scene pointed at another shell (the four-footed canopy,
+//! `meshes/canopy_coarse.obj`), otherwise unchanged, reduces its largest displacement clearly.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
+
+/// `scenes/ornament.ron` with its shell replaced by `mesh` (a file of `scenes/meshes/`) and its
+/// isomesh thickness and spacing by `iso`, written into `dir`.
+fn scene_on(dir: &Path, mesh: &str, iso: &str) -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let text = std::fs::read_to_string(root.join("ornament.ron")).unwrap();
+    let shell = root.join("meshes").join(mesh);
+    let from = "LoadMesh(path: \"meshes/vault.obj\")";
+    let at = text.find("Isomesh(").expect("the scene's isomesh");
+    let end = at + text[at..].find(')').unwrap() + 1;
+    assert!(text.contains(from), "the scene's shell");
+    let text = format!("{}Isomesh({iso}){}", &text[..at], &text[end..]).replace(
+        from,
+        &format!("LoadMesh(path: {:?})", shell.to_str().unwrap()),
+    );
+    let path = dir.join(format!("ornament_{mesh}.ron"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
 
 fn start(scene: &Path, out: &Path, threads: u32) -> Child {
     Command::new(env!("CARGO_BIN_EXE_deep-trails"))
@@ -49,11 +73,21 @@ fn untimed(bytes: &[u8]) -> serde_json::Value {
 }
 
 #[test]
-fn ornament_scene_stiffens_the_vault_and_does_not_depend_on_threads() {
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/ornament.ron");
+fn ornament_scene_stiffens_the_vault_and_the_canopy_and_does_not_depend_on_threads() {
     let dir = tempfile::tempdir().unwrap();
-    let (o1, o2) = (dir.path().join("t1"), dir.path().join("t2"));
-    let runs = [start(&scene, &o1, 1), start(&scene, &o2, 2)];
+    let iso = "thickness: 0.03, spacing: 0.01";
+    let vault = scene_on(dir.path(), "vault_coarse.obj", iso);
+    let canopy = scene_on(dir.path(), "canopy_coarse.obj", iso);
+    let (o1, o2, oc) = (
+        dir.path().join("t1"),
+        dir.path().join("t2"),
+        dir.path().join("canopy"),
+    );
+    let runs = [
+        start(&vault, &o1, 1),
+        start(&vault, &o2, 2),
+        start(&canopy, &oc, 1),
+    ];
     for r in runs {
         let out = r.wait_with_output().unwrap();
         assert!(
@@ -76,6 +110,8 @@ fn ornament_scene_stiffens_the_vault_and_does_not_depend_on_threads() {
         "ornament/network.png",
         "ornament/deformation.png",
         "ornament/ornamented.k",
+        "isomesh.stl",
+        "isomesh.glb",
     ] {
         assert!(a.contains_key(f), "{f} written");
     }
@@ -118,4 +154,17 @@ fn ornament_scene_stiffens_the_vault_and_does_not_depend_on_threads() {
     assert!(num(orn, "ornament_mass_fraction") > 0.0);
     assert!(num(orn, "stress_share_ornament") > 0.5);
     assert!(num(orn, "max_von_mises_bare") > 0.0 && num(orn, "max_von_mises_ornamented") > 0.0);
+    // The isomesh: shell and bars fused into one closed manifold piece.
+    let iso = &s["isomesh"];
+    eprintln!("isomesh {iso}");
+    assert_eq!(iso["one_closed_piece"], true, "{iso}");
+    assert_eq!(num(iso, "rib_segments"), num(bodies, "network_edges"));
+    // The canopy on its four corners, same scene: a clear reduction too.
+    let c: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(oc.join("summary.json")).unwrap()).unwrap();
+    let orn = &c["ornament"];
+    eprintln!("canopy: bodies {}\nornament {orn}", c["bodies"]);
+    let reduction = num(orn, "displacement_reduction");
+    assert!(reduction >= 2.0, "canopy displacement reduced {reduction}x");
+    assert!(num(orn, "ornament_mass_fraction") <= 0.5);
 }

@@ -1,9 +1,11 @@
 //! The carbon-rib part the ornament adds to the shell model: a cantilever strip in two parts of
 //! different stiffness under its own weight, whose strain energy per part
 //! ([`element_strain_energy`]) matches Euler-Bernoulli beam theory, and whose two-part model
-//! goes through the keyword deck unchanged.
+//! goes through the keyword deck unchanged; and the stiffened plate of shell and round bar the
+//! ribs are made of, which keeps mass, axial and bending rigidity per width.
 
 use crate::support::fe_models::{base, fix, grid, grid_id};
+use deep_trails::bodies::ornament::StiffenedPlate;
 use deep_trails::fe::Solver;
 use deep_trails::fe::deck::{Unsupported, read_deck, write_deck};
 use deep_trails::fe::loads::{BodyLoad, LoadCurve};
@@ -109,4 +111,30 @@ fn a_two_part_model_reads_back_from_its_deck() {
     assert_eq!(back.sections, m.sections);
     assert_eq!(back.materials, m.materials);
     assert_eq!(back.shells, m.shells);
+}
+
+#[test]
+fn stiffened_plate_keeps_mass_axial_and_bending_rigidity() {
+    let (shell, t) = ((1950.0, 13e9), 0.004);
+    let bare = StiffenedPlate::new(shell, t, (1536.0, 54e9), 0.0, 0.13);
+    assert!((bare.thickness - t).abs() < 1e-15 && (bare.modulus - 13e9).abs() < 1e-3);
+    assert!((bare.density - 1950.0).abs() < 1e-9);
+    let (r, w) = (0.015, 0.13);
+    let p = StiffenedPlate::new(shell, t, (1536.0, 54e9), r, w);
+    let a = std::f64::consts::PI * r * r;
+    let mass = 1950.0 * t + 1536.0 * a / w;
+    let axial = 13e9 * t + 54e9 * a / w;
+    assert!((p.density * p.thickness / mass - 1.0).abs() < 1e-12);
+    assert!((p.modulus * p.thickness / axial - 1.0).abs() < 1e-12);
+    // bending rigidity about the mid-surface less the shift to the neutral axis,
+    // D = D_mid - S z^2 with z = first moment / S (parallel-axis theorem)
+    let e = 0.5 * t + r;
+    let first = 54e9 * a * e / w;
+    let d_mid =
+        13e9 * t.powi(3) / 12.0 + 54e9 * (std::f64::consts::PI * r.powi(4) / 4.0 + a * e * e) / w;
+    let d = d_mid - first * first / axial;
+    let plate_d = p.modulus * p.thickness.powi(3) / 12.0;
+    assert!((plate_d / d - 1.0).abs() < 1e-9, "{plate_d} {d}");
+    // a 15 mm bar on a 4 mm shell over 0.13 m: about 400 times the shell's bending rigidity
+    assert!(plate_d / (13e9 * t.powi(3) / 12.0) > 100.0);
 }

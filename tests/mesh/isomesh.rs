@@ -3,9 +3,15 @@
 //! the plate slab plus the part of the capsule outside it: the slab by Steiner's formula for
 //! parallel bodies (Steiner 1840; for a flat convex plate of area A and perimeter P at
 //! distance rho: 2 rho A + (pi / 2) P rho^2 + (4 / 3) pi rho^3), the capsule less its circle
-//! and ball slices inside the slab.
+//! and ball slices inside the slab. A thin (4 mm) curved shell at two samples per thickness on
+//! the sparse grid is one closed piece of its parallel body's volume (Steiner's formula with
+//! the fold terms of a faceted surface).
 
 use deep_trails::bodies::OrnamentNetwork;
+use deep_trails::geom::surface_nets_sparse::{
+    BLOCK, BLOCK_SAMPLES, BlockKey, SparseLattice, sample_index, sparse_surface_nets,
+};
+use deep_trails::geom::{Inside, ScalarGrid, surface_nets};
 use deep_trails::mesh::isomesh::{Isomesh, Ribs, ShellIsomesh, isomesh};
 use deep_trails::mesh::load::measure;
 use deep_trails::mesh::metrics::topology;
@@ -129,7 +135,7 @@ fn shell_without_ribs_is_the_slab() {
 fn too_fine_a_grid_is_refused_with_a_spacing_that_fits() {
     let p = Isomesh {
         thickness: T,
-        spacing: 1e-4,
+        spacing: 2e-5,
         ..Isomesh::default()
     };
     let e = isomesh(&plate(), Ribs::NONE, &p, &Progress::default()).unwrap_err();
@@ -177,4 +183,106 @@ fn scene_stage_fuses_the_ornament_network_and_writes_stl_and_glb() {
     );
     let summary: serde_json::Value = serde_json::from_slice(&files.last().unwrap().1).unwrap();
     assert_eq!(summary["isomesh"]["components"], 1);
+}
+
+#[test]
+fn thin_curved_shell_on_the_sparse_grid_is_one_closed_piece_of_its_slab_volume() {
+    // A cylinder patch of radius 1 m over 30 degrees, 0.3 m long, as 6 x 3 flat quads; a 4 mm
+    // shell sampled 2 mm apart: two samples across the thickness.
+    let (radius, angle, length, (nu, nv)) = (1.0, PI / 6.0, 0.3, (6usize, 3usize));
+    let mut positions = Vec::new();
+    for j in 0..=nv {
+        for i in 0..=nu {
+            let a = angle * (i as f64 / nu as f64 - 0.5);
+            positions.push(DVec3::new(
+                radius * a.sin(),
+                length * j as f64 / nv as f64,
+                radius * a.cos(),
+            ));
+        }
+    }
+    let v = |i: usize, j: usize| (j * (nu + 1) + i) as u32;
+    let quads = (0..nv)
+        .flat_map(|j| (0..nu).map(move |i| [v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1)]))
+        .collect();
+    let shell = PolyMesh {
+        positions,
+        triangles: Vec::new(),
+        quads,
+    };
+    let t = 0.004;
+    let p = Isomesh {
+        thickness: t,
+        spacing: t / 2.0,
+        ..Isomesh::default()
+    };
+    let (mesh, report) = isomesh(&shell, Ribs::NONE, &p, &Progress::default()).unwrap();
+    let topo = topology(&mesh);
+    assert!(report.one_closed_piece, "{topo:?}");
+    assert_eq!(topo.euler, 2, "{topo:?}");
+    // Steiner's formula for the parallel body at rho = t / 2 of the faceted patch: 2 rho A,
+    // half a tube (pi / 2) rho^2 along the rim, (rho^2 / 2) theta per unit length of every fold
+    // of exterior angle theta, and a ball at the four corners
+    let rho = t / 2.0;
+    let chord = 2.0 * radius * (angle / nu as f64 / 2.0).sin();
+    let area = nu as f64 * chord * length;
+    let rim = 2.0 * (nu as f64 * chord + length);
+    let folds = (nu - 1) as f64 * (angle / nu as f64) * length;
+    let expected = 2.0 * rho * area
+        + PI / 2.0 * rim * rho * rho
+        + 0.5 * rho * rho * folds
+        + 4.0 / 3.0 * PI * rho.powi(3);
+    let ratio = report.volume / expected;
+    eprintln!(
+        "thin shell: volume ratio {ratio:.4}, {} blocks, {} samples of a {:?} bounding grid, {} triangles",
+        report.blocks, report.samples, report.grid, report.triangles
+    );
+    // the flat faces are found exactly (edges crossing the level never cross the mid-surface
+    // at a spacing of half the thickness); the rims, two samples round, lose a little: 3 %
+    assert!((ratio - 1.0).abs() < 0.03, "volume ratio {ratio}");
+}
+
+/// The sparse mesh of a sphere equals the dense one on the same lattice, when the blocks
+/// cover the level set.
+#[test]
+fn sparse_sphere_equals_the_dense_one() {
+    let h = 0.05;
+    let n = 49usize;
+    let origin = DVec3::splat(-(n as f64 - 1.0) * h / 2.0);
+    let f = |p: DVec3| (p.length() - 0.9) as f32;
+    let mut dense = Vec::with_capacity(n * n * n);
+    for k in 0..n {
+        for j in 0..n {
+            for i in 0..n {
+                dense.push(f(origin + DVec3::new(i as f64, j as f64, k as f64) * h));
+            }
+        }
+    }
+    let grid = ScalarGrid::new(origin, h, [n; 3], dense).unwrap();
+    let d = surface_nets(&grid, 0.0, Inside::Below);
+    let lattice = SparseLattice { origin, spacing: h };
+    let mut blocks = Vec::new();
+    let nb = n.div_ceil(BLOCK) as i32;
+    for bz in 0..nb {
+        for by in 0..nb {
+            for bx in 0..nb {
+                blocks.push([bx, by, bz]);
+            }
+        }
+    }
+    let fill = |_: usize, key: BlockKey, v: &mut [f32]| {
+        let s = SparseLattice::block_start(key);
+        for k in 0..BLOCK_SAMPLES {
+            for j in 0..BLOCK_SAMPLES {
+                for i in 0..BLOCK_SAMPLES {
+                    let p = lattice.point(s[0] + i as i64, s[1] + j as i64, s[2] + k as i64);
+                    v[sample_index(i, j, k)] = f(p);
+                }
+            }
+        }
+    };
+    let s = sparse_surface_nets(&lattice, &blocks, fill, 0.0, Inside::Below);
+    assert_eq!(s.triangles.len(), d.triangles.len());
+    assert!((s.volume() / d.volume() - 1.0).abs() < 1e-12);
+    assert!((s.area() / d.area() - 1.0).abs() < 1e-12);
 }
