@@ -4,7 +4,8 @@
 //!   one viridis scale for all, labelled with its rank, best first;
 //! - `plots/<a>_vs_<b>.png`: scatter plots of each pair of the four ranked criteria, the Pareto
 //!   front marked;
-//! - `best.ron`: the best variant's scene, which reruns it (`deep-trails run best.ron`);
+//! - `best.ron`: the scene of the best variant standing on its best orientation, which reruns
+//!   it (`deep-trails run best.ron`);
 //! - `summary.json`: provenance, the files, the `study` section {`variants`, `valid`,
 //!   `rejected`, `orientations`, `pareto`, `best`} and, apart, `timing` (per-variant seconds).
 
@@ -75,7 +76,9 @@ pub fn study_files(
     }
     let best = analysed.first();
     if let Some(b) = best {
-        let p = variant_dir(out, &b.variant).join("scene.ron");
+        let p = variant_dir(out, &b.variant)
+            .join(format!("o{}", b.orientation.unwrap_or(0)))
+            .join("scene.ron");
         let scene =
             std::fs::read(&p).map_err(|e| StudyError::Io(format!("{}: {e}", p.display())))?;
         files.push(("best.ron".into(), scene));

@@ -11,10 +11,11 @@
 use super::StudyError;
 use super::layout::{Variant, variants};
 use super::outputs::study_files;
-use super::scene_text::cues_entry;
+use super::scene_text::{cues_entry, structure_entry};
 use super::shard::Shard;
-use super::spec::StudySpec;
+use super::spec::{Orientations, StudySpec};
 use super::variant::{StudyContext, VariantResult, run_variant};
+use crate::fe::stage::SupportSelection;
 use crate::field::VoxelField;
 use crate::sim::{Progress, Simulation};
 use rayon::prelude::*;
@@ -96,6 +97,29 @@ pub fn prepare(study_file: &Path) -> Result<Prepared, StudyError> {
             }
         },
     };
+    let structure = match spec.orientations {
+        Orientations::AsBuilt => None,
+        Orientations::All | Orientations::Best(_) => {
+            let (range, params) =
+                structure_entry(&base_text, &base_file).map_err(StudyError::Input)?;
+            if params.supports != SupportSelection::Coplanar {
+                let line = base_text[..range.start].matches('\n').count() + 1;
+                let col =
+                    range.start - base_text[..range.start].rfind('\n').map_or(0, |p| p + 1) + 1;
+                return Err(StudyError::Input(crate::scene::SceneError::at(
+                    &base_file,
+                    &base_text,
+                    line,
+                    col,
+                    format!(
+                        "the study analyses the orientations the finder lists ({:?}): the structure stage needs supports: Coplanar (or give the study orientations: AsBuilt)",
+                        spec.orientations
+                    ),
+                )));
+            }
+            Some(params)
+        }
+    };
     let variants = variants(&spec.layouts);
     let study_bytes = std::fs::read(study_file).unwrap_or_default();
     let plan = Plan {
@@ -114,6 +138,7 @@ pub fn prepare(study_file: &Path) -> Result<Prepared, StudyError> {
             base_file,
             base_dir,
             tolerance,
+            structure,
         },
         plan,
     })

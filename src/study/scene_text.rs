@@ -2,10 +2,13 @@
 //! variant's layout. Working on the text keeps everything else of the base scene byte for byte,
 //! and the result is a scene file of its own that reruns the variant with `deep-trails run`.
 
+use crate::fe::stage::StructureParams;
+use crate::fe::supports::OrientationChoice;
 use crate::scene::SceneError;
 
-/// Byte range of the single `Cues(...)` entry of a RON scene (comments and strings skipped).
-pub fn cues_entry(text: &str, file: &str) -> Result<std::ops::Range<usize>, SceneError> {
+/// Byte ranges of every `name(...)` entry of a RON scene (comments and strings skipped; an entry
+/// inside another of the same name is not listed apart).
+fn entries(text: &str, name: &str) -> Vec<std::ops::Range<usize>> {
     let b = text.as_bytes();
     let mut found: Vec<std::ops::Range<usize>> = Vec::new();
     let mut i = 0;
@@ -45,12 +48,13 @@ pub fn cues_entry(text: &str, file: &str) -> Result<std::ops::Range<usize>, Scen
                     depth_at_open = None;
                 }
             }
-            b'C' if depth_at_open.is_none()
-                && text[i..].starts_with("Cues")
+            c if depth_at_open.is_none()
+                && c == name.as_bytes()[0]
+                && text[i..].starts_with(name)
                 && (i == 0 || !is_ident(b[i - 1]))
-                && !b.get(i + 4).is_some_and(|&c| is_ident(c)) =>
+                && !b.get(i + name.len()).is_some_and(|&c| is_ident(c)) =>
             {
-                let mut j = i + 4;
+                let mut j = i + name.len();
                 while j < b.len() && b[j].is_ascii_whitespace() {
                     j += 1;
                 }
@@ -65,11 +69,22 @@ pub fn cues_entry(text: &str, file: &str) -> Result<std::ops::Range<usize>, Scen
         }
         i += 1;
     }
+    found
+}
+
+/// The one `name(...)` entry of a base scene; `what` says why the study needs it.
+fn single_entry(
+    text: &str,
+    file: &str,
+    name: &str,
+    what: &str,
+) -> Result<std::ops::Range<usize>, SceneError> {
+    let mut found = entries(text, name);
     match found.len() {
         1 => Ok(found.remove(0)),
         0 => Err(SceneError::whole(
             file,
-            "the base scene of a study needs one `Cues(...)` spawner (the study varies its layout); found none",
+            format!("the base scene of a study needs one `{name}(...)` {what}; found none"),
         )),
         n => {
             let at = found[1].start;
@@ -81,11 +96,68 @@ pub fn cues_entry(text: &str, file: &str) -> Result<std::ops::Range<usize>, Scen
                 line,
                 col,
                 format!(
-                    "the base scene of a study needs exactly one `Cues(...)` spawner; found {n}"
+                    "the base scene of a study needs exactly one `{name}(...)` {what}; found {n}"
                 ),
             ))
         }
     }
+}
+
+/// Byte range of the single `Cues(...)` entry of a RON scene (comments and strings skipped).
+pub fn cues_entry(text: &str, file: &str) -> Result<std::ops::Range<usize>, SceneError> {
+    single_entry(text, file, "Cues", "spawner (the study varies its layout)")
+}
+
+/// The single `Structure(...)` entry of a RON scene: its byte range and its parameters.
+pub fn structure_entry(
+    text: &str,
+    file: &str,
+) -> Result<(std::ops::Range<usize>, StructureParams), SceneError> {
+    let range = single_entry(
+        text,
+        file,
+        "Structure",
+        "system (the study analyses each orientation with it)",
+    )?;
+    let inner = &text[range.start + "Structure".len()..range.end];
+    let options = ron::Options::default().with_default_extension(
+        ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES
+            | ron::extensions::Extensions::IMPLICIT_SOME,
+    );
+    let params: StructureParams = options.from_str(inner).map_err(|e| {
+        let start = range.start + "Structure".len();
+        let line = text[..start].matches('\n').count() + e.span.start.line;
+        let col = if e.span.start.line == 1 {
+            start - text[..start].rfind('\n').map_or(0, |p| p + 1) + e.span.start.col
+        } else {
+            e.span.start.col
+        };
+        SceneError::at(file, text, line, col, e.code.to_string())
+    })?;
+    Ok((range, params))
+}
+
+/// A `Structure(...)` entry with every parameter written out (one line of RON).
+pub fn structure_ron(params: &StructureParams) -> String {
+    format!("Structure{}", crate::sim::registry::to_ron(params))
+}
+
+/// A scene's text with its `Structure(...)` entry standing on `orientation`.
+pub fn with_orientation(
+    scene: &str,
+    file: &str,
+    orientation: OrientationChoice,
+) -> Result<String, SceneError> {
+    let (range, params) = structure_entry(scene, file)?;
+    let entry = structure_ron(&StructureParams {
+        orientation,
+        ..params
+    });
+    Ok(format!(
+        "{}{entry}{}",
+        &scene[..range.start],
+        &scene[range.end..]
+    ))
 }
 
 fn is_ident(c: u8) -> bool {

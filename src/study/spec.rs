@@ -13,7 +13,7 @@
 //!              max: (1.2, 1.6, 0.6), counts: (2, 1, 2)),
 //!     ],
 //!     filter: Filter(tolerance: None),   // None: half a voxel of the base scene's field
-//!     orientations: AsBuilt,
+//!     orientations: All,                 // AsBuilt, All or Best(n)
 //!     criteria: Criteria(angle_deg: 15.0, elevation: None, doubly_curved_min: 1.0),
 //!     weights: Weights(area: 1.0, max_von_mises: 1.0, max_displacement: 1.0, horizontality: 1.0),
 //! )
@@ -99,14 +99,23 @@ pub struct Filter {
     pub tolerance: Option<f64>,
 }
 
-/// Which orientations of a mesh are analysed. Today the structure stage gives one: the base
-/// scene's supports as written (`AsBuilt`); an orientation finder that lists every coplanar
-/// boundary plane as a ground plane adds `All` and `Best(n)` here.
+/// Which orientations of a mesh are analysed. `All` and `Best` need the base scene's structure
+/// stage to use `supports: Coplanar`: its orientation finder lists every plane of coplanar
+/// boundary vertices with the whole mesh on one side, sorted by support count (descending, ties
+/// by lowest vertex index). Each listed plane is turned into the z = 0 ground with its boundary
+/// vertices pinned and gravity along -z of that frame; a mesh with no such plane gets the base
+/// scene's ground trim (one orientation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum Orientations {
-    /// The mesh as the chain builds it, with the structure stage's supports.
+    /// The mesh as the chain builds it, with the structure stage's own supports and choice.
     #[default]
     AsBuilt,
+    /// Every orientation the finder lists.
+    All,
+    /// The first `n` of the finder's list (`n` >= 1): the planes holding the most boundary
+    /// vertices, as the paper tags "all coplanar boundary points" as supports and a larger set
+    /// pins the structure along more of its edge.
+    Best(usize),
 }
 
 /// Thresholds of the criteria.
@@ -249,6 +258,9 @@ impl StudySpec {
         ];
         if all.iter().any(|x| !(x.is_finite() && *x >= 0.0)) || all.iter().sum::<f64>() <= 0.0 {
             return Err("weights: expected >= 0 each and a positive sum".into());
+        }
+        if self.orientations == Orientations::Best(0) {
+            return Err("orientations: Best(n) needs n >= 1".into());
         }
         if self.layouts.is_empty() {
             return Err("layouts: give at least one layout source".into());

@@ -8,7 +8,8 @@
 //! - `mesh.ply`: the shell mesh, when the chain got that far;
 //! - `o<k>/structure.k`: the LS-DYNA deck of each analysed orientation;
 //! - `o<k>/shape.json`: its mesh in the oriented frame with the final displacement (for the
-//!   contact sheet).
+//!   contact sheet);
+//! - `o<k>/scene.ron`: the variant's scene standing on that orientation (reruns it).
 //!
 //! `timing.json` beside them holds the variant's wall seconds, apart, so that the other files
 //! are identical between runs.
@@ -16,12 +17,16 @@
 use super::criteria::{Criteria, measure};
 use super::filter::{Rejection, mesh_rejection, shared_coordinate};
 use super::layout::Variant;
-use super::scene_text::variant_scene;
+use super::scene_text::{structure_ron, variant_scene, with_orientation};
 use super::spec::{Orientations, StudySpec};
+use crate::fe::stage::StructureParams;
+use crate::fe::supports::OrientationChoice;
 use crate::fe::{FeResults, Model, StructureResults};
 use crate::mesh::{PolyMesh, ShellMesh};
 use crate::sim::Simulation;
 use crate::sim::outputs::Files;
+use glam::DVec3;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -38,6 +43,9 @@ pub struct StudyContext {
     pub base_dir: PathBuf,
     /// The filter tolerance in force, m (the spec's, or half a voxel of the base field).
     pub tolerance: f64,
+    /// The base scene's structure parameters (read from its `Structure(...)` entry when the
+    /// study analyses the orientations the finder lists; `None` for `AsBuilt`).
+    pub structure: Option<StructureParams>,
 }
 
 /// The criteria of one analysed orientation.
@@ -45,7 +53,8 @@ pub struct StudyContext {
 pub struct OrientationResult {
     /// 0-based orientation index within the variant.
     pub index: usize,
-    /// How it was found (`as_built`: the base scene's supports).
+    /// How it was found: `as_built` (the base scene's supports), `plane k: ...` (the finder's
+    /// plane k as the ground, its support count and normal in the mesh's frame) or `trim: ...`.
     pub name: String,
     /// The criteria in the oriented frame.
     pub criteria: Criteria,
@@ -101,18 +110,65 @@ impl Shape {
     }
 }
 
-/// One analysed orientation: the mesh in its frame, the model that ran and its results.
+/// One analysed orientation: its scene, the mesh in its frame, the model that ran and its
+/// results.
 struct Analysed {
+    index: usize,
     name: String,
+    scene: String,
     mesh: PolyMesh,
     model: Model,
     results: FeResults,
 }
 
-/// The orientations of a finished chain. `AsBuilt`: the mesh as built, with the structure
-/// stage's supports and results. An orientation finder adds one entry per coplanar boundary
-/// plane here (rotate the mesh so the plane is the ground, run the structure stage per frame).
-fn orientations(which: Orientations, sim: &Simulation) -> Result<Vec<Analysed>, Rejection> {
+/// The analysed mesh in its oriented frame: the model's reference positions and shells (a
+/// triangle repeats its last node), so a trimmed mesh or dropped pieces are measured as analysed.
+pub fn model_mesh(r: &FeResults) -> PolyMesh {
+    let mut mesh = PolyMesh {
+        positions: r.positions.iter().map(|p| DVec3::from_array(*p)).collect(),
+        ..PolyMesh::default()
+    };
+    for c in &r.connectivity {
+        if c[2] == c[3] {
+            mesh.triangles.push([c[0], c[1], c[2]]);
+        } else {
+            mesh.quads.push(*c);
+        }
+    }
+    mesh
+}
+
+/// Run the structure stage alone on `shell` with `params` (a one-stage scene over the mesh).
+fn run_structure(
+    shell: &ShellMesh,
+    params: &StructureParams,
+    name: &str,
+) -> Result<StructureResults, String> {
+    let text = format!(
+        "Scene(name: {name:?}, stages: [Stage(name: \"structure\", run: Once, systems: [{}])])",
+        structure_ron(params)
+    );
+    let mut builder = Simulation::builder();
+    builder.world_mut().insert_resource(shell.clone());
+    let mut sim = builder.build_str(&text, name).map_err(|e| e.to_string())?;
+    sim.run(|_, _, _| {}).map_err(|e| e.to_string())?;
+    sim.world_mut()
+        .remove_resource::<StructureResults>()
+        .ok_or_else(|| "the structure stage gave no results".into())
+}
+
+/// The orientations of a finished chain, in index order.
+/// - `AsBuilt`: the chain's own structure run (index 0).
+/// - `All` / `Best(n)`: each plane of the finder's list (all, or the first `n`) as the ground:
+///   the chain's own run when it stood on that plane, else the structure stage run again on the
+///   mesh with `orientation: Index(k)`; a mesh with no plane: the chain's run on its ground
+///   trim (index 0).
+fn orientations(
+    ctx: &StudyContext,
+    v: &Variant,
+    scene: &str,
+    sim: &Simulation,
+) -> Result<Vec<Analysed>, Rejection> {
     let world = sim.world();
     let (Some(shell), Some(st)) = (
         world.get_resource::<ShellMesh>(),
@@ -123,14 +179,67 @@ fn orientations(which: Orientations, sim: &Simulation) -> Result<Vec<Analysed>, 
                 .into(),
         ));
     };
-    match which {
-        Orientations::AsBuilt => Ok(vec![Analysed {
-            name: "as_built".into(),
-            mesh: shell.mesh.clone(),
-            model: st.model.clone(),
-            results: st.results.clone(),
-        }]),
+    let own = |index: usize, name: String, scene: String| Analysed {
+        index,
+        name,
+        scene,
+        mesh: model_mesh(&st.results),
+        model: st.model.clone(),
+        results: st.results.clone(),
+    };
+    let limit = match ctx.spec.orientations {
+        Orientations::AsBuilt => return Ok(vec![own(0, "as_built".into(), scene.to_string())]),
+        Orientations::All => usize::MAX,
+        Orientations::Best(n) => n,
+    };
+    let (Some(g), Some(params)) = (&st.grounding, &ctx.structure) else {
+        return Err(Rejection::Failed(
+            "orientations All or Best need the structure stage's supports: Coplanar".into(),
+        ));
+    };
+    if g.orientations.is_empty() {
+        let what = g.trim.as_ref().map_or(0, |t| t.supports.len());
+        return Ok(vec![own(
+            0,
+            format!("trim: no planar support run, cut by the ground plane ({what} supports)"),
+            scene.to_string(),
+        )]);
     }
+    let count = g.orientations.len().min(limit);
+    let file = format!("{} ({})", ctx.base_file, v.id);
+    (0..count)
+        .into_par_iter()
+        .map(|k| {
+            let o = &g.orientations[k];
+            let name = format!(
+                "plane {k}: {} supports, normal ({:.4}, {:.4}, {:.4})",
+                o.supports.len(),
+                o.normal.x,
+                o.normal.y,
+                o.normal.z
+            );
+            let choice = OrientationChoice::Index(k);
+            let scene = with_orientation(scene, &file, choice.clone())
+                .map_err(|e| Rejection::Failed(e.to_string()))?;
+            if g.used == Some(k) {
+                return Ok(own(k, name, scene));
+            }
+            let p = StructureParams {
+                orientation: choice,
+                ..params.clone()
+            };
+            let r = run_structure(shell, &p, &format!("{file} o{k}"))
+                .map_err(|e| Rejection::Failed(format!("orientation {k}: {e}")))?;
+            Ok(Analysed {
+                index: k,
+                name,
+                scene,
+                mesh: model_mesh(&r.results),
+                model: r.model,
+                results: r.results,
+            })
+        })
+        .collect()
 }
 
 /// A finished variant: its result and the files of its folder (paths relative to it).
@@ -199,10 +308,8 @@ fn analyse(
             }
         }
     }
-    for (k, o) in orientations(ctx.spec.orientations, &sim)?
-        .into_iter()
-        .enumerate()
-    {
+    for o in orientations(ctx, v, scene, &sim)? {
+        let k = o.index;
         let s = &o.results.summary;
         if !(s.max_von_mises.is_finite() && s.max_displacement.is_finite()) {
             return Err(Rejection::Failed(format!(
@@ -222,6 +329,7 @@ fn analyse(
         ));
         let shape = serde_json::to_string(&Shape::from_results(&o.results)).unwrap_or_default();
         files.push((format!("o{k}/shape.json"), shape.into_bytes()));
+        files.push((format!("o{k}/scene.ron"), o.scene.into_bytes()));
         result.orientations.push(OrientationResult {
             index: k,
             name: o.name,

@@ -4,6 +4,7 @@
 mod cli;
 mod criteria;
 mod filter;
+mod orientations;
 mod ranking;
 mod resume;
 mod scene_text;

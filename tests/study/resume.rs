@@ -13,8 +13,8 @@ use std::path::{Path, PathBuf};
 /// a few hundred planes, a coarse triangle mesh and a short structure run.
 pub const BASE: &str = include_str!("../../scenes/study_tiny.ron");
 
-/// Four layouts: v001 is rejected by the filter (three cues at Z = 0.4 within 0.02 m); the
-/// others run the chain.
+/// Three layouts: v001 is rejected by the filter (three cues at Z = 0.4 within 0.02 m); the
+/// others run the chain, each mesh analysed on every orientation found (or its ground trim).
 const STUDY: &str = r#"Study(
     name: "tiny",
     base: "base.ron",
@@ -24,8 +24,9 @@ const STUDY: &str = r#"Study(
             [(0.8, 1.3, 0.45), (0.35, 0.4, 0.3), (1.25, 0.45, 0.55)],
             [(0.8, 1.3, 0.4), (0.35, 0.4, 0.41), (1.25, 0.45, 0.39)],
         ]),
-        Random(count: 2, cues: 3, min: (0.3, 0.3, 0.25), max: (1.3, 1.3, 0.6), seed: 11),
+        Random(count: 1, cues: 3, min: (0.3, 0.3, 0.25), max: (1.3, 1.3, 0.6), seed: 11),
     ],
+    orientations: All,
     criteria: Criteria(angle_deg: 20.0, elevation: Some((0.05, 1.0))),
 )
 "#;
@@ -81,7 +82,7 @@ fn one_run_shards_and_a_resumed_run_give_the_same_table_at_1_and_2_threads() {
     let tmp = tempfile::tempdir().unwrap();
     let study = setup(tmp.path());
     let prepared = prepare(&study).unwrap();
-    assert_eq!(prepared.plan.variants.len(), 4);
+    assert_eq!(prepared.plan.variants.len(), 3);
     assert_eq!(
         prepared.context.tolerance, 0.025,
         "half of the 0.05 m voxel"
@@ -91,7 +92,7 @@ fn one_run_shards_and_a_resumed_run_give_the_same_table_at_1_and_2_threads() {
     // one run, one thread
     let a = tmp.path().join("a");
     let report = in_pool(1, || run(&prepared, &a, Shard::default(), 1, &silent)).unwrap();
-    assert_eq!(report.ran.len(), 4);
+    assert_eq!(report.ran.len(), 3);
     assert!(report.collected && report.skipped.is_empty());
     let csv_a = std::fs::read(a.join("study.csv")).unwrap();
     let text = String::from_utf8(csv_a.clone()).unwrap();
@@ -100,7 +101,12 @@ fn one_run_shards_and_a_resumed_run_give_the_same_table_at_1_and_2_threads() {
         .skip(1)
         .map(|l| l.split(',').collect())
         .collect();
-    assert_eq!(rows.len(), 4, "{text}");
+    // one row per rejected variant, one per variant and orientation otherwise, in order
+    assert!(rows.len() >= 3, "{text}");
+    let order: Vec<(&str, &str)> = rows.iter().map(|r| (r[0], r[1])).collect();
+    let mut sorted = order.clone();
+    sorted.sort_by_key(|(v, o)| (v.to_string(), o.parse::<usize>().unwrap_or(0)));
+    assert_eq!(order, sorted, "{text}");
     assert!(
         text.contains("v001,,false,\"cues 0, 1 and 2 share Z"),
         "{text}"
@@ -138,18 +144,18 @@ fn one_run_shards_and_a_resumed_run_give_the_same_table_at_1_and_2_threads() {
     ] {
         assert!(a.join(f).is_file(), "{f}");
     }
-    // each analysed orientation has its LS-DYNA deck
+    // each analysed orientation has its LS-DYNA deck and its scene
     for r in &valid {
-        assert!(
-            a.join(format!("variants/{}/o0/structure.k", r[0]))
-                .is_file()
-        );
+        for f in ["structure.k", "scene.ron"] {
+            assert!(a.join(format!("variants/{}/o{}/{f}", r[0], r[1])).is_file());
+        }
     }
     let best = std::fs::read_to_string(a.join("best.ron")).unwrap();
-    let best_id = valid.iter().find(|r| r[r.len() - 1] == "1").unwrap()[0];
+    let top = valid.iter().find(|r| r[r.len() - 1] == "1").unwrap();
     assert_eq!(
         best,
-        std::fs::read_to_string(a.join(format!("variants/{best_id}/scene.ron"))).unwrap()
+        std::fs::read_to_string(a.join(format!("variants/{}/o{}/scene.ron", top[0], top[1])))
+            .unwrap()
     );
 
     // three shards at two threads, then collect
@@ -180,12 +186,12 @@ fn one_run_shards_and_a_resumed_run_give_the_same_table_at_1_and_2_threads() {
         "variant files"
     );
 
-    // killed midway: v002 missing, v003 half-written, a temporary folder of v002 left behind
+    // killed midway: v002 missing, v001 half-written, a temporary folder of v002 left behind
     let c = tmp.path().join("c");
     copy_dir(&a, &c);
     std::fs::remove_file(c.join("study.csv")).unwrap();
     std::fs::remove_dir_all(c.join("variants/v002")).unwrap();
-    std::fs::remove_file(c.join("variants/v003/result.json")).unwrap();
+    std::fs::remove_file(c.join("variants/v001/result.json")).unwrap();
     std::fs::create_dir_all(c.join("variants/.v002.tmp999999/o0")).unwrap();
     std::fs::write(
         c.join("variants/.v002.tmp999999/o0/structure.k"),
@@ -195,8 +201,8 @@ fn one_run_shards_and_a_resumed_run_give_the_same_table_at_1_and_2_threads() {
     let before = variant_files(&c);
     std::thread::sleep(std::time::Duration::from_millis(20));
     let r = in_pool(2, || run(&prepared, &c, Shard::default(), 2, &silent)).unwrap();
-    assert_eq!(r.ran, ["v002", "v003"]);
-    assert_eq!(r.skipped, ["v000", "v001"]);
+    assert_eq!(r.ran, ["v001", "v002"]);
+    assert_eq!(r.skipped, ["v000"]);
     assert_eq!(
         std::fs::read(c.join("study.csv")).unwrap(),
         csv_a,
@@ -205,7 +211,7 @@ fn one_run_shards_and_a_resumed_run_give_the_same_table_at_1_and_2_threads() {
     assert!(!c.join("variants/.v002.tmp999999").exists());
     let after = variant_files(&c);
     for (k, v) in &before {
-        if k.starts_with("variants/v000") || k.starts_with("variants/v001") {
+        if k.starts_with("variants/v000") {
             assert_eq!(after.get(k), Some(v), "{k} was touched");
         }
     }

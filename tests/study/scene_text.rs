@@ -54,3 +54,45 @@ fn a_base_scene_without_or_with_two_cues_entries_is_refused() {
     assert_eq!((e.line, e.col), (7, 9), "{e}");
     assert!(e.to_string().contains("found 2"), "{e}");
 }
+
+#[test]
+fn the_structure_entry_is_read_and_rewritten_standing_on_one_orientation() {
+    use deep_trails::fe::stage::{StructureParams, SupportSelection};
+    use deep_trails::fe::supports::{GroundTrim, OrientationChoice};
+    use deep_trails::study::scene_text::{structure_entry, with_orientation};
+    let scene = include_str!("../../scenes/study_base.ron");
+    let (range, p) = structure_entry(scene, "study_base.ron").unwrap();
+    assert!(scene[range.clone()].starts_with("Structure(supports: Coplanar"));
+    // the values as the scene writes them, defaults elsewhere
+    let written = StructureParams {
+        supports: SupportSelection::Coplanar,
+        plane_tolerance: Some(0.02),
+        orientation: OrientationChoice::Largest,
+        ground: GroundTrim::Cues,
+        ramp_time: 0.1,
+        end_time: 0.3,
+        output_interval: 0.05,
+        ..StructureParams::default()
+    };
+    assert_eq!(p, written);
+    let text = with_orientation(scene, "study_base.ron", OrientationChoice::Index(2)).unwrap();
+    assert_eq!(&text[..range.start], &scene[..range.start]);
+    assert!(text.ends_with(&scene[range.end..]));
+    let (_, q) = structure_entry(&text, "o2.ron").unwrap();
+    assert_eq!(
+        q,
+        StructureParams {
+            orientation: OrientationChoice::Index(2),
+            ..written
+        }
+    );
+    // the rewritten scene builds
+    deep_trails::sim::Simulation::from_scene_str(&text).unwrap();
+    // an error inside the entry names its line and column in the scene
+    let bad = scene.replace("end_time: 0.3", "end_tme: 0.3");
+    let e = structure_entry(&bad, "bad.ron").unwrap_err();
+    let at = bad.find("end_tme").unwrap();
+    let line = bad[..at].matches('\n').count() + 1;
+    let col = at - bad[..at].rfind('\n').unwrap();
+    assert_eq!((e.line, e.col), (line, col), "{e}");
+}
