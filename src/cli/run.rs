@@ -55,12 +55,16 @@ pub fn run(args: RunArgs, threads: usize) -> Result<(), CliError> {
         ))
     })?;
     let wall = t0.elapsed().as_secs_f64();
-    let files = sim.outputs(threads, wall).map_err(CliError::runtime)?;
+    // Large files (the field) are encoded straight into their files, not built in memory.
+    let files = sim
+        .outputs_streamed(threads, wall)
+        .map_err(CliError::runtime)?;
     let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
     // the same scan summary.json listed, taken before anything is overwritten
     let stale = crate::io::stale::scan(&args.out, &names);
-    for (name, bytes) in &files {
-        crate::io::write_atomic(&args.out.join(name), bytes)?;
+    let count = files.len();
+    for (name, body) in files {
+        crate::io::atomic::write_atomic_with(&args.out.join(&name), |w| body.write_to(w))?;
     }
     crate::io::stale::remove(&args.out, &stale).map_err(|e| {
         CliError::runtime(format!("{}: removing stale files: {e}", args.out.display()))
@@ -71,6 +75,6 @@ pub fn run(args: RunArgs, threads: usize) -> Result<(), CliError> {
             args.out.display()
         );
     }
-    tracing::info!("wrote {} files to {}", files.len(), args.out.display());
+    tracing::info!("wrote {count} files to {}", args.out.display());
     Ok(())
 }

@@ -6,7 +6,10 @@
 //! as base64 (`format="binary"`).
 
 use base64::Engine;
-use std::fmt::Write as _;
+use std::io::Write;
+
+/// Values encoded per block of the payload.
+const BLOCK: usize = 3 * 4096;
 
 /// A `.vti` document of one f32 cell field named `name` on a grid of `dims` cells of
 /// edge `spacing` (metres) with minimum corner `origin`; values x fastest.
@@ -17,20 +20,33 @@ pub fn vti_bytes(
     origin: [f32; 3],
     values: &[f32],
 ) -> Vec<u8> {
+    let mut out = Vec::with_capacity(vti_len(values.len()) + 1024);
+    write_vti(&mut out, name, dims, spacing, origin, values).expect("writing to memory");
+    out
+}
+
+/// Base64 length of the payload (the u64 byte count, then the values).
+fn vti_len(n: usize) -> usize {
+    (8 + 4 * n).div_ceil(3) * 4
+}
+
+/// Write the document of [`vti_bytes`] to `w`, encoding the values block by block (a few tens
+/// of KiB of buffers whatever the grid size, where the document of a 256^3 grid is 89 MiB).
+pub fn write_vti(
+    w: &mut dyn Write,
+    name: &str,
+    dims: [usize; 3],
+    spacing: f32,
+    origin: [f32; 3],
+    values: &[f32],
+) -> std::io::Result<()> {
     assert_eq!(
         values.len(),
         dims[0] * dims[1] * dims[2],
         "values match dims"
     );
-    let mut raw = Vec::with_capacity(8 + values.len() * 4);
-    raw.extend_from_slice(&((values.len() * 4) as u64).to_le_bytes());
-    for v in values {
-        raw.extend_from_slice(&v.to_le_bytes());
-    }
-    let b64 = base64::engine::general_purpose::STANDARD.encode(&raw);
-    let mut s = String::with_capacity(b64.len() + 1024);
-    let _ = write!(
-        s,
+    write!(
+        w,
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n\
          <ImageData WholeExtent=\"0 {} 0 {} 0 {}\" Origin=\"{} {} {}\" Spacing=\"{s3} {s3} {s3}\">\n\
          <Piece Extent=\"0 {} 0 {} 0 {}\">\n<CellData Scalars=\"{name}\">\n\
@@ -45,10 +61,38 @@ pub fn vti_bytes(
         dims[1],
         dims[2],
         s3 = spacing
-    );
-    s.push_str(&b64);
-    s.push_str("\n</DataArray>\n</CellData>\n</Piece>\n</ImageData>\n</VTKFile>\n");
-    s.into_bytes()
+    )?;
+    let engine = &base64::engine::general_purpose::STANDARD;
+    let mut raw: Vec<u8> = Vec::with_capacity(4 * BLOCK + 8);
+    let mut b64: Vec<u8> = Vec::with_capacity((4 * BLOCK + 8).div_ceil(3) * 4);
+    // The payload is one byte stream: the u64 length, then the values. It is cut into blocks
+    // of a multiple of 3 bytes, so the 8 header bytes ride with the first values and the last
+    // block alone may carry padding.
+    raw.extend_from_slice(&((values.len() * 4) as u64).to_le_bytes());
+    let mut rest = values;
+    loop {
+        let room = (4 * BLOCK + 8 - raw.len()) / 4;
+        let (now, later) = rest.split_at(room.min(rest.len()));
+        for v in now {
+            raw.extend_from_slice(&v.to_le_bytes());
+        }
+        rest = later;
+        let whole = if rest.is_empty() {
+            raw.len()
+        } else {
+            raw.len() / 3 * 3
+        };
+        b64.resize(whole.div_ceil(3) * 4, 0);
+        let len = engine
+            .encode_slice(&raw[..whole], &mut b64)
+            .map_err(std::io::Error::other)?;
+        w.write_all(&b64[..len])?;
+        raw.drain(..whole);
+        if rest.is_empty() {
+            break;
+        }
+    }
+    w.write_all(b"\n</DataArray>\n</CellData>\n</Piece>\n</ImageData>\n</VTKFile>\n")
 }
 
 #[cfg(test)]
@@ -73,5 +117,24 @@ mod tests {
             .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
             .collect();
         assert_eq!(back, v);
+    }
+
+    #[test]
+    fn blocks_join_into_one_base64_string() {
+        // Sizes around the block edges: the streamed document equals one encoding of the whole
+        // payload.
+        for n in [0usize, 1, 2, 3, BLOCK - 2, BLOCK - 1, BLOCK, 3 * BLOCK + 1] {
+            let v: Vec<f32> = (0..n).map(|i| i as f32 * 0.25 - 3.0).collect();
+            let doc = vti_bytes("a", [n, 1, 1], 1.0, [0.0; 3], &v);
+            let mut raw = ((n * 4) as u64).to_le_bytes().to_vec();
+            for x in &v {
+                raw.extend_from_slice(&x.to_le_bytes());
+            }
+            let want = base64::engine::general_purpose::STANDARD.encode(&raw);
+            let text = String::from_utf8(doc).unwrap();
+            let line = text.lines().nth(6).unwrap();
+            assert_eq!(line.len(), vti_len(n));
+            assert!(line == want, "n = {n}");
+        }
     }
 }

@@ -47,6 +47,40 @@ pub type DocumentFn = fn(&World, &Files, &Value) -> Result<Vec<u8>, OutputError>
 /// Builds one `summary.json` section from the finished world; `None` leaves the key out.
 pub type SectionFn = fn(&World) -> Option<Value>;
 
+/// Writes one file's bytes to `w` (its destination file, or memory), borrowing the world.
+pub type WriteFn<'w> = Box<dyn FnOnce(&mut dyn std::io::Write) -> std::io::Result<()> + 'w>;
+
+/// A large file written straight to its destination instead of being built in memory (the
+/// voxel field: 89 MiB of base64 at 256^3). Checks the finished world first, so an error
+/// here still means nothing is written, then returns the writer; `Ok(None)` when the stage
+/// that makes it did not run.
+pub type StreamFn = for<'w> fn(&'w World) -> Result<Option<WriteFn<'w>>, OutputError>;
+
+/// A registered output: built in memory, or one streamed file.
+#[derive(Clone, Copy)]
+enum Output {
+    Files(OutputFn),
+    Stream(&'static str, StreamFn),
+}
+
+/// The content of one output file of [`collect_streamed`].
+pub enum Body<'w> {
+    /// Built in memory.
+    Bytes(Vec<u8>),
+    /// Written on demand (see [`StreamFn`]).
+    Stream(WriteFn<'w>),
+}
+
+impl Body<'_> {
+    /// Write the content to `w`.
+    pub fn write_to(self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        match self {
+            Body::Bytes(b) => w.write_all(&b),
+            Body::Stream(f) => f(w),
+        }
+    }
+}
+
 /// Why the outputs of a run could not be built (nothing is written then).
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
@@ -101,7 +135,7 @@ impl OutputError {
 /// Every registered output and summary section, in registration order.
 #[derive(Resource, Default, Clone)]
 pub struct OutputRegistry {
-    outputs: Vec<(&'static str, OutputFn)>,
+    outputs: Vec<(&'static str, Output)>,
     documents: Vec<(&'static str, &'static str, DocumentFn)>,
     sections: Vec<(&'static str, SectionFn)>,
 }
@@ -127,7 +161,15 @@ impl OutputRegistry {
             self.outputs.iter().all(|(n, _)| *n != name),
             "output `{name}` registered twice"
         );
-        self.outputs.push((name, f));
+        self.outputs.push((name, Output::Files(f)));
+    }
+    /// Register a streamed output under `name`, writing `file`. Panics if the name is taken.
+    pub fn add_streamed_output(&mut self, name: &'static str, file: &'static str, f: StreamFn) {
+        assert!(
+            self.outputs.iter().all(|(n, _)| *n != name),
+            "output `{name}` registered twice"
+        );
+        self.outputs.push((name, Output::Stream(file, f)));
     }
     /// Register a document under `name`, written as `file`. Panics if the name is taken.
     pub fn add_document(&mut self, name: &'static str, file: &'static str, f: DocumentFn) {
@@ -161,6 +203,14 @@ impl OutputRegistry {
 pub trait RegisterOutputs {
     /// Register an output (one or more files) under a unique `name`.
     fn add_output(&mut self, name: &'static str, f: OutputFn) -> &mut Self;
+    /// Register an output of one large `file` written straight to its destination (see
+    /// [`StreamFn`]) under a unique `name`.
+    fn add_streamed_output(
+        &mut self,
+        name: &'static str,
+        file: &'static str,
+        f: StreamFn,
+    ) -> &mut Self;
     /// Register a document about the whole run, written as `file` (see [`DocumentFn`]).
     fn add_document(&mut self, name: &'static str, file: &'static str, f: DocumentFn) -> &mut Self;
     /// Register the `summary.json` section `key`.
@@ -172,6 +222,17 @@ impl RegisterOutputs for bevy_app::App {
         self.world_mut()
             .get_resource_or_init::<OutputRegistry>()
             .add_output(name, f);
+        self
+    }
+    fn add_streamed_output(
+        &mut self,
+        name: &'static str,
+        file: &'static str,
+        f: StreamFn,
+    ) -> &mut Self {
+        self.world_mut()
+            .get_resource_or_init::<OutputRegistry>()
+            .add_streamed_output(name, file, f);
         self
     }
     fn add_document(&mut self, name: &'static str, file: &'static str, f: DocumentFn) -> &mut Self {
@@ -331,27 +392,72 @@ pub fn summary(world: &World, threads: usize, wall_seconds: f64, files: &[&str])
 }
 
 /// Every output of a finished run in registration order, then the documents, `summary.json`
-/// last. Fails on the
-/// first output that cannot be built, or when two outputs name the same file.
+/// last, all built in memory (streamed outputs too). Fails on the first output that cannot be
+/// built, or when two outputs name the same file.
 pub fn collect(world: &World, threads: usize, wall_seconds: f64) -> Result<Files, OutputError> {
     let mut files = Files::new();
-    let mut owner: Vec<&'static str> = Vec::new();
-    if let Some(reg) = world.get_resource::<OutputRegistry>() {
-        for (name, f) in &reg.outputs {
-            for (file, bytes) in f(world)?.unwrap_or_default() {
-                if let Some(i) = files.iter().position(|(n, _)| *n == file) {
-                    return Err(OutputError::Duplicate {
-                        file,
-                        first: owner[i],
-                        second: name,
-                    });
-                }
-                files.push((file, bytes));
-                owner.push(name);
+    for (name, body) in collect_streamed(world, threads, wall_seconds)? {
+        let bytes = match body {
+            Body::Bytes(b) => b,
+            Body::Stream(f) => {
+                let mut b = Vec::new();
+                f(&mut b).map_err(|e| OutputError::encode(&name, e))?;
+                b
             }
+        };
+        files.push((name, bytes));
+    }
+    Ok(files)
+}
+
+/// As [`collect`], but the streamed outputs are left as writers for the caller to run into
+/// their files (the documents see only the files built in memory). Every check has run when
+/// this returns: an error means nothing need be written.
+pub fn collect_streamed(
+    world: &World,
+    threads: usize,
+    wall_seconds: f64,
+) -> Result<Vec<(String, Body<'_>)>, OutputError> {
+    // The files built in memory (what the documents see), and every file in order: an index
+    // into `plain` or a writer.
+    let mut plain = Files::new();
+    let mut order: Vec<(String, Option<WriteFn<'_>>)> = Vec::new();
+    let mut owner: Vec<&'static str> = Vec::new();
+    let outputs = world
+        .get_resource::<OutputRegistry>()
+        .map(|r| r.outputs.clone())
+        .unwrap_or_default();
+    for (name, output) in outputs {
+        let built: Vec<(String, Result<Vec<u8>, WriteFn<'_>>)> = match output {
+            Output::Files(f) => f(world)?
+                .unwrap_or_default()
+                .into_iter()
+                .map(|(n, b)| (n, Ok(b)))
+                .collect(),
+            Output::Stream(file, f) => f(world)?
+                .map(|w| (file.to_string(), Err(w)))
+                .into_iter()
+                .collect(),
+        };
+        for (file, body) in built {
+            if let Some(i) = order.iter().position(|(n, _)| *n == file) {
+                return Err(OutputError::Duplicate {
+                    file,
+                    first: owner[i],
+                    second: name,
+                });
+            }
+            match body {
+                Ok(bytes) => {
+                    plain.push((file.clone(), bytes));
+                    order.push((file, None));
+                }
+                Err(w) => order.push((file, Some(w))),
+            }
+            owner.push(name);
         }
     }
-    if files.iter().any(|(n, _)| n == "summary.json") {
+    if order.iter().any(|(n, _)| n == "summary.json") {
         return Err(OutputError::invalid(
             "summary.json",
             "an output may not write the engine's summary file",
@@ -362,7 +468,7 @@ pub fn collect(world: &World, threads: usize, wall_seconds: f64) -> Result<Files
         .map(|r| r.documents.clone())
         .unwrap_or_default();
     for (name, file, _) in &documents {
-        if let Some(i) = files.iter().position(|(n, _)| n == file) {
+        if let Some(i) = order.iter().position(|(n, _)| n == file) {
             return Err(OutputError::Duplicate {
                 file: file.to_string(),
                 first: owner[i],
@@ -370,16 +476,27 @@ pub fn collect(world: &World, threads: usize, wall_seconds: f64) -> Result<Files
             });
         }
     }
-    let mut names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+    let mut names: Vec<&str> = order.iter().map(|(n, _)| n.as_str()).collect();
     names.extend(documents.iter().map(|(_, file, _)| *file));
     names.push("summary.json");
     let summary = summary(world, threads, wall_seconds, &names);
-    let mut built = Files::new();
+    let mut built = Vec::new();
     for (_, file, f) in &documents {
-        built.push((file.to_string(), f(world, &files, &summary)?));
+        built.push((file.to_string(), Body::Bytes(f(world, &plain, &summary)?)));
     }
     let text = serde_json::to_string_pretty(&summary)?;
+    let mut plain = plain.into_iter();
+    let mut files: Vec<(String, Body<'_>)> = order
+        .into_iter()
+        .map(|(name, w)| match w {
+            Some(w) => (name, Body::Stream(w)),
+            None => {
+                let (_, bytes) = plain.next().expect("one plain file per slot");
+                (name, Body::Bytes(bytes))
+            }
+        })
+        .collect();
     files.extend(built);
-    files.push(("summary.json".into(), text.into_bytes()));
+    files.push(("summary.json".into(), Body::Bytes(text.into_bytes())));
     Ok(files)
 }

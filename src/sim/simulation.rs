@@ -375,6 +375,16 @@ impl Simulation {
     ) -> Result<super::outputs::Files, super::OutputError> {
         super::outputs::collect(self.world(), threads, wall_seconds)
     }
+    /// As [`outputs`](Self::outputs), but large files (the voxel field) are left as writers
+    /// to run straight into their files (see
+    /// [`outputs::collect_streamed`](super::outputs::collect_streamed)).
+    pub fn outputs_streamed(
+        &self,
+        threads: usize,
+        wall_seconds: f64,
+    ) -> Result<Vec<(String, super::outputs::Body<'_>)>, super::OutputError> {
+        super::outputs::collect_streamed(self.world(), threads, wall_seconds)
+    }
     /// The world, writable.
     pub fn world_mut(&mut self) -> &mut World {
         self.app.world_mut()
