@@ -131,7 +131,7 @@ impl SimSystem for Diffuse {
 static ZEROS: [f32; 4096] = [0.0; 4096];
 
 thread_local! {
-    /// Per-thread scratch rows for [`sweep_row`].
+    /// Per-thread scratch: the plane of [`pair_sums`] and the two rows of [`sweep_row`].
     static SCRATCH: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
@@ -152,26 +152,67 @@ impl VoxelField {
             zeros_owned = vec![0.0; nx];
             &zeros_owned
         };
+        let wide = wide_lanes();
         dst.par_chunks_mut(plane)
             .enumerate()
             .for_each(|(z, out_plane)| {
-                for y in 0..ny {
-                    let row = |dy: i64, dz: i64| -> Option<&[f32]> {
-                        let yy = wrap(y as i64 + dy, ny, boundary)?;
-                        let zz = wrap(z as i64 + dz, nz, boundary)?;
-                        let s = (yy + ny * zz) * nx;
-                        Some(&src[s..s + nx])
-                    };
-                    let centre = row(0, 0).expect("centre row exists");
-                    let faces = [row(-1, 0), row(1, 0), row(0, -1), row(0, 1)];
-                    let edges = [row(-1, -1), row(-1, 1), row(1, -1), row(1, 1)];
-                    let out = &mut out_plane[y * nx..(y + 1) * nx];
-                    sweep_row(out, centre, &faces, &edges, zeros, c, boundary);
-                }
+                let row = |y: usize, dz: i64| -> Option<&[f32]> {
+                    let zz = wrap(z as i64 + dz, nz, boundary)?;
+                    let s = (y + ny * zz) * nx;
+                    Some(&src[s..s + nx])
+                };
+                SCRATCH.with(|cell| {
+                    let mut scratch = cell.borrow_mut();
+                    scratch.resize(plane + 2 * nx, 0.0);
+                    let (pz, rows) = scratch.split_at_mut(plane);
+                    // The pairs (y, z - 1) + (y, z + 1) of every row of the plane, once: each
+                    // is the two z-faces of row y and half the edges of rows y - 1 and y + 1.
+                    for y in 0..ny {
+                        let (lo, hi) = (row(y, -1).unwrap_or(zeros), row(y, 1).unwrap_or(zeros));
+                        pair_sums(&mut pz[y * nx..(y + 1) * nx], lo, hi, wide);
+                    }
+                    let pz = &*pz;
+                    for y in 0..ny {
+                        let at = |dy: i64| wrap(y as i64 + dy, ny, boundary);
+                        let row2 = |dy: i64, dz: i64| row(at(dy)?, dz);
+                        let centre = row2(0, 0).expect("centre row exists");
+                        let faces = [row2(-1, 0), row2(1, 0), row2(0, -1), row2(0, 1)];
+                        let edges = [row2(-1, -1), row2(-1, 1), row2(1, -1), row2(1, 1)];
+                        let pz_row =
+                            |y: Option<usize>| y.map_or(zeros, |y| &pz[y * nx..(y + 1) * nx]);
+                        let pairs = [pz_row(at(-1)), pz_row(Some(y)), pz_row(at(1))];
+                        let out = &mut out_plane[y * nx..(y + 1) * nx];
+                        let sweep = Sweep {
+                            c0: centre,
+                            faces: &faces,
+                            edges: &edges,
+                            pairs,
+                            zeros,
+                            c,
+                            boundary,
+                            wide,
+                        };
+                        sweep_row(out, &sweep, rows);
+                    }
+                });
             });
         self.data = dst;
         self.back = src;
         self.apply_mask();
+    }
+}
+
+/// Whether this CPU runs the row loops 8 lanes wide (AVX2, detected at run time; the default
+/// x86-64 target compiles them 4 wide). The lanes compute the same IEEE operations in the same
+/// order, so the result is the same bits either way.
+fn wide_lanes() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
     }
 }
 
@@ -187,18 +228,48 @@ fn wrap(i: i64, n: usize, b: Boundary) -> Option<usize> {
     }
 }
 
-/// One output row. `faces` are the rows at (dy, dz) = (-1,0), (1,0), (0,-1), (0,1); `edges` the
-/// four diagonal rows; None = outside the grid.
-fn sweep_row(
-    out: &mut [f32],
-    c0: &[f32],
-    faces: &[Option<&[f32]>; 4],
-    edges: &[Option<&[f32]>; 4],
-    zeros: &[f32],
+/// `out[i] = a[i] + b[i]`.
+fn pair_sums(out: &mut [f32], a: &[f32], b: &[f32], wide: bool) {
+    #[inline(always)]
+    fn body(out: &mut [f32], a: &[f32], b: &[f32]) {
+        for ((o, &a), &b) in out.iter_mut().zip(a).zip(b) {
+            *o = a + b;
+        }
+    }
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn wide_body(out: &mut [f32], a: &[f32], b: &[f32]) {
+        body(out, a, b)
+    }
+    #[cfg(target_arch = "x86_64")]
+    if wide {
+        // SAFETY: `wide` is only true where AVX2 was detected (`wide_lanes`).
+        return unsafe { wide_body(out, a, b) };
+    }
+    let _ = wide;
+    body(out, a, b)
+}
+
+/// The rows one output row of the sweep reads.
+struct Sweep<'a> {
+    /// The centre row.
+    c0: &'a [f32],
+    /// Rows at (dy, dz) = (-1,0), (1,0), (0,-1), (0,1); None = outside the grid.
+    faces: &'a [Option<&'a [f32]>; 4],
+    /// The four diagonal rows (-1,-1), (-1,1), (1,-1), (1,1).
+    edges: &'a [Option<&'a [f32]>; 4],
+    /// Pair sums (dz = -1) + (dz = +1) of the rows dy = -1, 0, +1 (zeros where dy is outside).
+    pairs: [&'a [f32]; 3],
+    zeros: &'a [f32],
     c: Coefficients,
     boundary: Boundary,
-) {
+    wide: bool,
+}
+
+/// One output row; `scratch` holds two rows.
+fn sweep_row(out: &mut [f32], s: &Sweep<'_>, scratch: &mut [f32]) {
     let nx = out.len();
+    let (faces, edges, c, boundary) = (s.faces, s.edges, s.c, s.boundary);
     // Neighbours outside the grid: closed faces exchange nothing with them (they count as the
     // centre's own value), absorbing faces see zero. Missing rows are replaced by zeros and the
     // centre coefficient is corrected for the neighbours that really exchange.
@@ -208,46 +279,21 @@ fn sweep_row(
         Boundary::Closed => (2.0 + pf, 2.0 * pf + pe, 2.0 * pe),
         _ => (6.0, 12.0, 8.0),
     };
-    let f: [&[f32]; 4] = faces.map(|r| &r.unwrap_or(zeros)[..nx]);
-    let e: [&[f32]; 4] = edges.map(|r| &r.unwrap_or(zeros)[..nx]);
-    let c0 = &c0[..nx];
+    let f: [&[f32]; 4] = faces.map(|r| &r.unwrap_or(s.zeros)[..nx]);
+    let e: [&[f32]; 4] = edges.map(|r| &r.unwrap_or(s.zeros)[..nx]);
+    let c0 = &s.c0[..nx];
     if nx >= 3 {
-        // Sums of the four face rows (F) and four edge rows (E) at each x, then
-        //   faces   = c0[x-1] + c0[x+1] + F[x]
-        //   edges   = F[x-1] + F[x+1] + E[x]
-        //   corners = E[x-1] + E[x+1]
-        // All loops run over equal-length slices, so they vectorise without bounds checks
-        // (measured 3x faster than indexing the nine rows directly).
-        SCRATCH.with(|cell| {
-            let mut scratch = cell.borrow_mut();
-            scratch.resize(2 * nx, 0.0);
-            let (fs, es) = scratch.split_at_mut(nx);
-            let (f0, f1, f2, f3) = (f[0], f[1], f[2], f[3]);
-            for i in 0..nx {
-                fs[i] = (f0[i] + f1[i]) + (f2[i] + f3[i]);
-            }
-            let (e0, e1, e2, e3) = (e[0], e[1], e[2], e[3]);
-            for i in 0..nx {
-                es[i] = (e0[i] + e1[i]) + (e2[i] + e3[i]);
-            }
-            let n = nx - 2;
-            let (cl, cm, cr) = (&c0[..n], &c0[1..n + 1], &c0[2..n + 2]);
-            let (fl, fm, fr) = (&fs[..n], &fs[1..n + 1], &fs[2..n + 2]);
-            let (el, em, er) = (&es[..n], &es[1..n + 1], &es[2..n + 2]);
-            let o = &mut out[1..n + 1];
-            for i in 0..n {
-                let u = cm[i];
-                let sf = cl[i] + cr[i] + fm[i];
-                let se = fl[i] + fr[i] + em[i];
-                let sc = el[i] + er[i];
-                // Difference form u + c (s - n u): rounding errors do not bias the total the way
-                // a precomputed centre weight 1 - sum(c n) would (measured: 1e-6 drift in 50 steps).
-                o[i] = c.keep
-                    * (u + c.face * (sf - nf * u)
-                        + c.edge * (se - ne * u)
-                        + c.corner * (sc - nc * u));
-            }
-        });
+        let (fs, es) = scratch[..2 * nx].split_at_mut(nx);
+        let k = (nf, ne, nc);
+        #[cfg(target_arch = "x86_64")]
+        if s.wide {
+            // SAFETY: `wide` is only true where AVX2 was detected (`wide_lanes`).
+            unsafe { interior_wide(out, c0, f, s.pairs, fs, es, c, k) };
+        } else {
+            interior(out, c0, f, s.pairs, fs, es, c, k);
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        interior(out, c0, f, s.pairs, fs, es, c, k);
     }
     // The two end voxels of the row: x - 1 or x + 1 may fall outside.
     let ends: &[usize] = if nx == 1 { &[0] } else { &[0, nx - 1] };
@@ -295,6 +341,69 @@ fn sweep_row(
             _ => (6.0, 12.0, 8.0),
         };
         out[x] = c.keep
+            * (u + c.face * (sf - nf * u) + c.edge * (se - ne * u) + c.corner * (sc - nc * u));
+    }
+}
+
+/// [`interior`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn interior_wide(
+    out: &mut [f32],
+    c0: &[f32],
+    f: [&[f32]; 4],
+    pairs: [&[f32]; 3],
+    fs: &mut [f32],
+    es: &mut [f32],
+    c: Coefficients,
+    k: (f32, f32, f32),
+) {
+    interior(out, c0, f, pairs, fs, es, c, k)
+}
+
+/// The voxels 1 ..= nx - 2 of a row, whose x - 1 and x + 1 are in the row.
+///
+/// Sums of the four face rows (F) and four edge rows (E) at each x, then
+///   faces   = c0[x-1] + c0[x+1] + F[x]
+///   edges   = F[x-1] + F[x+1] + E[x]
+///   corners = E[x-1] + E[x+1]
+/// with F = (face y-1 + face y+1) + pair(y) and E = pair(y-1) + pair(y+1), the pairs being
+/// the (z-1) + (z+1) sums shared by three rows (the same additions in the same order as summing
+/// the eight rows per row, so the same bits). All loops run over equal-length slices, so they
+/// vectorise without bounds checks (measured 3x faster than indexing the nine rows directly).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn interior(
+    out: &mut [f32],
+    c0: &[f32],
+    f: [&[f32]; 4],
+    pairs: [&[f32]; 3],
+    fs: &mut [f32],
+    es: &mut [f32],
+    c: Coefficients,
+    (nf, ne, nc): (f32, f32, f32),
+) {
+    let nx = out.len();
+    let (f0, f1, pm, p0, pp) = (f[0], f[1], pairs[0], pairs[1], pairs[2]);
+    let (f0, f1, pm, p0, pp) = (&f0[..nx], &f1[..nx], &pm[..nx], &p0[..nx], &pp[..nx]);
+    for i in 0..nx {
+        fs[i] = (f0[i] + f1[i]) + p0[i];
+        es[i] = pm[i] + pp[i];
+    }
+    let n = nx - 2;
+    let (cl, cm, cr) = (&c0[..n], &c0[1..n + 1], &c0[2..n + 2]);
+    let (fl, fm, fr) = (&fs[..n], &fs[1..n + 1], &fs[2..n + 2]);
+    let (el, em, er) = (&es[..n], &es[1..n + 1], &es[2..n + 2]);
+    let o = &mut out[1..n + 1];
+    for i in 0..n {
+        let u = cm[i];
+        let sf = cl[i] + cr[i] + fm[i];
+        let se = fl[i] + fr[i] + em[i];
+        let sc = el[i] + er[i];
+        // Difference form u + c (s - n u): rounding errors do not bias the total the way
+        // a precomputed centre weight 1 - sum(c n) would (measured: 1e-6 drift in 50 steps).
+        o[i] = c.keep
             * (u + c.face * (sf - nf * u) + c.edge * (se - ne * u) + c.corner * (sc - nc * u));
     }
 }
