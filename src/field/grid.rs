@@ -6,8 +6,9 @@ use bevy_ecs::prelude::*;
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-/// Bytes the engine allocates per voxel: two f32 buffers, a u32 occupancy slot and a mask byte.
-pub const BYTES_PER_VOXEL: u64 = 13;
+/// Bytes the engine allocates per voxel: two f32 buffers, a mask byte and the occupancy bit
+/// (counted as a byte).
+pub const BYTES_PER_VOXEL: u64 = 10;
 
 /// What the faces of the grid do.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

@@ -1,10 +1,11 @@
 //! `Deposit(...)`: agents that moved add chemo-attractant at their voxel (Jones 2010 depT).
 
-use super::agent::{Agent, Moved, Position};
+use super::agent::{Agent, AgentScratch, Moved, Position};
 use crate::field::VoxelField;
 use crate::sim::Phase;
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use bevy_ecs::prelude::*;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 crate::sim_params! {
@@ -41,21 +42,81 @@ impl SimSystem for Deposit {
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
+        world.init_resource::<AgentScratch>();
         let amount = self.amount;
         Ok(system(
             move |mut field: ResMut<VoxelField>,
+                  mut buffers: ResMut<AgentScratch>,
                   agents: Query<(&Position, &Moved), With<Agent>>| {
-                // One agent per voxel, so no two deposits land on the same voxel: the sum does not
-                // depend on visiting order.
+                let AgentScratch {
+                    voxels, bucketed, ..
+                } = &mut *buffers;
                 let field = &mut *field;
-                for (p, m) in &agents {
-                    if m.0
-                        && let Some(i) = field.index_of(p.0)
-                    {
-                        field.values_mut()[i] += amount;
-                    }
-                }
+                voxels.clear();
+                voxels.extend(
+                    agents
+                        .iter()
+                        .filter(|(_, m)| m.0)
+                        .filter_map(|(p, _)| field.index_of(p.0))
+                        .map(|i| i as u32),
+                );
+                deposit(field.values_mut(), voxels, bucketed, amount);
             },
         ))
+    }
+}
+
+/// Slabs the field is cut into for parallel deposition (a fixed number, so the work split
+/// never depends on the thread count).
+const SLABS: usize = 64;
+
+/// Add `amount` at every voxel of `voxels` (a voxel listed twice gets it twice).
+///
+/// Every deposit adds the same amount, so the order of the additions to one voxel does not
+/// change a bit of the sum, and neither does the order between voxels. That lets the voxels
+/// be bucketed by slab of the field (a counting sort) and the slabs filled in parallel: each
+/// slab is 1/64 of the field, so its random writes hit cache instead of memory, where visiting
+/// the agents in id order wrote all over the field.
+pub fn deposit(values: &mut [f32], voxels: &[u32], bucketed: &mut Vec<u32>, amount: f32) {
+    let slab = values.len().div_ceil(SLABS).max(1);
+    let mut start = [0usize; SLABS + 1];
+    for &v in voxels {
+        start[v as usize / slab + 1] += 1;
+    }
+    for s in 0..SLABS {
+        start[s + 1] += start[s];
+    }
+    bucketed.resize(voxels.len(), 0);
+    let mut next = start;
+    for &v in voxels {
+        let s = v as usize / slab;
+        bucketed[next[s]] = v;
+        next[s] += 1;
+    }
+    values
+        .par_chunks_mut(slab)
+        .enumerate()
+        .for_each(|(s, chunk)| {
+            let base = s * slab;
+            for &v in &bucketed[start[s]..start[s + 1]] {
+                chunk[v as usize - base] += amount;
+            }
+        });
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn bucketed_deposit_equals_the_plain_loop() {
+        let n = 1000;
+        let mut r = crate::sim::StreamRng::new(9, 0, 0);
+        let voxels: Vec<u32> = (0..700).map(|_| (r.next_u64() % n as u64) as u32).collect();
+        let mut a: Vec<f32> = (0..n).map(|i| i as f32 * 0.37).collect();
+        let mut b = a.clone();
+        for &v in &voxels {
+            a[v as usize] += 5.0;
+        }
+        super::deposit(&mut b, &voxels, &mut Vec::new(), 5.0);
+        assert_eq!(a, b);
     }
 }

@@ -1,12 +1,15 @@
 //! `Move(...)`: the motor stage of Jones (2010): step forward if the target voxel is free,
 //! otherwise stay and pick a random heading; with probability pCD take a random heading instead.
 
-use super::agent::{Agent, Heading, Moved, Occupancy, Position, TrailsStats};
+use super::agent::{
+    Agent, AgentScratch, Heading, Moved, NO_PROBE, Occupancy, Position, TrailsStats,
+};
 use crate::field::VoxelField;
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Clock, Phase, Seed, StableId, StreamRng};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// What an agent does at the faces of the grid.
@@ -72,28 +75,108 @@ impl SimSystem for Move {
     fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;
         world.init_resource::<TrailsStats>();
+        world.init_resource::<AgentScratch>();
         let p = self.clone();
+        let mut by_id: Vec<u32> = Vec::new();
+        let mut by_id_of: Vec<u64> = Vec::new();
         Ok(system(
             move |field: Res<VoxelField>,
                   occupancy: Option<ResMut<Occupancy>>,
                   seed: Res<Seed>,
                   clock: Res<Clock>,
                   mut stats: ResMut<TrailsStats>,
+                  mut buffers: ResMut<AgentScratch>,
                   mut agents: Query<AgentMut, With<Agent>>| {
                 let Some(mut occ) = occupancy else { return };
-                // Agents move one at a time in stable-id order: who takes a contested voxel
-                // never depends on scheduling.
-                let n = in_id_order(&mut agents, |(_, id, mut pos, mut h, mut moved)| {
-                    let mut rng = StreamRng::new(seed.0, id.0, clock.step);
-                    let (p2, h2, m) = motor(&p, &field, &mut occ.0, id.0, pos.0, h.0, &mut rng);
+                let AgentScratch {
+                    state,
+                    ids,
+                    probes,
+                    flags,
+                    ..
+                } = &mut *buffers;
+                state.clear();
+                ids.clear();
+                for (_, id, pos, h, _) in &agents {
+                    ids.push(id.0);
+                    state.push((pos.0, h.0));
+                }
+                let n = ids.len();
+                let (seed, step) = (seed.0, clock.step);
+                // 1. Every agent's plan, in parallel: it depends only on the agent.
+                probes.resize(n, [NO_PROBE; 2]);
+                probes
+                    .par_chunks_mut(CHUNK)
+                    .zip(state.par_chunks(CHUNK))
+                    .zip(ids.par_chunks(CHUNK))
+                    .for_each(|((probes, state), ids)| {
+                        for ((pr, &(pos, h)), &id) in probes.iter_mut().zip(state).zip(ids) {
+                            let mut rng = StreamRng::new(seed, id, step);
+                            *pr = match plan(&p, &field, pos, h, &mut rng) {
+                                Plan::Probe { from, to, .. } => [from as u32, to as u32],
+                                Plan::Done(..) => [NO_PROBE; 2],
+                            };
+                        }
+                    });
+                // 2. The occupancy probes one agent at a time in stable-id order: who takes a
+                // contested voxel never depends on scheduling. Only this loop is serial; the
+                // grid is a bitmap, so it stays in cache.
+                flags.clear();
+                flags.resize(n, false);
+                let sorted = ids.is_sorted_by(|a, b| a < b);
+                // Despawns (population shrinkage) reorder the component table; the id order
+                // is then sorted once and kept while the table holds the same agents.
+                if !sorted && by_id_of.as_slice() != ids.as_slice() {
+                    by_id.clear();
+                    by_id.extend(0..n as u32);
+                    by_id.sort_unstable_by_key(|&i| ids[i as usize]);
+                    by_id_of.clone_from(ids);
+                }
+                let mut probe = |i: usize| {
+                    let [from, to] = probes[i];
+                    if from == NO_PROBE {
+                        return;
+                    }
+                    if occ.is_set(to as usize) {
+                        flags[i] = true;
+                    } else {
+                        occ.clear(from as usize);
+                        occ.set(to as usize);
+                    }
+                };
+                if sorted {
+                    (0..n).for_each(&mut probe);
+                } else {
+                    by_id.iter().for_each(|&i| probe(i as usize));
+                }
+                // 3. Every agent's outcome, in parallel: the plan again (it is a pure function
+                // of the agent and its stream) resolved by the probe.
+                state
+                    .par_chunks_mut(CHUNK)
+                    .zip(flags.par_chunks_mut(CHUNK))
+                    .zip(ids.par_chunks(CHUNK))
+                    .for_each(|((state, flags), ids)| {
+                        for ((s, f), &id) in state.iter_mut().zip(flags).zip(ids) {
+                            let mut rng = StreamRng::new(seed, id, step);
+                            let (pos, h, moved) =
+                                resolve(plan(&p, &field, s.0, s.1, &mut rng), s.0, *f, &mut rng);
+                            *s = (pos, h);
+                            *f = moved;
+                        }
+                    });
+                for ((_, _, mut pos, mut h, mut moved), (&(p2, h2), &m)) in
+                    agents.iter_mut().zip(state.iter().zip(flags.iter()))
+                {
                     if pos.0 != p2 {
                         pos.0 = p2;
                     }
                     if h.0 != h2 {
                         h.0 = h2;
                     }
-                    moved.0 = m;
-                });
+                    if moved.0 != m {
+                        moved.0 = m;
+                    }
+                }
                 stats.agent_steps += n as u64;
                 stats.steps += 1;
                 if stats.stages.last() != Some(&clock.stage) {
@@ -104,6 +187,9 @@ impl SimSystem for Move {
     }
 }
 
+/// Agents per parallel work item (fixed, so the split never depends on the thread count).
+const CHUNK: usize = 4096;
+
 /// The query data the motor stage writes.
 pub type AgentMut = (
     Entity,
@@ -113,51 +199,30 @@ pub type AgentMut = (
     &'static mut Moved,
 );
 
-/// Visit the query's agents in increasing [`StableId`]; uses the query's own order when it is
-/// already sorted (the usual case: agents are spawned in id order and never change archetype),
-/// otherwise sorts the entities by id. Returns the number visited.
-pub fn in_id_order(
-    q: &mut Query<AgentMut, With<Agent>>,
-    mut f: impl FnMut(<AgentMut as bevy_ecs::query::QueryData>::Item<'_, '_>),
-) -> usize {
-    let mut last = None;
-    let sorted = q.iter().all(|(_, id, ..)| {
-        let ok = last.is_none_or(|l| l < id.0);
-        last = Some(id.0);
-        ok
-    });
-    if sorted {
-        let mut n = 0;
-        q.iter_mut().for_each(|item| {
-            n += 1;
-            f(item)
-        });
-        n
-    } else {
-        let mut ids: Vec<(u64, Entity)> = q.iter().map(|(e, id, ..)| (id.0, e)).collect();
-        ids.sort_unstable();
-        for &(_, e) in &ids {
-            if let Ok(item) = q.get_mut(e) {
-                f(item);
-            }
-        }
-        ids.len()
-    }
+/// What one agent's motor step comes to before the occupancy grid is looked at.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Plan {
+    /// Decided without the grid: (position, heading, moved).
+    Done(Vec3, Vec3, bool),
+    /// Step from voxel `from` to `target` (in voxel `to`, another voxel) with heading `heading`
+    /// if `to` is free; otherwise stay and take a random heading.
+    Probe {
+        /// The agent's voxel.
+        from: usize,
+        /// The target's voxel.
+        to: usize,
+        /// Position after the step.
+        target: Vec3,
+        /// Heading after the step (mirrored by `Reflect`).
+        heading: Vec3,
+    },
 }
 
-/// One agent's motor step: returns (position, heading, moved). Updates the occupancy grid.
-#[allow(clippy::too_many_arguments)]
-pub fn motor(
-    p: &Move,
-    field: &VoxelField,
-    occ: &mut [u32],
-    id: u64,
-    pos: Vec3,
-    heading: Vec3,
-    rng: &mut StreamRng,
-) -> (Vec3, Vec3, bool) {
+/// One agent's motor plan (Jones 2010 motor stage, borders after Physarealm): the random
+/// change of direction, the border policy and the domain mask, all but the occupancy test.
+pub fn plan(p: &Move, field: &VoxelField, pos: Vec3, heading: Vec3, rng: &mut StreamRng) -> Plan {
     if p.random_turn > 0.0 && rng.f32() < p.random_turn {
-        return (pos, rng.unit_vec3(), false);
+        return Plan::Done(pos, rng.unit_vec3(), false);
     }
     let dims = field.dims();
     let size = Vec3::new(dims[0] as f32, dims[1] as f32, dims[2] as f32);
@@ -171,7 +236,7 @@ pub fn motor(
                 // rem_euclid can round up to the size itself for tiny negatives.
                 target = target.min(size - Vec3::splat(1e-3));
             }
-            Border::Clamp => return (pos, rng.unit_vec3(), false),
+            Border::Clamp => return Plan::Done(pos, rng.unit_vec3(), false),
             Border::Reflect => {
                 for a in 0..3 {
                     if target[a] < 0.0 || target[a] >= size[a] {
@@ -180,26 +245,65 @@ pub fn motor(
                 }
                 target = pos + h * p.step;
                 if (target.cmplt(Vec3::ZERO) | target.cmpge(size)).any() {
-                    return (pos, h, false);
+                    return Plan::Done(pos, h, false);
                 }
             }
         }
     }
     let (Some(from), Some(to)) = (field.index_of(pos), field.index_of(target)) else {
-        return (pos, rng.unit_vec3(), false);
+        return Plan::Done(pos, rng.unit_vec3(), false);
     };
     if !field.is_inside(to) {
-        return (pos, rng.unit_vec3(), false);
+        return Plan::Done(pos, rng.unit_vec3(), false);
     }
-    let me = id as u32 + 1;
-    if to != from {
-        if occ[to] != 0 {
-            return (pos, rng.unit_vec3(), false);
+    if to == from {
+        return Plan::Done(target, h, true);
+    }
+    Plan::Probe {
+        from,
+        to,
+        target,
+        heading: h,
+    }
+}
+
+/// The outcome of a plan made at `pos` once the probe is known (`taken`: the target voxel was
+/// held); `rng` is the stream the plan drew from.
+#[inline]
+pub fn resolve(plan: Plan, pos: Vec3, taken: bool, rng: &mut StreamRng) -> (Vec3, Vec3, bool) {
+    match plan {
+        Plan::Done(p, h, m) => (p, h, m),
+        Plan::Probe { .. } if taken => (pos, rng.unit_vec3(), false),
+        Plan::Probe {
+            target, heading, ..
+        } => (target, heading, true),
+    }
+}
+
+/// One agent's motor step: returns (position, heading, moved). Updates the occupancy grid.
+/// The system does the same in three passes (plan, probe, resolve) over all agents.
+#[cfg(test)]
+pub fn motor(
+    p: &Move,
+    field: &VoxelField,
+    occ: &mut Occupancy,
+    pos: Vec3,
+    heading: Vec3,
+    rng: &mut StreamRng,
+) -> (Vec3, Vec3, bool) {
+    let pl = plan(p, field, pos, heading, rng);
+    let taken = match pl {
+        Plan::Probe { from, to, .. } => {
+            let taken = occ.is_set(to);
+            if !taken {
+                occ.clear(from);
+                occ.set(to);
+            }
+            taken
         }
-        occ[from] = 0;
-        occ[to] = me;
-    }
-    (target, h, true)
+        Plan::Done(..) => false,
+    };
+    resolve(pl, pos, taken, rng)
 }
 
 #[cfg(test)]
@@ -210,28 +314,28 @@ mod tests {
     #[test]
     fn blocked_by_an_occupied_voxel_and_by_walls() {
         let f = VoxelField::new([5, 5, 5], 1.0, Vec3::ZERO, Boundary::Closed);
-        let mut occ = vec![0u32; f.len()];
+        let mut occ = Occupancy::new(f.len());
         let a = Vec3::new(1.5, 1.5, 1.5);
         let b = Vec3::new(2.5, 1.5, 1.5);
-        occ[f.index_of(a).unwrap()] = 1;
-        occ[f.index_of(b).unwrap()] = 2;
+        occ.set(f.index_of(a).unwrap());
+        occ.set(f.index_of(b).unwrap());
         let p = Move::default();
         let mut rng = StreamRng::new(1, 0, 0);
-        let (pa, _, moved) = motor(&p, &f, &mut occ, 0, a, Vec3::X, &mut rng);
+        let (pa, _, moved) = motor(&p, &f, &mut occ, a, Vec3::X, &mut rng);
         assert!(!moved && pa == a, "target held by agent 1");
-        let (pb, _, moved) = motor(&p, &f, &mut occ, 1, b, Vec3::Y, &mut rng);
+        let (pb, _, moved) = motor(&p, &f, &mut occ, b, Vec3::Y, &mut rng);
         assert!(moved && pb == b + Vec3::Y);
-        assert_eq!(occ[f.index_of(pb).unwrap()], 2);
-        assert_eq!(occ[f.index_of(b).unwrap()], 0);
+        assert!(occ.is_set(f.index_of(pb).unwrap()));
+        assert!(!occ.is_set(f.index_of(b).unwrap()));
         let edge = Vec3::new(4.5, 1.5, 1.5);
-        occ[f.index_of(edge).unwrap()] = 3;
-        let (pe, _, moved) = motor(&p, &f, &mut occ, 2, edge, Vec3::X, &mut rng);
+        occ.set(f.index_of(edge).unwrap());
+        let (pe, _, moved) = motor(&p, &f, &mut occ, edge, Vec3::X, &mut rng);
         assert!(!moved && pe == edge, "clamped at the wall");
         let wrap = Move {
             border: Border::Wrap,
             ..Default::default()
         };
-        let (pw, _, moved) = motor(&wrap, &f, &mut occ, 2, edge, Vec3::X, &mut rng);
+        let (pw, _, moved) = motor(&wrap, &f, &mut occ, edge, Vec3::X, &mut rng);
         assert!(moved && (pw.x - 0.5).abs() < 1e-5, "wrapped to {pw}");
     }
 }

@@ -80,12 +80,19 @@ pub fn turn(w: Vec3, d: Vec3, phi: f32, ra_over_sa: f32) -> Vec3 {
     if phi == 0.0 {
         return w;
     }
+    let a = phi * ra_over_sa;
+    turn_by(w, d, a.cos(), a.sin())
+}
+
+/// [`turn`] with the cosine and sine of the turn angle given (precomputed per sensor): the
+/// same bits, without trigonometry per agent.
+#[inline]
+pub fn turn_by(w: Vec3, d: Vec3, cos_a: f32, sin_a: f32) -> Vec3 {
     let p = (d - d.dot(w) * w).normalize_or_zero();
     if p == Vec3::ZERO {
         return w;
     }
-    let a = phi * ra_over_sa;
-    (a.cos() * w + a.sin() * p).normalize()
+    (cos_a * w + sin_a * p).normalize()
 }
 
 #[cfg(test)]

@@ -139,9 +139,9 @@ impl SimSystem for Shrink {
                 let mut occ = occupancy;
                 for &(_, _, e, v) in &ranked[..n - target] {
                     if let Some(o) = occ.as_deref_mut()
-                        && v < o.0.len()
+                        && v < o.len()
                     {
-                        o.0[v] = 0;
+                        o.clear(v);
                     }
                     commands.entity(e).despawn();
                 }

@@ -143,7 +143,7 @@ impl Agents {
             let mut free: Vec<usize> = field
                 .voxels_in(region)
                 .into_iter()
-                .filter(|&i| field.is_inside(i) && occ.0[i] == 0)
+                .filter(|&i| field.is_inside(i) && !occ.is_set(i))
                 .collect();
             let want = match (count, self.fraction) {
                 (Some(c), _) => c,
@@ -173,7 +173,7 @@ impl Agents {
             let [x, y, z] = world.resource::<VoxelField>().coords(v);
             let pos = Vec3::new(x as f32, y as f32, z as f32) + 0.5;
             let heading = StreamRng::new(seed, id.0, 0).unit_vec3();
-            world.resource_mut::<Occupancy>().0[v] = id.0 as u32 + 1;
+            world.resource_mut::<Occupancy>().set(v);
             batch.push((Agent, id, Position(pos), Heading(heading), Moved(false)));
         }
         world.spawn_batch(batch);

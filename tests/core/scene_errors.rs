@@ -131,11 +131,11 @@ fn out_of_range_parameter() {
 #[test]
 fn grid_over_the_memory_budget_states_the_bytes() {
     let text = broken("dims: (16, 16, 8)", "dims: (4000, 4000, 4000)");
-    // 64e9 voxels x 13 bytes = 832e9 B = 774.860 GiB, against the default 4 GiB.
+    // 64e9 voxels x 10 bytes = 640e9 B = 596.046 GiB, against the default 4 GiB.
     assert_bad(
         &text,
         3,
-        &["774.9 GiB", "budget of 4.0 GiB", "memory budget"],
+        &["596.0 GiB", "budget of 4.0 GiB", "memory budget"],
     );
 }
 
