@@ -1,6 +1,11 @@
-//! One physarum agent step (17-sensor sensing and turning, moving, depositing) at 256^3 with
-//! 1 M agents, against a plain sensing-only loop over the same grid (same 17 offsets, agents
-//! sorted by voxel) as the memory-bound reference; the ratio of the two agents/s is the figure of merit.
+//! The full physarum step (17-sensor sensing and turning, moving with one agent per voxel,
+//! depositing, N26 diffusion + evaporation) at 256^3 with 1 M agents, against the sensing-only
+//! C loop `benches/sense17.c` (17 gathers per agent from precomputed offsets, agents sorted by
+//! voxel: the memory-bound floor of sensing), run in the same process when `gcc` is present.
+//! Prints the agent-steps/s of the full step, the C loop's agent-senses/s at the same thread
+//! count and their ratio (the figure of merit; target >= 0.5).
+//!
+//! `cargo bench --bench agent_step -- --warm-up-time 1 --measurement-time 3 --sample-size 10`
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use deep_trails::prelude::*;
@@ -8,6 +13,7 @@ use deep_trails::trails::sensor::{SensorCone, best, frame};
 use deep_trails::trails::{Agent, Heading, Position};
 use glam::Vec3;
 use rayon::prelude::*;
+use std::time::Instant;
 
 const SCENE: &str = r#"Scene(
     name: "bench",
@@ -17,9 +23,36 @@ const SCENE: &str = r#"Scene(
         name: "trails",
         spawn: [Agents(count: 1000000)],
         run: Steps(1000000),
-        systems: [Sense(sensors: 17, angle_deg: 45.0, offset: 9.0, turn_deg: 45.0), Move(), Deposit()],
+        systems: [Sense(sensors: 17, angle_deg: 45.0, offset: 9.0, turn_deg: 45.0), Move(), Deposit(), Diffuse(stencil: N26, evaporation: 0.1)],
     )],
 )"#;
+
+/// Build and run the C loop; its agent-senses/s for cell-sorted agents at `threads` threads.
+fn c_loop(threads: usize) -> Option<f64> {
+    let src = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/sense17.c");
+    let exe = std::env::temp_dir().join(format!("deep_trails_sense17_{}", std::process::id()));
+    let built = std::process::Command::new("gcc")
+        .args(["-O3", "-march=native", "-fopenmp", src, "-o"])
+        .arg(&exe)
+        .arg("-lm")
+        .status()
+        .ok()?
+        .success();
+    if !built {
+        return None;
+    }
+    let out = std::process::Command::new(&exe)
+        .args(["256", "1000000"])
+        .env("OMP_NUM_THREADS", threads.to_string())
+        .output()
+        .ok()?;
+    let _ = std::fs::remove_file(&exe);
+    let text = String::from_utf8_lossy(&out.stdout);
+    // "... order=cell-sorted threads=2: 6.8 M agent-senses/s ..."
+    text.lines()
+        .filter(|l| l.contains("cell-sorted") && l.contains(&format!("threads={threads}:")))
+        .find_map(|l| l.split(": ").nth(1)?.split(' ').next()?.parse::<f64>().ok())
+}
 
 fn bench(c: &mut Criterion) {
     let mut sim = Simulation::from_scene_str(SCENE).expect("bench scene");
@@ -37,6 +70,30 @@ fn bench(c: &mut Criterion) {
         q.iter(w).map(|(p, h, _)| (p.0, h.0)).collect()
     };
     let n = agents.len() as u64;
+
+    // Same run: the full step timed directly (best of 5 after 2 warm-up steps), then the C loop.
+    let threads = rayon::current_num_threads();
+    sim.step_n(2).unwrap();
+    let best_step = (0..5)
+        .map(|_| {
+            let t = Instant::now();
+            sim.step().unwrap();
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min);
+    let ours = n as f64 / best_step / 1e6;
+    match c_loop(threads) {
+        Some(c) => println!(
+            "full step at {threads} threads: {ours:.2} M agent-steps/s ({:.1} ms); C sense-only loop: {c:.2} M agent-senses/s; ratio {:.3}",
+            best_step * 1e3,
+            ours / c
+        ),
+        None => println!(
+            "full step at {threads} threads: {ours:.2} M agent-steps/s ({:.1} ms); C loop not run (no gcc)",
+            best_step * 1e3
+        ),
+    }
+
     let cone = SensorCone::new(2, 8, 45f32.to_radians());
     let offsets: Vec<Vec3> = cone.local.iter().map(|d| *d * 9.0).collect();
     let mut order: Vec<u32> = (0..n as u32).collect();
@@ -66,7 +123,7 @@ fn bench(c: &mut Criterion) {
             std::hint::black_box(picks);
         })
     });
-    g.bench_function("full_step_sense_move_deposit", |b| {
+    g.bench_function("full_step_sense_move_deposit_diffuse", |b| {
         b.iter(|| sim.step().unwrap())
     });
     g.finish();
