@@ -1,6 +1,10 @@
 //! Full explicit cycle (element forces, hourglass, gather, loads, integration) on a 100 x 100
 //! quad mesh, 1 and 2 threads; reports time per cycle (divide by 10 000 for ns per
-//! element-cycle). Group `gather` compares reading the element nodes through `Query::get` on
+//! element-cycle). Group `element_pass` times the element loop alone with the lane kernel and
+//! with the scalar reference kernel (the same bits), in the same run. After criterion, a
+//! summary prints ns per element-cycle at 1 and 2 threads, their ratio, the lane/scalar ratio
+//! of the element pass, and the vector vs. scalar arithmetic instructions of the lane kernels
+//! counted in this binary's own disassembly (`objdump`, when installed). Group `gather` compares reading the element nodes through `Query::get` on
 //! per-node position components with indexing the dense arrays (the measurement behind keeping
 //! the FE state in `fe::state::FeState`, which the node entities index into).
 
@@ -10,10 +14,13 @@ use criterion::{Criterion, criterion_group};
 mod fe_common;
 use bevy_ecs::prelude::{Component, Entity, World};
 use deep_trails::fe::Solver;
+use deep_trails::fe::cycle::FeTime;
 use deep_trails::fe::entities::FeNode;
+use deep_trails::fe::integrator::{Kernel, element_pass_with};
 use deep_trails::fe::loads::{BodyLoad, LoadCurve};
 use deep_trails::fe::material::{Material, PlasticKinematic};
 use deep_trails::fe::model::Model;
+use deep_trails::fe::state::FeState;
 use glam::DVec3;
 use std::hint::black_box;
 
@@ -57,6 +64,184 @@ fn cycle(c: &mut Criterion) {
         });
     }
     g.finish();
+}
+
+/// The element loop alone on one thread, lane kernel against the scalar reference kernel.
+fn element_pass(c: &mut Criterion) {
+    let model = plate(100);
+    let mut world = World::new();
+    let mut solver = Solver::new(&mut world, &model).unwrap();
+    for _ in 0..20 {
+        solver.cycle().unwrap();
+    }
+    let dt = solver.world_mut().resource::<FeTime>().dt_old;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut g = c.benchmark_group("element_pass_100x100");
+    g.sample_size(20);
+    for (name, kernel) in [("lanes", Kernel::Lanes), ("scalar", Kernel::Scalar)] {
+        let mut s = solver.world_mut().resource::<FeState>().clone();
+        g.bench_function(name, |b| {
+            b.iter(|| pool.install(|| element_pass_with(&mut s, dt, kernel).unwrap()))
+        });
+    }
+    g.finish();
+}
+
+/// Best of `reps` runs of `cycles` cycles in ns per element-cycle on `threads` threads.
+fn ns_per_element_cycle(model: &Model, threads: usize, cycles: usize, reps: usize) -> f64 {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let mut world = World::new();
+    let mut solver = Solver::new(&mut world, model).unwrap();
+    let ne = solver.state().elem_ids.len() as f64;
+    let mut best = f64::INFINITY;
+    pool.install(|| {
+        for _ in 0..reps {
+            let t0 = std::time::Instant::now();
+            for _ in 0..cycles {
+                solver.cycle().unwrap();
+            }
+            best = best.min(t0.elapsed().as_secs_f64() * 1e9 / (cycles as f64 * ne));
+        }
+    });
+    best
+}
+
+/// Best of `reps` element passes (one thread) in ns per element.
+fn ns_per_element_pass(model: &Model, kernel: Kernel, reps: usize) -> f64 {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut world = World::new();
+    let mut solver = Solver::new(&mut world, model).unwrap();
+    for _ in 0..20 {
+        solver.cycle().unwrap();
+    }
+    let dt = solver.world_mut().resource::<FeTime>().dt_old;
+    let mut s = solver.world_mut().resource::<FeState>().clone();
+    let ne = s.elem_ids.len() as f64;
+    let mut best = f64::INFINITY;
+    pool.install(|| {
+        for _ in 0..reps {
+            let t0 = std::time::Instant::now();
+            black_box(element_pass_with(&mut s, dt, kernel).unwrap());
+            best = best.min(t0.elapsed().as_secs_f64() * 1e9 / ne);
+        }
+    });
+    best
+}
+
+/// Arithmetic instructions of one function in a disassembly, by kind.
+#[derive(Default, Debug)]
+struct Counts {
+    /// Packed (vector) floating-point arithmetic: `v...pd`.
+    packed: usize,
+    /// Scalar floating-point arithmetic: `...sd`, `ucomisd`.
+    scalar: usize,
+    /// Lane moves between registers (unpack, permute, shuffle, insert, extract, broadcast).
+    shuffles: usize,
+}
+
+fn classify(mnemonic: &str, c: &mut Counts) {
+    const ARITH: [&str; 12] = [
+        "add", "sub", "mul", "div", "sqrt", "max", "min", "cmp", "and", "or", "xor", "blendv",
+    ];
+    const SHUF: [&str; 7] = [
+        "unpck",
+        "perm",
+        "shuf",
+        "insert",
+        "extract",
+        "broadcast",
+        "movddup",
+    ];
+    let m = mnemonic.strip_prefix('v').unwrap_or(mnemonic);
+    if SHUF.iter().any(|s| m.starts_with(s)) {
+        c.shuffles += 1;
+    } else if m.starts_with("ucomisd") || m.starts_with("comisd") {
+        c.scalar += 1;
+    } else if let Some(op) = m.strip_suffix("pd") {
+        if ARITH.iter().any(|a| op.starts_with(a)) {
+            c.packed += 1;
+        }
+    } else if let Some(op) = m.strip_suffix("sd") {
+        if ARITH.iter().any(|a| op.starts_with(a)) {
+            c.scalar += 1;
+        }
+    }
+}
+
+/// Instruction counts of every function whose demangled name contains `name`, from
+/// `objdump -d -C` of this binary; `None` when objdump is missing or finds nothing.
+fn disassembly_counts(name: &str) -> Option<Counts> {
+    let exe = std::env::current_exe().ok()?;
+    let out = std::process::Command::new("objdump")
+        .args(["-d", "-C", "--no-show-raw-insn"])
+        .arg(&exe)
+        .output()
+        .ok()?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut c = Counts::default();
+    let mut inside = false;
+    let mut found = false;
+    for line in text.lines() {
+        if line.ends_with(">:") {
+            inside = line.contains(name);
+            found |= inside;
+            continue;
+        }
+        if inside && let Some((_, ins)) = line.split_once(":\t") {
+            if let Some(m) = ins.split_whitespace().next() {
+                classify(m, &mut c);
+            }
+        }
+    }
+    found.then_some(c)
+}
+
+/// The same-run summary (see the module docs).
+fn summary() {
+    let model = plate(100);
+    let one = ns_per_element_cycle(&model, 1, 40, 5);
+    let two = ns_per_element_cycle(&model, 2, 40, 5);
+    println!("summary: whole cycle, 100 x 100 plate, best of 5 x 40 cycles");
+    println!("  1 thread : {one:7.1} ns per element-cycle (target <= 150)");
+    println!(
+        "  2 threads: {two:7.1} ns per element-cycle, speed-up {:.2}x (target >= 1.6)",
+        one / two
+    );
+    let lanes = ns_per_element_pass(&model, Kernel::Lanes, 15);
+    let scalar = ns_per_element_pass(&model, Kernel::Scalar, 15);
+    println!("summary: element pass alone, 1 thread, best of 15");
+    println!(
+        "  lane kernel {lanes:.1} ns, scalar reference kernel {scalar:.1} ns per element: {:.2}x",
+        scalar / lanes
+    );
+    for (what, name) in [
+        ("element lane kernel (4 elements)", "lanes::batch_avx2"),
+        ("nodal lane update (4 nodes)", "node_lanes::update_avx2"),
+        (
+            "scalar reference kernel (1 element)",
+            "shell::element_forces",
+        ),
+    ] {
+        match disassembly_counts(name) {
+            Some(c) => println!(
+                "  {what}: {} vector + {} scalar arithmetic instructions ({:.0} % vector), {} shuffles",
+                c.packed,
+                c.scalar,
+                100.0 * c.packed as f64 / (c.packed + c.scalar).max(1) as f64,
+                c.shuffles
+            ),
+            None => println!("  {what}: no disassembly (objdump missing or symbol inlined)"),
+        }
+    }
 }
 
 /// A per-entity position, as the FE nodes would carry it without the dense arrays.
@@ -108,8 +293,9 @@ fn gather(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, cycle, gather);
+criterion_group!(benches, cycle, element_pass, gather);
 
+/// `FE_CYCLE_SUMMARY_ONLY=1` skips criterion and prints only the summary.
 /// `FE_CYCLE_PROFILE=CYCLES [FE_CYCLE_THREADS=N]` runs that many cycles of the 100 x 100 model
 /// outside criterion and prints the time per element-cycle, for `valgrind --tool=callgrind` or
 /// `perf stat` instruction counts (repeatable on a shared machine, unlike wall time).
@@ -143,6 +329,9 @@ fn main() {
         profile(n);
         return;
     }
-    benches();
-    Criterion::default().configure_from_args().final_summary();
+    if std::env::var_os("FE_CYCLE_SUMMARY_ONLY").is_none() {
+        benches();
+        Criterion::default().configure_from_args().final_summary();
+    }
+    summary();
 }

@@ -11,9 +11,8 @@
 //! energy sums are formed per chunk and added in chunk order. Results are therefore bit-identical
 //! for any thread count.
 
-use super::constraints;
-use super::damping::damped_velocity;
 use super::lanes::{self, LANES};
+use super::node_lanes;
 use super::shell::{self, ElementFailure};
 use super::state::{CHUNK, FeLoads, FeState};
 use glam::DVec3;
@@ -35,8 +34,20 @@ pub struct ElementPass {
 /// A failed element: index and why.
 pub type ElementError = (usize, ElementFailure);
 
+/// Which element kernel a pass uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kernel {
+    /// Runs of four quads of one part through the lane kernel [`super::lanes`], the rest
+    /// through the scalar one (the solver's choice).
+    Lanes,
+    /// Every element through the scalar reference kernel [`super::shell::element_forces`], the
+    /// oracle the lane kernel is tested against (bit for bit) and its benchmark baseline.
+    Scalar,
+}
+
 fn element_chunk(
     s: &FeStateView,
+    kernel: Kernel,
     first: usize,
     elem: &mut [shell::ElementState],
     ips: &mut [super::material::IpState],
@@ -66,25 +77,23 @@ fn element_chunk(
     while k < n {
         // Four quads of one part that are not eroded go through the lane kernel; the sums are
         // booked in element order either way, so the result does not depend on the batching.
-        if k + LANES <= n {
+        if kernel == Kernel::Lanes && k + LANES <= n {
             let e0 = first + k;
             let part = s.elem_part[e0];
             let batch = (e0..e0 + LANES).all(|e| s.elem_part[e] == part && !s.triangle[e])
                 && elem[k..k + LANES].iter().all(|st| !st.eroded);
             let conn: [[u32; 4]; LANES] = std::array::from_fn(|l| s.conn[e0 + l]);
-            let x: [[DVec3; 4]; LANES] =
-                std::array::from_fn(|l| std::array::from_fn(|i| s.x[conn[l][i] as usize]));
             let p = &s.parts[part as usize];
-            if let Some(g) = batch.then(|| lanes::geometry(&x, p.isdo)).flatten() {
-                let v: [[DVec3; 4]; LANES] =
-                    std::array::from_fn(|l| std::array::from_fn(|i| s.v[conn[l][i] as usize]));
-                let w: [[DVec3; 4]; LANES] =
-                    std::array::from_fn(|l| std::array::from_fn(|i| s.w[conn[l][i] as usize]));
-                let rho = std::array::from_fn(|l| s.rho[e0 + l]);
-                let steps = lanes::element_forces(
-                    &g,
-                    &v,
-                    &w,
+            let rho = std::array::from_fn(|l| s.rho[e0 + l]);
+            let nodes = lanes::Nodes {
+                x: s.x,
+                v: s.v,
+                w: s.w,
+            };
+            let done = batch.then(|| {
+                lanes::batch(
+                    &nodes,
+                    &conn,
                     p,
                     &rho,
                     dt,
@@ -93,7 +102,9 @@ fn element_chunk(
                     &mut elem[k..k + LANES],
                     &mut out[k..k + LANES],
                 )
-                .map_err(|(l, f)| (e0 + l, f))?;
+            });
+            if let Some(steps) = done.flatten() {
+                let steps = steps.map_err(|(l, f)| (e0 + l, f))?;
                 for (l, r) in steps.iter().enumerate() {
                     book(&mut pass, e0 + l, false, elem[k + l].eroded, r);
                 }
@@ -146,6 +157,15 @@ struct FeStateView<'a> {
 /// Element loop: update stresses over `dt` (the step the current velocities were integrated
 /// with) and write each element's nodal forces.
 pub fn element_pass(s: &mut FeState, dt: f64) -> Result<ElementPass, ElementError> {
+    element_pass_with(s, dt, Kernel::Lanes)
+}
+
+/// [`element_pass`] with a chosen element kernel; both give the same bits.
+pub fn element_pass_with(
+    s: &mut FeState,
+    dt: f64,
+    kernel: Kernel,
+) -> Result<ElementPass, ElementError> {
     let view = FeStateView {
         conn: &s.conn,
         x: &s.x,
@@ -171,7 +191,15 @@ pub fn element_pass(s: &mut FeState, dt: f64) -> Result<ElementPass, ElementErro
     };
     let ne = s.elem.len();
     if ne <= CHUNK {
-        return element_chunk(&view, 0, &mut s.elem, &mut s.ips, &mut s.elem_force, dt);
+        return element_chunk(
+            &view,
+            kernel,
+            0,
+            &mut s.elem,
+            &mut s.ips,
+            &mut s.elem_force,
+            dt,
+        );
     }
     let parts: Vec<Result<ElementPass, ElementError>> = s
         .elem
@@ -179,7 +207,9 @@ pub fn element_pass(s: &mut FeState, dt: f64) -> Result<ElementPass, ElementErro
         .zip(s.ips.par_chunks_mut(CHUNK * stride))
         .zip(s.elem_force.par_chunks_mut(CHUNK))
         .enumerate()
-        .map(|(ci, ((elem, ips), out))| element_chunk(&view, ci * CHUNK, elem, ips, out, dt))
+        .map(|(ci, ((elem, ips), out))| {
+            element_chunk(&view, kernel, ci * CHUNK, elem, ips, out, dt)
+        })
         .collect();
     let mut total: Option<ElementPass> = None;
     for p in parts {
@@ -227,8 +257,19 @@ pub fn gather(s: &mut FeState) {
 /// `dr` selects the dynamic-relaxation curves.
 pub fn external_forces(s: &mut FeState, loads: &FeLoads, t: f64, dr: bool) {
     let a = loads.body_accel(t, dr);
-    for (f, &m) in s.f_ext.iter_mut().zip(&s.physical_mass) {
-        *f = a * m;
+    let body = |f: &mut [DVec3], m: &[f64]| {
+        for (f, &m) in f.iter_mut().zip(m) {
+            *f = a * m;
+        }
+    };
+    let block = 4 * CHUNK;
+    if s.f_ext.len() <= block {
+        body(&mut s.f_ext, &s.physical_mass);
+    } else {
+        s.f_ext
+            .par_chunks_mut(block)
+            .zip(s.physical_mass.par_chunks(block))
+            .for_each(|(f, m)| body(f, m));
     }
     s.m_ext.fill(DVec3::ZERO);
     for &(node, is_m, axis, curve, sf) in &loads.point {
@@ -301,66 +342,53 @@ fn node_chunk(
     } else {
         0.5 * (u.dt_old + u.dt_new)
     };
-    for k in 0..x.len() {
+    // Four nodes at a time through the lane kernel; the per-node terms are added in node order,
+    // as the scalar loop did, so the sums do not depend on the blocking.
+    let n = x.len();
+    let mut k = 0;
+    while k < n {
+        let cnt = node_lanes::LANES.min(n - k);
         let i = first + k;
-        let (m, inertia) = (ro.mass[i], ro.inertia[i]);
-        let a = (ro.f_ext[i] - ro.f_int[i]) / m;
-        let al = (ro.m_ext[i] - ro.m_int[i]) / inertia;
-        let (mut v0, mut w0) = (v[k], w[k]);
-        if u.from_rest {
-            p.damping_work += 0.5 * (m * v0.length_squared() + inertia * w0.length_squared());
-            v0 = DVec3::ZERO;
-            w0 = DVec3::ZERO;
-        }
-        let (mut v1, mut w1) = match u.damping {
-            None => (v0 + dt_avg * a, w0 + dt_avg * al),
-            Some((d, sc)) => (
-                DVec3::new(
-                    damped_velocity(v0.x, a.x, dt_avg, d * sc[0]),
-                    damped_velocity(v0.y, a.y, dt_avg, d * sc[1]),
-                    damped_velocity(v0.z, a.z, dt_avg, d * sc[2]),
-                ),
-                DVec3::new(
-                    damped_velocity(w0.x, al.x, dt_avg, d * sc[3]),
-                    damped_velocity(w0.y, al.y, dt_avg, d * sc[4]),
-                    damped_velocity(w0.z, al.z, dt_avg, d * sc[5]),
-                ),
-            ),
+        let pad = |a: &[f64], p: f64| -> [f64; node_lanes::LANES] {
+            std::array::from_fn(|l| if l < cnt { a[i + l] } else { p })
         };
-        constraints::apply(ro.fixed[i], &mut v1, &mut w1);
-        // Work and energy at the whole step n (trapezoid over the two half steps).
-        let (vm, wm) = (0.5 * (v0 + v1), 0.5 * (w0 + w1));
-        let dx = u.dt_old * v0 + u.dt_new * v1;
-        let dr = u.dt_old * w0 + u.dt_new * w1;
-        p.external_work += 0.5 * (ro.f_ext[i].dot(dx) + ro.m_ext[i].dot(dr));
-        p.kinetic += 0.5 * (m * vm.length_squared() + inertia * wm.length_squared());
-        if let Some((d, sc)) = u.damping {
-            let dv = DVec3::new(
-                sc[0] * vm.x * vm.x,
-                sc[1] * vm.y * vm.y,
-                sc[2] * vm.z * vm.z,
-            );
-            let dw = DVec3::new(
-                sc[3] * wm.x * wm.x,
-                sc[4] * wm.y * wm.y,
-                sc[5] * wm.z * wm.z,
-            );
-            p.damping_work +=
-                d * dt_avg * (m * (dv.x + dv.y + dv.z) + inertia * (dw.x + dw.y + dw.z));
+        let b = node_lanes::NodeBlock {
+            mass: pad(ro.mass, 1.0),
+            inertia: pad(ro.inertia, 1.0),
+            f_int: node_lanes::load(ro.f_int, i, cnt, 0.0),
+            m_int: node_lanes::load(ro.m_int, i, cnt, 0.0),
+            f_ext: node_lanes::load(ro.f_ext, i, cnt, 0.0),
+            m_ext: node_lanes::load(ro.m_ext, i, cnt, 0.0),
+            fixed: std::array::from_fn(|l| if l < cnt { ro.fixed[i + l] } else { 0 }),
+        };
+        let r = node_lanes::update(
+            u,
+            dt_avg,
+            &b,
+            &node_lanes::load(x, k, cnt, 0.0),
+            &node_lanes::load(v, k, cnt, 0.0),
+            &node_lanes::load(w, k, cnt, 0.0),
+        );
+        node_lanes::store(x, k, cnt, &r.x);
+        node_lanes::store(v, k, cnt, &r.v);
+        node_lanes::store(w, k, cnt, &r.w);
+        for l in 0..cnt {
+            if u.from_rest {
+                p.damping_work += r.rest_work[l];
+            }
+            p.external_work += r.external_work[l];
+            p.kinetic += r.kinetic[l];
+            if u.damping.is_some() {
+                p.damping_work += r.damping_work[l];
+            }
+            if u.velocity_scale != 1.0 {
+                p.damping_work += r.scale_work[l];
+            }
+            if p.bad_node.is_none() && !r.finite[l] {
+                p.bad_node = Some(i + l);
+            }
         }
-        if u.velocity_scale != 1.0 {
-            let ke1 = 0.5 * (m * v1.length_squared() + inertia * w1.length_squared());
-            v1 *= u.velocity_scale;
-            w1 *= u.velocity_scale;
-            let ke2 = 0.5 * (m * v1.length_squared() + inertia * w1.length_squared());
-            p.damping_work += ke1 - ke2;
-        }
-        x[k] += u.dt_new * v1;
-        v[k] = v1;
-        w[k] = w1;
-        if p.bad_node.is_none() && !(x[k].is_finite() && v1.is_finite() && w1.is_finite()) {
-            p.bad_node = Some(i);
-        }
+        k += cnt;
     }
     p
 }

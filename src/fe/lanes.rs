@@ -1,15 +1,18 @@
 //! The Belytschko-Tsay element cycle of [`super::shell::element_forces`] for four elements at
-//! once, laid out lane-wise (structure of arrays over the four elements) so that the compiler
-//! turns the geometry, kinematics, resultants, hourglass, drilling and rotation arithmetic into
-//! 4-wide SIMD (AVX2 when the CPU has it, chosen at run time; SSE2 otherwise).
+//! once, laid out lane-wise (structure of arrays over the four elements) end to end: [`batch`]
+//! gathers the nodal positions and velocities of four elements straight into lanes, and the
+//! geometry, kinematics, material update, resultants, hourglass, drilling and rotation
+//! arithmetic compiles to 4-wide SIMD (AVX2 when the CPU has it, chosen at run time; SSE2
+//! otherwise) in one function.
 //!
 //! The formulas are those of `shell.rs` (Belytschko, Lin & Tsay,
 //! CMAME 42 (1984)), evaluated in the same order with the same operations. Rust does not contract
 //! `a * b + c` into fused multiply-adds and IEEE square root and division are correctly rounded,
-//! so every lane is bit-identical to the scalar kernel (tested in `tests/fe_patch.rs`); the
-//! integration-point material update stays scalar per lane. Four elements go through here only
-//! when they are all quads, not eroded and of one part; the caller falls back to the scalar kernel
-//! otherwise and whenever [`geometry`] refuses a collapsed element.
+//! so every lane is bit-identical to the scalar kernel (tested in `tests/fe/patch.rs` on four
+//! elements and in `tests/fe/lane_pass.rs` on a whole mesh), the plastic return map included
+//! (lane-wise under masks). Four elements go through here only when they are all quads, not
+//! eroded and of one part; the caller falls back to the scalar kernel otherwise and whenever
+//! [`geometry`] refuses a collapsed element.
 
 #![allow(
     clippy::needless_range_loop,
@@ -17,7 +20,7 @@
 )]
 
 use super::hourglass::H;
-use super::material::IpState;
+use super::material::{IpState, Material};
 use super::model::HourglassForm;
 use super::shell::{ElementFailure, ElementState, ElementStep, ShellProps};
 use glam::DVec3;
@@ -118,7 +121,12 @@ pub struct Geometry {
 /// or inverted.
 #[inline(always)]
 pub fn geometry(x: &[[DVec3; 4]; LANES], isdo: i32) -> Option<Geometry> {
-    let p: [V; 4] = from_fn(|i| V::load(x, i));
+    geometry_lanes(&from_fn(|i| V::load(x, i)), isdo)
+}
+
+/// [`geometry`] of the four nodes `p[node]` in lane layout.
+#[inline(always)]
+fn geometry_lanes(p: &[V; 4], isdo: i32) -> Option<Geometry> {
     let n = p[2].sub(p[0]).cross(p[3].sub(p[1]));
     let nl: L = n.dot(n).map(f64::sqrt);
     let e3 = n.div(nl);
@@ -216,7 +224,24 @@ pub fn element_forces(
             return unsafe { forces_avx2(g, vel, omega, p, rho, dt, ips, stride, st, out) };
         }
     }
-    forces(g, vel, omega, p, rho, dt, ips, stride, st, out)
+    forces(
+        g,
+        &lanes(vel),
+        &lanes(omega),
+        p,
+        rho,
+        dt,
+        ips,
+        stride,
+        st,
+        out,
+    )
+}
+
+/// The four nodal vectors of four elements in lane layout.
+#[inline(always)]
+fn lanes(a: &[[DVec3; 4]; LANES]) -> [V; 4] {
+    from_fn(|i| V::load(a, i))
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -234,15 +259,123 @@ unsafe fn forces_avx2(
     st: &mut [ElementState],
     out: &mut [[DVec3; 8]],
 ) -> Result<[ElementStep; LANES], (usize, ElementFailure)> {
-    forces(g, vel, omega, p, rho, dt, ips, stride, st, out)
+    forces(
+        g,
+        &lanes(vel),
+        &lanes(omega),
+        p,
+        rho,
+        dt,
+        ips,
+        stride,
+        st,
+        out,
+    )
+}
+
+/// The nodal arrays a batch reads (positions, velocities, angular velocities), indexed by the
+/// element connectivity.
+pub struct Nodes<'a> {
+    /// Positions in m.
+    pub x: &'a [DVec3],
+    /// Velocities in m/s.
+    pub v: &'a [DVec3],
+    /// Angular velocities in rad/s.
+    pub w: &'a [DVec3],
+}
+
+/// Gathers vector `i` of the four elements' nodes straight into lane layout.
+#[inline(always)]
+fn gather(a: &[DVec3], conn: &[[u32; 4]; LANES]) -> [V; 4] {
+    // Plain loops: an array `from_fn` with a closure this large is not always inlined.
+    let zero = [0.0; LANES];
+    let mut p = [V {
+        x: zero,
+        y: zero,
+        z: zero,
+    }; 4];
+    for i in 0..4 {
+        for l in 0..LANES {
+            let n = a[conn[l][i] as usize];
+            p[i].x[l] = n.x;
+            p[i].y[l] = n.y;
+            p[i].z[l] = n.z;
+        }
+    }
+    p
+}
+
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the batched hot kernel takes its inputs by reference, as the scalar one"
+)]
+/// The whole cycle of four elements of part `p` with connectivity `conn`: gather of their nodal
+/// positions and velocities, [`geometry`], [`element_forces`] (material update included), all
+/// in one SIMD-compiled function. `None` when [`geometry`] refuses one of them (nothing is
+/// written then, so the caller can fall back to the scalar kernel).
+#[inline]
+pub fn batch(
+    nodes: &Nodes,
+    conn: &[[u32; 4]; LANES],
+    p: &ShellProps,
+    rho: &L,
+    dt: f64,
+    ips: &mut [IpState],
+    stride: usize,
+    st: &mut [ElementState],
+    out: &mut [[DVec3; 8]],
+) -> Option<Result<[ElementStep; LANES], (usize, ElementFailure)>> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { batch_avx2(nodes, conn, p, rho, dt, ips, stride, st, out) };
+        }
+    }
+    batch_lanes(nodes, conn, p, rho, dt, ips, stride, st, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments, reason = "see batch")]
+unsafe fn batch_avx2(
+    nodes: &Nodes,
+    conn: &[[u32; 4]; LANES],
+    p: &ShellProps,
+    rho: &L,
+    dt: f64,
+    ips: &mut [IpState],
+    stride: usize,
+    st: &mut [ElementState],
+    out: &mut [[DVec3; 8]],
+) -> Option<Result<[ElementStep; LANES], (usize, ElementFailure)>> {
+    batch_lanes(nodes, conn, p, rho, dt, ips, stride, st, out)
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments, reason = "see batch")]
+fn batch_lanes(
+    nodes: &Nodes,
+    conn: &[[u32; 4]; LANES],
+    p: &ShellProps,
+    rho: &L,
+    dt: f64,
+    ips: &mut [IpState],
+    stride: usize,
+    st: &mut [ElementState],
+    out: &mut [[DVec3; 8]],
+) -> Option<Result<[ElementStep; LANES], (usize, ElementFailure)>> {
+    let g = geometry_lanes(&gather(nodes.x, conn), p.isdo)?;
+    let (vel, omega) = (gather(nodes.v, conn), gather(nodes.w, conn));
+    Some(forces(&g, &vel, &omega, p, rho, dt, ips, stride, st, out))
 }
 
 #[inline(always)]
 #[allow(clippy::too_many_arguments, reason = "see element_forces")]
 fn forces(
     g: &Geometry,
-    vel: &[[DVec3; 4]; LANES],
-    omega: &[[DVec3; 4]; LANES],
+    vel: &[V; 4],
+    omega: &[V; 4],
     p: &ShellProps,
     rho: &L,
     dt: f64,
@@ -255,8 +388,7 @@ fn forces(
     let mut v: [[L; 4]; 3] = [[[0.0; LANES]; 4]; 3];
     let mut w: [[L; 4]; 3] = [[[0.0; LANES]; 4]; 3];
     for i in 0..4 {
-        let vi = V::load(vel, i);
-        let wi = V::load(omega, i);
+        let (vi, wi) = (vel[i], omega[i]);
         for c in 0..3 {
             v[c][i] = g.r[c].dot(vi);
             w[c][i] = g.r[c].dot(wi);
@@ -290,30 +422,12 @@ fn forces(
         zip(row(&g.b2, &v[2]), mw0, |a, b| a - b),
         zip(row(&g.b1, &v[2]), mw1, |a, b| a + b),
     ];
-    // Integration points: scalar material update per lane.
-    let mut n: [L; 3] = [[0.0; LANES]; 3];
-    let mut mm: [L; 3] = [[0.0; LANES]; 3];
-    let mut q: [L; 2] = [[0.0; LANES]; 2];
-    let mut power: L = [0.0; LANES];
+    // Integration points: the material update lane-wise (see `integrate_thickness`).
+    let t = integrate_thickness(ips, stride, p, &membrane, &curvature, &shear, dt);
+    let (n, mm, q, power) = (t.n, t.m, t.q, t.power);
     let mut active = [true; LANES];
     for l in 0..LANES {
-        let t = super::shell::integrate_thickness(
-            &mut ips[l * stride..(l + 1) * stride],
-            p,
-            [membrane[0][l], membrane[1][l], membrane[2][l]],
-            [curvature[0][l], curvature[1][l], curvature[2][l]],
-            [shear[0][l], shear[1][l]],
-            dt,
-        );
-        for c in 0..3 {
-            n[c][l] = t.n[c];
-            mm[c][l] = t.m[c];
-        }
-        q[0][l] = t.q[0];
-        q[1][l] = t.q[1];
-        power[l] = t.power;
-        let alive = t.alive;
-        if alive == 0 {
+        if t.alive[l] == 0 {
             st[l].eroded = true;
             active[l] = false;
         }
@@ -454,29 +568,209 @@ fn forces(
             f[2][j] = from_fn(|l| f[2][j][l] + (g.b1[j][l] * sx[l] + g.b2[j][l] * sy[l]));
         }
     }
-    // Back to global: e1 f_x + e2 f_y + e3 f_z (glam order).
+    // Back to global: e1 f_x + e2 f_y + e3 f_z (glam order), lane-wise, then stored per
+    // element (forces at 0..4, moments at 4..8).
     let [e1, e2, e3] = g.r;
-    let back = |a: &[L; 4], b: &[L; 4], c: &[L; 4], i: usize, l: usize| {
-        DVec3::new(
-            e1.x[l] * a[i][l] + e2.x[l] * b[i][l] + e3.x[l] * c[i][l],
-            e1.y[l] * a[i][l] + e2.y[l] * b[i][l] + e3.y[l] * c[i][l],
-            e1.z[l] * a[i][l] + e2.z[l] * b[i][l] + e3.z[l] * c[i][l],
-        )
+    let back = |a: &[L; 4], b: &[L; 4], c: &[L; 4]| -> [V; 4] {
+        // Plain loops: an array `from_fn` with a closure this large is not always inlined.
+        let zero = [0.0; LANES];
+        let mut r = [V {
+            x: zero,
+            y: zero,
+            z: zero,
+        }; 4];
+        for i in 0..4 {
+            for l in 0..LANES {
+                r[i].x[l] = e1.x[l] * a[i][l] + e2.x[l] * b[i][l] + e3.x[l] * c[i][l];
+                r[i].y[l] = e1.y[l] * a[i][l] + e2.y[l] * b[i][l] + e3.y[l] * c[i][l];
+                r[i].z[l] = e1.z[l] * a[i][l] + e2.z[l] * b[i][l] + e3.z[l] * c[i][l];
+            }
+        }
+        r
     };
+    let gf = back(&f[0], &f[1], &f[2]);
+    let gm = back(&m[0], &m[1], &m[2]);
+    let work: L = from_fn(|l| dt * a[l] * power[l]);
+    let mut finite: [bool; LANES] = from_fn(|l| work[l].is_finite());
+    for i in 0..4 {
+        for l in 0..LANES {
+            finite[l] &= gf[i].x[l].is_finite() && gf[i].y[l].is_finite() && gf[i].z[l].is_finite();
+            finite[l] &= gm[i].x[l].is_finite() && gm[i].y[l].is_finite() && gm[i].z[l].is_finite();
+        }
+    }
     let mut steps = [ElementStep::default(); LANES];
     for l in 0..LANES {
         for i in 0..4 {
-            out[l][i] = back(&f[0], &f[1], &f[2], i, l);
-            out[l][4 + i] = back(&m[0], &m[1], &m[2], i, l);
+            out[l][i] = DVec3::new(gf[i].x[l], gf[i].y[l], gf[i].z[l]);
+            out[l][4 + i] = DVec3::new(gm[i].x[l], gm[i].y[l], gm[i].z[l]);
         }
         steps[l] = ElementStep {
-            internal_work: dt * a[l] * power[l],
+            internal_work: work[l],
             hourglass_work: hg_work[l],
             length: g.length[l],
         };
-        if !(steps[l].internal_work.is_finite() && out[l].iter().all(|f| f.is_finite())) {
+        if !finite[l] {
             return Err((l, ElementFailure::NonFinite));
         }
     }
     Ok(steps)
+}
+
+/// Lane-wise [`super::shell::ThicknessResultants`]: one entry per element.
+struct Resultants {
+    n: [L; 3],
+    m: [L; 3],
+    q: [L; 2],
+    power: L,
+    alive: [usize; LANES],
+}
+
+/// [`super::shell::integrate_thickness`] for four elements at once: stress update at the NIP
+/// Gauss points and resultants N = sum w sigma, M = sum w z sigma, Q = sum w tau (Hallquist,
+/// LS-DYNA Theory Manual, BT shell), with the same operations in the same order per lane.
+///
+/// The material update runs lane-wise: the elastic law, and the plastic-kinematic law's elastic
+/// trial, yield check (the relative stress in the (s, d, xy) basis of Simo & Hughes section
+/// 3.4, its equivalent, the Cowper-Symonds-scaled radius at zero plastic increment) and, for
+/// the lanes outside the surface, the return map under masks
+/// ([`super::material::PlasticKinematic::return_map_lanes`]), so every lane stays
+/// bit-identical to the scalar kernel.
+#[inline(always)]
+fn integrate_thickness(
+    ips: &mut [IpState],
+    stride: usize,
+    p: &ShellProps,
+    membrane: &[L; 3],
+    curvature: &[L; 3],
+    shear: &[L; 2],
+    dt: f64,
+) -> Resultants {
+    let mut t = Resultants {
+        n: [[0.0; LANES]; 3],
+        m: [[0.0; LANES]; 3],
+        q: [[0.0; LANES]; 2],
+        power: [0.0; LANES],
+        alive: [0; LANES],
+    };
+    let kg = p.shrf * p.g * dt;
+    for k in 0..p.nip.min(stride) {
+        let z = p.z[k];
+        let wt = p.w[k];
+        let d: [L; 3] = from_fn(|c| from_fn(|l| membrane[c][l] + z * curvature[c][l]));
+        let ip = |l: usize| l * stride + k;
+        let mut old: [L; 5] = [[0.0; LANES]; 5];
+        let mut was_failed = [false; LANES];
+        for l in 0..LANES {
+            let q = &ips[ip(l)];
+            for c in 0..5 {
+                old[c][l] = q.sigma[c];
+            }
+            was_failed[l] = q.failed;
+        }
+        // In-plane stress after the material update and whether the point failed in it.
+        let mut s3: [L; 3];
+        let mut failed = was_failed;
+        match &p.material {
+            Material::Elastic(m) => {
+                let ds = plane_stress_increment(m.e, m.pr, &d, dt);
+                s3 = from_fn(|c| from_fn(|l| old[c][l] + ds[c][l]));
+            }
+            Material::PlasticKinematic(m) => {
+                let ds = plane_stress_increment(m.e, m.pr, &d, dt);
+                s3 = from_fn(|c| from_fn(|l| old[c][l] + ds[c][l]));
+                let mut alpha: [L; 3] = [[0.0; LANES]; 3];
+                let mut eps_p: L = [0.0; LANES];
+                for l in 0..LANES {
+                    let q = &ips[ip(l)];
+                    for c in 0..3 {
+                        alpha[c][l] = q.alpha[c];
+                    }
+                    eps_p[l] = q.eps_p;
+                }
+                let s: L = from_fn(|l| s3[0][l] - alpha[0][l] + s3[1][l] - alpha[1][l]);
+                let dd: L = from_fn(|l| s3[0][l] - alpha[0][l] - (s3[1][l] - alpha[1][l]));
+                let tt: L = from_fn(|l| s3[2][l] - alpha[2][l]);
+                let eq: L = from_fn(|l| {
+                    (0.25 * s[l] * s[l] + 0.75 * dd[l] * dd[l] + 3.0 * tt[l] * tt[l]).sqrt()
+                });
+                let hi = m.beta * m.hardening_modulus();
+                // The rate factor at zero plastic increment: 1 for VP = 1 (no plastic rate yet)
+                // and without a step; for VP = 0 the Cowper-Symonds factor of the total rate.
+                let r0: L = if m.vp == 1.0 || dt <= 0.0 {
+                    [1.0; LANES]
+                } else {
+                    from_fn(|l| {
+                        let (a, b, c) = (d[0][l], d[1][l], d[2][l]);
+                        m.rate_factor((a * a + b * b + 0.5 * c * c).sqrt())
+                    })
+                };
+                let radius: L = from_fn(|l| r0[l] * (m.sigy + hi * (eps_p[l] + 0.0)));
+                // Outside the yield surface (or not a number, as in the scalar test): the
+                // return map, lane-wise under the mask.
+                let on: [bool; LANES] = from_fn(|l| !was_failed[l] && !(eq[l] <= radius[l]));
+                if on.iter().any(|&b| b) {
+                    let r = m.return_map_lanes(on, &s3, &alpha, &eps_p, &d, dt);
+                    for l in 0..LANES {
+                        if on[l] {
+                            let ip = &mut ips[ip(l)];
+                            ip.alpha = from_fn(|c| r.alpha[c][l]);
+                            ip.eps_p = r.eps_p[l];
+                            ip.failed = r.failed[l];
+                            failed[l] = r.failed[l];
+                            for c in 0..3 {
+                                s3[c][l] = r.sigma[c][l];
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let live: [bool; LANES] = from_fn(|l| !(was_failed[l] || failed[l]));
+        let mut sig: [L; 5] = [[0.0; LANES]; 5];
+        for l in 0..LANES {
+            for c in 0..5 {
+                let v = match c {
+                    0..3 => s3[c][l],
+                    _ => old[c][l] + kg * shear[c - 3][l],
+                };
+                sig[c][l] = if live[l] { v } else { 0.0 };
+            }
+        }
+        for l in 0..LANES {
+            let q = &mut ips[ip(l)];
+            for c in 0..5 {
+                q.sigma[c] = sig[c][l];
+            }
+            t.alive[l] += usize::from(live[l]);
+        }
+        let s = &sig;
+        t.power = from_fn(|l| {
+            t.power[l]
+                + wt * 0.5
+                    * ((old[0][l] + s[0][l]) * d[0][l]
+                        + (old[1][l] + s[1][l]) * d[1][l]
+                        + (old[2][l] + s[2][l]) * d[2][l]
+                        + (old[3][l] + s[3][l]) * shear[0][l]
+                        + (old[4][l] + s[4][l]) * shear[1][l])
+        });
+        for c in 0..3 {
+            t.n[c] = from_fn(|l| t.n[c][l] + wt * s[c][l]);
+            t.m[c] = from_fn(|l| t.m[c][l] + wt * z * s[c][l]);
+        }
+        t.q[0] = from_fn(|l| t.q[0][l] + wt * s[3][l]);
+        t.q[1] = from_fn(|l| t.q[1][l] + wt * s[4][l]);
+    }
+    t
+}
+
+/// Lane-wise [`super::material::plane_stress_increment`]: sigma += C_ps d dt (Hooke's law in
+/// plane stress), the same operations per lane.
+#[inline(always)]
+fn plane_stress_increment(e: f64, pr: f64, d: &[L; 3], dt: f64) -> [L; 3] {
+    let c = e / (1.0 - pr * pr);
+    [
+        from_fn(|l| c * (d[0][l] + pr * d[1][l]) * dt),
+        from_fn(|l| c * (d[1][l] + pr * d[0][l]) * dt),
+        from_fn(|l| 0.5 * c * (1.0 - pr) * d[2][l] * dt),
+    ]
 }

@@ -33,6 +33,7 @@ pub mod loads;
 pub mod mass;
 pub mod material;
 pub mod model;
+pub mod node_lanes;
 pub mod output;
 pub mod outputs;
 pub mod render;

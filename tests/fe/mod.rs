@@ -5,6 +5,7 @@ mod bad_decks;
 mod benchmarks;
 mod cli;
 mod deck;
+mod lane_pass;
 mod material;
 mod orientation;
 mod patch;

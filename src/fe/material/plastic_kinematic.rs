@@ -8,6 +8,7 @@
 //! condition is solved for dgamma by a bracketed secant (Illinois) iteration.
 
 use super::{IpState, plane_stress_increment};
+use std::array::from_fn;
 
 /// Bilinear elastic-plastic material with Cowper-Symonds rate effects.
 #[derive(Debug, Clone, PartialEq)]
@@ -168,4 +169,156 @@ impl PlasticKinematic {
             ip.sigma = [0.0; 5];
         }
     }
+
+    /// The return map of [`PlasticKinematic::update`] for `N` integration points at once, the
+    /// lanes `on` (those whose trial stress lies outside the yield surface) iterated together
+    /// under masks: the same bracket and Illinois secant steps per lane, each lane frozen when
+    /// its own test stops it, so every lane ends with the bits of the scalar update (Simo &
+    /// Hughes section 3.4; Cowper-Symonds factor 1 + (rate / C)^(1/P) of the LS-DYNA Theory
+    /// Manual, material 3, per lane). `trial` is the elastic trial stress [xx, yy, xy], `d` the
+    /// strain rate, `alpha` and `eps_p` the state before the step; lanes not `on` come back
+    /// unspecified.
+    #[inline(always)]
+    pub fn return_map_lanes<const N: usize>(
+        &self,
+        on: [bool; N],
+        trial: &[[f64; N]; 3],
+        alpha: &[[f64; N]; 3],
+        eps_p: &[f64; N],
+        d: &[[f64; N]; 3],
+        dt: f64,
+    ) -> LaneReturn<N> {
+        type Ln<const M: usize> = [f64; M];
+        let s: Ln<N> = from_fn(|l| trial[0][l] - alpha[0][l] + trial[1][l] - alpha[1][l]);
+        let dd: Ln<N> = from_fn(|l| trial[0][l] - alpha[0][l] - (trial[1][l] - alpha[1][l]));
+        let t: Ln<N> = from_fn(|l| trial[2][l] - alpha[2][l]);
+        let eq_of = |s: f64, dd: f64, t: f64| (0.25 * s * s + 0.75 * dd * dd + 3.0 * t * t).sqrt();
+        let eq: Ln<N> = from_fn(|l| eq_of(s[l], dd[l], t[l]));
+        let ep = self.hardening_modulus();
+        let (hk, hi) = ((1.0 - self.beta) * ep, self.beta * ep);
+        let viscoplastic = self.vp == 1.0;
+        let r0: Ln<N> = from_fn(|l| {
+            if viscoplastic || dt <= 0.0 || !on[l] {
+                1.0
+            } else {
+                let (a, b, c) = (d[0][l], d[1][l], d[2][l]);
+                self.rate_factor((a * a + b * b + 0.5 * c * c).sqrt())
+            }
+        });
+        // radius(deps) of the scalar update, lane by lane; the rate factor only where needed.
+        let radius = |deps: &Ln<N>, live: &[bool; N]| -> Ln<N> {
+            from_fn(|l| {
+                let r = if viscoplastic && dt > 0.0 {
+                    if live[l] {
+                        self.rate_factor(deps[l] / dt)
+                    } else {
+                        1.0
+                    }
+                } else {
+                    r0[l]
+                };
+                r * (self.sigy + hi * (eps_p[l] + deps[l]))
+            })
+        };
+        let g_mod = self.e / (2.0 * (1.0 + self.pr));
+        let ka = self.e / (3.0 * (1.0 - self.pr)) + 2.0 * hk / 3.0;
+        let kb = 2.0 * g_mod + 2.0 * hk / 3.0;
+        let state = |g: &Ln<N>, live: &[bool; N]| {
+            let s1: Ln<N> = from_fn(|l| s[l] / (1.0 + g[l] * ka));
+            let d1: Ln<N> = from_fn(|l| dd[l] / (1.0 + g[l] * kb));
+            let t1: Ln<N> = from_fn(|l| t[l] / (1.0 + g[l] * kb));
+            let eq1: Ln<N> = from_fn(|l| eq_of(s1[l], d1[l], t1[l]));
+            let deps: Ln<N> = from_fn(|l| 2.0 / 3.0 * g[l] * eq1[l]);
+            let rad = radius(&deps, live);
+            (s1, d1, t1, from_fn(|l| eq1[l] - rad[l]))
+        };
+        let sel = |m: &[bool; N], a: Ln<N>, b: Ln<N>| -> Ln<N> {
+            from_fn(|l| if m[l] { a[l] } else { b[l] })
+        };
+        // Bracket the root of the consistency residual (positive at 0, decreasing in dgamma).
+        let r_zero = radius(&[0.0; N], &on);
+        let f0: Ln<N> = from_fn(|l| eq[l] - r_zero[l]);
+        let (mut lo_g, mut lo_r) = ([0.0; N], f0);
+        let mut hi_g: Ln<N> = from_fn(|l| 1.5 * f0[l] / ((3.0 * g_mod + ep) * eq[l]));
+        let mut hi_r = state(&hi_g, &on).3;
+        let mut guard = [0u32; N];
+        loop {
+            let grow: [bool; N] = from_fn(|l| on[l] && hi_r[l] > 0.0 && guard[l] < 200);
+            if !grow.iter().any(|&b| b) {
+                break;
+            }
+            lo_g = sel(&grow, hi_g, lo_g);
+            lo_r = sel(&grow, hi_r, lo_r);
+            hi_g = sel(&grow, from_fn(|l| hi_g[l] * 2.0), hi_g);
+            hi_r = sel(&grow, state(&hi_g, &grow).3, hi_r);
+            for l in 0..N {
+                guard[l] += u32::from(grow[l]);
+            }
+        }
+        let tol = 1e-13 * self.sigy;
+        let mut g = hi_g;
+        let mut side = [0i8; N];
+        let mut live = on;
+        for _ in 0..200 {
+            if !live.iter().any(|&b| b) {
+                break;
+            }
+            let gn: Ln<N> =
+                from_fn(|l| (lo_g[l] * hi_r[l] - hi_g[l] * lo_r[l]) / (hi_r[l] - lo_r[l]));
+            g = sel(&live, gn, g);
+            let r = state(&g, &live).3;
+            for l in 0..N {
+                if !live[l] {
+                    continue;
+                }
+                if r[l].abs() <= tol || (hi_g[l] - lo_g[l]).abs() <= 1e-15 * hi_g[l] {
+                    live[l] = false;
+                } else if r[l] > 0.0 {
+                    (lo_g[l], lo_r[l]) = (g[l], r[l]);
+                    if side[l] == 1 {
+                        hi_r[l] *= 0.5;
+                    }
+                    side[l] = 1;
+                } else {
+                    (hi_g[l], hi_r[l]) = (g[l], r[l]);
+                    if side[l] == -1 {
+                        lo_r[l] *= 0.5;
+                    }
+                    side[l] = -1;
+                }
+            }
+        }
+        let (s1, d1, t1, _) = state(&g, &[false; N]);
+        let xi: [Ln<N>; 3] = [
+            from_fn(|l| 0.5 * (s1[l] + d1[l])),
+            from_fn(|l| 0.5 * (s1[l] - d1[l])),
+            t1,
+        ];
+        let deps: Ln<N> = from_fn(|l| 2.0 / 3.0 * g[l] * eq_of(s1[l], d1[l], t1[l]));
+        // Back stress as in the scalar update: dalpha = 2/3 H_k dgamma xi (Prager).
+        let alpha1: [Ln<N>; 3] =
+            from_fn(|k| from_fn(|l| alpha[k][l] + 2.0 / 3.0 * hk * g[l] * xi[k][l]));
+        let sigma: [Ln<N>; 3] = from_fn(|k| from_fn(|l| xi[k][l] + alpha1[k][l]));
+        let eps1: Ln<N> = from_fn(|l| eps_p[l] + deps[l]);
+        let failed = from_fn(|l| self.fs > 0.0 && eps1[l] >= self.fs);
+        LaneReturn {
+            sigma,
+            alpha: alpha1,
+            eps_p: eps1,
+            failed,
+        }
+    }
+}
+
+/// What [`PlasticKinematic::return_map_lanes`] gives per lane: in-plane stress [xx, yy, xy] in
+/// Pa (before any failure zeroes it), back stress in Pa, effective plastic strain, failed.
+pub struct LaneReturn<const N: usize> {
+    /// In-plane stress in Pa.
+    pub sigma: [[f64; N]; 3],
+    /// Back stress in Pa.
+    pub alpha: [[f64; N]; 3],
+    /// Effective plastic strain.
+    pub eps_p: [f64; N],
+    /// The effective plastic strain reached FS.
+    pub failed: [bool; N],
 }
