@@ -191,6 +191,36 @@ fn geometry_lanes(p: &[V; 4], isdo: i32) -> Option<Geometry> {
     })
 }
 
+/// Mean over the four nodes, 0.25 (a0 + a1 + a2 + a3).
+#[inline(always)]
+fn mean(a: &[L; 4]) -> L {
+    from_fn(|l| 0.25 * (a[0][l] + a[1][l] + a[2][l] + a[3][l]))
+}
+
+/// Local nodal vectors `a[c][node]` back to global, e1 a_x + e2 a_y + e3 a_z (glam order).
+///
+/// Plain loops in a function, not a closure: a closure is compiled without the caller's AVX2
+/// when it is not inlined, and an array `from_fn` with a body this large is not always inlined.
+#[inline(always)]
+fn back(r: &[V; 3], a: &[[L; 4]; 3]) -> [V; 4] {
+    let [e1, e2, e3] = r;
+    let zero = [0.0; LANES];
+    let mut out = [V {
+        x: zero,
+        y: zero,
+        z: zero,
+    }; 4];
+    for i in 0..4 {
+        for l in 0..LANES {
+            let (fx, fy, fz) = (a[0][i][l], a[1][i][l], a[2][i][l]);
+            out[i].x[l] = e1.x[l] * fx + e2.x[l] * fy + e3.x[l] * fz;
+            out[i].y[l] = e1.y[l] * fx + e2.y[l] * fy + e3.y[l] * fz;
+            out[i].z[l] = e1.z[l] * fx + e2.z[l] * fy + e3.z[l] * fz;
+        }
+    }
+    out
+}
+
 /// Dot product of a B (or gamma) row with a nodal row, summed in node order.
 #[inline(always)]
 fn row(b: &[L; 4], a: &[L; 4]) -> L {
@@ -405,7 +435,6 @@ fn forces(
         }
     }
     // shell::strain_rates
-    let mean = |a: &[L; 4]| -> L { from_fn(|l| 0.25 * (a[0][l] + a[1][l] + a[2][l] + a[3][l])) };
     let b1v0 = row(&g.b1, &v[0]);
     let b2v1 = row(&g.b2, &v[1]);
     let b2v0 = row(&g.b2, &v[0]);
@@ -570,26 +599,8 @@ fn forces(
     }
     // Back to global: e1 f_x + e2 f_y + e3 f_z (glam order), lane-wise, then stored per
     // element (forces at 0..4, moments at 4..8).
-    let [e1, e2, e3] = g.r;
-    let back = |a: &[L; 4], b: &[L; 4], c: &[L; 4]| -> [V; 4] {
-        // Plain loops: an array `from_fn` with a closure this large is not always inlined.
-        let zero = [0.0; LANES];
-        let mut r = [V {
-            x: zero,
-            y: zero,
-            z: zero,
-        }; 4];
-        for i in 0..4 {
-            for l in 0..LANES {
-                r[i].x[l] = e1.x[l] * a[i][l] + e2.x[l] * b[i][l] + e3.x[l] * c[i][l];
-                r[i].y[l] = e1.y[l] * a[i][l] + e2.y[l] * b[i][l] + e3.y[l] * c[i][l];
-                r[i].z[l] = e1.z[l] * a[i][l] + e2.z[l] * b[i][l] + e3.z[l] * c[i][l];
-            }
-        }
-        r
-    };
-    let gf = back(&f[0], &f[1], &f[2]);
-    let gm = back(&m[0], &m[1], &m[2]);
+    let gf = back(&g.r, &f);
+    let gm = back(&g.r, &m);
     let work: L = from_fn(|l| dt * a[l] * power[l]);
     let mut finite: [bool; LANES] = from_fn(|l| work[l].is_finite());
     for i in 0..4 {

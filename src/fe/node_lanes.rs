@@ -134,6 +134,31 @@ fn dot(a: &Lanes3, b: &Lanes3) -> L {
     from_fn(|l| a[0][l] * b[0][l] + a[1][l] * b[1][l] + a[2][l] * b[2][l])
 }
 
+/// v0 + dt a per component, or the damped form with the scales of DOFs `dof..dof + 3`.
+///
+/// Plain loops in a function, not a closure: a closure is compiled without the caller's AVX2
+/// when it is not inlined.
+#[inline(always)]
+fn step(u: &NodeUpdate, dt_avg: f64, v0: &Lanes3, a: &Lanes3, dof: usize) -> Lanes3 {
+    let mut r = [[0.0; LANES]; 3];
+    for c in 0..3 {
+        match u.damping {
+            None => {
+                for l in 0..LANES {
+                    r[c][l] = v0[c][l] + dt_avg * a[c][l];
+                }
+            }
+            Some((d, sc)) => {
+                let dc = d * sc[dof + c];
+                for l in 0..LANES {
+                    r[c][l] = damped_velocity(v0[c][l], a[c][l], dt_avg, dc);
+                }
+            }
+        }
+    }
+    r
+}
+
 #[inline(always)]
 fn update_lanes(
     u: &NodeUpdate,
@@ -154,28 +179,8 @@ fn update_lanes(
         [0.0; LANES]
     };
     let (v0, w0) = if u.from_rest { (zero, zero) } else { (*v, *w) };
-    // Plain loops: an array `from_fn` with a closure this large is not always inlined.
-    let step = |v0: &Lanes3, a: &Lanes3, dof: usize| -> Lanes3 {
-        let mut r = [[0.0; LANES]; 3];
-        for c in 0..3 {
-            match u.damping {
-                None => {
-                    for l in 0..LANES {
-                        r[c][l] = v0[c][l] + dt_avg * a[c][l];
-                    }
-                }
-                Some((d, sc)) => {
-                    let dc = d * sc[dof + c];
-                    for l in 0..LANES {
-                        r[c][l] = damped_velocity(v0[c][l], a[c][l], dt_avg, dc);
-                    }
-                }
-            }
-        }
-        r
-    };
-    let mut v1 = step(&v0, &a, 0);
-    let mut w1 = step(&w0, &al, 3);
+    let mut v1 = step(u, dt_avg, &v0, &a, 0);
+    let mut w1 = step(u, dt_avg, &w0, &al, 3);
     for c in 0..3 {
         let (tm, rm) = (constraints::translation(c), constraints::rotation(c));
         v1[c] = from_fn(|l| if b.fixed[l] & tm != 0 { 0.0 } else { v1[c][l] });
