@@ -177,8 +177,8 @@ fn classify(mnemonic: &str, c: &mut Counts) {
     }
 }
 
-/// Instruction counts of every function whose demangled name contains `name`, from
-/// `objdump -d -C` of this binary; `None` when objdump is missing or finds nothing.
+/// Instruction counts of the function with demangled name `name`, from `objdump -d -C` of this
+/// binary; `None` when objdump is missing or the function is not there (inlined).
 fn disassembly_counts(name: &str) -> Option<Counts> {
     let exe = std::env::current_exe().ok()?;
     let out = std::process::Command::new("objdump")
@@ -192,7 +192,7 @@ fn disassembly_counts(name: &str) -> Option<Counts> {
     let mut found = false;
     for line in text.lines() {
         if line.ends_with(">:") {
-            inside = line.contains(name);
+            inside = line.ends_with(&format!("<{name}>:"));
             found |= inside;
             continue;
         }
@@ -223,12 +223,19 @@ fn summary() {
         "  lane kernel {lanes:.1} ns, scalar reference kernel {scalar:.1} ns per element: {:.2}x",
         scalar / lanes
     );
+    println!("summary: static instruction counts of the kernels in this binary");
     for (what, name) in [
-        ("element lane kernel (4 elements)", "lanes::batch_avx2"),
-        ("nodal lane update (4 nodes)", "node_lanes::update_avx2"),
         (
-            "scalar reference kernel (1 element)",
-            "shell::element_forces",
+            "element lane kernel, 4 elements (lanes::batch_avx2)",
+            "deep_trails::fe::lanes::batch_avx2",
+        ),
+        (
+            "nodal lane update, 4 nodes (node_lanes::update_avx2)",
+            "deep_trails::fe::node_lanes::update_avx2",
+        ),
+        (
+            "element loop with the scalar kernel inlined (integrator::element_chunk)",
+            "deep_trails::fe::integrator::element_chunk",
         ),
     ] {
         match disassembly_counts(name) {
