@@ -166,14 +166,16 @@ fn classify(mnemonic: &str, c: &mut Counts) {
         c.shuffles += 1;
     } else if m.starts_with("ucomisd") || m.starts_with("comisd") {
         c.scalar += 1;
-    } else if let Some(op) = m.strip_suffix("pd") {
-        if ARITH.iter().any(|a| op.starts_with(a)) {
-            c.packed += 1;
-        }
-    } else if let Some(op) = m.strip_suffix("sd") {
-        if ARITH.iter().any(|a| op.starts_with(a)) {
-            c.scalar += 1;
-        }
+    } else if m
+        .strip_suffix("pd")
+        .is_some_and(|op| ARITH.iter().any(|a| op.starts_with(a)))
+    {
+        c.packed += 1;
+    } else if m
+        .strip_suffix("sd")
+        .is_some_and(|op| ARITH.iter().any(|a| op.starts_with(a)))
+    {
+        c.scalar += 1;
     }
 }
 
@@ -196,10 +198,11 @@ fn disassembly_counts(name: &str) -> Option<Counts> {
             found |= inside;
             continue;
         }
-        if inside && let Some((_, ins)) = line.split_once(":\t") {
-            if let Some(m) = ins.split_whitespace().next() {
-                classify(m, &mut c);
-            }
+        if inside
+            && let Some((_, ins)) = line.split_once(":\t")
+            && let Some(m) = ins.split_whitespace().next()
+        {
+            classify(m, &mut c);
         }
     }
     found.then_some(c)
