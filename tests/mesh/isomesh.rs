@@ -8,11 +8,11 @@
 //! the fold terms of a faceted surface).
 
 use deep_trails::bodies::OrnamentNetwork;
-use deep_trails::mesh::PolyMesh;
 use deep_trails::geom::surface_nets_sparse::{
     BLOCK, BLOCK_SAMPLES, BlockKey, SparseLattice, sample_index, sparse_surface_nets,
 };
 use deep_trails::geom::{Inside, ScalarGrid, surface_nets};
+use deep_trails::mesh::PolyMesh;
 use deep_trails::mesh::isomesh::{Isomesh, Ribs, ShellIsomesh, isomesh};
 use deep_trails::mesh::metrics::topology;
 use deep_trails::prelude::*;
