@@ -5,7 +5,7 @@
 //! Prints the agent-steps/s of the full step, the C loop's agent-senses/s at the same thread
 //! count and their ratio (the figure of merit; target >= 0.5).
 //!
-//! `cargo bench --bench agent_step -- --warm-up-time 1 --measurement-time 3 --sample-size 10`
+//! `cargo bench --features bench --bench agent_step -- --warm-up-time 1 --measurement-time 3 --sample-size 10`
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use deep_trails::prelude::*;

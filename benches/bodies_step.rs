@@ -3,7 +3,7 @@
 //! dome, so the surface constraint projects for real). Throughput is in body-steps per second;
 //! steps per second are its inverse time per iteration.
 //!
-//! `cargo bench --bench bodies_step -- --warm-up-time 1 --measurement-time 3 --sample-size 10`
+//! `cargo bench --features bench --bench bodies_step -- --warm-up-time 1 --measurement-time 3 --sample-size 10`
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use deep_trails::mesh::load::measure;
