@@ -2,6 +2,12 @@
 //! by other systems earlier in the step are the base), applies the behaviours' sums (velocity
 //! damping, speed and turn caps), writes the plane components, re-indexes and ends the stage at
 //! equilibrium.
+//!
+//! Equilibrium is measured on the net drift: the mean distance each plane moved from where it
+//! was `window` steps before, per step, below `tolerance`. Planes at rest still jitter (the
+//! separation and the cohesions trade a few tenths of a millimetre every step), so their
+//! per-step displacement never falls below a tight tolerance while their net drift does; a
+//! plane still travelling toward the surface drifts as far as it moves.
 
 use super::plane::{AgentPlane, CHUNK, PlaneState, PlaneVelocity, Steering};
 use super::stats::PlanesStats;
@@ -23,9 +29,10 @@ pub struct PlaneIntegrate {
     pub max_speed: f32,
     /// Turn cap [deg/step].
     pub max_turn_deg: f32,
-    /// Equilibrium: mean origin displacement per step below this [m/step].
+    /// Equilibrium: mean net drift of the origins over the window, per step, below this
+    /// [m/step].
     pub tolerance: f32,
-    /// Equilibrium: for this many consecutive steps [steps].
+    /// Equilibrium: the window the drift is measured over [steps].
     pub window: u64,
 }
 }
@@ -45,7 +52,7 @@ impl Default for PlaneIntegrate {
 impl SimSystem for PlaneIntegrate {
     const NAME: &'static str = "PlaneIntegrate";
     const PHASE: Phase = Phase::Integrate;
-    const DOC: &'static str = "Moves and turns the planes (damping, caps); converged when the mean displacement stays below tolerance over a window.";
+    const DOC: &'static str = "Moves and turns the planes (damping, caps); converged when the mean net drift over a window, per step, is below tolerance.";
     fn needs(&self, _world: &World) -> Vec<Need> {
         vec![Need {
             what: "agent planes",
@@ -79,7 +86,9 @@ impl SimSystem for PlaneIntegrate {
         world.init_resource::<Steering>();
         world.init_resource::<PlanesStats>();
         let p = self.clone();
-        let mut calm: u64 = 0;
+        // origins at the start of the current window, and the steps since
+        let mut anchor: Vec<Vec3> = Vec::new();
+        let mut since: u64 = 0;
         Ok(system(
             move |clock: Res<Clock>,
                   state: Option<ResMut<PlaneState>>,
@@ -95,7 +104,7 @@ impl SimSystem for PlaneIntegrate {
             )>| {
                 let Some(mut state) = state else { return };
                 if clock.stage_step == 1 {
-                    calm = 0;
+                    anchor.clear();
                 }
                 if let Err(e) = state.gather(&planes.as_readonly(), clock.step) {
                     fault.raise(e);
@@ -139,17 +148,32 @@ impl SimSystem for PlaneIntegrate {
                 stats.tolerance = p.tolerance as f64;
                 stats.window = p.window;
                 stats.last_mean_displacement = mean;
-                calm = if mean < p.tolerance as f64 {
-                    calm + 1
-                } else {
-                    0
-                };
-                if calm >= p.window {
+                if anchor.len() != n {
+                    anchor = state.origins.clone();
+                    since = 0;
+                    return;
+                }
+                since += 1;
+                if since < p.window {
+                    return;
+                }
+                // Sequential sum in index order, as above.
+                let drift = state
+                    .origins
+                    .iter()
+                    .zip(&anchor)
+                    .map(|(o, a)| o.distance(*a) as f64)
+                    .sum::<f64>()
+                    / (n as f64 * since as f64);
+                stats.last_mean_drift = drift;
+                anchor.copy_from_slice(&state.origins);
+                since = 0;
+                if drift < p.tolerance as f64 {
                     stats.converged = true;
                     conv.done = true;
                     conv.reason = format!(
-                        "planes: mean displacement {mean:.2e} m/step below {:.1e} for {} steps",
-                        p.tolerance, p.window
+                        "planes: mean drift {drift:.2e} m/step over {} steps below {:.1e}",
+                        p.window, p.tolerance
                     );
                 }
             },

@@ -15,8 +15,9 @@
 //!    normal), [`Separation`] (even spacing).
 //! 2. `Integrate`: [`PlaneIntegrate`] gathers again (edits made since are honoured), applies
 //!    damping and caps, writes the [`AgentPlane`] and [`PlaneVelocity`] components, rebuilds the
-//!    k-d tree and ends an `Until` stage at equilibrium: the mean displacement per step stays
-//!    below `tolerance` for `window` steps; the stage's `max_steps` is the cap. The `planes`
+//!    k-d tree and ends an `Until` stage at equilibrium: the planes' mean net drift over
+//!    `window` steps, per step, is below `tolerance` (jitter in place does not count); the
+//!    stage's `max_steps` is the cap. The `planes`
 //!    summary section says which of the two ended the stage.
 //! 3. `Finish` (once): [`PlaneCloud`] orients the normals consistently (Hoppe et al. 1992,
 //!    [`crate::geom::orient_normals`]; the only orientation pass of a scene) and inserts the

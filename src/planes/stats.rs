@@ -16,9 +16,11 @@ pub struct PlanesStats {
     pub last_mean_displacement: f64,
     /// Normals flipped by the consistent orientation.
     pub flipped_normals_fixed: u64,
-    /// Equilibrium tolerance on the mean displacement, m/step.
+    /// Mean net drift per step over the last full window, m/step.
+    pub last_mean_drift: f64,
+    /// Equilibrium tolerance on the mean drift, m/step.
     pub tolerance: f64,
-    /// Consecutive steps the mean displacement must stay below the tolerance.
+    /// Steps the drift is measured over.
     pub window: u64,
 }
 
@@ -64,7 +66,7 @@ pub fn mean_distance_to_trajectories(state: &PlaneState, tr: &Trajectories) -> O
 
 /// The `planes` summary section: `count`, `steps`, `converged`, `stopped_by` (`"equilibrium"`
 /// or `"step cap"`), `equilibrium` (`tolerance` m/step, `window` steps,
-/// `last_mean_displacement` m/step), `mean_distance_to_trajectories`, `spacing_cv`,
+/// `last_mean_displacement` m/step, `last_mean_drift` m/step over the last window), `mean_distance_to_trajectories`, `spacing_cv`,
 /// `flipped_normals_fixed`; `None` when no planes ran. [`super::PlanesPlugin`]
 /// registers it as the `planes` section.
 pub fn planes_section(world: &World) -> Option<Value> {
@@ -82,6 +84,7 @@ pub fn planes_section(world: &World) -> Option<Value> {
             "tolerance": stats.tolerance,
             "window": stats.window,
             "last_mean_displacement": stats.last_mean_displacement,
+            "last_mean_drift": stats.last_mean_drift,
         },
         "mean_distance_to_trajectories": mean_distance,
         "spacing_cv": spacing_cv(state),
