@@ -6,6 +6,7 @@
 //! -> mesh + [`stage::MeshReport`]).
 
 pub mod ball_pivot;
+mod cells;
 pub mod clean;
 pub mod cloud;
 pub mod edges;
@@ -13,6 +14,7 @@ pub mod error;
 pub mod holes;
 pub mod isomesh;
 pub mod load;
+pub mod lscm;
 pub mod metrics;
 pub mod normals;
 pub mod outputs;
@@ -25,6 +27,7 @@ pub mod sheet;
 pub mod stage;
 pub mod system;
 pub mod trimesh;
+pub mod unfold;
 pub mod vertex_faces;
 
 pub use cloud::OrientedCloud;

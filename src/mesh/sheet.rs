@@ -27,15 +27,44 @@
 //!    quality threshold (warped by the cloud's noise) and their neighbours, until every quad
 //!    meets them.
 //!
-//! The mesh is a height field over the principal plane: a sheet that folds back over that plane
-//! (a tube, a closed dome) is flattened to its mean height there; such clouds need ball
-//! pivoting.
+//! A height field over one plane cannot hold a sheet that folds back over it (a vault bent past
+//! 90 deg, a tube, a dome closed more than a hemisphere, an S-fold), nor a steep one: a grid
+//! quad over a slope of angle a is stretched 1 / cos a across it (past 78 deg beyond the aspect
+//! limit 5). So the cloud decides ([`SheetMap::Auto`]): where it has no principal plane (its two
+//! smallest spreads within a factor 2, as a tube or a deep dome) or more than [`STEEP_SHARE`]
+//! of its normals lie more than [`STEEP_ANGLE_DEG`] from the principal plane's normal (steep,
+//! or turned away from it: a fold; the share leaves room for the few stray normals of a planes'
+//! cloud, while a vault bent 10 deg past vertical on both sides already has a fifth of its
+//! normals there), steps 1 and 4 are replaced by a grid on the
+//! cloud's conformal map ([`super::unfold`]); the cell grid, smoothing and fairing are shared.
+//! Smoothing and fairing move nodes along their normals only (on the height field, the plane
+//! normal: the Laplacian of the heights).
 
+use super::cells::{Cells, GridTopology};
 use super::quality::{QualityThresholds, element_quality};
+use super::unfold::{UnfoldStats, unfold_nodes};
 use super::{MeshError, OrientedCloud, QuadMesh};
 use crate::geom::{PointIndex, fit_plane};
 use glam::DVec3;
-use std::collections::VecDeque;
+
+/// Normals more than this far from the principal plane's normal count as steep [deg].
+pub const STEEP_ANGLE_DEG: f64 = 70.0;
+
+/// Above this share of steep normals, [`SheetMap::Auto`] lays the grid on the conformal map
+/// [-].
+pub const STEEP_SHARE: f64 = 0.1;
+
+/// Where the sheet's grid is laid.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum SheetMap {
+    /// The height field where the cloud's normals allow it, else the conformal map (default).
+    #[default]
+    Auto,
+    /// Over the cloud's principal plane (node heights along its normal).
+    Height,
+    /// On the least-squares conformal map of a scaffold of the cloud (any open sheet).
+    Conformal,
+}
 
 /// Settings of sheet remeshing (`method: Sheet(...)` of `ReconstructMesh`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -53,6 +82,8 @@ pub struct SheetParams {
     /// Most extra passes over the corners of quads that still fail a quality threshold
     /// (default 1000).
     pub fairing: usize,
+    /// Where the grid is laid: `Auto` (default), `Height` or `Conformal`.
+    pub map: SheetMap,
 }
 
 impl Default for SheetParams {
@@ -63,6 +94,7 @@ impl Default for SheetParams {
             closing: 1,
             smoothing: 4,
             fairing: 1000,
+            map: SheetMap::Auto,
         }
     }
 }
@@ -72,10 +104,16 @@ impl Default for SheetParams {
 pub struct SheetStats {
     /// Cell edge used (m).
     pub cell: f64,
-    /// Grid cells along the two principal directions.
+    /// Grid cells along the two principal directions (or the map's axes).
     pub grid: [usize; 2],
     /// Unit normal of the principal plane (the height direction).
     pub plane_normal: [f64; 3],
+    /// Where the grid was laid (`Height` or `Conformal`).
+    pub map: SheetMap,
+    /// Share of the cloud's normals more than [`STEEP_ANGLE_DEG`] from the plane normal.
+    pub steep_share: f64,
+    /// The conformal map's counts (map `Conformal`).
+    pub unfold: Option<UnfoldStats>,
     /// Points per cell needed to cover it.
     pub min_points: usize,
     /// Cells covered by points alone.
@@ -94,7 +132,8 @@ pub struct SheetStats {
     pub dropped_pieces: usize,
     /// Share of the cloud's points over the kept cells.
     pub points_kept_share: f64,
-    /// Mean distance along the normal from the kept points to the shell (m).
+    /// Mean distance along the normal from the kept points to the shell (m; on the conformal
+    /// map, along the normal of the nearest node).
     pub mean_height_deviation: f64,
     /// 95th percentile of that distance (m).
     pub p95_height_deviation: f64,
@@ -119,162 +158,12 @@ pub fn validate(p: &SheetParams) -> Result<(), MeshError> {
 }
 
 /// Largest grid (cells) sheet remeshing builds; a finer grid is a parameter error.
-const MAX_CELLS: usize = 4_000_000;
-
-/// A boolean cell grid, row-major (`i` along the first axis).
-struct Cells {
-    nu: usize,
-    nv: usize,
-    on: Vec<bool>,
-}
-
-impl Cells {
-    fn at(&self, i: isize, j: isize) -> bool {
-        i >= 0
-            && j >= 0
-            && (i as usize) < self.nu
-            && (j as usize) < self.nv
-            && self.on[j as usize * self.nu + i as usize]
-    }
-
-    fn count(&self) -> usize {
-        self.on.iter().filter(|c| **c).count()
-    }
-
-    /// One pass of dilation (`grow`) or erosion by the 3x3 square.
-    fn morph(&mut self, grow: bool) {
-        let mut next = self.on.clone();
-        for j in 0..self.nv as isize {
-            for i in 0..self.nu as isize {
-                let mut any = false;
-                let mut all = true;
-                for dj in -1..=1 {
-                    for di in -1..=1 {
-                        let c = self.at(i + di, j + dj);
-                        any |= c;
-                        all &= c;
-                    }
-                }
-                next[j as usize * self.nu + i as usize] = if grow { any } else { all };
-            }
-        }
-        self.on = next;
-    }
-
-    /// Edge-connected pieces of the cells that are `on == value`: a label per cell (usize::MAX
-    /// for the others) and the size of each piece, labelled in row-major order of first cell.
-    fn pieces(&self, value: bool) -> (Vec<usize>, Vec<usize>) {
-        let mut label = vec![usize::MAX; self.on.len()];
-        let mut sizes = Vec::new();
-        let mut queue = VecDeque::new();
-        for start in 0..self.on.len() {
-            if self.on[start] != value || label[start] != usize::MAX {
-                continue;
-            }
-            let l = sizes.len();
-            let mut size = 0;
-            label[start] = l;
-            queue.push_back(start);
-            while let Some(c) = queue.pop_front() {
-                size += 1;
-                let (i, j) = ((c % self.nu) as isize, (c / self.nu) as isize);
-                for (di, dj) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
-                    let (a, b) = (i + di, j + dj);
-                    if a < 0 || b < 0 || a as usize >= self.nu || b as usize >= self.nv {
-                        continue;
-                    }
-                    let n = b as usize * self.nu + a as usize;
-                    if self.on[n] == value && label[n] == usize::MAX {
-                        label[n] = l;
-                        queue.push_back(n);
-                    }
-                }
-            }
-            sizes.push(size);
-        }
-        (label, sizes)
-    }
-
-    /// Turn on every off cell not edge-connected to the grid's rim; returns the cells added.
-    fn fill_gaps(&mut self) -> usize {
-        let (label, _) = self.pieces(false);
-        let mut outside = vec![false; label.len().max(1)];
-        for j in 0..self.nv {
-            for i in 0..self.nu {
-                if i == 0 || j == 0 || i + 1 == self.nu || j + 1 == self.nv {
-                    let l = label[j * self.nu + i];
-                    if l != usize::MAX {
-                        outside[l] = true;
-                    }
-                }
-            }
-        }
-        let mut added = 0;
-        for (c, l) in label.iter().enumerate() {
-            if *l != usize::MAX && !outside[*l] {
-                self.on[c] = true;
-                added += 1;
-            }
-        }
-        added
-    }
-
-    /// Keep the largest edge-connected piece (the first in row-major order on a tie); returns
-    /// (cells dropped, pieces dropped).
-    fn keep_largest(&mut self) -> (usize, usize) {
-        let (label, sizes) = self.pieces(true);
-        let Some(best) = (0..sizes.len()).max_by_key(|&l| (sizes[l], std::cmp::Reverse(l))) else {
-            return (0, 0);
-        };
-        let mut dropped = 0;
-        for (c, l) in label.iter().enumerate() {
-            if *l != usize::MAX && *l != best {
-                self.on[c] = false;
-                dropped += 1;
-            }
-        }
-        (dropped, sizes.len() - 1)
-    }
-
-    /// Join cells that meet only at a corner by turning on one of the two other cells at that
-    /// corner (the one holding more points, the first on a tie); returns the cells added.
-    fn join_corners(&mut self, counts: &[usize]) -> usize {
-        let mut added = 0;
-        loop {
-            let mut changed = false;
-            for j in 1..self.nv {
-                for i in 1..self.nu {
-                    // the four cells around grid node (i, j)
-                    let c = [
-                        (j - 1) * self.nu + i - 1,
-                        (j - 1) * self.nu + i,
-                        j * self.nu + i,
-                        j * self.nu + i - 1,
-                    ];
-                    let on = c.map(|k| self.on[k]);
-                    let pick = match on {
-                        [true, false, true, false] => Some((c[1], c[3])),
-                        [false, true, false, true] => Some((c[0], c[2])),
-                        _ => None,
-                    };
-                    if let Some((a, b)) = pick {
-                        let k = if counts[b] > counts[a] { b } else { a };
-                        self.on[k] = true;
-                        added += 1;
-                        changed = true;
-                    }
-                }
-            }
-            if !changed {
-                return added;
-            }
-        }
-    }
-}
+pub(super) const MAX_CELLS: usize = 4_000_000;
 
 /// Resample an oriented cloud that samples one open sheet onto an even quad grid over its
-/// principal plane (see the module docs). Quads are counter-clockwise seen from the side the
-/// plane normal points to (upward where the plane is not vertical).
+/// principal plane, or over its conformal map where it folds (see the module docs). Quads are
+/// counter-clockwise seen from the side the plane normal points to (upward where the plane is
+/// not vertical), on the conformal map from the side of the cloud's normals.
 pub fn sheet_quads(
     cloud: &OrientedCloud,
     p: &SheetParams,
@@ -292,10 +181,20 @@ pub fn sheet_quads(
         found: pts.len(),
         needed: 3,
     })?;
-    if fit.is_line_like() {
+    let [l0, l1, l2] = fit.eigenvalues;
+    if l1.is_nan() || l1 <= 1e-6 * l2 {
         return Err(MeshError::Parameter {
             name: "method",
             message: "the cloud lies along a line: it spans no sheet".into(),
+        });
+    }
+    // no principal plane (the two smallest spreads within a factor 2: a tube, a deep dome):
+    // the cloud is no height field over any plane
+    let no_plane = l1 <= 2.0 * l0.max(0.0);
+    if no_plane && p.map == SheetMap::Height {
+        return Err(MeshError::Parameter {
+            name: "method.map",
+            message: "the cloud has no principal plane (it spreads alike in two directions): use map: Conformal or Auto".into(),
         });
     }
     let mut n = fit.normal();
@@ -307,16 +206,6 @@ pub fn sheet_quads(
     if up < 0.0 {
         n = -n;
     }
-    let e1 = fit.axes[2];
-    let e2 = n.cross(e1);
-    let c0 = fit.centroid;
-    let local: Vec<DVec3> = pts
-        .iter()
-        .map(|&q| {
-            let d = q - c0;
-            DVec3::new(d.dot(e1), d.dot(e2), d.dot(n))
-        })
-        .collect();
     let cell = if p.cell > 0.0 {
         p.cell
     } else {
@@ -329,6 +218,180 @@ pub fn sheet_quads(
             message: "the cloud's spacing is zero: give a cell edge".into(),
         });
     }
+    // normals steep or turned away: the cloud's normals on the side of n (a consistently
+    // oriented cloud points one way; a sign flip of all of them is no fold)
+    let side = if cloud.normals.iter().map(|m| m.dot(n)).sum::<f64>() < 0.0 {
+        -1.0
+    } else {
+        1.0
+    };
+    let cos_steep = STEEP_ANGLE_DEG.to_radians().cos();
+    let steep_share = cloud
+        .normals
+        .iter()
+        .filter(|m| side * m.dot(n) < cos_steep * m.length())
+        .count() as f64
+        / cloud.normals.len().max(1) as f64;
+    let map = match p.map {
+        SheetMap::Auto if no_plane || steep_share > STEEP_SHARE => SheetMap::Conformal,
+        SheetMap::Auto => SheetMap::Height,
+        m => m,
+    };
+    let mut stats = SheetStats {
+        cell,
+        plane_normal: n.to_array(),
+        map,
+        steep_share,
+        ..SheetStats::default()
+    };
+    let (topology, mut positions, normals, kept) = if map == SheetMap::Conformal {
+        let u = unfold_nodes(pts, &cloud.normals, cell, p)?;
+        stats.grid = [u.cells.nu, u.cells.nv];
+        stats.covered_cells = u.stats.covered_cells;
+        stats.gap_cells = u.stats.gap_cells;
+        stats.pinch_cells = u.stats.pinch_cells;
+        stats.dropped_cells = u.stats.dropped_cells;
+        stats.dropped_pieces = u.stats.dropped_pieces;
+        stats.unfold = Some(u.stats);
+        (
+            u.topology,
+            u.positions,
+            u.normals,
+            Kept::Points(u.kept_points),
+        )
+    } else {
+        let h = height_nodes(pts, &fit, n, cell, p, &mut stats)?;
+        let normals = vec![n; h.positions.len()];
+        (h.topology, h.positions, normals, Kept::Grid(h.grid))
+    };
+    let neighbours = &topology.neighbours;
+    for _ in 0..p.smoothing {
+        positions = smooth_along_normals(&positions, &normals, neighbours, None);
+    }
+    // fairing where the sheet stays too warped: passes over the corners of the quads that
+    // fail a threshold and their neighbours, until none does (a flat grid meets every one)
+    let nodes = positions.len();
+    while stats.fairing_passes < p.fairing {
+        let mut marked = vec![false; nodes];
+        let mut any = false;
+        for q in &topology.quads {
+            let corners = q.map(|v| positions[v as usize]);
+            if !element_quality(&corners).passes(thresholds, true) {
+                any = true;
+                for v in q {
+                    marked[*v as usize] = true;
+                }
+            }
+        }
+        if !any {
+            break;
+        }
+        // and their neighbours, so a warped corner is not pulled back by its own ring
+        let mut grown = marked.clone();
+        for v in 0..nodes {
+            if marked[v] {
+                for &w in &neighbours[v] {
+                    grown[w as usize] = true;
+                }
+            }
+        }
+        positions = smooth_along_normals(&positions, &normals, neighbours, Some(&grown));
+        stats.fairing_passes += 1;
+    }
+    let mut dev = match kept {
+        Kept::Grid(g) => g.deviations(&topology, &positions, n),
+        Kept::Points(points) => nearest_node_deviations(&points, &positions, &normals, cell)?,
+    };
+    let kept = dev.len();
+    dev.sort_unstable_by(f64::total_cmp);
+    stats.points_kept_share = kept as f64 / pts.len() as f64;
+    stats.mean_height_deviation = dev.iter().sum::<f64>() / kept.max(1) as f64;
+    stats.p95_height_deviation = dev
+        .get(((0.95 * kept.saturating_sub(1) as f64).round()) as usize)
+        .copied()
+        .unwrap_or(0.0);
+    let quads = topology.quads;
+    Ok((QuadMesh { positions, quads }, stats))
+}
+
+/// The points a shell's deviation is measured on.
+enum Kept {
+    /// The height field's points in its frame.
+    Grid(HeightGrid),
+    /// The conformal map's points left after dropping strays.
+    Points(Vec<DVec3>),
+}
+
+/// The height field's frame and cells, to measure the points' heights over the shell.
+struct HeightGrid {
+    centroid: DVec3,
+    cells: Cells,
+    origin: (f64, f64),
+    cell: f64,
+    /// Points in the frame (u, v, height).
+    local: Vec<DVec3>,
+}
+
+impl HeightGrid {
+    fn cell_of(&self, l: &DVec3) -> usize {
+        let i = (((l.x - self.origin.0) / self.cell).floor() as usize).min(self.cells.nu - 1);
+        let j = (((l.y - self.origin.1) / self.cell).floor() as usize).min(self.cells.nv - 1);
+        j * self.cells.nu + i
+    }
+
+    /// Distance along the normal from each point over a kept cell to the shell (bilinear in
+    /// each cell).
+    fn deviations(&self, topology: &GridTopology, positions: &[DVec3], n: DVec3) -> Vec<f64> {
+        let (nu, mu, cell) = (self.cells.nu, topology.mu, self.cell);
+        let (u0, v0) = self.origin;
+        self.local
+            .iter()
+            .filter(|l| self.cells.on[self.cell_of(l)])
+            .map(|l| {
+                let c = self.cell_of(l);
+                let (i, j) = (c % nu, c / nu);
+                let s = ((l.x - u0) / cell - i as f64).clamp(0.0, 1.0);
+                let t = ((l.y - v0) / cell - j as f64).clamp(0.0, 1.0);
+                let hn = |a: usize, b: usize| {
+                    (positions[topology.node[b * mu + a] as usize] - self.centroid).dot(n)
+                };
+                let hb = (1.0 - s) * (1.0 - t) * hn(i, j)
+                    + s * (1.0 - t) * hn(i + 1, j)
+                    + s * t * hn(i + 1, j + 1)
+                    + (1.0 - s) * t * hn(i, j + 1);
+                (l.z - hb).abs()
+            })
+            .collect()
+    }
+}
+
+/// The height field's nodes before smoothing.
+struct HeightNodes {
+    topology: GridTopology,
+    positions: Vec<DVec3>,
+    grid: HeightGrid,
+}
+
+/// Steps 1 to 4 of the module docs: cells over the principal plane, node heights by moving
+/// least squares.
+fn height_nodes(
+    pts: &[DVec3],
+    fit: &crate::geom::PlaneFit,
+    n: DVec3,
+    cell: f64,
+    p: &SheetParams,
+    stats: &mut SheetStats,
+) -> Result<HeightNodes, MeshError> {
+    let e1 = fit.axes[2];
+    let e2 = n.cross(e1);
+    let c0 = fit.centroid;
+    let local: Vec<DVec3> = pts
+        .iter()
+        .map(|&q| {
+            let d = q - c0;
+            DVec3::new(d.dot(e1), d.dot(e2), d.dot(n))
+        })
+        .collect();
     let (mut umin, mut umax, mut vmin, mut vmax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for l in &local {
         umin = umin.min(l.x);
@@ -350,25 +413,28 @@ pub fn sheet_quads(
     }
     let u0 = umin - rim as f64 * cell;
     let v0 = vmin - rim as f64 * cell;
-    let cell_of = |l: &DVec3| {
-        let i = (((l.x - u0) / cell).floor() as usize).min(nu - 1);
-        let j = (((l.y - v0) / cell).floor() as usize).min(nv - 1);
-        j * nu + i
+    let mut grid = HeightGrid {
+        centroid: c0,
+        cells: Cells {
+            nu,
+            nv,
+            on: Vec::new(),
+        },
+        origin: (u0, v0),
+        cell,
+        local,
     };
     let mut counts = vec![0usize; nu * nv];
-    for l in &local {
-        counts[cell_of(l)] += 1;
+    for l in &grid.local {
+        counts[grid.cell_of(l)] += 1;
     }
     // the count of the cell a median point lies in
-    let mut seen: Vec<usize> = local.iter().map(|l| counts[cell_of(l)]).collect();
+    let mut seen: Vec<usize> = grid.local.iter().map(|l| counts[grid.cell_of(l)]).collect();
     seen.sort_unstable();
     let typical = seen[seen.len() / 2];
     let min_points = ((p.min_density * typical as f64).ceil() as usize).max(1);
-    let mut cells = Cells {
-        nu,
-        nv,
-        on: counts.iter().map(|&c| c >= min_points).collect(),
-    };
+    let cells = &mut grid.cells;
+    cells.on = counts.iter().map(|&c| c >= min_points).collect();
     let covered_cells = cells.count();
     for _ in 0..p.closing {
         cells.morph(true);
@@ -397,236 +463,146 @@ pub fn sheet_quads(
                 .into(),
         });
     }
-
-    // grid nodes of the kept cells, numbered in row-major order
-    let (mu, mv) = (nu + 1, nv + 1);
-    let mut node = vec![u32::MAX; mu * mv];
-    let mut quads_ij = Vec::new();
-    for j in 0..nv {
-        for i in 0..nu {
-            if cells.on[j * nu + i] {
-                quads_ij.push((i, j));
-                for (a, b) in [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)] {
-                    node[b * mu + a] = 0;
-                }
-            }
-        }
-    }
-    let mut ids = Vec::new();
-    for (k, slot) in node.iter_mut().enumerate() {
-        if *slot == 0 {
-            *slot = ids.len() as u32;
-            ids.push(k);
-        }
-    }
-    // node heights: Gaussian-weighted mean of nearby point heights, once reweighted
-    let flat: Vec<DVec3> = local.iter().map(|l| DVec3::new(l.x, l.y, 0.0)).collect();
-    let index = PointIndex::build(&flat)?;
-    let reach = 1.5 * cell;
-    let mut hits = Vec::new();
-    let mut height: Vec<Option<f64>> = ids
-        .iter()
-        .map(|&k| {
-            let q = DVec3::new(
-                u0 + (k % mu) as f64 * cell,
-                v0 + (k / mu) as f64 * cell,
-                0.0,
-            );
-            index.within_into(q, reach, &mut hits);
-            weighted_height(&hits, &local, (q.x, q.y), cell)
-        })
-        .collect();
-    // neighbours of each node along the grid lines of kept cells
-    let edge_used = |a: usize, b: usize| node[a] != u32::MAX && node[b] != u32::MAX;
-    let neighbours: Vec<Vec<u32>> = ids
-        .iter()
-        .map(|&k| {
-            let (i, j) = (k % mu, k / mu);
-            let mut out = Vec::with_capacity(4);
-            let cell_on = |ci: isize, cj: isize| cells.at(ci, cj);
-            let (ii, jj) = (i as isize, j as isize);
-            // an edge exists when a kept cell lies on one of its sides
-            if i + 1 < mu && edge_used(k, k + 1) && (cell_on(ii, jj - 1) || cell_on(ii, jj)) {
-                out.push(node[k + 1]);
-            }
-            if i > 0 && edge_used(k, k - 1) && (cell_on(ii - 1, jj - 1) || cell_on(ii - 1, jj)) {
-                out.push(node[k - 1]);
-            }
-            if j + 1 < mv && edge_used(k, k + mu) && (cell_on(ii - 1, jj) || cell_on(ii, jj)) {
-                out.push(node[k + mu]);
-            }
-            if j > 0 && edge_used(k, k - mu) && (cell_on(ii - 1, jj - 1) || cell_on(ii, jj - 1)) {
-                out.push(node[k - mu]);
-            }
-            out
-        })
-        .collect();
-    // nodes without points: mean of known neighbours, spreading inward (Jacobi sweeps)
-    while height.iter().any(Option::is_none) {
-        let next: Vec<Option<f64>> = (0..ids.len())
-            .map(|v| {
-                height[v].or_else(|| {
-                    let known: Vec<f64> = neighbours[v]
-                        .iter()
-                        .filter_map(|&w| height[w as usize])
-                        .collect();
-                    (!known.is_empty()).then(|| known.iter().sum::<f64>() / known.len() as f64)
-                })
-            })
-            .collect();
-        if next.iter().filter(|h| h.is_some()).count()
-            == height.iter().filter(|h| h.is_some()).count()
-        {
-            // only possible for a piece with no point near any node: put it on the plane
-            height = next.into_iter().map(|h| h.or(Some(0.0))).collect();
-            break;
-        }
-        height = next;
-    }
-    let mut h: Vec<f64> = height.into_iter().map(|h| h.unwrap_or(0.0)).collect();
-    for _ in 0..p.smoothing {
-        h = (0..ids.len())
-            .map(|v| {
-                let nb = &neighbours[v];
-                if nb.is_empty() {
-                    return h[v];
-                }
-                let mean = nb.iter().map(|&w| h[w as usize]).sum::<f64>() / nb.len() as f64;
-                0.5 * h[v] + 0.5 * mean
-            })
-            .collect();
-    }
-    let place = |h: &[f64]| -> Vec<DVec3> {
-        ids.iter()
-            .zip(h)
-            .map(|(&k, &hk)| {
-                let u = u0 + (k % mu) as f64 * cell;
-                let v = v0 + (k / mu) as f64 * cell;
-                c0 + u * e1 + v * e2 + hk * n
-            })
-            .collect()
-    };
-    let quads: Vec<[u32; 4]> = quads_ij
-        .iter()
-        .map(|&(i, j)| {
-            [
-                node[j * mu + i],
-                node[j * mu + i + 1],
-                node[(j + 1) * mu + i + 1],
-                node[(j + 1) * mu + i],
-            ]
-        })
-        .collect();
-    // fairing where the sheet stays too warped: Laplacian passes over the corners of the quads
-    // that fail a threshold, until none does (a flat grid meets every one)
-    let mut fairing_passes = 0;
-    let mut grown = vec![false; ids.len()];
-    while fairing_passes < p.fairing {
-        let positions = place(&h);
-        let mut marked = vec![false; ids.len()];
-        let mut any = false;
-        for q in &quads {
-            let corners = q.map(|v| positions[v as usize]);
-            if !element_quality(&corners).passes(thresholds, true) {
-                any = true;
-                for v in q {
-                    marked[*v as usize] = true;
-                }
-            }
-        }
-        if !any {
-            break;
-        }
-        // and their neighbours, so a warped corner is not pulled back by its own ring
-        for v in 0..ids.len() {
-            if marked[v] {
-                for &w in &neighbours[v] {
-                    grown[w as usize] = true;
-                }
-                grown[v] = true;
-            }
-        }
-        let marked = std::mem::replace(&mut grown, vec![false; ids.len()]);
-        h = (0..ids.len())
-            .map(|v| {
-                let nb = &neighbours[v];
-                if !marked[v] || nb.is_empty() {
-                    return h[v];
-                }
-                let mean = nb.iter().map(|&w| h[w as usize]).sum::<f64>() / nb.len() as f64;
-                0.5 * h[v] + 0.5 * mean
-            })
-            .collect();
-        fairing_passes += 1;
-    }
-    let positions = place(&h);
-    // how far the kept points lie from the shell, along the normal (bilinear in each cell)
-    let mut dev: Vec<f64> = local
-        .iter()
-        .filter(|l| cells.on[cell_of(l)])
-        .map(|l| {
-            let c = cell_of(l);
-            let (i, j) = (c % nu, c / nu);
-            let s = ((l.x - u0) / cell - i as f64).clamp(0.0, 1.0);
-            let t = ((l.y - v0) / cell - j as f64).clamp(0.0, 1.0);
-            let hn = |a: usize, b: usize| h[node[b * mu + a] as usize];
-            let hb = (1.0 - s) * (1.0 - t) * hn(i, j)
-                + s * (1.0 - t) * hn(i + 1, j)
-                + s * t * hn(i + 1, j + 1)
-                + (1.0 - s) * t * hn(i, j + 1);
-            (l.z - hb).abs()
-        })
-        .collect();
-    let kept = dev.len();
-    dev.sort_unstable_by(f64::total_cmp);
-    let stats = SheetStats {
-        cell,
+    *stats = SheetStats {
         grid: [nu, nv],
-        plane_normal: n.to_array(),
         min_points,
         covered_cells,
         closing_cells,
         gap_cells,
         pinch_cells,
-        fairing_passes,
         dropped_cells,
         dropped_pieces,
-        points_kept_share: kept as f64 / local.len() as f64,
-        mean_height_deviation: dev.iter().sum::<f64>() / kept.max(1) as f64,
-        p95_height_deviation: dev
-            .get(((0.95 * kept.saturating_sub(1) as f64).round()) as usize)
-            .copied()
-            .unwrap_or(0.0),
+        ..*stats
     };
-    Ok((QuadMesh { positions, quads }, stats))
-}
-
-/// Height at a node from the points `hits` around it (`d` their offsets from the node in the
-/// plane): a weighted least-squares plane h = a + b du + c dv evaluated at the node (a
-/// moving-least-squares fit of degree 1, Levin 2003: exact for a sloped plane even where the
-/// points lie on one side, as on the rim). Weights are Gaussian, exp(-(d / cell)^2), then once
-/// more times Cauchy weights 1 / (1 + (r / sigma)^2) on the residuals r, sigma their weighted
-/// spread (at least a quarter cell), so a fold or a stray plane does not drag the node. Falls
-/// back to the weighted mean where the points do not span the plane.
-fn weighted_height(
-    hits: &[crate::geom::Hit<f64>],
-    local: &[DVec3],
-    node: (f64, f64),
-    cell: f64,
-) -> Option<f64> {
-    if hits.is_empty() {
-        return None;
-    }
-    let pts: Vec<DVec3> = hits
+    let topology = GridTopology::new(cells);
+    let mu = topology.mu;
+    // node heights: a weighted least-squares plane through the points around each node
+    let flat: Vec<DVec3> = grid
+        .local
         .iter()
-        .map(|h| {
-            let l = local[h.index as usize];
-            DVec3::new(l.x - node.0, l.y - node.1, l.z)
+        .map(|l| DVec3::new(l.x, l.y, 0.0))
+        .collect();
+    let index = PointIndex::build(&flat)?;
+    let reach = 1.5 * cell;
+    let mut hits = Vec::new();
+    let height: Vec<Option<f64>> = topology
+        .ids
+        .iter()
+        .map(|&k| {
+            let q = (u0 + (k % mu) as f64 * cell, v0 + (k / mu) as f64 * cell);
+            index.within_into(DVec3::new(q.0, q.1, 0.0), reach, &mut hits);
+            let near: Vec<DVec3> = hits
+                .iter()
+                .map(|h| {
+                    let l = grid.local[h.index as usize];
+                    DVec3::new(l.x - q.0, l.y - q.1, l.z)
+                })
+                .collect();
+            mls_height(&near, cell)
         })
         .collect();
-    let w0: Vec<f64> = hits
+    let h = fill_missing(height, &topology.neighbours);
+    let positions = topology
+        .ids
         .iter()
-        .map(|h| (-(h.distance / cell).powi(2)).exp())
+        .zip(&h)
+        .map(|(&k, &hk)| {
+            let u = u0 + (k % mu) as f64 * cell;
+            let v = v0 + (k / mu) as f64 * cell;
+            c0 + u * e1 + v * e2 + hk * n
+        })
+        .collect();
+    Ok(HeightNodes {
+        topology,
+        positions,
+        grid,
+    })
+}
+
+/// Values of nodes without one: the mean of their known neighbours, spreading inward (Jacobi
+/// sweeps); a piece with no known value at all takes the default (on the plane, at the origin).
+pub(super) fn fill_missing<T>(mut values: Vec<Option<T>>, neighbours: &[Vec<u32>]) -> Vec<T>
+where
+    T: Copy + Default + std::iter::Sum + std::ops::Div<f64, Output = T>,
+{
+    let known = |v: &[Option<T>]| v.iter().filter(|h| h.is_some()).count();
+    while values.iter().any(Option::is_none) {
+        let next: Vec<Option<T>> = (0..values.len())
+            .map(|v| {
+                values[v].or_else(|| {
+                    let near: Vec<T> = neighbours[v]
+                        .iter()
+                        .filter_map(|&w| values[w as usize])
+                        .collect();
+                    (!near.is_empty()).then(|| near.iter().copied().sum::<T>() / near.len() as f64)
+                })
+            })
+            .collect();
+        if known(&next) == known(&values) {
+            values = next.into_iter().map(|h| h.or(Some(T::default()))).collect();
+            break;
+        }
+        values = next;
+    }
+    values.into_iter().map(Option::unwrap_or_default).collect()
+}
+
+/// One Laplacian pass (weight 1/2) moving each node (each `mask`ed node) along its normal only:
+/// by half the normal component of its neighbours' mean offset.
+fn smooth_along_normals(
+    positions: &[DVec3],
+    normals: &[DVec3],
+    neighbours: &[Vec<u32>],
+    mask: Option<&[bool]>,
+) -> Vec<DVec3> {
+    (0..positions.len())
+        .map(|v| {
+            let nb = &neighbours[v];
+            if nb.is_empty() || mask.is_some_and(|m| !m[v]) {
+                return positions[v];
+            }
+            let mean = nb.iter().map(|&w| positions[w as usize]).sum::<DVec3>() / nb.len() as f64;
+            let m = normals[v];
+            positions[v] + 0.5 * (mean - positions[v]).dot(m) * m
+        })
+        .collect()
+}
+
+/// Distance of each point within `cell` of a node to that nearest node's tangent plane.
+fn nearest_node_deviations(
+    points: &[DVec3],
+    positions: &[DVec3],
+    normals: &[DVec3],
+    cell: f64,
+) -> Result<Vec<f64>, MeshError> {
+    let index = PointIndex::build(positions)?;
+    Ok(points
+        .iter()
+        .filter_map(|&q| {
+            let hit = index.nearest_one(q)?;
+            (hit.distance <= cell).then(|| {
+                let k = hit.index as usize;
+                (q - positions[k]).dot(normals[k]).abs()
+            })
+        })
+        .collect())
+}
+
+/// Height at a node from the points `pts` around it (offsets (du, dv) from the node in the
+/// plane, height z): a weighted least-squares plane h = a + b du + c dv evaluated at the node (a
+/// moving-least-squares fit of degree 1, Levin 2003: exact for a sloped plane even where the
+/// points lie on one side, as on the rim). Weights are Gaussian, exp(-(d / cell)^2) of the
+/// in-plane distance d, then once more times Cauchy weights 1 / (1 + (r / sigma)^2) on the
+/// residuals r, sigma their weighted spread (at least a quarter cell), so a fold or a stray
+/// plane does not drag the node. Falls back to the weighted mean where the points do not span
+/// the plane; `None` without points.
+pub(super) fn mls_height(pts: &[DVec3], cell: f64) -> Option<f64> {
+    if pts.is_empty() {
+        return None;
+    }
+    let w0: Vec<f64> = pts
+        .iter()
+        .map(|p| (-(p.x * p.x + p.y * p.y) / (cell * cell)).exp())
         .collect();
     let fit = |w: &[f64]| -> [f64; 3] {
         let sw: f64 = w.iter().sum();
@@ -666,45 +642,4 @@ fn weighted_height(
         .map(|(p, w)| w / (1.0 + (residual(c0, p) / sigma).powi(2)))
         .collect();
     Some(fit(&w1)[0])
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn cells(rows: &[&str]) -> Cells {
-        let nv = rows.len();
-        let nu = rows[0].len();
-        let mut on = vec![false; nu * nv];
-        for (j, r) in rows.iter().enumerate() {
-            for (i, ch) in r.chars().enumerate() {
-                on[j * nu + i] = ch == '#';
-            }
-        }
-        Cells { nu, nv, on }
-    }
-
-    #[test]
-    fn corner_contact_is_joined_by_one_cell() {
-        let mut c = cells(&["....", ".#..", "..#.", "...."]);
-        let counts = vec![0; 16];
-        assert_eq!(c.join_corners(&counts), 1);
-        assert_eq!(c.pieces(true).1, vec![3]);
-    }
-
-    #[test]
-    fn interior_gap_is_filled_and_the_largest_piece_kept() {
-        let mut c = cells(&[".......", ".###...", ".#.#.#.", ".###...", "......."]);
-        assert_eq!(c.keep_largest(), (1, 1));
-        assert_eq!(c.fill_gaps(), 1);
-        assert_eq!(c.count(), 9);
-    }
-
-    #[test]
-    fn closing_bridges_a_one_cell_gap() {
-        let mut c = cells(&[".......", ".##.##.", ".##.##.", "......."]);
-        c.morph(true);
-        c.morph(false);
-        assert_eq!(c.pieces(true).1, vec![10]);
-    }
 }

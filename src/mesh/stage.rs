@@ -35,8 +35,9 @@ pub enum MeshMethod {
     /// Ball pivoting, cleaning, hole filling and the optional quad remeshing (default): any
     /// surface, closed or open, if the cloud samples it evenly.
     BallPivoting,
-    /// Resampling onto an even quad grid over the cloud's principal plane (see
-    /// [`super::sheet`]): one manifold all-quad piece from an uneven cloud of one open sheet.
+    /// Resampling onto an even quad grid over the cloud's principal plane, or on its conformal
+    /// map where the sheet folds over that plane (see [`super::sheet`]): one manifold all-quad
+    /// piece from an uneven cloud of one open sheet.
     Sheet(SheetParams),
 }
 
@@ -57,8 +58,9 @@ crate::sim_params! {
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MeshParams {
-    /// `BallPivoting` or `Sheet(cell: .., min_density: .., closing: .., smoothing: ..)`, the
-    /// even quad grid over the principal plane (always quads) [-].
+    /// `BallPivoting` or `Sheet(cell: .., min_density: .., closing: .., smoothing: .., map: ..)`,
+    /// the even quad grid over the principal plane or, where the sheet folds, on its conformal
+    /// map (always quads) [-].
     pub method: MeshMethod,
     /// Ball radii: `Auto` or `Fixed([r1, r2, ...])` [m].
     pub radii: Radii,

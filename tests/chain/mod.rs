@@ -2,6 +2,7 @@
 //! analytic surfaces, and trails -> planes -> quad shell -> structure at test size on the
 //! flagship's cue layout and on seeded other layouts.
 
+mod fold;
 mod layouts;
 mod sheet;
 
