@@ -31,11 +31,7 @@
 //! 90 deg, a tube, a dome closed more than a hemisphere, an S-fold), nor a steep one: a grid
 //! quad over a slope of angle a is stretched 1 / cos a across it (past 78 deg beyond the aspect
 //! limit 5). So the cloud decides ([`SheetMap::Auto`]): where it has no principal plane (its two
-//! smallest spreads within a factor 2, as a tube or a deep dome) or more than [`STEEP_SHARE`]
-//! of its normals lie more than [`STEEP_ANGLE_DEG`] from the principal plane's normal (steep,
-//! or turned away from it: a fold; the share leaves room for the few stray normals of a planes'
-//! cloud, while a vault bent 10 deg past vertical on both sides already has a fifth of its
-//! normals there), steps 1 and 4 are replaced by a grid on the
+//! smallest spreads within a factor 2, as a tube or a deep dome), steps 1 and 4 are replaced by a grid on the
 //! cloud's conformal map ([`super::unfold`]); the cell grid, smoothing and fairing are shared.
 //! Smoothing and fairing move nodes along their normals only (on the height field, the plane
 //! normal: the Laplacian of the heights).
@@ -50,8 +46,10 @@ use glam::DVec3;
 /// Normals more than this far from the principal plane's normal count as steep [deg].
 pub const STEEP_ANGLE_DEG: f64 = 70.0;
 
-/// Above this share of steep normals, [`SheetMap::Auto`] lays the grid on the conformal map
-/// [-].
+/// A share of steep normals above this is reported as a fold (`SheetStats::steep_share`; a
+/// vault bent 10 deg past vertical on both sides has a fifth of its normals there) [-]. It does
+/// not yet choose the map: on a planes' cloud of a trail network the conformal map's scaffold
+/// can still tear, so `Auto` unfolds only clouds without a principal plane.
 pub const STEEP_SHARE: f64 = 0.1;
 
 /// Where the sheet's grid is laid.
@@ -233,7 +231,7 @@ pub fn sheet_quads(
         .count() as f64
         / cloud.normals.len().max(1) as f64;
     let map = match p.map {
-        SheetMap::Auto if no_plane || steep_share > STEEP_SHARE => SheetMap::Conformal,
+        SheetMap::Auto if no_plane => SheetMap::Conformal,
         SheetMap::Auto => SheetMap::Height,
         m => m,
     };
