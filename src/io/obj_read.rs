@@ -224,6 +224,20 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
                         idx.len()
                     )));
                 }
+                // A face that names one vertex twice has a zero-length edge: no shell element
+                // or triangle can be built on it (polylines may close on their first vertex).
+                if face {
+                    for (k, a) in idx.iter().enumerate() {
+                        if let Some(j) = idx[k + 1..].iter().position(|b| b == a) {
+                            return Err(bad(format!(
+                                "vertex {a} appears twice (positions {} and {}); a face needs \
+                                 distinct vertices",
+                                k + 1,
+                                k + j + 2
+                            )));
+                        }
+                    }
+                }
                 elements.push((line_no, face, idx));
             }
             k if SKIPPED.contains(&k) => {}

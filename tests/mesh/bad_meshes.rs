@@ -158,6 +158,19 @@ fn obj_defects_name_their_line() {
         "bad.obj:4",
         &["vertex coordinate y `(missing)`"],
     );
+    // a degenerate face: one vertex named twice (as negative and positive index too)
+    scene_rejects(
+        "obj",
+        &replaced(&obj, "f 1 2 6 5", "f 1 1 1 1"),
+        "bad.obj:16",
+        &["vertex 1 appears twice (positions 1 and 2)"],
+    );
+    scene_rejects(
+        "obj",
+        &replaced(&obj, "f 1 2 6 5", "f 1 2 -12 5"),
+        "bad.obj:16",
+        &["vertex 1 appears twice (positions 1 and 3)"],
+    );
     scene_rejects("obj", b"", "bad.obj", &["no faces"]);
 }
 
