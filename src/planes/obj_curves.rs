@@ -64,7 +64,7 @@ mod tests {
             e.starts_with("c.obj:2:") && e.contains("out of range"),
             "{e}"
         );
-        let e = parse("v 0 0 0\nv 1 0 0\nf 1 2 1\n")
+        let e = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
             .unwrap_err()
             .to_string();
         assert!(e.contains("no polylines"), "{e}");
