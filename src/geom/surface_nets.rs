@@ -313,21 +313,8 @@ pub fn surface_nets(grid: &ScalarGrid, iso: f32, inside: Inside) -> IsoSurface {
                             m[c] -= dc;
                             cell(m[0], m[1], m[2])
                         };
-                        let mut quad = [at(1, 1), at(0, 1), at(0, 0), at(1, 0)];
-                        if there {
-                            // inside at the far end: the outward normal points along -a
-                            quad.reverse();
-                        }
-                        let [q0, q1, q2, q3] = quad;
-                        let d02 = positions[q0 as usize].distance_squared(positions[q2 as usize]);
-                        let d13 = positions[q1 as usize].distance_squared(positions[q3 as usize]);
-                        if d02 <= d13 {
-                            out.push([q0, q1, q2]);
-                            out.push([q0, q2, q3]);
-                        } else {
-                            out.push([q0, q1, q3]);
-                            out.push([q1, q2, q3]);
-                        }
+                        let quad = [at(1, 1), at(0, 1), at(0, 0), at(1, 0)];
+                        push_quad(&positions, quad, there, &mut out);
                     }
                 }
             }
@@ -337,6 +324,30 @@ pub fn surface_nets(grid: &ScalarGrid, iso: f32, inside: Inside) -> IsoSurface {
     IsoSurface {
         positions,
         triangles: tris.into_iter().flatten().collect(),
+    }
+}
+
+/// The two triangles of the quad of cell vertices `quad` around one crossed edge, split along
+/// its shorter diagonal; `reversed` (inside at the edge's far end: the outward normal points
+/// back along the edge) flips the winding.
+pub(super) fn push_quad(
+    positions: &[DVec3],
+    mut quad: [u32; 4],
+    reversed: bool,
+    out: &mut Vec<[u32; 3]>,
+) {
+    if reversed {
+        quad.reverse();
+    }
+    let [q0, q1, q2, q3] = quad;
+    let d02 = positions[q0 as usize].distance_squared(positions[q2 as usize]);
+    let d13 = positions[q1 as usize].distance_squared(positions[q3 as usize]);
+    if d02 <= d13 {
+        out.push([q0, q1, q2]);
+        out.push([q0, q2, q3]);
+    } else {
+        out.push([q0, q1, q3]);
+        out.push([q1, q2, q3]);
     }
 }
 

@@ -21,7 +21,7 @@
 //! depend on the thread count. Memory beyond the output is one block of samples per thread
 //! and, per block, its crossed cells and edges.
 
-use super::surface_nets::{Inside, IsoSurface};
+use super::surface_nets::{Inside, IsoSurface, push_quad};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -242,21 +242,7 @@ pub fn sparse_surface_nets(
                     debug_assert!(false, "crossed edge next to an unlisted block");
                     continue;
                 };
-                let mut quad = [q0, q1, q2, q3];
-                if there {
-                    // inside at the far end: the outward normal points along -a
-                    quad.reverse();
-                }
-                let [q0, q1, q2, q3] = quad;
-                let d02 = positions[q0 as usize].distance_squared(positions[q2 as usize]);
-                let d13 = positions[q1 as usize].distance_squared(positions[q3 as usize]);
-                if d02 <= d13 {
-                    out.push([q0, q1, q2]);
-                    out.push([q0, q2, q3]);
-                } else {
-                    out.push([q0, q1, q3]);
-                    out.push([q1, q2, q3]);
-                }
+                push_quad(&positions, [q0, q1, q2, q3], there, &mut out);
             }
             out
         })

@@ -4,6 +4,14 @@
 use std::collections::VecDeque;
 
 /// A boolean cell grid, row-major (`i` along the first axis).
+/// What [`Cells::tidy`] changed, in cells (and pieces).
+pub(super) struct Tidied {
+    pub gap_cells: usize,
+    pub pinch_cells: usize,
+    pub dropped_cells: usize,
+    pub dropped_pieces: usize,
+}
+
 pub(super) struct Cells {
     /// Cells along the first axis.
     pub nu: usize,
@@ -119,6 +127,30 @@ impl Cells {
             }
         }
         (dropped, sizes.len() - 1)
+    }
+
+    /// The clean-up both sheet maps apply: join corner contacts (so pieces meeting at a corner
+    /// stay in the shell), keep the largest piece, then fill gaps and join corners until
+    /// neither changes anything.
+    pub(super) fn tidy(&mut self, counts: &[usize]) -> Tidied {
+        let mut pinch_cells = self.join_corners(counts);
+        let (dropped_cells, dropped_pieces) = self.keep_largest();
+        let mut gap_cells = 0;
+        loop {
+            let g = self.fill_gaps();
+            let c = self.join_corners(counts);
+            gap_cells += g;
+            pinch_cells += c;
+            if g == 0 && c == 0 {
+                break;
+            }
+        }
+        Tidied {
+            gap_cells,
+            pinch_cells,
+            dropped_cells,
+            dropped_pieces,
+        }
     }
 
     /// Join cells that meet only at a corner by turning on one of the two other cells at that

@@ -441,19 +441,12 @@ fn height_nodes(
         cells.morph(false);
     }
     let closing_cells = cells.count().saturating_sub(covered_cells);
-    // join corner contacts first, so pieces meeting at a corner stay in the shell
-    let mut pinch_cells = cells.join_corners(&counts);
-    let (dropped_cells, dropped_pieces) = cells.keep_largest();
-    let mut gap_cells = 0;
-    loop {
-        let g = cells.fill_gaps();
-        let c = cells.join_corners(&counts);
-        gap_cells += g;
-        pinch_cells += c;
-        if g == 0 && c == 0 {
-            break;
-        }
-    }
+    let super::cells::Tidied {
+        gap_cells,
+        pinch_cells,
+        dropped_cells,
+        dropped_pieces,
+    } = cells.tidy(&counts);
     if cells.count() == 0 {
         return Err(MeshError::Parameter {
             name: "method",

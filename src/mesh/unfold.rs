@@ -205,18 +205,12 @@ pub(super) fn unfold_nodes(
     };
     let covered_cells = cells.count();
     let zeros = vec![0; nu * nv];
-    let mut pinch_cells = cells.join_corners(&zeros);
-    let (dropped_cells, dropped_pieces) = cells.keep_largest();
-    let mut gap_cells = 0;
-    loop {
-        let g = cells.fill_gaps();
-        let c = cells.join_corners(&zeros);
-        gap_cells += g;
-        pinch_cells += c;
-        if g == 0 && c == 0 {
-            break;
-        }
-    }
+    let super::cells::Tidied {
+        gap_cells,
+        pinch_cells,
+        dropped_cells,
+        dropped_pieces,
+    } = cells.tidy(&zeros);
     if cells.count() == 0 {
         return Err(MeshError::Parameter {
             name: "method",
