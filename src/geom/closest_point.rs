@@ -45,25 +45,3 @@ pub fn closest_point_on_triangle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
     let w = vc * denom;
     a + ab * v + ac * w
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn face_edge_and_vertex_regions() {
-        let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
-        // Above the face: straight down.
-        let q = closest_point_on_triangle(Vec3::new(0.2, 0.3, 5.0), a, b, c);
-        assert!((q - Vec3::new(0.2, 0.3, 0.0)).length() < 1e-6);
-        // Beyond the hypotenuse: onto the edge b-c.
-        let q = closest_point_on_triangle(Vec3::new(1.0, 1.0, 0.0), a, b, c);
-        assert!((q - Vec3::new(0.5, 0.5, 0.0)).length() < 1e-6);
-        // Behind vertex a.
-        let q = closest_point_on_triangle(Vec3::new(-1.0, -2.0, 1.0), a, b, c);
-        assert_eq!(q, a);
-        // Beyond b along x.
-        let q = closest_point_on_triangle(Vec3::new(3.0, -0.1, 0.0), a, b, c);
-        assert_eq!(q, b);
-    }
-}

@@ -11,7 +11,7 @@ pub enum Colormap {
     Diverging,
 }
 
-const VIRIDIS: [[u8; 3]; 9] = [
+pub const VIRIDIS: [[u8; 3]; 9] = [
     [68, 1, 84],
     [71, 44, 122],
     [59, 81, 139],
@@ -22,7 +22,7 @@ const VIRIDIS: [[u8; 3]; 9] = [
     [170, 220, 50],
     [253, 231, 37],
 ];
-const INFERNO: [[u8; 3]; 9] = [
+pub const INFERNO: [[u8; 3]; 9] = [
     [0, 0, 4],
     [31, 12, 72],
     [85, 15, 109],
@@ -60,17 +60,5 @@ impl Colormap {
             out[c] = (a + (b - a) * f).round() as u8;
         }
         out
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ends_match_stops() {
-        assert_eq!(Colormap::Viridis.rgb(0.0), VIRIDIS[0]);
-        assert_eq!(Colormap::Viridis.rgb(1.0), VIRIDIS[8]);
-        assert_eq!(Colormap::Inferno.rgb(f32::NAN), INFERNO[0]);
     }
 }

@@ -10,7 +10,7 @@ use crate::sim::registry::suggest;
 
 /// A rewritten message and the byte offset in the scene text it points at.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct Rewritten {
+pub struct Rewritten {
     /// What was wrong and what was expected.
     pub message: String,
     /// Byte offset of the offending value.
@@ -25,7 +25,7 @@ struct FieldAt<'a> {
 }
 
 /// Byte offset of 1-based (line, column in characters) in `text`, clamped to its end.
-pub(crate) fn offset_of(text: &str, line: usize, col: usize) -> usize {
+pub fn offset_of(text: &str, line: usize, col: usize) -> usize {
     let mut start = 0;
     for _ in 1..line.max(1) {
         match text[start..].find('\n') {
@@ -42,7 +42,7 @@ pub(crate) fn offset_of(text: &str, line: usize, col: usize) -> usize {
 }
 
 /// 1-based (line, column in characters) of byte `offset` in `text`.
-pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
+pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let offset = floor_char(text, offset.min(text.len()));
     let before = &text[..offset];
     let line = before.matches('\n').count() + 1;
@@ -126,7 +126,7 @@ fn looks_fractional(v: &str) -> bool {
 }
 
 /// Rewrite the parser's `raw` message about the error at byte `offset` of `text`.
-pub(crate) fn rewrite(raw: &str, text: &str, offset: usize) -> Rewritten {
+pub fn rewrite(raw: &str, text: &str, offset: usize) -> Rewritten {
     let field = field_before(text, offset);
     let at_value = |f: &FieldAt, message: String| Rewritten {
         message,
@@ -293,40 +293,5 @@ fn plain(raw: &str) -> String {
         "Expected identifier" => "expected a name (a field, system or variant name)".into(),
         "Expected colon" => "expected `:` between a field name and its value".into(),
         other => other.to_string(),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn offsets_and_positions_round_trip() {
-        let t = "ab\ncdé\nf";
-        for off in [0, 1, 3, 5, 8] {
-            let (l, c) = line_col(t, off);
-            assert_eq!(offset_of(t, l, c), off);
-        }
-    }
-
-    #[test]
-    fn fractional_integer_names_the_field_and_value() {
-        let t = "Sense(sensors: 17.5, angle_deg: 3.0)";
-        let at = t.find(".5").unwrap();
-        let r = rewrite("Expected comma", t, at);
-        assert_eq!(r.offset, t.find("17.5").unwrap());
-        assert!(
-            r.message
-                .contains("`sensors` expects a whole number, found `17.5`")
-        );
-    }
-
-    #[test]
-    fn misspelt_variant_gets_a_suggestion() {
-        let t = "Move(border: Clmap)";
-        let raw = "Unexpected variant named `Clmap` in enum `Border`, expected one of `Clamp`, `Wrap`, or `Bounce` instead";
-        let r = rewrite(raw, t, t.len() - 1);
-        assert!(r.message.contains("did you mean `Clamp`?"), "{}", r.message);
-        assert_eq!(r.offset, t.find("Clmap").unwrap());
     }
 }

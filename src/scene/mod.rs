@@ -6,7 +6,7 @@
 
 mod entry;
 mod error;
-mod message;
+pub mod message;
 mod region;
 mod schema;
 
