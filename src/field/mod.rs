@@ -4,8 +4,8 @@
 //! See [`VoxelField`] for the layout and [`Diffuse`] for the kernel; [`FieldPlugin`] registers
 //! the `Diffuse` behaviour.
 
-mod diffuse;
-mod grid;
+pub mod diffuse;
+pub mod grid;
 pub mod outputs;
 mod spec;
 

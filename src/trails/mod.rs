@@ -6,12 +6,12 @@
 //! `Deposit` (depT where the agent moved), `Diffuse` (field kernel), `RecordTrails`.
 //! See [`TrailsPlugin`].
 
-mod agent;
+pub mod agent;
 mod analyse_system;
-mod cue;
-mod deposit;
+pub mod cue;
+pub mod deposit;
 pub mod layout;
-mod motor;
+pub mod motor;
 pub mod network;
 pub mod outputs;
 pub mod picture;

@@ -186,6 +186,11 @@ impl SenseKernel {
         }
     }
 
+    /// The sensor cone, in the agent's local frame.
+    pub fn cone(&self) -> &SensorCone {
+        &self.cone
+    }
+
     /// RA / SA, the share of the best sensor's polar angle an agent turns by.
     pub fn ra_over_sa(&self) -> f32 {
         self.ra_over_sa
@@ -355,7 +360,7 @@ fn voxel_of(field: &VoxelField, p: Vec3) -> usize {
 /// corrected by one below zero is exact for |x| < 2^31; beyond that (and for NaN, which both
 /// map to 0) it falls back to `floor`.
 #[inline]
-fn floor_i64(x: f32) -> i64 {
+pub fn floor_i64(x: f32) -> i64 {
     if x.abs() < 2_147_483_648.0 {
         let t = x as i32;
         (t - i32::from(x < t as f32)) as i64
@@ -371,102 +376,5 @@ pub fn sample(field: &VoxelField, p: Vec3) -> f32 {
     match voxel_of(field, p) {
         usize::MAX => -1.0,
         i => field.values()[i],
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn turns_toward_a_hot_voxel_in_the_cone() {
-        let mut f = VoxelField::new([40, 40, 40], 1.0, Vec3::ZERO, Boundary::Closed);
-        let p = Vec3::new(20.5, 20.5, 10.5);
-        let w = Vec3::Z;
-        let k = SenseKernel::new(&Sense {
-            turn_deg: 20.0,
-            ..Default::default()
-        });
-        // Hot voxel on the outer ring, azimuth 90 degrees (the frame's v axis).
-        let (u, v) = super::super::sensor::frame(w);
-        let phi = 45f32.to_radians();
-        let target = p + 9.0 * (phi.sin() * v + phi.cos() * w);
-        let i = f.index_of(target).unwrap();
-        f.values_mut()[i] = 10.0;
-        let h = k.sense_one(&f, p, w);
-        assert!(h.dot(v) > 0.2, "turned toward +v: {h}");
-        assert!(h.dot(u).abs() < 1e-4, "no sideways component: {h}");
-        assert!(
-            (h.dot(w).acos() - 20f32.to_radians()).abs() < 1e-4,
-            "by RA/SA x polar angle"
-        );
-        // The one-pass kernel agrees bit for bit with sampling every sensor, `best` and `turn`.
-        let mut r = crate::sim::StreamRng::new(5, 1, 2);
-        for _ in 0..200 {
-            let (pos, w) = (Vec3::new(r.f32(), r.f32(), r.f32()) * 40.0, r.unit_vec3());
-            let (u, v) = super::super::sensor::frame(w);
-            let dirs: Vec<Vec3> = k
-                .cone
-                .local
-                .iter()
-                .map(|d| d.x * u + d.y * v + d.z * w)
-                .collect();
-            let s: Vec<f32> = dirs.iter().map(|d| sample(&f, pos + *d * 9.0)).collect();
-            let b = super::super::sensor::best(&s);
-            let want = if b == 0 {
-                w
-            } else {
-                super::super::sensor::turn(w, dirs[b], k.cone.polar[b], k.ra_over_sa)
-            };
-            assert_eq!(k.sense_one(&f, pos, w), want);
-        }
-        // Nothing hot: keeps its heading.
-        let g = VoxelField::new([40, 40, 40], 1.0, Vec3::ZERO, Boundary::Closed);
-        assert_eq!(k.sense_one(&g, p, w), w);
-    }
-
-    #[test]
-    fn walls_repel_and_periodic_wraps() {
-        let f = VoxelField::new([4, 4, 4], 1.0, Vec3::ZERO, Boundary::Closed);
-        assert_eq!(sample(&f, Vec3::new(-1.0, 1.0, 1.0)), -1.0);
-        let mut p = VoxelField::new([4, 4, 4], 1.0, Vec3::ZERO, Boundary::Periodic);
-        let i = p.index(3, 1, 1);
-        p.values_mut()[i] = 2.0;
-        assert_eq!(sample(&p, Vec3::new(-0.5, 1.5, 1.5)), 2.0);
-        // The blocked kernel agrees with the one-agent kernel on every agent, at the grid's
-        // faces too (walls and wrap), ties included.
-        for boundary in [Boundary::Closed, Boundary::Periodic] {
-            let mut f = VoxelField::new([12, 10, 9], 1.0, Vec3::ZERO, boundary);
-            let mut r = crate::sim::StreamRng::new(8, 0, 0);
-            for v in f.values_mut() {
-                *v = (r.f32() * 8.0).floor();
-            }
-            let k = SenseKernel::new(&Sense {
-                offset: 3.0,
-                threshold: 2.0,
-                ..Default::default()
-            });
-            let agents: Vec<(Vec3, Vec3)> = (0..700)
-                .map(|_| {
-                    (
-                        Vec3::new(r.f32() * 12.0, r.f32() * 10.0, r.f32() * 9.0),
-                        r.unit_vec3(),
-                    )
-                })
-                .collect();
-            let order: Vec<u32> = (0..700).rev().collect();
-            let mut out = vec![Vec3::ZERO; 700];
-            k.run_ordered(&f, &agents, &order, &mut out);
-            for (o, &i) in out.iter().zip(&order) {
-                let (p, w) = agents[i as usize];
-                assert_eq!(*o, k.sense_one(&f, p, w));
-            }
-        }
-        for x in [
-            -3.5f32, -1.0, -0.25, -0.0, 0.0, 0.7, 1.0, 2.5, 1e9, -1e9, 3e9, -3e9,
-        ] {
-            assert_eq!(floor_i64(x), x.floor() as i64, "{x}");
-        }
-        assert_eq!(floor_i64(f32::NAN), f32::NAN.floor() as i64);
     }
 }

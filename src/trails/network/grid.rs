@@ -6,7 +6,7 @@
 use glam::DVec3;
 
 /// The 26 neighbour offsets of a voxel, in a fixed order (z slowest, x fastest).
-pub(crate) const OFFSETS26: [[i64; 3]; 26] = offsets26();
+pub const OFFSETS26: [[i64; 3]; 26] = offsets26();
 
 const fn offsets26() -> [[i64; 3]; 26] {
     let mut out = [[0i64; 3]; 26];
@@ -28,7 +28,7 @@ const fn offsets26() -> [[i64; 3]; 26] {
 
 /// A dense voxel grid, x fastest: `index = x + nx * (y + ny * z)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Grid {
+pub struct Grid {
     /// Voxel counts `[nx, ny, nz]`.
     pub dims: [usize; 3],
     /// World position of the grid's corner (metres).
@@ -39,7 +39,6 @@ pub(crate) struct Grid {
 
 impl Grid {
     /// Number of voxels.
-    #[cfg(test)]
     pub fn len(&self) -> usize {
         self.dims[0] * self.dims[1] * self.dims[2]
     }
@@ -107,42 +106,5 @@ impl Grid {
             }
         }
         out
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn index_round_trips_and_centres_follow_the_convention() {
-        let g = Grid {
-            dims: [4, 3, 2],
-            origin: DVec3::new(1.0, 2.0, 3.0),
-            voxel_size: 0.5,
-        };
-        for i in 0..g.len() {
-            let c = g.coords(i);
-            assert_eq!(g.index(c[0], c[1], c[2]), i);
-        }
-        assert_eq!(g.index(1, 2, 1), 1 + 4 * (2 + 3));
-        let w = g.to_world(Grid::centre([1, 2, 1]));
-        assert!((w - DVec3::new(1.75, 3.25, 3.75)).length() < 1e-12);
-        assert!((g.to_voxel(w) - DVec3::new(1.5, 2.5, 1.5)).length() < 1e-12);
-    }
-
-    #[test]
-    fn voxels_within_matches_brute_force() {
-        let g = Grid {
-            dims: [9, 8, 7],
-            origin: DVec3::ZERO,
-            voxel_size: 1.0,
-        };
-        let c = DVec3::new(2.2, 7.9, 3.1);
-        let fast = g.voxels_within(c, 2.7);
-        let slow: Vec<usize> = (0..g.len())
-            .filter(|&i| Grid::centre(g.coords(i)).distance(c) <= 2.7)
-            .collect();
-        assert_eq!(fast, slow);
     }
 }

@@ -11,22 +11,22 @@
 //! 4. [`simplify`]: lengths on Douglas-Peucker polylines; [`angles`]: junction angles;
 //!    [`report`]: the result. [`steiner`] and [`mst`] are usable on their own.
 
-mod analyse;
-mod angles;
+pub mod analyse;
+pub mod angles;
 mod cue_site;
 mod error;
-mod graph;
-mod grid;
-mod mask;
+pub mod graph;
+pub mod grid;
+pub mod mask;
 pub mod mst;
-mod params;
-mod prune;
-mod report;
-mod simple_point;
-mod simplify;
+pub mod params;
+pub mod prune;
+pub mod report;
+pub mod simple_point;
+pub mod simplify;
 pub mod steiner;
 pub mod thinning;
-mod threshold;
+pub mod threshold;
 
 pub use analyse::analyse;
 pub use cue_site::CueSite;

@@ -97,7 +97,7 @@ impl Default for NetworkParams {
 
 impl NetworkParams {
     /// How branch polylines are measured.
-    pub(crate) fn measure(&self) -> Measure {
+    pub fn measure(&self) -> Measure {
         Measure {
             tolerance: self.simplify_tolerance,
             smoothing: self.smoothing,
@@ -146,53 +146,5 @@ impl NetworkParams {
         check("angle_window", a, a >= 0.0, "a start >= 0 (voxels)")?;
         check("angle_window", b, b > a, "an end > the start (voxels)")?;
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn defaults_validate_and_fields_default_when_omitted() {
-        NetworkParams::default().validate().unwrap();
-        let p: NetworkParams = ron::from_str("(spur_length: 5.0, keep: All)").unwrap();
-        assert_eq!(p.spur_length, 5.0);
-        assert_eq!(p.keep, KeepComponents::All);
-        assert_eq!(p.percentile, 99.5);
-    }
-
-    #[test]
-    fn unknown_fields_are_refused() {
-        let err = ron::from_str::<NetworkParams>("(spur_lenght: 5.0)").unwrap_err();
-        assert!(err.to_string().contains("spur_lenght"), "{err}");
-    }
-
-    #[test]
-    fn out_of_range_values_name_the_field() {
-        let p = NetworkParams {
-            threshold_fraction: 1.5,
-            ..Default::default()
-        };
-        match p.validate() {
-            Err(NetworkError::Param { field, .. }) => assert_eq!(field, "threshold_fraction"),
-            other => panic!("{other:?}"),
-        }
-        let p = NetworkParams {
-            angle_window: [5.0, 5.0],
-            ..Default::default()
-        };
-        assert!(matches!(
-            p.validate(),
-            Err(NetworkError::Param {
-                field: "angle_window",
-                ..
-            })
-        ));
-        let p = NetworkParams {
-            spur_length: f64::NAN,
-            ..Default::default()
-        };
-        assert!(p.validate().is_err());
     }
 }

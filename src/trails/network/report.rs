@@ -72,7 +72,7 @@ pub struct NetworkReport {
 }
 
 /// The graph measurements of a cleaned skeleton graph, in world units.
-pub(crate) struct Measured {
+pub struct Measured {
     pub graph: NetworkGraph,
     pub length: f64,
     pub junction_angles_deg: Vec<Vec<f64>>,
@@ -82,7 +82,7 @@ pub(crate) struct Measured {
 /// Compact the cleaned graph (alive nodes with a branch), measure lengths (along
 /// `measure`'s polylines), junction angles and
 /// cue connectivity. `reach` is the cue tolerance (voxels).
-pub(crate) fn measure(
+pub fn measure(
     g: &SkeletonGraph,
     grid: &Grid,
     cues: &[VoxelCue],

@@ -7,10 +7,10 @@
 //! `(n % 3 - 1, (n / 3) % 3 - 1, n / 9 - 1)`; bit 13 is the centre.
 
 /// Bit of the centre voxel.
-pub(crate) const CENTRE: u32 = 13;
+pub const CENTRE: u32 = 13;
 
 /// Bits of the 6 face neighbours, in the order +x, -x, +y, -y, +z, -z.
-pub(crate) const FACE_BITS: [u32; 6] = [14, 12, 16, 10, 22, 4];
+pub const FACE_BITS: [u32; 6] = [14, 12, 16, 10, 22, 4];
 
 const fn offset(n: usize) -> [i32; 3] {
     [
@@ -25,7 +25,7 @@ const fn l1(o: [i32; 3]) -> i32 {
 }
 
 /// Bits of N18*(x): voxels sharing a face or an edge with the centre.
-const N18: u32 = {
+pub const N18: u32 = {
     let mut m = 0u32;
     let mut n = 0;
     while n < 27 {
@@ -39,9 +39,9 @@ const N18: u32 = {
 };
 
 /// For each bit, its 26-neighbours within N26*(x).
-const ADJ26: [u32; 27] = adjacency(false);
+pub const ADJ26: [u32; 27] = adjacency(false);
 /// For each bit, its 6-neighbours within N18*(x).
-const ADJ6: [u32; 27] = adjacency(true);
+pub const ADJ6: [u32; 27] = adjacency(true);
 
 const fn adjacency(six: bool) -> [u32; 27] {
     let mut out = [0u32; 27];
@@ -115,66 +115,11 @@ fn t6_background(nb: u32) -> u32 {
 
 /// Whether the centre of the neighbourhood `nb` is a simple point (its removal changes no
 /// component, cavity or tunnel), per Bertrand & Malandain 1994.
-pub(crate) fn is_simple(nb: u32) -> bool {
+pub fn is_simple(nb: u32) -> bool {
     t26(nb) == 1 && t6_background(nb) == 1
 }
 
 /// Number of object voxels among the 26 neighbours.
-pub(crate) fn neighbour_count(nb: u32) -> u32 {
+pub fn neighbour_count(nb: u32) -> u32 {
     (nb & !(1 << CENTRE) & ((1 << 27) - 1)).count_ones()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn bit(x: i32, y: i32, z: i32) -> u32 {
-        1 << ((x + 1) + 3 * (y + 1) + 9 * (z + 1))
-    }
-
-    #[test]
-    fn textbook_cases() {
-        let c = bit(0, 0, 0);
-        // The end of a line is simple; the middle of a line is not.
-        assert!(is_simple(c | bit(1, 0, 0)));
-        assert!(!is_simple(c | bit(1, 0, 0) | bit(-1, 0, 0)));
-        // An isolated point is not simple (removing it deletes a component).
-        assert!(!is_simple(c));
-        // A voxel on a flat face of a solid half-space is simple.
-        let mut half = c;
-        for z in -1..=0 {
-            for y in -1..=1 {
-                for x in -1..=1 {
-                    half |= bit(x, y, z);
-                }
-            }
-        }
-        assert!(is_simple(half));
-        // The centre of a full 3x3x3 block is interior: removing it makes a cavity.
-        assert!(!is_simple((1 << 27) - 1));
-        // A point of a plane's interior: removing it punches a tunnel.
-        let mut plane = 0;
-        for y in -1..=1 {
-            for x in -1..=1 {
-                plane |= bit(x, y, 0);
-            }
-        }
-        assert!(!is_simple(plane));
-        // A staircase corner whose neighbours touch diagonally is simple.
-        assert!(is_simple(c | bit(-1, 0, 0) | bit(0, 1, 0)));
-        assert!(is_simple(c | bit(-1, 0, 0) | bit(0, 1, 0) | bit(1, 1, 0)));
-    }
-
-    #[test]
-    fn adjacency_tables_are_symmetric() {
-        for p in 0..27 {
-            for q in 0..27 {
-                assert_eq!((ADJ26[p] >> q) & 1, (ADJ26[q] >> p) & 1);
-                assert_eq!((ADJ6[p] >> q) & 1, (ADJ6[q] >> p) & 1);
-            }
-        }
-        assert_eq!(N18.count_ones(), 18);
-        // A corner's 2x2x2 block holds 7 other voxels, one of them the (excluded) centre.
-        assert_eq!(ADJ26[0].count_ones(), 6);
-    }
 }

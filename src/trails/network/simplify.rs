@@ -18,7 +18,7 @@ pub(crate) fn point_segment_distance(p: DVec3, a: DVec3, b: DVec3) -> f64 {
 /// Douglas-Peucker simplification (Douglas & Peucker 1973): keep the end points, and recursively
 /// the point farthest from the chord while it lies more than `tolerance` away. Returns the kept
 /// points in order.
-pub(crate) fn douglas_peucker(points: &[DVec3], tolerance: f64) -> Vec<DVec3> {
+pub fn douglas_peucker(points: &[DVec3], tolerance: f64) -> Vec<DVec3> {
     if points.len() <= 2 {
         return points.to_vec();
     }
@@ -52,7 +52,7 @@ pub(crate) fn douglas_peucker(points: &[DVec3], tolerance: f64) -> Vec<DVec3> {
 /// Symmetric moving average over `half_width` points on each side; the window shrinks near the
 /// ends so that it stays symmetric, which keeps the end points fixed and straight lines exactly
 /// straight. Damps the one-voxel zigzag of a digital skeleton before simplification.
-pub(crate) fn smooth(points: &[DVec3], half_width: usize) -> Vec<DVec3> {
+pub fn smooth(points: &[DVec3], half_width: usize) -> Vec<DVec3> {
     let n = points.len();
     (0..n)
         .map(|i| {
@@ -64,7 +64,7 @@ pub(crate) fn smooth(points: &[DVec3], half_width: usize) -> Vec<DVec3> {
 
 /// How branch polylines are measured: smoothed, then simplified.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Measure {
+pub struct Measure {
     /// Douglas-Peucker tolerance (voxels).
     pub tolerance: f64,
     /// Half-width (chain points) of the moving average applied first.
@@ -84,77 +84,6 @@ impl Measure {
 }
 
 /// Sum of segment lengths of a polyline.
-pub(crate) fn polyline_length(points: &[DVec3]) -> f64 {
+pub fn polyline_length(points: &[DVec3]) -> f64 {
     points.windows(2).map(|w| w[0].distance(w[1])).sum()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A digital line from the origin to `end`: voxel centres stepping with a 26-connected
-    /// Bresenham-like walk (round the exact line at each step of the major axis).
-    fn digital_line(end: DVec3) -> Vec<DVec3> {
-        let steps = end.abs().max_element().round() as usize;
-        (0..=steps)
-            .map(|s| (end * (s as f64 / steps as f64)).round())
-            .collect()
-    }
-
-    #[test]
-    fn oblique_digital_lines_measure_their_true_length() {
-        // A line at 22.5 degrees: voxel-step weights read 1.082 of the truth;
-        // the simplified polyline must be within 1 %.
-        for end in [
-            DVec3::new(60.0, 60.0 * (22.5f64).to_radians().tan(), 0.0),
-            DVec3::new(50.0, 31.0, 17.0),
-            DVec3::new(40.0, 40.0, 40.0),
-        ] {
-            let line = digital_line(end);
-            let simplified = douglas_peucker(&line, 1.0);
-            let truth = line[0].distance(*line.last().unwrap());
-            let measured = polyline_length(&simplified);
-            assert!(
-                (measured / truth - 1.0).abs() < 0.01,
-                "{end}: {measured} vs {truth}"
-            );
-        }
-    }
-
-    #[test]
-    fn smoothing_keeps_lines_and_ends_and_damps_zigzag() {
-        let line: Vec<DVec3> = (0..10)
-            .map(|i| DVec3::new(i as f64, 2.0 * i as f64, 1.0))
-            .collect();
-        let s = smooth(&line, 3);
-        for (a, b) in s.iter().zip(&line) {
-            assert!(a.distance(*b) < 1e-12);
-        }
-        let zigzag: Vec<DVec3> = (0..40)
-            .map(|i| DVec3::new(i as f64, (i % 2) as f64, 0.0))
-            .collect();
-        let m = Measure {
-            tolerance: 1.0,
-            smoothing: 3,
-        };
-        assert!(
-            (m.length(&zigzag) - 39.0).abs() < 0.05,
-            "{}",
-            m.length(&zigzag)
-        );
-    }
-
-    #[test]
-    fn corners_are_kept() {
-        let pts = [
-            DVec3::ZERO,
-            DVec3::new(5.0, 0.1, 0.0),
-            DVec3::new(10.0, 0.0, 0.0),
-            DVec3::new(10.0, 5.0, 0.0),
-            DVec3::new(10.0, 10.0, 0.0),
-        ];
-        let s = douglas_peucker(&pts, 1.0);
-        assert_eq!(s, vec![pts[0], pts[2], pts[4]]);
-        assert!((polyline_length(&s) - 20.0).abs() < 1e-12);
-    }
 }

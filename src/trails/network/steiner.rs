@@ -210,7 +210,7 @@ pub fn fermat_torricelli_length(p0: DVec3, p1: DVec3, p2: DVec3) -> f64 {
 
 /// Exact Steiner minimal tree length of four points: the minimum over all full and degenerate
 /// topologies (Gilbert & Pollak 1968: a Steiner minimal tree of 4 points is one of these).
-fn four_point_length(p: [DVec3; 4]) -> f64 {
+pub fn four_point_length(p: [DVec3; 4]) -> f64 {
     let mut best = minimum_spanning_tree_length(&p);
     for left_out in 0..4 {
         let t: Vec<DVec3> = (0..4).filter(|&i| i != left_out).map(|i| p[i]).collect();
@@ -264,7 +264,7 @@ fn full_topology_points(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> (DVec3, DVec3
 
 /// Fermat point of three points by Weiszfeld's iteration (Weiszfeld 1937), for triangles whose
 /// angles are all below 120 degrees (then the point is interior and the iteration converges).
-fn fermat_point(p: [DVec3; 3]) -> DVec3 {
+pub fn fermat_point(p: [DVec3; 3]) -> DVec3 {
     let scale = p[0].distance(p[1]) + p[1].distance(p[2]) + p[2].distance(p[0]);
     let eps = 1e-12 * scale.max(f64::MIN_POSITIVE);
     let mut x = (p[0] + p[1] + p[2]) / 3.0;
@@ -364,7 +364,7 @@ impl Growing {
 /// starts from it). Terminals are inserted in the order of a farthest-first sweep, so that
 /// the partial trees are long early and the cut bites. `None` when no full topology is
 /// shorter than `bound`.
-fn enumerate_full_topologies(points: &[DVec3], bound: f64) -> Option<SteinerTree> {
+pub fn enumerate_full_topologies(points: &[DVec3], bound: f64) -> Option<SteinerTree> {
     let n = points.len();
     let order = farthest_first(points);
     let scale = bound.max(f64::MIN_POSITIVE);
@@ -512,71 +512,4 @@ fn insertion_heuristic(points: &[DVec3]) -> Growing {
         tree.relax_steiner_points(scale);
     }
     tree
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn obtuse_triangle_is_its_two_short_sides() {
-        let p = [
-            DVec3::ZERO,
-            DVec3::new(2.0, 0.0, 0.0),
-            DVec3::new(-1.0, 0.1, 0.0),
-        ];
-        let expected = 2.0 + DVec3::new(-1.0, 0.1, 0.0).length();
-        assert!((fermat_torricelli_length(p[0], p[1], p[2]) - expected).abs() < 1e-12);
-    }
-
-    #[test]
-    fn enumeration_matches_the_closed_forms_on_three_and_four_points() {
-        // SplitMix64-style scrambling for reproducible points without a generator crate.
-        let mut state = 7u64;
-        let mut unit = || {
-            state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = state;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        };
-        for _ in 0..40 {
-            let p: Vec<DVec3> = (0..4)
-                .map(|_| DVec3::new(unit(), unit(), 0.5 * unit()) * 10.0)
-                .collect();
-            let exact = four_point_length([p[0], p[1], p[2], p[3]]);
-            let mst = minimum_spanning_tree_length(&p);
-            let t = enumerate_full_topologies(&p, mst * (1.0 + 1e-6)).expect("a tree");
-            // Never below the exact length; above it by the slow convergence of Smith's
-            // iteration on degenerate trees (2e-4 seen), far below the study's 10 %.
-            assert!(
-                t.length() >= exact * (1.0 - 1e-9) && t.length() <= exact * 1.01,
-                "{} vs {exact}",
-                t.length()
-            );
-            let t = enumerate_full_topologies(&p[..3], mst).expect("a tree");
-            let f = fermat_torricelli_length(p[0], p[1], p[2]);
-            assert!(
-                t.length() >= f * (1.0 - 1e-9) && t.length() <= f * 1.01,
-                "{} vs {f}",
-                t.length()
-            );
-        }
-    }
-
-    #[test]
-    fn fermat_point_sees_the_sides_at_120_degrees() {
-        let p = [
-            DVec3::new(0.0, 0.0, 1.0),
-            DVec3::new(3.0, 0.5, 0.0),
-            DVec3::new(1.0, 2.5, -1.0),
-        ];
-        let f = fermat_point(p);
-        for (i, j) in [(0, 1), (1, 2), (2, 0)] {
-            let cos = (p[i] - f).normalize().dot((p[j] - f).normalize());
-            assert!((cos + 0.5).abs() < 1e-9, "cos {cos}");
-        }
-        let len: f64 = p.iter().map(|q| q.distance(f)).sum();
-        assert!((len - fermat_torricelli_length(p[0], p[1], p[2])).abs() < 1e-9);
-    }
 }

@@ -1,0 +1,141 @@
+//! Tests of `field::diffuse` (diffusion fused with evaporation, on 6-, 18- or 26-neighbour
+//! stencils).
+
+use deep_trails::field::grid::{Boundary, VoxelField};
+
+use deep_trails::field::diffuse::*;
+use glam::Vec3;
+
+fn field(n: usize, b: Boundary) -> VoxelField {
+    VoxelField::new([n, n + 1, n + 2], 1.0, Vec3::ZERO, b)
+}
+
+fn noisy(f: &mut VoxelField) {
+    let mut r = deep_trails::sim::StreamRng::new(3, 0, 0);
+    for v in f.values_mut() {
+        *v = r.f32() * 10.0;
+    }
+}
+
+#[test]
+fn closed_conserves_for_every_stencil() {
+    for stencil in [Stencil::N6, Stencil::N18, Stencil::N26] {
+        let d = Diffuse {
+            stencil,
+            evaporation: 0.0,
+            face: 1.0,
+            edge: 0.5,
+            corner: 0.25,
+            ..Default::default()
+        };
+        let mut f = field(9, Boundary::Closed);
+        noisy(&mut f);
+        let t0 = f.total();
+        for _ in 0..50 {
+            f.diffuse(d.coefficients());
+        }
+        let rel = (f.total() - t0).abs() / t0;
+        assert!(rel < 1e-6, "{stencil:?}: relative drift {rel}");
+    }
+}
+
+#[test]
+fn periodic_conserves_and_absorbing_loses() {
+    let d = Diffuse {
+        evaporation: 0.0,
+        ..Default::default()
+    };
+    let mut p = field(7, Boundary::Periodic);
+    noisy(&mut p);
+    let mut a = field(7, Boundary::Absorbing);
+    a.values_mut().copy_from_slice(p.values());
+    let t0 = p.total();
+    for _ in 0..30 {
+        p.diffuse(d.coefficients());
+        a.diffuse(d.coefficients());
+    }
+    assert!((p.total() - t0).abs() / t0 < 1e-6);
+    assert!(a.total() < 0.9 * t0);
+}
+
+#[test]
+fn evaporation_scales_total_exactly() {
+    let e = 0.07;
+    let d = Diffuse {
+        evaporation: e,
+        ..Default::default()
+    };
+    let mut f = field(8, Boundary::Closed);
+    noisy(&mut f);
+    for _ in 0..20 {
+        let t0 = f.total();
+        f.diffuse(d.coefficients());
+        let ratio = f.total() / t0;
+        assert!((ratio - (1.0 - e as f64)).abs() < 1e-6, "ratio {ratio}");
+    }
+}
+
+#[test]
+fn impulse_spreads_identically_along_axes() {
+    for stencil in [Stencil::N6, Stencil::N18, Stencil::N26] {
+        let d = Diffuse {
+            stencil,
+            evaporation: 0.0,
+            edge: 0.7,
+            corner: 0.3,
+            ..Default::default()
+        };
+        let n = 21;
+        let mut f = VoxelField::new([n, n, n], 1.0, Vec3::ZERO, Boundary::Closed);
+        let c = n / 2;
+        let i = f.index(c, c, c);
+        f.values_mut()[i] = 1000.0;
+        for _ in 0..6 {
+            f.diffuse(d.coefficients());
+        }
+        for k in 1..=7 {
+            let vx = f.values()[f.index(c + k, c, c)];
+            let vy = f.values()[f.index(c, c + k, c)];
+            let vz = f.values()[f.index(c, c, c + k)];
+            let tol = 1e-6 * vx.abs().max(1e-30);
+            assert!(
+                (vx - vy).abs() <= tol && (vx - vz).abs() <= tol,
+                "{stencil:?} k={k}: {vx} {vy} {vz}"
+            );
+            let dxy = f.values()[f.index(c + k, c + 1, c)];
+            let dyz = f.values()[f.index(c, c + k, c + 1)];
+            let dzx = f.values()[f.index(c + 1, c, c + k)];
+            assert!(
+                (dxy - dyz).abs() <= 1e-6 * dxy.abs().max(1e-30)
+                    && (dxy - dzx).abs() <= 1e-6 * dxy.abs().max(1e-30)
+            );
+        }
+    }
+}
+
+#[test]
+fn unit_rate_equal_weights_is_the_27_mean() {
+    let d = Diffuse {
+        evaporation: 0.0,
+        ..Default::default()
+    };
+    let mut f = VoxelField::new([5, 5, 5], 1.0, Vec3::ZERO, Boundary::Periodic);
+    noisy(&mut f);
+    let before = f.values().to_vec();
+    f.diffuse(d.coefficients());
+    let (x, y, z) = (2usize, 2usize, 2usize);
+    let mut s = 0.0;
+    for dz in -1i64..=1 {
+        for dy in -1i64..=1 {
+            for dx in -1i64..=1 {
+                s += before[f.index(
+                    (x as i64 + dx) as usize,
+                    (y as i64 + dy) as usize,
+                    (z as i64 + dz) as usize,
+                )];
+            }
+        }
+    }
+    let got = f.values()[f.index(x, y, z)];
+    assert!((got - s / 27.0).abs() < 1e-5, "{got} vs {}", s / 27.0);
+}

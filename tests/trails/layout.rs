@@ -1,0 +1,27 @@
+//! Tests of `trails::layout` (defaults that follow the cue layout).
+
+use glam::DVec3;
+
+use deep_trails::trails::layout::*;
+
+#[test]
+fn rules_reproduce_the_tuned_triangle() {
+    // Equilateral triangle of side 60 voxels: MST 120 voxels.
+    let h = 60.0 * 3f64.sqrt() / 2.0;
+    let l = CueLayout::new(vec![
+        DVec3::new(18.0, 30.0, 16.0),
+        DVec3::new(78.0, 30.0, 16.0),
+        DVec3::new(48.0, 30.0 + h, 16.0),
+    ]);
+    assert!((l.mst_voxels() - 120.0).abs() < 1e-9);
+    assert_eq!(l.agent_count(), 2640);
+    assert_eq!(l.run_steps(), 3000);
+    assert_eq!(l.shrink_window(), [500, 2000]);
+}
+
+#[test]
+fn cues_near_a_face_are_found() {
+    let c = [DVec3::new(5.0, 40.0, 20.0), DVec3::new(30.0, 30.0, 16.0)];
+    let near = cues_near_faces(&c, [64, 64, 32]);
+    assert_eq!(near, vec![(0, 5.0)]);
+}
