@@ -12,7 +12,7 @@ pub(super) struct Tidied {
     pub dropped_pieces: usize,
 }
 
-pub(super) struct Cells {
+pub struct Cells {
     /// Cells along the first axis.
     pub nu: usize,
     /// Cells along the second axis.
@@ -30,12 +30,12 @@ impl Cells {
             && self.on[j as usize * self.nu + i as usize]
     }
 
-    pub(super) fn count(&self) -> usize {
+    pub fn count(&self) -> usize {
         self.on.iter().filter(|c| **c).count()
     }
 
     /// One pass of dilation (`grow`) or erosion by the 3x3 square.
-    pub(super) fn morph(&mut self, grow: bool) {
+    pub fn morph(&mut self, grow: bool) {
         let mut next = self.on.clone();
         for j in 0..self.nv as isize {
             for i in 0..self.nu as isize {
@@ -56,7 +56,7 @@ impl Cells {
 
     /// Edge-connected pieces of the cells that are `on == value`: a label per cell (usize::MAX
     /// for the others) and the size of each piece, labelled in row-major order of first cell.
-    pub(super) fn pieces(&self, value: bool) -> (Vec<usize>, Vec<usize>) {
+    pub fn pieces(&self, value: bool) -> (Vec<usize>, Vec<usize>) {
         let mut label = vec![usize::MAX; self.on.len()];
         let mut sizes = Vec::new();
         let mut queue = VecDeque::new();
@@ -89,7 +89,7 @@ impl Cells {
     }
 
     /// Turn on every off cell not edge-connected to the grid's rim; returns the cells added.
-    pub(super) fn fill_gaps(&mut self) -> usize {
+    pub fn fill_gaps(&mut self) -> usize {
         let (label, _) = self.pieces(false);
         let mut outside = vec![false; label.len().max(1)];
         for j in 0..self.nv {
@@ -114,7 +114,7 @@ impl Cells {
 
     /// Keep the largest edge-connected piece (the first in row-major order on a tie); returns
     /// (cells dropped, pieces dropped).
-    pub(super) fn keep_largest(&mut self) -> (usize, usize) {
+    pub fn keep_largest(&mut self) -> (usize, usize) {
         let (label, sizes) = self.pieces(true);
         let Some(best) = (0..sizes.len()).max_by_key(|&l| (sizes[l], std::cmp::Reverse(l))) else {
             return (0, 0);
@@ -155,7 +155,7 @@ impl Cells {
 
     /// Join cells that meet only at a corner by turning on one of the two other cells at that
     /// corner (the one holding more points, the first on a tie); returns the cells added.
-    pub(super) fn join_corners(&mut self, counts: &[usize]) -> usize {
+    pub fn join_corners(&mut self, counts: &[usize]) -> usize {
         let mut added = 0;
         loop {
             let mut changed = false;
@@ -273,46 +273,5 @@ impl GridTopology {
             quads,
             neighbours,
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn cells(rows: &[&str]) -> Cells {
-        let nv = rows.len();
-        let nu = rows[0].len();
-        let mut on = vec![false; nu * nv];
-        for (j, r) in rows.iter().enumerate() {
-            for (i, ch) in r.chars().enumerate() {
-                on[j * nu + i] = ch == '#';
-            }
-        }
-        Cells { nu, nv, on }
-    }
-
-    #[test]
-    fn corner_contact_is_joined_by_one_cell() {
-        let mut c = cells(&["....", ".#..", "..#.", "...."]);
-        let counts = vec![0; 16];
-        assert_eq!(c.join_corners(&counts), 1);
-        assert_eq!(c.pieces(true).1, vec![3]);
-    }
-
-    #[test]
-    fn interior_gap_is_filled_and_the_largest_piece_kept() {
-        let mut c = cells(&[".......", ".###...", ".#.#.#.", ".###...", "......."]);
-        assert_eq!(c.keep_largest(), (1, 1));
-        assert_eq!(c.fill_gaps(), 1);
-        assert_eq!(c.count(), 9);
-    }
-
-    #[test]
-    fn closing_bridges_a_one_cell_gap() {
-        let mut c = cells(&[".......", ".##.##.", ".##.##.", "......."]);
-        c.morph(true);
-        c.morph(false);
-        assert_eq!(c.pieces(true).1, vec![10]);
     }
 }

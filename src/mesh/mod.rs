@@ -6,7 +6,7 @@
 //! -> mesh + [`stage::MeshReport`]).
 
 pub mod ball_pivot;
-mod cells;
+pub mod cells;
 pub mod clean;
 pub mod cloud;
 pub mod edges;

@@ -33,22 +33,3 @@ pub fn ball_centre(a: DVec3, b: DVec3, c: DVec3, r: f64) -> Option<DVec3> {
 /// distance to the centre is below r^2 (1 - EMPTY_TOL). Co-spherical points (common on regular
 /// lattices) are thus on the ball, not in it.
 pub const EMPTY_TOL: f64 = 1e-9;
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn circumcentre_of_right_triangle_is_hypotenuse_midpoint() {
-        let c = circumcentre(DVec3::ZERO, DVec3::X * 2.0, DVec3::Y * 2.0).unwrap();
-        assert!((c - DVec3::new(1.0, 1.0, 0.0)).length() < 1e-12);
-    }
-
-    #[test]
-    fn ball_centre_sits_above_ccw_triangle() {
-        let c = ball_centre(DVec3::ZERO, DVec3::X * 2.0, DVec3::Y * 2.0, 2.0).unwrap();
-        // R_circ = sqrt 2, h = sqrt(4 - 2)
-        assert!((c - DVec3::new(1.0, 1.0, 2f64.sqrt())).length() < 1e-12);
-        assert!(ball_centre(DVec3::ZERO, DVec3::X * 2.0, DVec3::Y * 2.0, 1.0).is_none());
-    }
-}

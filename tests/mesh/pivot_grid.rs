@@ -1,0 +1,33 @@
+//! Tests of `mesh::ball_pivot::grid` (uniform voxel grid over the points, the spatial index of the
+//! paper (Bernardini et al).
+
+use glam::DVec3;
+
+use deep_trails::mesh::ball_pivot::grid::*;
+
+#[test]
+fn grid_query_matches_brute_force() {
+    // a pseudo-random cloud (SplitMix-like hashing), queried at several radii
+    let h = |i: u64| {
+        let mut z = i.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let pts: Vec<DVec3> = (0..2000u64)
+        .map(|i| DVec3::new(h(3 * i), 0.5 * h(3 * i + 1), 2.0 * h(3 * i + 2)))
+        .collect();
+    let grid = Grid::new(&pts, 0.07);
+    let mut got = Vec::new();
+    for (qi, r) in [(0usize, 0.05), (7, 0.1), (99, 0.3), (1500, 1.0)] {
+        let q = pts[qi] + DVec3::new(0.01, -0.02, 0.005);
+        grid.within_into(q, r, &mut got);
+        let want: Vec<u32> = (0..pts.len() as u32)
+            .filter(|&i| pts[i as usize].distance_squared(q) <= r * r)
+            .collect();
+        assert_eq!(got, want, "query {qi} radius {r}");
+    }
+    // a query far outside the bounds finds nothing
+    grid.within_into(DVec3::splat(-10.0), 1.0, &mut got);
+    assert!(got.is_empty());
+}
