@@ -55,17 +55,3 @@ pub fn scaled_density(rho: f64, e: f64, pr: f64, length: f64, dt2ms: f64) -> f64
         e / (1.0 - pr) * (target / length).powi(2)
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn scaled_density_reaches_target_step() {
-        let (e, pr, rho, l) = (1.3e10, 0.284, 1950.0, 0.01);
-        let r = scaled_density(rho, e, pr, l, -1e-5);
-        let c = element_wave_speed(r, e, pr);
-        assert!((l / c - 1e-5).abs() < 1e-15);
-        assert_eq!(scaled_density(rho, e, pr, l, -1e-9), rho);
-    }
-}

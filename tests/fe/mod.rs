@@ -1,11 +1,17 @@
 //! Explicit shell solver: patch and material tests, the published benchmarks, decks, pictures,
 //! thread independence, the FE model in its world, and the structure stage in scenes and on the command line.
+//!
+//! The kernels' own tests: damping, loads, lumped mass and the deck lexer.
 
 mod bad_decks;
 mod benchmarks;
 mod cli;
+mod damping;
 mod deck;
+mod deck_lexer;
 mod lane_pass;
+mod loads;
+mod mass;
 mod material;
 mod orientation;
 mod patch;
