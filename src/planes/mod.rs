@@ -50,7 +50,7 @@ mod curve_cohesion;
 mod curve_hits;
 mod frame_alignment;
 mod integrate;
-mod local_quadric;
+pub mod local_quadric;
 pub mod obj_curves;
 pub mod outputs;
 mod plane;
