@@ -43,6 +43,11 @@ impl Grid {
         self.dims[0] * self.dims[1] * self.dims[2]
     }
 
+    /// Whether the grid has no voxel.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
     /// Linear index of voxel `(x, y, z)`.
     pub fn index(&self, x: usize, y: usize, z: usize) -> usize {
         x + self.dims[0] * (y + self.dims[1] * z)
