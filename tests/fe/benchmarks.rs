@@ -116,8 +116,12 @@ fn pinched_cylinder_32_small_load() {
     // Pinched cylinder with rigid end diaphragms, 32 x 32 per octant (the mesh the issue fixes),
     // P/4 = 0.25 on the octant. u / t is 6e-6 at the full load, so it is linear already; 1 % of
     // the load is applied and scaled back as for the other linear references (MacNeal-Harder 1.8248e-5).
+    // The static stop at a kinetic-energy window peak of 1e-6 of the internal energy (the FE
+    // stage's default) takes 5 200 cycles where 1e-9 took 30 000, and leaves the probe within
+    // 0.5 % of its 1e-9 value (1.8276e-5 against 1.8362e-5 measured), far inside the 10 %
+    // tolerance, which is the 32 x 32 mesh's discretisation allowance.
     let (m, p) = pinched_cylinder(32, 0.01);
-    let r = static_run(m, 1e-9, 1e4);
+    let r = static_run(m, 1e-6, 1e4);
     let u = -r.final_displacement_of(p).unwrap()[2] / 0.01;
     eprintln!("pinched cylinder {u:e} vs 1.8248e-5");
     assert!((u / 1.8248e-5 - 1.0).abs() < 0.1, "{u:e}");
