@@ -9,6 +9,7 @@ pub mod obj;
 pub mod obj_read;
 pub mod ply;
 pub mod stl;
+pub mod text;
 pub use atomic::{WriteError, write_atomic, write_atomic_with};
 pub use face_mesh::{FaceMesh, MeshData};
 pub mod polyline_obj;

@@ -32,24 +32,28 @@ pub enum ObjError {
         what: String,
     },
     /// A vertex coordinate is missing, malformed, NaN or infinite.
-    #[error("{}:{line}: vertex coordinate {field} `{text}`: expected a finite number", path.display())]
+    #[error("{}:{line}:{column}: vertex coordinate {field} `{text}`: expected a finite number", path.display())]
     BadCoordinate {
         /// File.
         path: PathBuf,
         /// 1-based line.
         line: usize,
+        /// 1-based column (in characters) of the coordinate, or of the line's end when missing.
+        column: usize,
         /// Which coordinate (x, y, z).
         field: char,
         /// The text found.
         text: String,
     },
     /// An `l` or `f` element is malformed: bad index, index out of range, too few points.
-    #[error("{}:{line}: {element}: {what}", path.display())]
+    #[error("{}:{line}:{column}: {element}: {what}", path.display())]
     BadElement {
         /// File.
         path: PathBuf,
         /// 1-based line.
         line: usize,
+        /// 1-based column (in characters) of the offending index, else of the statement.
+        column: usize,
         /// `polyline \`l\`` or `face \`f\``.
         element: &'static str,
         /// What was wrong.
@@ -132,21 +136,21 @@ pub fn read_obj(path: &Path) -> Result<ObjData, ObjError> {
 /// Parse OBJ bytes; `path` names the file in errors.
 pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
     let p = || path.to_path_buf();
-    let text = std::str::from_utf8(bytes).map_err(|e| {
-        let line = bytes[..e.valid_up_to()]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
-            + 1;
+    let text = std::str::from_utf8(bytes).map_err(|_| {
+        let (line, column, byte) = crate::io::text::first_bad_utf8(bytes).unwrap_or((1, 1, 0));
         ObjError::NotObj {
             path: p(),
             line,
-            what: "the bytes are not UTF-8 text".into(),
+            what: format!(
+                "column {column}: {}",
+                crate::io::text::not_utf8_message(bytes, byte)
+            ),
         }
     })?;
     let mut vertices: Vec<DVec3> = Vec::new();
-    // (line number, is a face, raw index tokens), resolved once all vertices are known.
-    let mut elements: Vec<(usize, bool, Vec<i64>)> = Vec::new();
+    // (line number, is a face, indices, where each was written (column, index as written)),
+    // resolved once all vertices are known.
+    let mut elements: Vec<Element> = Vec::new();
     let mut lines = text.lines().enumerate().peekable();
     while let Some((k, raw)) = lines.next() {
         let line_no = k + 1;
@@ -159,10 +163,16 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
                 None => break,
             }
         }
-        let content = full.split('#').next().unwrap_or("").trim();
-        if content.is_empty() {
+        let content = full.split('#').next().unwrap_or("").trim_end();
+        if content.trim().is_empty() {
             continue;
         }
+        // 1-based column (in characters) of a token of `content`
+        let column = |t: &str| {
+            let at = t.as_ptr() as usize - content.as_ptr() as usize;
+            content[..at].chars().count() + 1
+        };
+        let end_column = content.chars().count() + 1;
         if content.contains('\0') {
             return Err(ObjError::NotObj {
                 path: p(),
@@ -172,6 +182,7 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
         }
         let mut tok = content.split_whitespace();
         let key = tok.next().unwrap_or("");
+        let key_column = column(key);
         match key {
             "v" => {
                 let mut xyz = [0.0f64; 3];
@@ -181,6 +192,7 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
                     xyz[a] = v.ok_or_else(|| ObjError::BadCoordinate {
                         path: p(),
                         line: line_no,
+                        column: if t.is_empty() { end_column } else { column(t) },
                         field,
                         text: if t.is_empty() {
                             "(missing)".into()
@@ -194,22 +206,25 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
             "l" | "f" => {
                 let face = key == "f";
                 let element = element_name(face);
-                let bad = |what: String| ObjError::BadElement {
+                let bad = |column: usize, what: String| ObjError::BadElement {
                     path: p(),
                     line: line_no,
+                    column,
                     element,
                     what,
                 };
                 let mut idx = Vec::new();
+                let mut written = Vec::new();
                 for t in tok {
                     // `v/vt/vn` forms: the vertex index comes first.
                     let first = t.split('/').next().unwrap_or("");
                     let i: i64 = first
                         .parse()
-                        .map_err(|_| bad(format!("`{t}` is not a vertex index")))?;
+                        .map_err(|_| bad(column(t), format!("`{t}` is not a vertex index")))?;
                     if i == 0 {
-                        return Err(bad("index 0 (OBJ indices start at 1)".into()));
+                        return Err(bad(column(t), "index 0 (OBJ indices start at 1)".into()));
                     }
+                    written.push((column(t), i));
                     // Negative indices count back from the vertices read so far.
                     idx.push(if i < 0 {
                         vertices.len() as i64 + i + 1
@@ -219,7 +234,7 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
                 }
                 let least = if face { 3 } else { 2 };
                 if idx.len() < least {
-                    return Err(bad(format!(
+                    return Err(bad(key_column, format!(
                         "{} vertex index(es); at least {least} needed",
                         idx.len()
                     )));
@@ -229,7 +244,7 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
                 if face {
                     for (k, a) in idx.iter().enumerate() {
                         if let Some(j) = idx[k + 1..].iter().position(|b| b == a) {
-                            return Err(bad(format!(
+                            return Err(bad(written[k + j + 1].0, format!(
                                 "vertex {a} appears twice (positions {} and {}); a face needs \
                                  distinct vertices",
                                 k + 1,
@@ -238,7 +253,12 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
                         }
                     }
                 }
-                elements.push((line_no, face, idx));
+                elements.push(Element {
+                    line: line_no,
+                    face,
+                    idx,
+                    written,
+                });
             }
             k if SKIPPED.contains(&k) => {}
             other => {
@@ -257,20 +277,32 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
         vertices,
         ..ObjData::default()
     };
-    for (line, face, idx) in elements {
-        let n = data.vertices.len();
-        let resolved = idx
+    let n = data.vertices.len();
+    for e in elements {
+        let face = e.face;
+        let resolved = e
+            .idx
             .iter()
-            .map(|&i| {
+            .zip(&e.written)
+            .map(|(&i, &(column, as_written))| {
                 (i >= 1 && i as usize <= n)
                     .then(|| i as u32 - 1)
                     .ok_or_else(|| ObjError::BadElement {
                         path: p(),
-                        line,
+                        line: e.line,
+                        column,
                         element: element_name(face),
-                        what: format!(
-                            "vertex index {i} is out of range (the file has {n} vertices)"
-                        ),
+                        // a negative index counts back from the vertices above its line
+                        what: if as_written < 0 {
+                            format!(
+                                "vertex index {as_written} is out of range (it counts back from the {} vertices above this line; -1 is the last of them)",
+                                i - as_written - 1
+                            )
+                        } else {
+                            format!(
+                                "vertex index {i} is out of range (the file has {n} vertices)"
+                            )
+                        },
                     })
             })
             .collect::<Result<Vec<u32>, _>>()?;
@@ -281,6 +313,18 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
         }
     }
     Ok(data)
+}
+
+/// An `l` or `f` statement read, its indices resolved once every vertex is known.
+struct Element {
+    /// 1-based line.
+    line: usize,
+    /// `f` rather than `l`.
+    face: bool,
+    /// 1-based indices (negative ones already counted back).
+    idx: Vec<i64>,
+    /// Column and index as written, for each of `idx`.
+    written: Vec<(usize, i64)>,
 }
 
 fn element_name(face: bool) -> &'static str {

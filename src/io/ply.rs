@@ -474,6 +474,19 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
                     .map_err(|m| err(line, None, m))?;
                 }
             }
+            // more lines than the header's counts: a count is wrong, and the data it leaves
+            // out would silently be dropped
+            if let Some((ln, text)) = lines.next() {
+                return Err(err(
+                    header_end_line + 1 + ln,
+                    Some(1),
+                    format!(
+                        "data after the last entry the header declares ({}): `{}`; expected the end of the file (is an element count too small?)",
+                        counts(&elements),
+                        truncate(text.trim())
+                    ),
+                ));
+            }
         }
         Format::BinaryLe | Format::BinaryBe => {
             let big = format == Format::BinaryBe;
@@ -579,6 +592,17 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
                     )
                     .map_err(|m| err(header_end_line, None, m))?;
                 }
+            }
+            if at < bytes.len() {
+                return Err(err(
+                    header_end_line,
+                    None,
+                    format!(
+                        "{} bytes after the last entry the header declares ({}), from byte {at}; expected the end of the file (is an element count too small?)",
+                        bytes.len() - at,
+                        counts(&elements)
+                    ),
+                ));
             }
         }
     }
@@ -710,6 +734,15 @@ fn store(
         data.faces.push(l.iter().map(|&v| v as u32).collect());
     }
     Ok(())
+}
+
+/// The header's element counts, for messages (`5 vertex, 3 face`).
+fn counts(elements: &[Element]) -> String {
+    elements
+        .iter()
+        .map(|e| format!("{} {}", e.count, e.name))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn truncate(s: &str) -> String {

@@ -179,3 +179,86 @@ fn fuzzed_ply_and_obj_never_panic() {
     fuzz::short_run("ply", fuzz::ply_target());
     fuzz::short_run("obj", fuzz::obj_target());
 }
+
+#[test]
+fn element_counts_smaller_than_the_data_are_refused() {
+    // ASCII: the third face line is more than the header's 3 -> 2 faces declare
+    let ascii = seed("ply/quad_ascii.ply");
+    let text = String::from_utf8_lossy(&ascii).into_owned();
+    let last = text.lines().count();
+    mesh_rejects(
+        &replaced(&ascii, "element face 3", "element face 2"),
+        &format!("bad.ply:{last}:1"),
+        &["data after the last entry the header declares (5 vertex, 2 face)"],
+    );
+    // binary: the bytes of the second face are left over
+    mesh_rejects(
+        &replaced(&seed("ply/quad_binary.ply"), "element face 2", "element face 1"),
+        "bad.ply:",
+        &["bytes after the last entry the header declares (5 vertex, 1 face)"],
+    );
+}
+
+#[test]
+fn careless_obj_files_name_line_and_column() {
+    let obj = seed("obj/grid.obj");
+    // a negative index reaching before the first vertex: named as written, at its column
+    scene_rejects(
+        "obj",
+        &replaced(&obj, "f 1 2 6 5", "f 1 2 -40 5"),
+        "bad.obj:16:7: ",
+        &["vertex index -40 is out of range (it counts back from the 12 vertices above this line"],
+    );
+    // Windows-1252 `é` (byte 0xE9) in the object name, line 2 column 8
+    scene_rejects(
+        "obj",
+        &replaced(&obj, "o shell", "o shell\u{e9}")
+            .iter()
+            .flat_map(|&b| match b {
+                0xC3 => None,
+                0xA9 => Some(0xE9),
+                b => Some(b),
+            })
+            .collect::<Vec<u8>>(),
+        "bad.obj:2:",
+        &["column 8", "not UTF-8", "byte 0xE9"],
+    );
+    // CRLF line ends and tabs between the fields: the same line and column as with LF
+    let crlf = String::from_utf8_lossy(&obj)
+        .replace('\n', "\r\n")
+        .replace("v 0.500 0.000 0.2000", "v\t0.500\tnan\t0.2000");
+    scene_rejects("obj", crlf.as_bytes(), "bad.obj:4:9: ", &["vertex coordinate y `nan`"]);
+}
+
+#[test]
+fn files_cut_at_every_line_are_read_or_refused_at_a_line() {
+    use deep_trails::io::{obj_read, ply};
+    use std::path::Path;
+    for (name, text) in [
+        ("ply", seed("ply/quad_ascii.ply")),
+        ("obj", seed("obj/grid.obj")),
+    ] {
+        let text = String::from_utf8(text).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        for n in 0..lines.len() {
+            let cut = lines[..n].join("\n");
+            let line = match name {
+                // every cut leaves fewer entries than the header declares
+                "ply" => match ply::parse_ply(Path::new("cut.ply"), cut.as_bytes()) {
+                    Err(ply::PlyError::Syntax { line, .. }) => line,
+                    other => panic!("ply cut to {n} lines: {other:?}"),
+                },
+                // an OBJ cut after a whole statement is a smaller valid file
+                _ => match obj_read::parse_obj(cut.as_bytes(), Path::new("cut.obj")) {
+                    Ok(_) => continue,
+                    Err(e) => {
+                        let shown = e.to_string();
+                        let after = shown.strip_prefix("cut.obj:").unwrap_or("");
+                        after.split(':').next().and_then(|l| l.parse().ok()).unwrap_or(1)
+                    }
+                },
+            };
+            assert!(line >= 1 && line <= n + 1, "{name} cut to {n} lines: line {line}");
+        }
+    }
+}
