@@ -116,6 +116,18 @@ pub fn run(args: MeshArgs) -> Result<(), CliError> {
     };
     validate_params(&params).map_err(|e| CliError::input(format!("--{e}")))?;
     let data = read_ply(&args.cloud).map_err(CliError::input)?;
+    if args.out.is_dir() {
+        return Err(CliError::input(format!(
+            "--out {}: is a folder; expected the path of the mesh file to write",
+            args.out.display()
+        )));
+    }
+    let folder = args
+        .out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    super::check_out_dir(folder)?;
     let mut cloud = OrientedCloud::new(data.points, data.normals);
     cloud.validate().map_err(|e| input_error(&args.cloud, e))?;
     if normals != NormalMode::Estimate && !cloud.has_normals() {

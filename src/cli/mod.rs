@@ -130,6 +130,47 @@ pub fn main() -> u8 {
     }
 }
 
+/// Refuse, before any work, an output folder `out` that cannot take the outputs: it is a
+/// file, it lies inside a file, or its nearest existing folder is not writable (tried by
+/// creating and removing a probe file there, which works for root as the system decides it).
+/// Nothing is left behind.
+pub fn check_out_dir(out: &std::path::Path) -> Result<(), CliError> {
+    let shown = out.display();
+    if out.exists() && !out.is_dir() {
+        return Err(CliError::input(format!(
+            "--out {shown}: exists and is a file; expected a folder (or a path where one can be made)"
+        )));
+    }
+    // the nearest folder that exists: the outputs (and any missing folders) go there
+    let mut dir = out;
+    while !dir.exists() {
+        match dir.parent() {
+            Some(p) if !p.as_os_str().is_empty() => dir = p,
+            _ => {
+                dir = std::path::Path::new(".");
+                break;
+            }
+        }
+    }
+    if !dir.is_dir() {
+        return Err(CliError::input(format!(
+            "--out {shown}: {} is a file, so no folder can be made inside it; expected a folder",
+            dir.display()
+        )));
+    }
+    let probe = dir.join(format!(".deep-trails-write-probe-{}", std::process::id()));
+    match std::fs::File::create_new(&probe) {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) => Err(CliError::input(format!(
+            "--out {shown}: cannot write in {} ({e}); expected a writable folder",
+            dir.display()
+        ))),
+    }
+}
+
 /// Print command output on stdout.
 pub fn print(text: &str) {
     use std::io::Write;

@@ -37,12 +37,7 @@ pub fn load(
 /// Run the command.
 pub fn run(args: RunArgs, threads: usize) -> Result<(), CliError> {
     let mut sim = load(&args.scene, args.seed, args.memory_budget)?;
-    if args.out.exists() && !args.out.is_dir() {
-        return Err(CliError::input(format!(
-            "--out {} exists and is not a folder",
-            args.out.display()
-        )));
-    }
+    super::check_out_dir(&args.out)?;
     let info = crate::sim::RunInfo::from_scene_file(&args.scene, Some(&args.out))
         .map_err(|e| CliError::input(format!("{}: {e}", args.scene.display())))?;
     sim.world_mut().insert_resource(info);

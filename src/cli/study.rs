@@ -55,6 +55,7 @@ pub fn run(args: StudyArgs, threads: usize) -> Result<(), CliError> {
         None => Shard::default(),
     };
     let prepared = crate::study::prepare(&study).map_err(cli_error)?;
+    super::check_out_dir(&out)?;
     let progress = crate::sim::Progress::new(progress::TerminalProgress::new());
     let report =
         crate::study::run(&prepared, &out, shard, threads, &progress).map_err(cli_error)?;
