@@ -47,11 +47,9 @@ impl TryFrom<RawFieldSpec> for FieldSpec {
         if r.dims.contains(&0) {
             return Err(format!("dims must all be >= 1 (got {:?})", r.dims));
         }
-        if r.origin.iter().any(|v| !v.is_finite()) {
-            return Err("origin must be finite".into());
-        }
-        for m in &r.mask {
-            m.validate().map_err(|e| format!("mask: {e}"))?;
+        crate::scene::finite3("origin", r.origin)?;
+        for (i, m) in r.mask.iter().enumerate() {
+            m.validate().map_err(|e| format!("mask[{i}].{e}"))?;
         }
         let voxels = r
             .dims

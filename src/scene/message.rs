@@ -198,22 +198,18 @@ pub(crate) fn rewrite(raw: &str, text: &str, offset: usize) -> Rewritten {
             names.first().copied().unwrap_or("")
         ));
     }
-    // A parameter's own range check ("offset must be > 0 (got -1)"): point at its value.
+    // A parameter's own range check ("offset must be > 0 (got -1)", or with a path into the
+    // value, "cues[1].center.y must be a finite number (got NaN)"): point at that value.
     if let Some((name, _)) = raw.split_once(" must ")
-        && !name.is_empty()
-        && name.chars().all(is_ident)
+        && let Some(path) = Path::parse(name)
     {
-        let head = &text[..floor_char(text, offset.min(text.len()))];
-        let key = format!("{name}:");
-        if let Some(p) = head.rfind(&key) {
-            let after = &text[p + key.len()..];
-            let value_offset = p + key.len() + (after.len() - after.trim_start().len());
-            return Rewritten {
+        return match path.locate(text, offset) {
+            Some(at) => Rewritten {
                 message: raw.to_string(),
-                offset: value_offset,
-            };
-        }
-        return keep(raw.to_string());
+                offset: at,
+            },
+            None => keep(raw.to_string()),
+        };
     }
     let Some(f) = field else {
         return keep(plain(raw));
@@ -271,6 +267,188 @@ pub(crate) fn rewrite(raw: &str, text: &str, offset: usize) -> Rewritten {
     }
 }
 
+/// A path to a value in the scene as a parameter check names it: fields, list items and
+/// point components (`cues[1].center.y`, `region.min.x`, `offset`).
+struct Path<'a> {
+    /// Field name or component (`x`, `y`, `z`), each with an optional list index.
+    segments: Vec<(&'a str, Option<usize>)>,
+}
+
+impl<'a> Path<'a> {
+    fn parse(s: &'a str) -> Option<Self> {
+        let mut segments = Vec::new();
+        for seg in s.split('.') {
+            let (name, index) = match seg.split_once('[') {
+                Some((n, i)) => (n, Some(i.strip_suffix(']')?.parse().ok()?)),
+                None => (seg, None),
+            };
+            if name.is_empty() || !name.chars().all(is_ident) {
+                return None;
+            }
+            segments.push((name, index));
+        }
+        Some(Self { segments })
+    }
+
+    /// Byte offset of the value the path names, searching back from `offset` (the end of
+    /// the entry the check ran on) for its first field; as deep as the text can be followed.
+    fn locate(&self, text: &str, offset: usize) -> Option<usize> {
+        let (first, index) = self.segments[0];
+        let head = &text[..floor_char(text, offset.min(text.len()))];
+        let key = head
+            .rmatch_indices(&format!("{first}:"))
+            .find(|(p, _)| !head[..*p].ends_with(is_ident))?
+            .0;
+        let mut at = skip_blank(text, key + first.len() + 1);
+        if let Some(i) = index {
+            at = item(text, at, i).unwrap_or(at);
+        }
+        for &(name, index) in &self.segments[1..] {
+            let next = field_in(text, at, name).or_else(|| {
+                let k = ["x", "y", "z"].iter().position(|c| *c == name)?;
+                item(text, at, k)
+            });
+            let Some(next) = next else { break };
+            at = next;
+            if let Some(i) = index {
+                at = item(text, at, i).unwrap_or(at);
+            }
+        }
+        Some(at)
+    }
+}
+
+/// `from` moved past blanks.
+fn skip_blank(text: &str, from: usize) -> usize {
+    let rest = &text[from..];
+    from + (rest.len() - rest.trim_start().len())
+}
+
+/// Byte offsets (within `text`) of the top-level items of the group at the start of
+/// `text[from..]` (after an optional name: `(a, b)`, `[a, b]`, `Name(f: a, g: b)`).
+fn items_of(text: &str, from: usize) -> Vec<usize> {
+    let rest = &text[from..];
+    let Some(open) = rest.find(['(', '[']) else {
+        return Vec::new();
+    };
+    if !rest[..open].chars().all(is_ident) {
+        return Vec::new();
+    }
+    let mut out = vec![skip_blank(text, from + open + 1)];
+    let (mut depth, mut in_str) = (0i32, false);
+    for (i, c) in rest.char_indices().skip(open) {
+        match c {
+            '"' => in_str = !in_str,
+            _ if in_str => {}
+            '(' | '[' => depth += 1,
+            ')' | ']' => {
+                depth -= 1;
+                if depth == 0 {
+                    break;
+                }
+            }
+            ',' if depth == 1 => out.push(skip_blank(text, from + i + 1)),
+            _ => {}
+        }
+    }
+    out
+}
+
+/// The `n`th item of the group at `from`.
+fn item(text: &str, from: usize, n: usize) -> Option<usize> {
+    items_of(text, from).get(n).copied()
+}
+
+/// The value of field `name` of the struct at `from`.
+fn field_in(text: &str, from: usize, name: &str) -> Option<usize> {
+    items_of(text, from).into_iter().find_map(|at| {
+        let rest = text[at..].strip_prefix(name)?;
+        let colon = rest.trim_start().strip_prefix(':')?;
+        Some(skip_blank(text, text.len() - colon.len()))
+    })
+}
+
+/// Where a file cut short ends: the groups still open at its end and, when the file ends in
+/// the middle of a value, that field and what it holds; `None` when every group is closed.
+pub(crate) fn early_end(text: &str) -> Option<String> {
+    // each open group: the name it is known by (its field, or the struct's name) and its closer
+    let mut open: Vec<(String, char)> = Vec::new();
+    let mut chars = text.char_indices().peekable();
+    let mut in_str = false;
+    while let Some((i, c)) = chars.next() {
+        if in_str {
+            match c {
+                '\\' => {
+                    chars.next();
+                }
+                '"' => in_str = false,
+                _ => {}
+            }
+            continue;
+        }
+        match c {
+            '"' => in_str = true,
+            '/' if chars.peek().is_some_and(|&(_, n)| n == '/') => {
+                while chars.next_if(|&(_, n)| n != '\n').is_some() {}
+            }
+            '(' | '[' => {
+                let before = text[..i].trim_end();
+                let name_start = before
+                    .char_indices()
+                    .rev()
+                    .find(|&(_, c)| !is_ident(c))
+                    .map_or(0, |(p, c)| p + c.len_utf8());
+                let ident = &before[name_start..];
+                let key = before[..name_start].trim_end().strip_suffix(':').and_then(|k| {
+                    let k = k.trim_end();
+                    let s = k
+                        .char_indices()
+                        .rev()
+                        .find(|&(_, c)| !is_ident(c))
+                        .map_or(0, |(p, c)| p + c.len_utf8());
+                    (s < k.len()).then(|| &k[s..])
+                });
+                let label = match (key, ident) {
+                    (Some(k), _) => k.to_string(),
+                    (None, n) if !n.is_empty() => n.to_string(),
+                    _ => if c == '(' { "(...)" } else { "[...]" }.to_string(),
+                };
+                open.push((label, if c == '(' { ')' } else { ']' }));
+            }
+            ')' | ']' => {
+                open.pop();
+            }
+            _ => {}
+        }
+    }
+    if open.is_empty() && !in_str {
+        return None;
+    }
+    let mut path: Vec<String> = open.iter().map(|(l, _)| format!("`{l}`")).collect();
+    let end = text.trim_end().len();
+    let mut cut = String::new();
+    if in_str {
+        cut = " (in a string whose closing `\"` is missing)".into();
+    } else if let Some(f) = field_before(text, end)
+        && f.value_offset + f.value.len() >= end
+        && (f.value_offset > text[..end].rfind(['(', '[', ',']).unwrap_or(0))
+    {
+        path.push(format!("`{}`", f.name));
+        cut = if f.value.is_empty() {
+            " (its value is missing)".into()
+        } else {
+            format!(" (the file stops at its value `{}`)", f.value)
+        };
+    }
+    let closer = open.last().map_or(String::new(), |(l, c)| {
+        format!(" and the `{c}` closing `{l}`")
+    });
+    Some(format!(
+        "the file ends early: unexpected end of file inside {}{cut}; expected the rest of the scene{closer}",
+        path.join(" > ")
+    ))
+}
+
 /// Messages that need no field context, in plain words.
 fn plain(raw: &str) -> String {
     match raw {
@@ -283,6 +461,9 @@ fn plain(raw: &str) -> String {
                 .into()
         }
         "Expected opening `(`" => "expected `(`: a struct such as `Name(field: value)`".into(),
+        "Expected opening `(` for struct `Scene`" => {
+            format!("expected {}", super::source::EXPECTED_SCENE)
+        }
         "Expected closing `)`" => {
             "expected `)` closing the struct (or a `,` before the next field)".into()
         }

@@ -9,11 +9,14 @@ mod error;
 mod message;
 mod region;
 mod schema;
+mod source;
 
 pub use entry::{SpawnEntry, SystemEntry};
 pub use error::SceneError;
+pub(crate) use region::finite3;
 pub use region::Region;
 pub use schema::{RunSpec, Scene, StageSpec};
+pub use source::{decode, read_scene_file, strip_bom};
 
 use crate::sim::registry::SystemRegistry;
 use std::cell::Cell;
@@ -41,7 +44,8 @@ pub(crate) fn memory_budget() -> u64 {
     BUDGET.with(Cell::get)
 }
 
-/// Parse a scene from `text`; `file` names it in errors.
+/// Parse a scene from `text` (a leading byte-order mark is dropped); `file` names it in
+/// errors. An empty text, binary data and a text cut short are said to be so, at their place.
 pub fn parse_scene(
     text: &str,
     file: &str,
@@ -52,12 +56,23 @@ pub fn parse_scene(
         ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES
             | ron::extensions::Extensions::IMPLICIT_SOME,
     );
+    let text = strip_bom(text);
+    source::check_text(text, file)?;
     let prev = BUDGET.with(|b| b.replace(memory_budget));
     let parsed = entry::with_registry(registry, || options.from_str::<Scene>(text));
     BUDGET.with(|b| b.set(prev));
     let scene = parsed.map_err(|e| {
         let raw = describe(&e.code);
         let offset = message::offset_of(text, e.span.start.line, e.span.start.col);
+        // the parser stopped at the last token of a file whose groups are still open (at most
+        // one bracket or separator left after it): the file is cut short
+        let rest = text[offset..].trim_end();
+        let at_end = !rest.contains('\n')
+            && rest.matches(['(', ')', '[', ']', ',', ':']).count() <= 1;
+        if at_end && let Some(message) = message::early_end(text) {
+            let (line, col) = message::line_col(text, text.trim_end().len());
+            return SceneError::at(file, text, line, col, message);
+        }
         let r = message::rewrite(&raw, text, offset);
         let (line, col) = message::line_col(text, r.offset);
         SceneError::at(file, text, line, col, r.message)

@@ -48,27 +48,46 @@ impl Region {
             Region::Field => field,
         }
     }
-    /// Check sizes are positive and finite.
+    /// Check sizes are positive and finite. A message starts with the path of the offending
+    /// value inside the region (`min.y`, `center.x`, `radius`), so the scene parser can put the
+    /// caret under that very component; callers put their field's name in front
+    /// (`region.center.x`).
     pub fn validate(&self) -> Result<(), String> {
         match *self {
             Region::Box { min, max } => {
-                if min.iter().chain(&max).any(|v| !v.is_finite()) {
-                    return Err("box corners must be finite".into());
-                }
-                if (0..3).any(|i| min[i] > max[i]) {
-                    return Err(format!("box min {min:?} must not exceed max {max:?}"));
+                finite3("min", min)?;
+                finite3("max", max)?;
+                if let Some(i) = (0..3).find(|&i| min[i] > max[i]) {
+                    let c = AXES[i];
+                    return Err(format!(
+                        "max.{c} must not be below min.{c} (got min {min:?}, max {max:?})"
+                    ));
                 }
                 Ok(())
             }
             Region::Sphere { center, radius } => {
-                if center.iter().any(|v| !v.is_finite()) || !radius.is_finite() || radius <= 0.0 {
-                    return Err(format!(
-                        "sphere needs a finite centre and a radius > 0 (got {radius})"
-                    ));
+                finite3("center", center)?;
+                if !(radius.is_finite() && radius > 0.0) {
+                    return Err(format!("radius must be a finite length > 0 m (got {radius})"));
                 }
                 Ok(())
             }
             Region::Field => Ok(()),
         }
+    }
+}
+
+/// Component names of a point, for messages.
+pub(crate) const AXES: [char; 3] = ['x', 'y', 'z'];
+
+/// `name.x` (or `.y`, `.z`) must be finite: the first component that is not, as an error
+/// naming it (`center.y must be a finite number (got NaN)`).
+pub(crate) fn finite3(name: &str, p: [f32; 3]) -> Result<(), String> {
+    match p.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(format!(
+            "{name}.{} must be a finite number (got {})",
+            AXES[i], p[i]
+        )),
+        None => Ok(()),
     }
 }

@@ -139,12 +139,13 @@ impl SimulationBuilder {
             self.dir = Some(path.parent().map(Path::to_path_buf).unwrap_or_default());
         }
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| SceneError::whole(&file, format!("cannot read the scene: {e}")))?;
+        let text = crate::scene::read_scene_file(path, &file)?;
         self.build_str(&text, &file)
     }
     /// Parse and build a scene from text; `file` names it in errors.
     pub fn build_str(mut self, text: &str, file: &str) -> Result<Simulation, SceneError> {
+        // positions are counted without a byte-order mark, as editors show them
+        let text = crate::scene::strip_bom(text);
         let registry = self.registry().shared();
         let scene = parse_scene(text, file, registry, self.memory_budget)?;
         let world = self.app.world_mut();

@@ -106,6 +106,8 @@ impl CueSpec {
             CueSpec::Box { min, max, .. } => field.voxels_in(&Region::Box { min, max }),
         }
     }
+    /// A message starts with the path of the offending value inside the cue (`at.y`,
+    /// `radius`), for the scene parser to point at it.
     fn validate(&self) -> Result<(), String> {
         let (s, w) = match *self {
             CueSpec::Point {
@@ -118,14 +120,15 @@ impl CueSpec {
                 stimulus, weight, ..
             } => (stimulus, weight),
         };
-        if !(s.is_finite() && w.is_finite() && s >= 0.0 && w >= 0.0) {
-            return Err(format!("stimulus and weight must be >= 0 (got {s}, {w})"));
+        for (name, v) in [("stimulus", s), ("weight", w)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("{name} must be a finite number >= 0 (got {v})"));
+            }
         }
         match *self {
             CueSpec::Sphere { center, radius, .. } => Region::Sphere { center, radius }.validate(),
             CueSpec::Box { min, max, .. } => Region::Box { min, max }.validate(),
-            CueSpec::Point { at, .. } if at.iter().all(|v| v.is_finite()) => Ok(()),
-            CueSpec::Point { .. } => Err("cue position must be finite".into()),
+            CueSpec::Point { at, .. } => crate::scene::finite3("at", at),
         }
     }
 }
@@ -153,10 +156,11 @@ impl SimSpawner for Cues {
     const NAME: &'static str = "Cues";
     const DOC: &'static str = "Fixed stimulus emitters (Point, Sphere, Box) in world metres.";
     fn validate(&self) -> Result<(), SystemError> {
-        self.cues
-            .iter()
-            .try_for_each(CueSpec::validate)
-            .map_err(SystemError::from)
+        for (i, c) in self.cues.iter().enumerate() {
+            c.validate()
+                .map_err(|e| SystemError::from(format!("cues[{i}].{e}")))?;
+        }
+        Ok(())
     }
     fn check(&self, world: &World) -> Result<(), SystemError> {
         crate::sim::require_resource::<VoxelField>(world, Self::NAME, "a `field:` section")?;

@@ -68,7 +68,10 @@ impl SimSpawner for Agents {
                 ));
             }
         }
-        Ok(self.region.as_ref().map_or(Ok(()), Region::validate)?)
+        match &self.region {
+            Some(r) => r.validate().map_err(|e| format!("region.{e}").into()),
+            None => Ok(()),
+        }
     }
     /// The field exists and, for a `count` or `fraction`, the region overlaps it with enough
     /// free voxels: what spawning would reject, found when the scene loads (`validate` too).

@@ -162,3 +162,187 @@ fn truncated_and_empty_scenes_name_the_place() {
 fn fuzzed_scenes_never_panic() {
     fuzz::short_run("scene", fuzz::scene_target());
 }
+
+/// `bytes` as `bad.ron`: `validate` and `run` exit 2 with one message at `bad.ron:line:col`
+/// holding `needles` and write nothing (no caret check: a binary file shows no source line).
+fn assert_bytes_rejected(bytes: &[u8], line: usize, col: usize, needles: &[&str]) {
+    let w = Workdir::new();
+    w.write("bad.ron", bytes);
+    let at = format!("bad.ron:{line}:{col}: ");
+    let v = w.expect_rejected(&args("validate"), &at, needles);
+    let r = w.expect_rejected(&args("run"), &at, needles);
+    assert_eq!(v.stderr, r.stderr, "validate and run report the same");
+}
+
+#[test]
+fn empty_binary_and_non_utf8_files_say_what_they_are() {
+    let expected = "expected a scene such as `Scene(";
+    assert_bytes_rejected(b"", 1, 1, &["the file is empty", expected]);
+    assert_bytes_rejected(b"  \n\t\n", 1, 1, &["the file holds only blanks", expected]);
+    // a PNG given as a scene: invalid UTF-8 (0x89) in its first byte, and NUL bytes
+    let png = b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR";
+    assert_bytes_rejected(png, 1, 1, &["not a text file", "binary data", expected]);
+    // valid UTF-8 holding a NUL character: binary all the same
+    assert_bytes_rejected(b"Scene(\0\x01\x02", 1, 7, &["not a text file"]);
+    // a scene saved in Windows-1252: `é` is the single byte 0xE9, on line 2 after `name: "caf`
+    let at = GOOD.find("ok\"").unwrap();
+    let mut bytes = GOOD.as_bytes()[..at].to_vec();
+    bytes.extend_from_slice(b"caf\xE9");
+    bytes.extend_from_slice(&GOOD.as_bytes()[at + 2..]);
+    assert_bytes_rejected(&bytes, 2, 15, &["not UTF-8", "byte 0xE9", "Windows-1252"]);
+}
+
+#[test]
+fn a_byte_order_mark_is_accepted_and_positions_stay_those_the_editor_shows() {
+    let w = Workdir::new();
+    w.write("bad.ron", format!("\u{feff}{GOOD}"));
+    let o = w.run(&args("validate"));
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    // a BOM on a one-line scene: the error's column is counted without it
+    let one_line = "Scene(name: \"x\", stages: [Stage(name: \"t\", run: Steps(0))])";
+    let col = one_line.find("\"t\"").unwrap() + 1;
+    assert_bytes_rejected(
+        format!("\u{feff}{one_line}").as_bytes(),
+        1,
+        col,
+        &["run: Steps(n) needs n >= 1"],
+    );
+}
+
+#[test]
+fn non_finite_cue_and_region_coordinates_name_the_field_and_component() {
+    let t = mutant(
+        "spawn: [Agents(count: 50)]",
+        "spawn: [Agents(count: 50), Cues(cues: [Point(at: (0.5, NaN, 0.3))])]",
+    );
+    let (l, c) = place(&t, "NaN");
+    assert_rejected(&t, l, c, &["cues[0].at.y must be a finite number (got NaN)"]);
+    // the second cue of a list, its centre's x
+    let t = mutant(
+        "spawn: [Agents(count: 50)]",
+        "spawn: [Agents(count: 50), Cues(cues: [Point(at: (0.5, 0.5, 0.3)), Sphere(center: (inf, 0.5, 0.3), radius: 0.1)])]",
+    );
+    let (l, c) = place(&t, "inf");
+    assert_rejected(&t, l, c, &["cues[1].center.x must be a finite number (got inf)"]);
+    let t = mutant(
+        "Agents(count: 50)",
+        "Agents(count: 50, region: Box(min: (0.1, 0.1, 0.1), max: (0.5, -inf, 0.5)))",
+    );
+    let (l, c) = place(&t, "-inf");
+    assert_rejected(&t, l, c, &["region.max.y must be a finite number (got -inf)"]);
+}
+
+#[test]
+fn a_scene_cut_off_in_a_value_says_the_file_ends_early_inside_that_field() {
+    let cut = &GOOD[..GOOD.find("0.1),").unwrap() + 2];
+    assert!(cut.ends_with("voxel_size: 0."));
+    let (l, c) = (3, cut.lines().nth(2).unwrap().chars().count() + 1);
+    assert_bytes_rejected(
+        cut.as_bytes(),
+        l,
+        c,
+        &[
+            "the file ends early: unexpected end of file inside `Scene` > `field` > `voxel_size`",
+            "its value `0.`",
+            "`)` closing `field`",
+        ],
+    );
+    // cut inside a string
+    let cut = &GOOD[..GOOD.find("\"trails\"").unwrap() + 4];
+    assert_bytes_rejected(cut.as_bytes(), 6, 23, &["the file ends early", "closing `\"`"]);
+}
+
+#[test]
+fn a_scene_cut_at_every_line_ends_early_at_its_last_token() {
+    let lines: Vec<&str> = GOOD.lines().collect();
+    let w = Workdir::new();
+    for n in 1..lines.len() {
+        let cut = lines[..n].join("\n");
+        w.write("bad.ron", &cut);
+        // the place is the end of the last line that holds a token
+        let last = cut.trim_end();
+        let line = last.lines().count();
+        let col = last.lines().last().unwrap().chars().count() + 1;
+        w.expect_rejected(
+            &args("validate"),
+            &format!("bad.ron:{line}:{col}: "),
+            &["the file ends early"],
+        );
+    }
+}
+
+#[test]
+fn careless_edits_name_the_place() {
+    // (from, to, a text on the line named, message)
+    let cases: [(&str, &str, &str, &str); 4] = [
+        (
+            "Sense(sensors: 9,",
+            "Sense(sensors: 9, sensors: 9,",
+            "Sense(",
+            "field `sensors` is given twice",
+        ),
+        (
+            "count: 50",
+            "count: 99999999999999999999",
+            "count:",
+            "is too large for this whole number",
+        ),
+        (
+            "voxel_size: 0.1",
+            "voxel_size: 1e999",
+            "voxel_size:",
+            "voxel_size must be a positive length",
+        ),
+        (
+            "Deposit()",
+            "Deposite()",
+            "Deposite",
+            "did you mean `Deposit`?",
+        ),
+    ];
+    let w = Workdir::new();
+    for (from, to, on_line, message) in cases {
+        let t = mutant(from, to);
+        w.write("bad.ron", &t);
+        let (l, _) = place(&t, on_line);
+        w.expect_rejected(&args("validate"), &format!("bad.ron:{l}:"), &[message]);
+    }
+}
+
+#[test]
+fn crlf_and_tab_indented_scenes_keep_their_positions() {
+    for (what, text) in [
+        ("CRLF", GOOD.replace('\n', "\r\n")),
+        ("tabs", GOOD.replace("    ", "\t")),
+    ] {
+        let w = Workdir::new();
+        w.write("bad.ron", &text);
+        let o = w.run(&args("validate"));
+        assert_eq!(o.code, 0, "{what}: {}", o.stderr);
+        let bad = text.replacen("sensors: 9", "sensors: 17.5", 1);
+        let (l, c) = place(&bad, "17.5");
+        w.write("bad.ron", &bad);
+        w.expect_rejected(
+            &args("validate"),
+            &format!("bad.ron:{l}:{c}: "),
+            &["`sensors` expects a whole number, found `17.5`"],
+        );
+    }
+}
+
+#[test]
+fn an_output_folder_that_is_a_file_is_refused_before_the_run() {
+    let w = Workdir::new();
+    w.write("bad.ron", GOOD);
+    w.write("out", "a file");
+    w.expect_rejected(
+        &["-q", "run", "bad.ron", "--out", "out"],
+        "--out out: exists and is a file",
+        &[],
+    );
+    w.expect_rejected(
+        &["-q", "run", "bad.ron", "--out", "out/inner"],
+        "--out out/inner: out is a file",
+        &[],
+    );
+}
