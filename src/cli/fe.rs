@@ -36,11 +36,14 @@ pub fn run(args: FeArgs, threads: usize) -> Result<(), CliError> {
         deck::Unsupported::Error
     };
     let deck = deck::read_deck_file(&args.deck, unsupported).map_err(CliError::input)?;
+    super::check_out_dir(&args.out)?;
     for w in &deck.warnings {
         tracing::warn!("{w}");
     }
     let name = args.deck.display().to_string();
-    let model_err = |e: ModelError| CliError::input(format!("{name}: {e}"));
+    // the solver's own set-up checks (an element of zero area, a node no element holds),
+    // placed at the card that defines what they are about
+    let model_err = |e: ModelError| CliError::input(deck.places.locate(&name, &e));
     // One world per simulation: the deck's model, its entities and the cycle schedule.
     let mut world = bevy_ecs::world::World::new();
     let solver = Solver::new(&mut world, &deck.model).map_err(model_err)?;

@@ -1,5 +1,75 @@
 //! Errors of the FE solver: model validation (bad input, before any work) and run failures.
 
+/// What a [`ModelError`] is about: one object of the model by its kind and id (or, for the
+/// lists without ids, its position), or one keyword's settings. A deck's reader keeps where
+/// each was defined, so the error can name that line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Subject {
+    /// A node by id.
+    Node(u32),
+    /// A shell element by id.
+    Shell(u32),
+    /// A part by id.
+    Part(u32),
+    /// A section by id.
+    Section(u32),
+    /// A material by id.
+    Material(u32),
+    /// An hourglass definition by id (0: the `*CONTROL_HOURGLASS` default).
+    Hourglass(u32),
+    /// A load curve by id.
+    Curve(u32),
+    /// A node set by id.
+    NodeSet(u32),
+    /// The `index`th body load; `dr` when about its dynamic-relaxation curve LCIDDR.
+    BodyLoad {
+        /// Position in [`Model::body_loads`](super::Model::body_loads).
+        index: usize,
+        /// About LCIDDR rather than LCID.
+        dr: bool,
+    },
+    /// The `index`th point load, on `node`.
+    PointLoad {
+        /// Position in [`Model::point_loads`](super::Model::point_loads).
+        index: usize,
+        /// Its node id.
+        node: u32,
+    },
+    /// The `index`th single-point constraint; `set` for `*BOUNDARY_SPC_SET`.
+    Spc {
+        /// Position in [`Model::spcs`](super::Model::spcs).
+        index: usize,
+        /// On a node set rather than a node.
+        set: bool,
+    },
+    /// The `index`th entry of [`Model::history_nodes`](super::Model::history_nodes).
+    HistoryNode(usize),
+    /// The settings of one keyword, named with its `*` (`*CONTROL_TERMINATION`).
+    Keyword(&'static str),
+}
+
+impl std::fmt::Display for Subject {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Subject::Node(id) => write!(f, "node {id}"),
+            Subject::Shell(id) => write!(f, "shell {id}"),
+            Subject::Part(id) => write!(f, "part {id}"),
+            Subject::Section(id) => write!(f, "section {id}"),
+            Subject::Material(id) => write!(f, "material {id}"),
+            Subject::Hourglass(id) => write!(f, "hourglass {id}"),
+            Subject::Curve(id) => write!(f, "load curve {id}"),
+            Subject::NodeSet(id) => write!(f, "node set {id}"),
+            Subject::BodyLoad { dr: false, .. } => write!(f, "a body load"),
+            Subject::BodyLoad { dr: true, .. } => write!(f, "a body load (LCIDDR)"),
+            Subject::PointLoad { node, .. } => write!(f, "the point load on node {node}"),
+            Subject::Spc { set: false, .. } => write!(f, "*BOUNDARY_SPC_NODE"),
+            Subject::Spc { set: true, .. } => write!(f, "*BOUNDARY_SPC_SET"),
+            Subject::HistoryNode(_) => write!(f, "*DATABASE_HISTORY_NODE"),
+            Subject::Keyword(k) => write!(f, "{k}"),
+        }
+    }
+}
+
 /// The model is inconsistent (found before any cycle runs).
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum ModelError {
@@ -11,7 +81,7 @@ pub enum ModelError {
         /// The missing id.
         id: u32,
         /// Who refers to it.
-        by: String,
+        by: Subject,
     },
     /// Two objects of one kind share an id.
     #[error("duplicate {what} id {id}")]
@@ -24,8 +94,8 @@ pub enum ModelError {
     /// A value outside its valid range.
     #[error("{what}: {message}")]
     Invalid {
-        /// The object or field.
-        what: String,
+        /// The object or keyword.
+        what: Subject,
         /// What was expected.
         message: String,
     },

@@ -66,7 +66,7 @@ impl LoadCurve {
 
     pub(crate) fn validate(&self) -> Result<(), ModelError> {
         let bad = |m: &str| ModelError::Invalid {
-            what: format!("load curve {}", self.id),
+            what: super::error::Subject::Curve(self.id),
             message: m.into(),
         };
         if self.points.is_empty() {

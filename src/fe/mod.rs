@@ -47,7 +47,7 @@ pub mod system;
 pub mod timestep;
 pub mod warping;
 
-pub use error::{ModelError, RunError};
+pub use error::{ModelError, RunError, Subject};
 pub use model::Model;
 pub use output::{FeResults, FeSummary};
 pub use solver::{Solver, run_model};

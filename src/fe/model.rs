@@ -4,7 +4,7 @@
 //! work starts, so the solver can index without further checks. Units are consistent (SI in the
 //! paper's runs: m, kg, s, N, Pa).
 
-use super::error::ModelError;
+use super::error::{ModelError, Subject};
 use super::loads::{BodyLoad, LoadCurve, PointLoad};
 use super::material::Material;
 use std::collections::BTreeMap;
@@ -254,9 +254,9 @@ fn index_of<T>(
     Ok(map)
 }
 
-fn invalid(what: impl Into<String>, message: impl Into<String>) -> ModelError {
+fn invalid(what: Subject, message: impl Into<String>) -> ModelError {
     ModelError::Invalid {
-        what: what.into(),
+        what,
         message: message.into(),
     }
 }
@@ -282,7 +282,7 @@ impl Model {
         for n in &self.nodes {
             if n.x.iter().any(|c| !c.is_finite()) {
                 return Err(invalid(
-                    format!("node {}", n.id),
+                    Subject::Node(n.id),
                     "coordinates must be finite",
                 ));
             }
@@ -293,7 +293,7 @@ impl Model {
                     return Err(ModelError::Missing {
                         what: "node",
                         id: n,
-                        by: format!("shell {}", s.id),
+                        by: Subject::Shell(s.id),
                     });
                 }
             }
@@ -304,7 +304,7 @@ impl Model {
                 s.nodes[0] != s.nodes[1] && s.nodes[1] != s.nodes[2] && s.nodes[0] != s.nodes[2];
             if distinct < 3 || !degenerate_ok || (distinct == 3 && !s.is_triangle()) {
                 return Err(invalid(
-                    format!("shell {}", s.id),
+                    Subject::Shell(s.id),
                     "needs 4 distinct nodes, or 3 with N3 = N4 for a triangle",
                 ));
             }
@@ -312,12 +312,12 @@ impl Model {
                 return Err(ModelError::Missing {
                     what: "part",
                     id: s.part,
-                    by: format!("shell {}", s.id),
+                    by: Subject::Shell(s.id),
                 });
             }
         }
         for p in &self.parts {
-            let by = || format!("part {}", p.id);
+            let by = || Subject::Part(p.id);
             if !sections.contains_key(&p.section) {
                 return Err(ModelError::Missing {
                     what: "section",
@@ -341,7 +341,7 @@ impl Model {
             }
         }
         for s in &self.sections {
-            let what = || format!("section {}", s.id);
+            let what = || Subject::Section(s.id);
             if !(s.thickness > 0.0 && s.thickness.is_finite()) {
                 return Err(invalid(what(), "thickness T1 must be positive"));
             }
@@ -365,7 +365,7 @@ impl Model {
         {
             if !((1..=5).contains(&h.ihq) && h.qm >= 0.0 && h.qm <= 1.0) {
                 return Err(invalid(
-                    format!("hourglass {}", h.id),
+                    Subject::Hourglass(h.id),
                     "IHQ must be 1..=5 and QM in [0, 1]",
                 ));
             }
@@ -373,7 +373,7 @@ impl Model {
         for c in &self.curves {
             c.validate()?;
         }
-        let curve_ref = |id: u32, by: String| {
+        let curve_ref = |id: u32, by: Subject| {
             if id != 0 && !curves.contains_key(&id) {
                 Err(ModelError::Missing {
                     what: "load curve",
@@ -384,24 +384,31 @@ impl Model {
                 Ok(())
             }
         };
-        for b in &self.body_loads {
-            curve_ref(b.curve, "a body load".into())?;
-            curve_ref(b.curve_dr, "a body load (LCIDDR)".into())?;
+        for (index, b) in self.body_loads.iter().enumerate() {
+            curve_ref(b.curve, Subject::BodyLoad { index, dr: false })?;
+            curve_ref(b.curve_dr, Subject::BodyLoad { index, dr: true })?;
         }
-        for p in &self.point_loads {
-            curve_ref(p.curve, format!("the point load on node {}", p.node))?;
+        for (index, p) in self.point_loads.iter().enumerate() {
+            let by = Subject::PointLoad {
+                index,
+                node: p.node,
+            };
+            curve_ref(p.curve, by)?;
             if !nodes.contains_key(&p.node) {
                 return Err(ModelError::Missing {
                     what: "node",
                     id: p.node,
-                    by: "a point load".into(),
+                    by,
                 });
             }
         }
         if let Some(d) = &self.damping {
-            curve_ref(d.curve, "*DAMPING_GLOBAL".into())?;
+            curve_ref(d.curve, Subject::Keyword("*DAMPING_GLOBAL"))?;
             if !(d.value >= 0.0) {
-                return Err(invalid("*DAMPING_GLOBAL", "VALDMP must be >= 0"));
+                return Err(invalid(
+                    Subject::Keyword("*DAMPING_GLOBAL"),
+                    "VALDMP must be >= 0",
+                ));
             }
         }
         for (sid, ids) in &self.node_sets {
@@ -410,63 +417,69 @@ impl Model {
                     return Err(ModelError::Missing {
                         what: "node",
                         id: *n,
-                        by: format!("node set {sid}"),
+                        by: Subject::NodeSet(*sid),
                     });
                 }
             }
         }
-        for spc in &self.spcs {
+        for (index, spc) in self.spcs.iter().enumerate() {
             match spc.target {
                 SpcTarget::Node(n) if !nodes.contains_key(&n) => {
                     return Err(ModelError::Missing {
                         what: "node",
                         id: n,
-                        by: "*BOUNDARY_SPC_NODE".into(),
+                        by: Subject::Spc { index, set: false },
                     });
                 }
                 SpcTarget::Set(s) if !self.node_sets.contains_key(&s) => {
                     return Err(ModelError::Missing {
                         what: "node set",
                         id: s,
-                        by: "*BOUNDARY_SPC_SET".into(),
+                        by: Subject::Spc { index, set: true },
                     });
                 }
                 _ => {}
             }
         }
-        for n in &self.history_nodes {
+        for (i, n) in self.history_nodes.iter().enumerate() {
             if !nodes.contains_key(n) {
                 return Err(ModelError::Missing {
                     what: "node",
                     id: *n,
-                    by: "*DATABASE_HISTORY_NODE".into(),
+                    by: Subject::HistoryNode(i),
                 });
             }
         }
         let c = &self.control;
         if !(c.end_time > 0.0 && c.end_time.is_finite()) && c.end_cycle == 0 {
             return Err(invalid(
-                "*CONTROL_TERMINATION",
+                Subject::Keyword("*CONTROL_TERMINATION"),
                 "ENDTIM must be positive (or ENDCYC set)",
             ));
         }
         if !(c.tssfac > 0.0 && c.tssfac <= 1.0) {
-            return Err(invalid("*CONTROL_TIMESTEP", "TSSFAC must be in (0, 1]"));
+            return Err(invalid(
+                Subject::Keyword("*CONTROL_TIMESTEP"),
+                "TSSFAC must be in (0, 1]",
+            ));
         }
         if !c.dt2ms.is_finite() || !(0..=1).contains(&c.isdo) {
             return Err(invalid(
-                "*CONTROL_TIMESTEP",
+                Subject::Keyword("*CONTROL_TIMESTEP"),
                 "DT2MS must be finite and ISDO 0 or 1",
             ));
         }
         if !(c.output_dt >= 0.0 && c.output_dt.is_finite()) {
-            return Err(invalid("*DATABASE_GLSTAT", "DT must be >= 0"));
+            return Err(invalid(
+                Subject::Keyword("*DATABASE_GLSTAT"),
+                "DT must be >= 0",
+            ));
         }
         if let Some(dr) = &c.dynamic_relaxation
             && !(dr.drfctr > 0.0 && dr.drfctr <= 1.0 && dr.drtol > 0.0 && dr.nrcyck > 0)
         {
             return Err(invalid(
-                "*CONTROL_DYNAMIC_RELAXATION",
+                Subject::Keyword("*CONTROL_DYNAMIC_RELAXATION"),
                 "needs NRCYCK > 0, DRTOL > 0, 0 < DRFCTR <= 1",
             ));
         }

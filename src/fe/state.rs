@@ -207,7 +207,7 @@ impl FeState {
             let xs: [DVec3; 4] = std::array::from_fn(|i| x0[c[i] as usize]);
             let tri = s.is_triangle();
             let g = shell::local_geometry(&xs).ok_or_else(|| ModelError::Invalid {
-                what: format!("shell {}", s.id),
+                what: super::error::Subject::Shell(s.id),
                 message: "has zero or negative area (check the node order N1..N4)".into(),
             })?;
             let (ro, e, pr) = p.material.elastic_constants();
@@ -236,7 +236,7 @@ impl FeState {
         }
         if let Some(i) = mass.iter().position(|&m| m <= 0.0) {
             return Err(ModelError::Invalid {
-                what: format!("node {}", model.nodes[i].id),
+                what: super::error::Subject::Node(model.nodes[i].id),
                 message: "is not attached to any shell element (it would have no mass)".into(),
             });
         }

@@ -166,3 +166,147 @@ fn missing_deck_names_the_file_without_a_position() {
 fn fuzzed_decks_never_panic() {
     fuzz::short_run("deck", fuzz::deck_target());
 }
+
+#[test]
+fn checks_of_the_whole_model_name_the_card_and_field() {
+    // (from, to, line of the card named, field, message)
+    let cases: [(&str, &str, usize, &str, &str); 10] = [
+        (
+            "1,1000.0,1e9,0.3\n",
+            "1,1000.0,1e9,0.7\n",
+            15,
+            "field PR of *MAT_ELASTIC",
+            "material 1: PR must be in (-1, 0.5)",
+        ),
+        (
+            "plate\n1,1,1\n",
+            "plate\n1,5,1\n",
+            10,
+            "field SECID of *PART",
+            "section 5 referenced by part 1 does not exist",
+        ),
+        (
+            "plate\n1,1,1\n",
+            "plate\n1,1,4\n",
+            10,
+            "field MID of *PART",
+            "material 4 referenced by part 1 does not exist",
+        ),
+        (
+            "1\n1,4\n",
+            "1\n1,9\n",
+            28,
+            "field NID2 of *SET_NODE_LIST",
+            "node 9 referenced by node set 1 does not exist",
+        ),
+        (
+            "1,0,1,1,1,0,0,0\n",
+            "2,0,1,1,1,0,0,0\n",
+            30,
+            "field NSID of *BOUNDARY_SPC_SET",
+            "node set 2 referenced by *BOUNDARY_SPC_SET does not exist",
+        ),
+        (
+            "1,9.81\n",
+            "3,9.81\n",
+            37,
+            "field LCID of *LOAD_BODY_Z",
+            "load curve 3 referenced by a body load does not exist",
+        ),
+        (
+            "6,3,1,-1.0\n",
+            "9,3,1,-1.0\n",
+            39,
+            "field NID of *LOAD_NODE_POINT",
+            "node 9 referenced by the point load on node 9 does not exist",
+        ),
+        (
+            "6\n*END",
+            "7\n*END",
+            41,
+            "field NID1 of *DATABASE_HISTORY_NODE",
+            "node 7 referenced by *DATABASE_HISTORY_NODE does not exist",
+        ),
+        (
+            "0.1,0\n",
+            "0.0,0\n",
+            5,
+            "field ENDTIM of *CONTROL_TERMINATION",
+            "ENDTIM must be positive",
+        ),
+        (
+            "*MAT_ELASTIC\n1,1000.0,1e9,0.3\n",
+            "*MAT_ELASTIC\n1,1000.0,1e9,0.3\n*MAT_ELASTIC\n1,1000.0,1e9,0.3\n",
+            17,
+            "field MID of *MAT_ELASTIC",
+            "material 1 is defined twice (first on line 15)",
+        ),
+    ];
+    for (from, to, line, field, message) in cases {
+        let (text, _) = mutant(from, to);
+        assert_rejected(&text, line, &[field, message]);
+    }
+    // found by the solver's set-up, placed the same way: a node no element holds
+    let (text, _) = mutant("6,2,1,0\n", "6,2,1,0\n7,5,5,0\n");
+    assert_rejected(
+        &text,
+        23,
+        &["field NID of *NODE", "node 7: is not attached to any shell element"],
+    );
+}
+
+#[test]
+fn careless_decks_name_the_place() {
+    // the title saved in Windows-1252: `é` is the single byte 0xE9 (line 3, column 17)
+    let seed = seed_deck();
+    let at = seed.find("plate\n").unwrap() + 4;
+    let mut bytes = seed.as_bytes()[..at].to_vec();
+    bytes.push(0xE9);
+    bytes.extend_from_slice(&seed.as_bytes()[at + 1..]);
+    let (w, args) = fe_on("", &[]);
+    w.write("bad.k", &bytes);
+    w.expect_rejected(&args, "bad.k:3:17: ", &["not UTF-8", "byte 0xE9"]);
+    // CRLF line ends: the same line as with LF
+    let (text, line) = mutant("2,1,0,0\n", "2,NaN,0,0\n");
+    assert_rejected(&text.replace('\n', "\r\n"), line, &["finite number"]);
+    // a fixed-format card shifted right by one column: a value runs across two fields
+    let fixed =
+        std::fs::read_to_string(fuzz::corpus_dir("deck").join("cantilever.k")).unwrap();
+    let mut lines: Vec<String> = fixed.lines().map(str::to_string).collect();
+    let mat = lines
+        .iter()
+        .position(|l| l.starts_with("*MAT_PLASTIC_KINEMATIC"))
+        .unwrap();
+    let card = mat + 1 + lines[mat + 1..].iter().position(|l| !l.starts_with('$')).unwrap();
+    lines[card].insert(0, ' ');
+    assert_rejected(&(lines.join("\n") + "\n"), card + 1, &["of *MAT_PLASTIC_KINEMATIC"]);
+    // an output folder that is a file: refused before the solver runs
+    let (w, _) = fe_on(&seed, &[]);
+    w.write("out", "a file");
+    w.expect_rejected(
+        &["-q", "fe", "bad.k", "--out", "out"],
+        "--out out: exists and is a file",
+        &[],
+    );
+}
+
+#[test]
+fn a_deck_cut_at_every_line_is_read_or_refused_at_a_line() {
+    use deep_trails::fe::deck::{Unsupported, read_deck};
+    for seed in ["free.k", "cantilever.k"] {
+        let text = std::fs::read_to_string(fuzz::corpus_dir("deck").join(seed)).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        for n in 0..lines.len() {
+            let cut = lines[..n].join("\n");
+            // a deck cut after a whole block can be a smaller valid deck (no *END is needed)
+            if let Err(e) = read_deck("cut.k", &cut, Unsupported::Error) {
+                assert!(e.line >= 1, "{seed} cut to {n} lines: no line in `{e}`");
+                assert!(
+                    e.line <= n.max(1),
+                    "{seed} cut to {n} lines: line {} past the end in `{e}`",
+                    e.line
+                );
+            }
+        }
+    }
+}

@@ -9,9 +9,11 @@
 //! with [`Unsupported::Warn`] (`deep-trails fe --lenient`) they are [`DeckWarning`]s instead.
 
 pub mod lexer;
+pub mod places;
 pub mod reader;
 pub mod writer;
 
+pub use places::Places;
 pub use reader::{Deck, KNOWN_KEYWORDS, Unsupported, read_deck, read_deck_file};
 pub use writer::write_deck;
 

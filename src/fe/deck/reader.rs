@@ -2,8 +2,9 @@
 //! column and name.
 
 use super::lexer::{self, Block, Field, Line};
+use super::places::{CardPlace, FieldPlace, Places};
 use super::{DeckError, DeckWarning};
-use crate::fe::constraints;
+use crate::fe::{Subject, constraints};
 use crate::fe::loads::{BodyLoad, LoadCurve, PointLoad};
 use crate::fe::material::{Elastic, Material, PlasticKinematic};
 use crate::fe::model::{
@@ -19,6 +20,9 @@ pub struct Deck {
     pub model: Model,
     /// Unknown keywords and fields read but not honoured.
     pub warnings: Vec<DeckWarning>,
+    /// Where each object of the model was defined, to place an error found later (the
+    /// solver's set-up) at its card: [`Places::locate`].
+    pub places: Places,
 }
 
 const W10: [usize; 8] = [10; 8];
@@ -72,16 +76,21 @@ pub const KNOWN_KEYWORDS: &[&str] = &[
 /// Read a deck file (see [`read_deck`]).
 pub fn read_deck_file(path: &Path, unsupported: Unsupported) -> Result<Deck, DeckError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| DeckError::whole(&name, format!("cannot read the deck: {e}")))?;
-    read_deck(&name, &text, unsupported)
+    let bytes =
+        std::fs::read(path).map_err(|e| DeckError::whole(&name, format!("cannot read the deck: {e}")))?;
+    if let Some((line, column, byte)) = crate::io::text::first_bad_utf8(&bytes) {
+        let message = crate::io::text::not_utf8_message(&bytes, byte);
+        return Err(DeckError::at(&name, line, column, "", message));
+    }
+    read_deck(&name, &String::from_utf8_lossy(&bytes), unsupported)
 }
 
 /// Read a deck from text; `file` names it in messages. Unknown keywords and unhonoured field
 /// values are errors unless `unsupported` is [`Unsupported::Warn`]. Besides each field's
-/// syntax and range, the reader checks what it can place at a line: duplicate node and
-/// element ids, elements on nodes or parts the deck lacks, non-positive density, modulus
-/// and thickness, and a deck without nodes or elements.
+/// syntax and range, the reader checks duplicate ids, elements on nodes or parts the deck
+/// lacks, non-positive density, modulus and thickness, and a deck without nodes or elements;
+/// then the whole model ([`Model::validate`]), every error placed at the card (and field) of
+/// the object it is about.
 pub fn read_deck(file: &str, text: &str, unsupported: Unsupported) -> Result<Deck, DeckError> {
     let mut r = Reader {
         file,
@@ -93,8 +102,11 @@ pub fn read_deck(file: &str, text: &str, unsupported: Unsupported) -> Result<Dec
         node_lines: Default::default(),
         shell_lines: Vec::new(),
         shell_ids: Default::default(),
-        part_lines: Default::default(),
         last_line: text.lines().count().max(1),
+        places: Places {
+            last_line: text.lines().count().max(1),
+            ..Places::default()
+        },
     };
     let blocks = lexer::blocks(file, text)?;
     for b in &blocks {
@@ -199,10 +211,10 @@ struct Reader<'a> {
     shell_lines: Vec<(usize, [usize; 5])>,
     /// Shell id -> line of its card.
     shell_ids: BTreeMap<u32, usize>,
-    /// Part id -> line of its card.
-    part_lines: BTreeMap<u32, usize>,
     /// Number of lines of the deck (where "missing" errors point).
     last_line: usize,
+    /// Where each object was defined.
+    places: Places,
 }
 
 impl<'a> Reader<'a> {
@@ -248,6 +260,43 @@ impl<'a> Reader<'a> {
             line,
             message,
         });
+        Ok(())
+    }
+
+    /// Keep where `subject` was defined (the fields of `cards`). An object with an id defined
+    /// a second time is an error at its id; a keyword's later card replaces its earlier one.
+    fn record(&mut self, subject: Subject, cards: &[&Card]) -> Result<(), DeckError> {
+        let place = CardPlace {
+            keyword: format!("*{}", cards[0].keyword),
+            fields: cards
+                .iter()
+                .flat_map(|c| {
+                    c.names.iter().zip(&c.fields).map(|(name, f)| FieldPlace {
+                        name,
+                        line: c.line,
+                        column: f.column,
+                    })
+                })
+                .collect(),
+        };
+        let keyed = !matches!(
+            subject,
+            Subject::Keyword(_)
+                | Subject::Hourglass(0)
+                | Subject::BodyLoad { .. }
+                | Subject::PointLoad { .. }
+                | Subject::Spc { .. }
+                | Subject::HistoryNode(_)
+        );
+        if let Some(first) = self.places.cards.insert(subject, place)
+            && keyed
+        {
+            let line = first.fields.first().map_or(0, |f| f.line);
+            return Err(cards[0].err(
+                0,
+                format!("{subject} is defined twice (first on line {line})"),
+            ));
+        }
         Ok(())
     }
 
@@ -324,6 +373,7 @@ impl<'a> Reader<'a> {
             "CONTROL_HOURGLASS" => {
                 self.need(b, 1)?;
                 let c = self.card(b, &b.cards[0], &W10, &["IHQ", "QH"]);
+                self.record(Subject::Hourglass(0), &[&c])?;
                 self.model.control.hourglass = Hourglass {
                     id: 0,
                     ihq: c.int_in::<i32>(0, 1)?.max(1),
@@ -361,6 +411,16 @@ impl<'a> Reader<'a> {
                     for i in 0..8 {
                         if c.present(i) {
                             let id = c.id(i)?;
+                            let place = CardPlace {
+                                keyword: "*DATABASE_HISTORY_NODE".into(),
+                                fields: vec![FieldPlace {
+                                    name: c.names[i],
+                                    line: c.line,
+                                    column: c.fields[i].column,
+                                }],
+                            };
+                            let subject = Subject::HistoryNode(self.model.history_nodes.len());
+                            self.places.cards.insert(subject, place);
                             self.model.history_nodes.push(id);
                         }
                     }
@@ -370,6 +430,7 @@ impl<'a> Reader<'a> {
             "DATABASE_GLSTAT" => {
                 self.need(b, 1)?;
                 let c = self.card(b, &b.cards[0], &W10, &["DT", "BINARY", "LCUR", "IOOPT"]);
+                self.record(Subject::Keyword("*DATABASE_GLSTAT"), &[&c])?;
                 let dt = c.float_or(0, 0.0)?;
                 if dt < 0.0 {
                     return Err(c.err(0, "expected an output interval >= 0"));
@@ -402,6 +463,7 @@ impl<'a> Reader<'a> {
             &W10,
             &["ENDTIM", "ENDCYC", "DTMIN", "ENDENG", "ENDMAS", "NOSOL"],
         );
+        self.record(Subject::Keyword("*CONTROL_TERMINATION"), &[&c])?;
         let t = c.float_or(0, 0.0)?;
         if t < 0.0 {
             return Err(c.err(0, "expected an end time >= 0"));
@@ -428,6 +490,7 @@ impl<'a> Reader<'a> {
                 "DTINIT", "TSSFAC", "ISDO", "TSLIMT", "DT2MS", "LCTM", "ERODE", "MS1ST",
             ],
         );
+        self.record(Subject::Keyword("*CONTROL_TIMESTEP"), &[&c])?;
         let ctl = &mut self.model.control;
         ctl.tssfac = match c.float(1)? {
             None => 0.9,
@@ -462,6 +525,7 @@ impl<'a> Reader<'a> {
                 "WRPANG", "ESORT", "IRNXX", "ISTUPD", "THEORY", "BWC", "MITER", "PROJ",
             ],
         );
+        self.record(Subject::Keyword("*CONTROL_SHELL"), &[&c])?;
         self.model.control.bwc = match c.int_or(5, 2)? {
             1 => true,
             2 => false,
@@ -491,6 +555,7 @@ impl<'a> Reader<'a> {
                 "NRCYCK", "DRTOL", "DRFCTR", "DRTERM", "TSSFDR", "IRELAL", "EDTTL", "IDRFLG",
             ],
         );
+        self.record(Subject::Keyword("*CONTROL_DYNAMIC_RELAXATION"), &[&c])?;
         let d = DynamicRelaxation::default();
         let n: u32 = c.int_in(0, d.nrcyck as i64)?;
         if n == 0 {
@@ -532,6 +597,7 @@ impl<'a> Reader<'a> {
                     self.unhonoured(&c, i, d)?;
                 }
             }
+            self.record(Subject::Hourglass(h.id), &[&c])?;
             self.model.hourglasses.push(h);
         }
         Ok(())
@@ -570,9 +636,7 @@ impl<'a> Reader<'a> {
             for i in [3, 5, 6, 7] {
                 self.unhonoured(&c, i, 0.0)?;
             }
-            if self.part_lines.insert(p.id, c.line).is_some() {
-                return Err(c.err(0, format!("part {} is defined twice", p.id)));
-            }
+            self.record(Subject::Part(p.id), &[&c])?;
             self.model.parts.push(p);
         }
         Ok(())
@@ -640,8 +704,10 @@ impl<'a> Reader<'a> {
             for i in 4..8 {
                 self.unhonoured(&t, i, 0.0)?;
             }
+            let id = c.id(0)?;
+            self.record(Subject::Section(id), &[&c, &t])?;
             self.model.sections.push(Section {
-                id: c.id(0)?,
+                id,
                 elform,
                 shear_factor: shrf,
                 nip,
@@ -668,6 +734,7 @@ impl<'a> Reader<'a> {
         for i in 4..7 {
             self.unhonoured(&c, i, 0.0)?;
         }
+        self.record(Subject::Material(m.id), &[&c])?;
         self.model.materials.push(Material::Elastic(m));
         self.extra_cards(b, 1)
     }
@@ -702,6 +769,9 @@ impl<'a> Reader<'a> {
             if m.vp != 0.0 && m.vp != 1.0 {
                 return Err(d.err(3, "expected 0 or 1"));
             }
+            self.record(Subject::Material(m.id), &[&c, &d])?;
+        } else {
+            self.record(Subject::Material(m.id), &[&c])?;
         }
         self.model.materials.push(Material::PlasticKinematic(m));
         self.extra_cards(b, 2)
@@ -729,6 +799,8 @@ impl<'a> Reader<'a> {
                     )
                 })?;
             if mask != 0 {
+                let index = self.model.spcs.len();
+                self.record(Subject::Spc { index, set: false }, &[&c])?;
                 self.model.spcs.push(Spc {
                     target: SpcTarget::Node(id),
                     dofs: mask,
@@ -740,6 +812,7 @@ impl<'a> Reader<'a> {
                     format!("node {id} is defined twice (first on line {first})"),
                 ));
             }
+            self.record(Subject::Node(id), &[&c])?;
             self.model.nodes.push(Node { id, x });
         }
         Ok(())
@@ -769,6 +842,7 @@ impl<'a> Reader<'a> {
             }
             let cols = [2, 3, 4, 5, 1].map(|i| c.fields[i].column);
             self.shell_lines.push((c.line, cols));
+            self.record(Subject::Shell(id), &[&c])?;
             self.model.shells.push(Shell {
                 id,
                 part: c.id(1)?,
@@ -802,13 +876,19 @@ impl<'a> Reader<'a> {
             );
             for i in 0..8 {
                 if c.present(i) && c.int(i)? != Some(0) {
-                    ids.push(c.id(i)?);
+                    let id = c.id(i)?;
+                    ids.push(id);
+                    let member = FieldPlace {
+                        name: c.names[i],
+                        line: c.line,
+                        column: c.fields[i].column,
+                    };
+                    self.places.set_members.entry((sid, id)).or_insert(member);
                 }
             }
         }
-        if self.model.node_sets.insert(sid, ids).is_some() {
-            return Err(c.err(0, format!("node set {sid} is defined twice")));
-        }
+        self.record(Subject::NodeSet(sid), &[&c])?;
+        self.model.node_sets.insert(sid, ids);
         Ok(())
     }
 
@@ -840,6 +920,8 @@ impl<'a> Reader<'a> {
             } else {
                 SpcTarget::Node(id)
             };
+            let index = self.model.spcs.len();
+            self.record(Subject::Spc { index, set }, &[&c])?;
             self.model.spcs.push(Spc {
                 target,
                 dofs: constraints::from_flags(flags),
@@ -877,6 +959,7 @@ impl<'a> Reader<'a> {
         }
         self.unhonoured(&c, 6, 0.0)?;
         self.unhonoured(&c, 7, 0.0)?;
+        self.record(Subject::Curve(curve.id), &[&c])?;
         for l in b.cards.iter().skip(1).filter(|l| !l.text.trim().is_empty()) {
             let p = self.card(b, l, &POINT_W, &["A1", "O1"]);
             let a = p
@@ -923,6 +1006,9 @@ impl<'a> Reader<'a> {
                 "local coordinate systems are not supported (expected CID = 0)",
             ));
         }
+        let index = self.model.body_loads.len();
+        self.record(Subject::BodyLoad { index, dr: false }, &[&c])?;
+        self.record(Subject::BodyLoad { index, dr: true }, &[&c])?;
         self.model.body_loads.push(load);
         self.extra_cards(b, 1)
     }
@@ -956,6 +1042,11 @@ impl<'a> Reader<'a> {
             for i in 5..8 {
                 self.unhonoured(&c, i, 0.0)?;
             }
+            let subject = Subject::PointLoad {
+                index: self.model.point_loads.len(),
+                node: p.node,
+            };
+            self.record(subject, &[&c])?;
             self.model.point_loads.push(p);
         }
         Ok(())
@@ -982,6 +1073,7 @@ impl<'a> Reader<'a> {
         if d.value < 0.0 {
             return Err(c.err(1, "expected a damping value >= 0"));
         }
+        self.record(Subject::Keyword("*DAMPING_GLOBAL"), &[&c])?;
         self.model.damping = Some(d);
         self.extra_cards(b, 1)
     }
@@ -1012,7 +1104,7 @@ impl<'a> Reader<'a> {
                     ));
                 }
             }
-            if !self.part_lines.contains_key(&s.part) {
+            if !self.places.cards.contains_key(&Subject::Part(s.part)) {
                 return Err(DeckError::at(
                     self.file,
                     *line,
@@ -1041,9 +1133,13 @@ impl<'a> Reader<'a> {
                 self.model.control.dynamic_relaxation = Some(dr);
             }
         }
+        self.model
+            .validate()
+            .map_err(|e| self.places.locate(self.file, &e))?;
         Ok(Deck {
             model: self.model,
             warnings: self.warnings,
+            places: self.places,
         })
     }
 }

@@ -59,7 +59,7 @@ impl Material {
     pub(crate) fn validate(&self) -> Result<(), ModelError> {
         let (ro, e, pr) = self.elastic_constants();
         let bad = |m: &str| ModelError::Invalid {
-            what: format!("material {}", self.id()),
+            what: super::error::Subject::Material(self.id()),
             message: m.into(),
         };
         if !(ro > 0.0 && ro.is_finite() && e > 0.0 && e.is_finite()) {
