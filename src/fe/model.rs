@@ -281,10 +281,7 @@ impl Model {
         index_of(&self.shells, |s| s.id, "shell element")?;
         for n in &self.nodes {
             if n.x.iter().any(|c| !c.is_finite()) {
-                return Err(invalid(
-                    Subject::Node(n.id),
-                    "coordinates must be finite",
-                ));
+                return Err(invalid(Subject::Node(n.id), "coordinates must be finite"));
             }
         }
         for s in &self.shells {

@@ -234,22 +234,25 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
                 }
                 let least = if face { 3 } else { 2 };
                 if idx.len() < least {
-                    return Err(bad(key_column, format!(
-                        "{} vertex index(es); at least {least} needed",
-                        idx.len()
-                    )));
+                    return Err(bad(
+                        key_column,
+                        format!("{} vertex index(es); at least {least} needed", idx.len()),
+                    ));
                 }
                 // A face that names one vertex twice has a zero-length edge: no shell element
                 // or triangle can be built on it (polylines may close on their first vertex).
                 if face {
                     for (k, a) in idx.iter().enumerate() {
                         if let Some(j) = idx[k + 1..].iter().position(|b| b == a) {
-                            return Err(bad(written[k + j + 1].0, format!(
-                                "vertex {a} appears twice (positions {} and {}); a face needs \
+                            return Err(bad(
+                                written[k + j + 1].0,
+                                format!(
+                                    "vertex {a} appears twice (positions {} and {}); a face needs \
                                  distinct vertices",
-                                k + 1,
-                                k + j + 2
-                            )));
+                                    k + 1,
+                                    k + j + 2
+                                ),
+                            ));
                         }
                     }
                 }

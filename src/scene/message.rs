@@ -399,15 +399,18 @@ pub(crate) fn early_end(text: &str) -> Option<String> {
                     .find(|&(_, c)| !is_ident(c))
                     .map_or(0, |(p, c)| p + c.len_utf8());
                 let ident = &before[name_start..];
-                let key = before[..name_start].trim_end().strip_suffix(':').and_then(|k| {
-                    let k = k.trim_end();
-                    let s = k
-                        .char_indices()
-                        .rev()
-                        .find(|&(_, c)| !is_ident(c))
-                        .map_or(0, |(p, c)| p + c.len_utf8());
-                    (s < k.len()).then(|| &k[s..])
-                });
+                let key = before[..name_start]
+                    .trim_end()
+                    .strip_suffix(':')
+                    .and_then(|k| {
+                        let k = k.trim_end();
+                        let s = k
+                            .char_indices()
+                            .rev()
+                            .find(|&(_, c)| !is_ident(c))
+                            .map_or(0, |(p, c)| p + c.len_utf8());
+                        (s < k.len()).then(|| &k[s..])
+                    });
                 let label = match (key, ident) {
                     (Some(k), _) => k.to_string(),
                     (None, n) if !n.is_empty() => n.to_string(),

@@ -13,8 +13,8 @@ mod source;
 
 pub use entry::{SpawnEntry, SystemEntry};
 pub use error::SceneError;
-pub(crate) use region::finite3;
 pub use region::Region;
+pub(crate) use region::finite3;
 pub use schema::{RunSpec, Scene, StageSpec};
 pub use source::{decode, read_scene_file, strip_bom};
 
@@ -67,8 +67,8 @@ pub fn parse_scene(
         // the parser stopped at the last token of a file whose groups are still open (at most
         // one bracket or separator left after it): the file is cut short
         let rest = text[offset..].trim_end();
-        let at_end = !rest.contains('\n')
-            && rest.matches(['(', ')', '[', ']', ',', ':']).count() <= 1;
+        let at_end =
+            !rest.contains('\n') && rest.matches(['(', ')', '[', ']', ',', ':']).count() <= 1;
         if at_end && let Some(message) = message::early_end(text) {
             let (line, col) = message::line_col(text, text.trim_end().len());
             return SceneError::at(file, text, line, col, message);

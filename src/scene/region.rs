@@ -68,7 +68,9 @@ impl Region {
             Region::Sphere { center, radius } => {
                 finite3("center", center)?;
                 if !(radius.is_finite() && radius > 0.0) {
-                    return Err(format!("radius must be a finite length > 0 m (got {radius})"));
+                    return Err(format!(
+                        "radius must be a finite length > 0 m (got {radius})"
+                    ));
                 }
                 Ok(())
             }

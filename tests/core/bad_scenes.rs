@@ -216,20 +216,35 @@ fn non_finite_cue_and_region_coordinates_name_the_field_and_component() {
         "spawn: [Agents(count: 50), Cues(cues: [Point(at: (0.5, NaN, 0.3))])]",
     );
     let (l, c) = place(&t, "NaN");
-    assert_rejected(&t, l, c, &["cues[0].at.y must be a finite number (got NaN)"]);
+    assert_rejected(
+        &t,
+        l,
+        c,
+        &["cues[0].at.y must be a finite number (got NaN)"],
+    );
     // the second cue of a list, its centre's x
     let t = mutant(
         "spawn: [Agents(count: 50)]",
         "spawn: [Agents(count: 50), Cues(cues: [Point(at: (0.5, 0.5, 0.3)), Sphere(center: (inf, 0.5, 0.3), radius: 0.1)])]",
     );
     let (l, c) = place(&t, "inf");
-    assert_rejected(&t, l, c, &["cues[1].center.x must be a finite number (got inf)"]);
+    assert_rejected(
+        &t,
+        l,
+        c,
+        &["cues[1].center.x must be a finite number (got inf)"],
+    );
     let t = mutant(
         "Agents(count: 50)",
         "Agents(count: 50, region: Box(min: (0.1, 0.1, 0.1), max: (0.5, -inf, 0.5)))",
     );
     let (l, c) = place(&t, "-inf");
-    assert_rejected(&t, l, c, &["region.max.y must be a finite number (got -inf)"]);
+    assert_rejected(
+        &t,
+        l,
+        c,
+        &["region.max.y must be a finite number (got -inf)"],
+    );
 }
 
 #[test]
@@ -249,7 +264,12 @@ fn a_scene_cut_off_in_a_value_says_the_file_ends_early_inside_that_field() {
     );
     // cut inside a string
     let cut = &GOOD[..GOOD.find("\"trails\"").unwrap() + 4];
-    assert_bytes_rejected(cut.as_bytes(), 6, 23, &["the file ends early", "closing `\"`"]);
+    assert_bytes_rejected(
+        cut.as_bytes(),
+        6,
+        23,
+        &["the file ends early", "closing `\"`"],
+    );
 }
 
 #[test]

@@ -251,7 +251,10 @@ fn checks_of_the_whole_model_name_the_card_and_field() {
     assert_rejected(
         &text,
         23,
-        &["field NID of *NODE", "node 7: is not attached to any shell element"],
+        &[
+            "field NID of *NODE",
+            "node 7: is not attached to any shell element",
+        ],
     );
 }
 
@@ -270,16 +273,24 @@ fn careless_decks_name_the_place() {
     let (text, line) = mutant("2,1,0,0\n", "2,NaN,0,0\n");
     assert_rejected(&text.replace('\n', "\r\n"), line, &["finite number"]);
     // a fixed-format card shifted right by one column: a value runs across two fields
-    let fixed =
-        std::fs::read_to_string(fuzz::corpus_dir("deck").join("cantilever.k")).unwrap();
+    let fixed = std::fs::read_to_string(fuzz::corpus_dir("deck").join("cantilever.k")).unwrap();
     let mut lines: Vec<String> = fixed.lines().map(str::to_string).collect();
     let mat = lines
         .iter()
         .position(|l| l.starts_with("*MAT_PLASTIC_KINEMATIC"))
         .unwrap();
-    let card = mat + 1 + lines[mat + 1..].iter().position(|l| !l.starts_with('$')).unwrap();
+    let card = mat
+        + 1
+        + lines[mat + 1..]
+            .iter()
+            .position(|l| !l.starts_with('$'))
+            .unwrap();
     lines[card].insert(0, ' ');
-    assert_rejected(&(lines.join("\n") + "\n"), card + 1, &["of *MAT_PLASTIC_KINEMATIC"]);
+    assert_rejected(
+        &(lines.join("\n") + "\n"),
+        card + 1,
+        &["of *MAT_PLASTIC_KINEMATIC"],
+    );
     // an output folder that is a file: refused before the solver runs
     let (w, _) = fe_on(&seed, &[]);
     w.write("out", "a file");

@@ -193,7 +193,11 @@ fn element_counts_smaller_than_the_data_are_refused() {
     );
     // binary: the bytes of the second face are left over
     mesh_rejects(
-        &replaced(&seed("ply/quad_binary.ply"), "element face 2", "element face 1"),
+        &replaced(
+            &seed("ply/quad_binary.ply"),
+            "element face 2",
+            "element face 1",
+        ),
         "bad.ply:",
         &["bytes after the last entry the header declares (5 vertex, 1 face)"],
     );
@@ -227,7 +231,12 @@ fn careless_obj_files_name_line_and_column() {
     let crlf = String::from_utf8_lossy(&obj)
         .replace('\n', "\r\n")
         .replace("v 0.500 0.000 0.2000", "v\t0.500\tnan\t0.2000");
-    scene_rejects("obj", crlf.as_bytes(), "bad.obj:4:9: ", &["vertex coordinate y `nan`"]);
+    scene_rejects(
+        "obj",
+        crlf.as_bytes(),
+        "bad.obj:4:9: ",
+        &["vertex coordinate y `nan`"],
+    );
 }
 
 #[test]
@@ -254,11 +263,18 @@ fn files_cut_at_every_line_are_read_or_refused_at_a_line() {
                     Err(e) => {
                         let shown = e.to_string();
                         let after = shown.strip_prefix("cut.obj:").unwrap_or("");
-                        after.split(':').next().and_then(|l| l.parse().ok()).unwrap_or(1)
+                        after
+                            .split(':')
+                            .next()
+                            .and_then(|l| l.parse().ok())
+                            .unwrap_or(1)
                     }
                 },
             };
-            assert!(line >= 1 && line <= n + 1, "{name} cut to {n} lines: line {line}");
+            assert!(
+                line >= 1 && line <= n + 1,
+                "{name} cut to {n} lines: line {line}"
+            );
         }
     }
 }

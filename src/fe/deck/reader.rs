@@ -4,12 +4,12 @@
 use super::lexer::{self, Block, Field, Line};
 use super::places::{CardPlace, FieldPlace, Places};
 use super::{DeckError, DeckWarning};
-use crate::fe::{Subject, constraints};
 use crate::fe::loads::{BodyLoad, LoadCurve, PointLoad};
 use crate::fe::material::{Elastic, Material, PlasticKinematic};
 use crate::fe::model::{
     DynamicRelaxation, GlobalDamping, Hourglass, Model, Node, Part, Section, Shell, Spc, SpcTarget,
 };
+use crate::fe::{Subject, constraints};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -76,8 +76,8 @@ pub const KNOWN_KEYWORDS: &[&str] = &[
 /// Read a deck file (see [`read_deck`]).
 pub fn read_deck_file(path: &Path, unsupported: Unsupported) -> Result<Deck, DeckError> {
     let name = path.display().to_string();
-    let bytes =
-        std::fs::read(path).map_err(|e| DeckError::whole(&name, format!("cannot read the deck: {e}")))?;
+    let bytes = std::fs::read(path)
+        .map_err(|e| DeckError::whole(&name, format!("cannot read the deck: {e}")))?;
     if let Some((line, column, byte)) = crate::io::text::first_bad_utf8(&bytes) {
         let message = crate::io::text::not_utf8_message(&bytes, byte);
         return Err(DeckError::at(&name, line, column, "", message));
