@@ -365,4 +365,10 @@ fn an_output_folder_that_is_a_file_is_refused_before_the_run() {
         "--out out/inner: out is a file",
         &[],
     );
+    // a folder nobody can write in, root included: the kernel's /proc
+    w.expect_rejected(
+        &["-q", "run", "bad.ron", "--out", "/proc/deep-trails-out"],
+        "--out /proc/deep-trails-out: cannot write in /proc",
+        &[],
+    );
 }

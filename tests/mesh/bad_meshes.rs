@@ -204,6 +204,19 @@ fn element_counts_smaller_than_the_data_are_refused() {
 }
 
 #[test]
+fn a_crlf_ply_names_the_same_line_and_field() {
+    let crlf = String::from_utf8_lossy(&seed("ply/quad_ascii.ply")).replace('\n', "\r\n");
+    let (w, args) = load_mesh_scene("ply", crlf.as_bytes());
+    let o = w.run(&args);
+    assert_eq!(o.code, 0, "a CRLF PLY loads: {}", o.stderr);
+    mesh_rejects(
+        &replaced(crlf.as_bytes(), "1 0 0 0 0 1", "1 NaN 0 0 0 1"),
+        "bad.ply:15:2",
+        &["not a finite number"],
+    );
+}
+
+#[test]
 fn careless_obj_files_name_line_and_column() {
     let obj = seed("obj/grid.obj");
     // a negative index reaching before the first vertex: named as written, at its column
