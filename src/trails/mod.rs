@@ -3,7 +3,9 @@
 //!
 //! One step with the usual scene systems: `EmitCues` (cues feed the field), `Sense` (17-sensor
 //! cone, turn toward the best sensor), `Move` (step into a free voxel, one agent per voxel),
-//! `Deposit` (depT where the agent moved), `Diffuse` (field kernel), `RecordTrails`.
+//! `Deposit` (depT where the agent moved), `Diffuse` (field kernel), `RecordTrails`;
+//! `Shrink` (population shrinkage) and `Recycle` (walls that absorb agents) shape the network
+//! toward the Steiner tree of the cues.
 //! See [`TrailsPlugin`].
 
 mod agent;
@@ -16,6 +18,7 @@ pub mod network;
 pub mod outputs;
 pub mod picture;
 mod record;
+mod recycle;
 pub mod sense;
 pub mod sensor;
 mod shrink;
@@ -28,6 +31,7 @@ pub use cue::{Cue, CueSpec, Cues, EmitCues};
 pub use deposit::Deposit;
 pub use motor::{Border, Move};
 pub use record::{RecordTrails, Trails};
+pub use recycle::{RECYCLE_MARGIN, Recycle};
 pub use sense::{Sense, SenseKernel};
 pub use shrink::Shrink;
 pub use spawn::Agents;
@@ -49,6 +53,7 @@ impl bevy_app::Plugin for TrailsPlugin {
             .add_sim_system::<RecordTrails>()
             .add_sim_system::<FieldSteady>()
             .add_sim_system::<Shrink>()
+            .add_sim_system::<Recycle>()
             .add_sim_system::<network::NetworkParams>();
         use crate::sim::RegisterOutputs;
         app.add_output("trails", outputs::trails_obj)

@@ -111,3 +111,27 @@ fn the_domain_mask_absorbs_and_blocks_agents() {
         assert!(n > 0);
     }
 }
+
+#[test]
+fn recycled_agents_leave_the_margin_for_a_cue_and_keep_exclusion() {
+    // A tenth of the 24 x 20 x 12 voxels hold agents, spawned over the whole field: the 320 or
+    // so in the 2-voxel margin must find room off it, and none may stay there. (Each of the 32
+    // picks in the cue's ball is off the margin and free with a chance of about 0.4 here, so
+    // a miss, which leaves an agent in place for a step, has a chance of about 1e-7.)
+    let text = scene(", Recycle()", "Clamp").replace("fraction: 0.3", "fraction: 0.1");
+    let mut sim = Simulation::from_scene_str(&text).unwrap();
+    let n0 = (24.0f64 * 20.0 * 12.0 * 0.1).round() as usize;
+    for _ in 0..30 {
+        sim.step().unwrap();
+        let (n, set) = voxels(&mut sim);
+        assert_eq!(n, n0, "the population is kept");
+        assert_eq!(set.len(), n, "{} agents share voxels", n - set.len());
+        let occupied = sim.world().resource::<deep_trails::trails::Occupancy>().count();
+        assert_eq!(occupied, n, "the occupancy grid follows the agents");
+        let in_margin = set
+            .iter()
+            .filter(|v| (0..3).any(|a| v[a] < 2 || v[a] >= [24, 20, 12][a] - 2))
+            .count();
+        assert_eq!(in_margin, 0, "agents left in the margin");
+    }
+}
