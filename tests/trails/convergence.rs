@@ -124,7 +124,8 @@ fn scene_in(cues: &[DVec3], dims: [usize; 3]) -> String {
             Move(step: 1.0, border: Clamp),
             Deposit(amount: 5.0),
             Diffuse(stencil: N26, rate: 1.0, evaporation: 0.1),
-            Shrink(),",
+            Shrink(),
+            Recycle(),",
     );
     format!(
         r#"Scene(name: "layout", seed: 1,
