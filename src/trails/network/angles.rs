@@ -7,15 +7,9 @@ use crate::geom::{scatter, symmetric_eigen};
 /// Initial direction of a branch leaving a junction. `pts` run from the junction outward; the
 /// direction is the principal axis (total least squares line fit, Pearson 1901) of the points
 /// whose arc length from the junction lies in `window` (voxels), oriented away from the
-/// junction. The window ends at most `window[0]` short of the branch's far end: a branch that
-/// ends at another junction (or at a cue's blob) bends into that node's core as it bends out
-/// of this one's, and the fit must see neither bend. With fewer than two points in the window
-/// (a branch shorter than about twice `window[0]`), the chord from the junction to the point
+/// junction. With fewer than two points in the window, the chord from the junction to the point
 /// at arc length `window[1]` (or the branch's end) is used.
 pub(crate) fn branch_direction(pts: &[DVec3], window: [f64; 2]) -> DVec3 {
-    let total: f64 = pts.windows(2).map(|w| w[0].distance(w[1])).sum();
-    let reach = window[1];
-    let window = [window[0], window[1].min(total - window[0])];
     let mut s = 0.0;
     let mut inside = Vec::new();
     let mut chord_end = *pts.last().expect("a branch has points");
@@ -26,7 +20,7 @@ pub(crate) fn branch_direction(pts: &[DVec3], window: [f64; 2]) -> DVec3 {
         if s >= window[0] && s <= window[1] {
             inside.push(*p);
         }
-        if s <= reach {
+        if s <= window[1] {
             chord_end = *p;
         }
     }
