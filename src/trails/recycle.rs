@@ -89,7 +89,10 @@ impl SimSystem for Recycle {
                   seed: Res<Seed>,
                   field: Res<VoxelField>,
                   occupancy: Option<ResMut<Occupancy>>,
-                  mut agents: Query<(Entity, &StableId, &mut Position, &mut Heading), With<Agent>>| {
+                  mut agents: Query<
+                (Entity, &StableId, &mut Position, &mut Heading),
+                With<Agent>,
+            >| {
                 let Some(mut occ) = occupancy else { return };
                 if clock.stage_step == 1 {
                     layout = None;
@@ -101,9 +104,7 @@ impl SimSystem for Recycle {
                     return;
                 }
                 let dims = field.dims().map(|d| d as f32);
-                let in_margin = |p: Vec3| {
-                    (0..3).any(|a| p[a] < margin || p[a] > dims[a] - margin)
-                };
+                let in_margin = |p: Vec3| (0..3).any(|a| p[a] < margin || p[a] > dims[a] - margin);
                 leaving.clear();
                 leaving.extend(
                     agents
@@ -114,14 +115,9 @@ impl SimSystem for Recycle {
                 leaving.sort_unstable_by_key(|&(id, _)| id);
                 for &(id, e) in &leaving {
                     let mut rng = StreamRng::new(seed.0.wrapping_add(STREAM), id, clock.step);
-                    let Some(target) = free_voxel_near(
-                        centres,
-                        radius,
-                        &field,
-                        &occ,
-                        &in_margin,
-                        &mut rng,
-                    ) else {
+                    let Some(target) =
+                        free_voxel_near(centres, radius, &field, &occ, &in_margin, &mut rng)
+                    else {
                         continue;
                     };
                     let Ok((_, _, mut pos, mut heading)) = agents.get_mut(e) else {

@@ -126,7 +126,10 @@ fn recycled_agents_leave_the_margin_for_a_cue_and_keep_exclusion() {
         let (n, set) = voxels(&mut sim);
         assert_eq!(n, n0, "the population is kept");
         assert_eq!(set.len(), n, "{} agents share voxels", n - set.len());
-        let occupied = sim.world().resource::<deep_trails::trails::Occupancy>().count();
+        let occupied = sim
+            .world()
+            .resource::<deep_trails::trails::Occupancy>()
+            .count();
         assert_eq!(occupied, n, "the occupancy grid follows the agents");
         let in_margin = set
             .iter()
