@@ -313,18 +313,24 @@ fn degenerate_and_non_planar_layouts_converge() {
         .iter()
         .find(|n| n.cue == Some(2))
         .map(|n| n.degree);
-    // Connectivity and the exact tree's junction count hold for all three, and the twisted
-    // quadrilateral's length is within 10 %. The angles are not asserted at test size: the
-    // twisted quadrilateral's branches are 13-22 voxels long, about the 5-20 voxel window the
-    // directions are fitted on, and one of its angles comes out at 103.5 degrees (L/SMT 1.006);
-    // the obtuse triangle grows arms past its outer cues (L/SMT 1.12) and the junction 16
-    // voxels from the cue it points to bends (an angle of ~160 degrees).
+    // Connectivity and the exact tree's junction count hold for all three, the twisted
+    // quadrilateral's length is within 10 %, and the obtuse triangle meets the whole check:
+    // no junction, all cues connected, within 10 % of its two shorter sides (with the walls
+    // absorbing agents; with closed walls its arms grew past the outer cues, L/SMT 1.12). The
+    // other two angles are not asserted at test size: the twisted quadrilateral's branches are
+    // 13-22 voxels long, about the 5-20 voxel window the directions are fitted on, and one of
+    // its angles comes out at 87 degrees (L/SMT 1.016); the junction 16 voxels from the cue it
+    // points to bends (angles of 110-138 degrees).
     let _ = failures(&runs);
     let mut failed = Vec::new();
     let (name, cues, r) = &runs[2];
     let smt = steiner_minimal_tree(cues).length() * VOXEL;
     if (r.length / smt - 1.0).abs() > 0.10 {
         failed.push(format!("{name}: L/SMT {:.3}", r.length / smt));
+    }
+    let (name, cues, r) = &runs[0];
+    if let Err(e) = check(cues, r) {
+        failed.push(format!("{name}: {e}"));
     }
     for (name, cues, r) in &runs {
         let want = steiner_minimal_tree(cues).junctions(JUNCTION_TOLERANCE);
