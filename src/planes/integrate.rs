@@ -10,7 +10,7 @@
 //! plane still travelling toward the surface drifts as far as it moves.
 
 use super::plane::{AgentPlane, CHUNK, PlaneState, PlaneVelocity, Steering};
-use super::stats::PlanesStats;
+use super::stats::{DriftSpread, PlanesStats};
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Clock, Converged, Fault, Phase, StableId};
 use bevy_ecs::prelude::*;
@@ -158,14 +158,15 @@ impl SimSystem for PlaneIntegrate {
                     return;
                 }
                 // Sequential sum in index order, as above.
-                let drift = state
+                let mut drifts: Vec<f64> = state
                     .origins
                     .iter()
                     .zip(&anchor)
-                    .map(|(o, a)| o.distance(*a) as f64)
-                    .sum::<f64>()
-                    / (n as f64 * since as f64);
+                    .map(|(o, a)| o.distance(*a) as f64 / since as f64)
+                    .collect();
+                let drift = drifts.iter().sum::<f64>() / n as f64;
                 stats.last_mean_drift = drift;
+                stats.drift = DriftSpread::of(&mut drifts);
                 anchor.copy_from_slice(&state.origins);
                 since = 0;
                 if drift < p.tolerance as f64 {

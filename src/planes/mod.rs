@@ -74,7 +74,7 @@ pub use plane::{
 pub use render::planes_png;
 pub use separation::Separation;
 pub use spawn::{LoadTrajectories, Planes, TrajectorySource, random_rotation, refresh_state};
-pub use stats::{PlanesStats, planes_section};
+pub use stats::{DriftSpread, PlanesStats, planes_section};
 pub use surface_cohesion::{SurfaceCohesion, SurfaceFit};
 pub use trajectories::{CurveHit, FrameSample, Trajectories};
 

@@ -22,6 +22,52 @@ pub struct PlanesStats {
     pub tolerance: f64,
     /// Steps the drift is measured over.
     pub window: u64,
+    /// Per-plane net drift over the last full window, per step: its distribution.
+    pub drift: DriftSpread,
+}
+
+/// Distribution of the planes' per-plane net drift per step over one window, m/step: where
+/// the mean comes from (a whole sheet creeping, or a few planes chattering).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DriftSpread {
+    /// Median, m/step.
+    pub median: f64,
+    /// 90th percentile, m/step.
+    pub p90: f64,
+    /// 99th percentile, m/step.
+    pub p99: f64,
+    /// Largest, m/step.
+    pub max: f64,
+    /// Planes per decade: drift below 1e-6, [1e-6, 1e-5), ..., [1e-3, 1e-2), 1e-2 and more.
+    pub decades: [usize; 6],
+}
+
+impl DriftSpread {
+    /// The spread of `drifts` (m/step, any order; sorted in place).
+    pub fn of(drifts: &mut [f64]) -> Self {
+        if drifts.is_empty() {
+            return Self::default();
+        }
+        drifts.sort_unstable_by(f64::total_cmp);
+        let n = drifts.len();
+        let q = |f: f64| drifts[((f * (n - 1) as f64).round() as usize).min(n - 1)];
+        let mut decades = [0usize; 6];
+        for &d in drifts.iter() {
+            let k = if d < 1e-6 {
+                0
+            } else {
+                ((d.log10() + 7.0).floor() as usize).min(5)
+            };
+            decades[k] += 1;
+        }
+        Self {
+            median: q(0.5),
+            p90: q(0.9),
+            p99: q(0.99),
+            max: drifts[n - 1],
+            decades,
+        }
+    }
 }
 
 /// Coefficient of variation (standard deviation / mean) of nearest-neighbour distances of the
@@ -66,7 +112,8 @@ pub fn mean_distance_to_trajectories(state: &PlaneState, tr: &Trajectories) -> O
 
 /// The `planes` summary section: `count`, `steps`, `converged`, `stopped_by` (`"equilibrium"`
 /// or `"step cap"`), `equilibrium` (`tolerance` m/step, `window` steps,
-/// `last_mean_displacement` m/step, `last_mean_drift` m/step over the last window), `mean_distance_to_trajectories`, `spacing_cv`,
+/// `last_mean_displacement` m/step, `last_mean_drift` m/step over the last window, `drift`: per-plane drift `median`, `p90`, `p99`,
+/// `max` m/step and `decades`, planes per decade from below 1e-6 to 1e-2 and more), `mean_distance_to_trajectories`, `spacing_cv`,
 /// `flipped_normals_fixed`; `None` when no planes ran. [`super::PlanesPlugin`]
 /// registers it as the `planes` section.
 pub fn planes_section(world: &World) -> Option<Value> {
@@ -85,6 +132,13 @@ pub fn planes_section(world: &World) -> Option<Value> {
             "window": stats.window,
             "last_mean_displacement": stats.last_mean_displacement,
             "last_mean_drift": stats.last_mean_drift,
+            "drift": {
+                "median": stats.drift.median,
+                "p90": stats.drift.p90,
+                "p99": stats.drift.p99,
+                "max": stats.drift.max,
+                "decades": stats.drift.decades,
+            },
         },
         "mean_distance_to_trajectories": mean_distance,
         "spacing_cv": spacing_cv(state),
