@@ -1,6 +1,8 @@
 //! Same outputs for `--threads 1` and `--threads 2`: the binary in subprocesses (every output
 //! file except the timing fields of summary.json), and the library's point cloud under rayon
-//! pools of 1 and 2 threads.
+//! pools of 1 and 2 threads. The scene is `scenes/planes_saddle.ron` cut to 300 planes (two
+//! chunks of 256, so the two threads split the work) and 150 steps: thread-count dependence
+//! shows in the first steps that split the planes, and a shorter run costs a quarter.
 
 use deep_trails::planes::PointCloud;
 use deep_trails::sim::Simulation;
@@ -32,16 +34,36 @@ fn strip_timing(v: &mut serde_json::Value) {
     }
 }
 
-fn run(threads: u32, out: &Path) -> Vec<(String, Vec<u8>)> {
+/// `scenes/planes_saddle.ron` with 300 planes and at most 150 steps, written into `dir`.
+fn small_scene(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(repo().join("scenes/planes_saddle.ron")).unwrap();
+    let curves = repo().join("scenes/curves/saddle.obj");
+    let mut out = text;
+    for (from, to) in [
+        (
+            "Obj(\"curves/saddle.obj\")".to_string(),
+            format!("Obj({:?})", curves.display().to_string()),
+        ),
+        ("Planes(count: 600".into(), "Planes(count: 300".into()),
+        (
+            "Until(max_steps: 800)".into(),
+            "Until(max_steps: 150)".into(),
+        ),
+    ] {
+        assert!(out.contains(&from), "the saddle scene has no {from}");
+        out = out.replace(&from, &to);
+    }
+    let path = dir.join("saddle_small.ron");
+    std::fs::write(&path, out).unwrap();
+    path
+}
+
+fn run(threads: u32, scene: &Path, out: &Path) -> Vec<(String, Vec<u8>)> {
     let o = Command::new(BIN)
         .current_dir(repo())
-        .args([
-            "--threads",
-            &threads.to_string(),
-            "run",
-            "scenes/planes_saddle.ron",
-            "--out",
-        ])
+        .args(["--threads", &threads.to_string(), "run"])
+        .arg(scene)
+        .arg("--out")
         .arg(out)
         .output()
         .unwrap();
@@ -67,8 +89,9 @@ fn run(threads: u32, out: &Path) -> Vec<(String, Vec<u8>)> {
 #[test]
 fn binary_outputs_match_for_one_and_two_threads() {
     let dir = tempfile::tempdir().unwrap();
-    let a = run(1, &dir.path().join("t1"));
-    let b = run(2, &dir.path().join("t2"));
+    let scene = small_scene(dir.path());
+    let a = run(1, &scene, &dir.path().join("t1"));
+    let b = run(2, &scene, &dir.path().join("t2"));
     assert!(!a.is_empty());
     assert_eq!(a.len(), b.len());
     for ((na, ba), (nb, bb)) in a.iter().zip(&b) {
@@ -77,15 +100,13 @@ fn binary_outputs_match_for_one_and_two_threads() {
     }
 }
 
-fn cloud_with_threads(threads: usize) -> (PointCloud, u64) {
+fn cloud_with_threads(threads: usize, scene: &Path) -> (PointCloud, u64) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
-    // The scene names its curves relative to its own folder.
-    let scene = repo().join("scenes/planes_saddle.ron");
     pool.install(move || {
-        let mut sim = Simulation::from_scene_path(&scene).unwrap();
+        let mut sim = Simulation::from_scene_path(scene).unwrap();
         sim.run(|_, _, _| {}).unwrap();
         let stats = sim
             .world()
@@ -97,8 +118,10 @@ fn cloud_with_threads(threads: usize) -> (PointCloud, u64) {
 
 #[test]
 fn point_cloud_is_bit_identical_for_one_and_two_threads() {
-    let (a, sa) = cloud_with_threads(1);
-    let (b, sb) = cloud_with_threads(2);
+    let dir = tempfile::tempdir().unwrap();
+    let scene = small_scene(dir.path());
+    let (a, sa) = cloud_with_threads(1, &scene);
+    let (b, sb) = cloud_with_threads(2, &scene);
     assert_eq!(sa, sb, "steps");
     assert_eq!(a.ids, b.ids);
     let bits = |c: &PointCloud| -> Vec<u32> {

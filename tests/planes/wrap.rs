@@ -18,10 +18,12 @@ use deep_trails::planes::{PlanesStats, PointCloud};
 use deep_trails::sim::Simulation;
 use glam::DVec3;
 
-/// The planes systems of these tests; `FIT` is replaced by the surface fit.
+/// The planes systems of these tests; `FIT` is replaced by the surface fit. The surface
+/// radius 0.6 m is the least that still reaches both neighbouring curves (0.5 m apart at most)
+/// from a plane anywhere between them, with a margin; the fit's cost grows with its square.
 const SYSTEMS: &str = "CurveCohesion(weight: 0.05, radius: 0.6, fallback_weight: 0.02, slack: 0.15), \
     FrameAlignment(rate: 0.2, radius: 0.6), \
-    SurfaceCohesion(fit: FIT, weight: 0.2, radius: 0.8, align_rate: 0.3, curve_weight: 20), \
+    SurfaceCohesion(fit: FIT, weight: 0.2, radius: 0.6, align_rate: 0.3, curve_weight: 20), \
     Separation(weight: 0.01, radius: 0.15), \
     PlaneIntegrate(damping: 0.3, max_speed: 0.02, tolerance: 1e-4, window: 20), PlaneCloud(k: 8)";
 
@@ -43,7 +45,11 @@ struct Wrap {
     nonmanifold: (usize, usize),
 }
 
-/// Run `count` planes on the curves of `surface` (`points` per curve) with the given fit.
+/// Run `count` planes on the curves of `surface` (`points` per curve) with the given fit. The
+/// counts give about one plane per 0.01 m^2 of surface (vault 3.8 m^2: 360): an even cover of
+/// that density has planes 0.11 m apart, every surface point within 0.065 m of one, inside the
+/// 0.1 m coverage radius; the helicoid keeps 450 for its 2.6 m^2 (with 270 it did not settle
+/// on its twist within the 800 steps).
 fn wrap(surface: &Surface, points: usize, count: u32, fit: &str, max_steps: u32) -> Wrap {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("curves.obj");
@@ -153,7 +159,7 @@ fn vault_arcs_half_a_metre_apart() {
     // Radius 0.8 m, 1.5 m long: four arcs 0.5 m apart. Beyond the targets, no shrinkage: the
     // mean signed offset along the outward normal is within a quarter of the 0.02 m target.
     let s = Surface::vault(0.8, 1.5, 0.5);
-    let w = wrap(&s, 60, 600, "Quadric", 800);
+    let w = wrap(&s, 60, 360, "Quadric", 800);
     assert_wraps("vault", &w);
     assert!(
         w.signed.abs() < 0.005,
@@ -168,7 +174,7 @@ fn centroid_cohesion_pulls_the_vault_inward() {
     // fit needs to settle: the Laplacian step moves the sheet toward the cylinder's axis
     // (Taubin 1995), so its mean signed offset is inward, beyond the 0.02 m target.
     let s = Surface::vault(0.8, 1.5, 0.5);
-    let centroid = wrap(&s, 60, 600, "Centroid", 400);
+    let centroid = wrap(&s, 60, 360, "Centroid", 400);
     eprintln!("vault, centroid fit: {centroid:?}");
     assert!(
         centroid.signed < -0.02,
@@ -181,7 +187,7 @@ fn centroid_cohesion_pulls_the_vault_inward() {
 fn dome_meridians() {
     // Radius 0.8 m, 11 meridians: 0.46 m apart at the springing line.
     let s = Surface::dome(0.8, 11);
-    let w = wrap(&s, 40, 650, "Quadric", 800);
+    let w = wrap(&s, 40, 390, "Quadric", 800);
     assert_wraps("dome", &w);
 }
 
@@ -189,7 +195,7 @@ fn dome_meridians() {
 fn saddle_parabolas_half_a_metre_apart() {
     // z = 0.4 (x² − y²) over 2 m × 1.5 m: four parabolas 0.5 m apart.
     let s = Surface::saddle(0.4, 1.0, 0.75, 0.5);
-    let w = wrap(&s, 60, 550, "Quadric", 800);
+    let w = wrap(&s, 60, 330, "Quadric", 800);
     assert_wraps("saddle", &w);
 }
 
