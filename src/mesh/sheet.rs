@@ -32,7 +32,13 @@
 //! quad over a slope of angle a is stretched 1 / cos a across it (past 78 deg beyond the aspect
 //! limit 5). So the cloud decides ([`SheetMap::Auto`]): where it has no principal plane (its two
 //! smallest spreads within a factor 2, as a tube or a deep dome), steps 1 and 4 are replaced by a grid on the
-//! cloud's conformal map ([`super::unfold`]); the cell grid, smoothing and fairing are shared.
+//! cloud's conformal map ([`super::unfold`]); where it has one but the height field's shell
+//! keeps more than [`FOLD_FAILING_SHARE`] of its quads outside the thresholds after fairing
+//! (a vault bent past 90 deg: the rim quads
+//! are stretched and its two layers averaged), the conformal map is tried too and kept if it
+//! does better. The cell grid, smoothing and fairing are shared. A cloud whose second spread
+//! is under [`THIN_SPREAD`] of its first, or narrower than two cells, is refused at once: it
+//! lies along a line and spans no sheet.
 //! Smoothing and fairing move nodes along their normals only (on the height field, the plane
 //! normal: the Laplacian of the heights).
 
@@ -48,14 +54,29 @@ pub const STEEP_ANGLE_DEG: f64 = 70.0;
 
 /// A share of steep normals above this is reported as a fold (`SheetStats::steep_share`; a
 /// vault bent 10 deg past vertical on both sides has a fifth of its normals there) [-]. It does
-/// not yet choose the map: on a planes' cloud of a trail network the conformal map's scaffold
-/// can still tear, so `Auto` unfolds only clouds without a principal plane.
+/// not choose the map: a planes' cloud of a trail network has normals noisy enough to pass it
+/// where the height field is fine, and the conformal map's scaffold can tear there; `Auto`
+/// judges the height field by its shell instead.
 pub const STEEP_SHARE: f64 = 0.1;
+
+/// A cloud whose second principal spread (standard deviation) is under this share of its first
+/// lies along a line: it is refused as no sheet (a strip 20 times longer than wide, or a line of
+/// planes with noise) [-].
+pub const THIN_SPREAD: f64 = 0.05;
+
+/// A height-field shell with more than this share of its quads outside a quality threshold
+/// after fairing does not hold the sheet (a fold or a slope too steep for it): `Auto` tries the
+/// conformal map too. A vault bent 15 deg past vertical leaves 3 % there; a planes' cloud of a
+/// trail network a quad or two of noise in hundreds [-].
+pub const FOLD_FAILING_SHARE: f64 = 0.01;
 
 /// Where the sheet's grid is laid.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum SheetMap {
-    /// The height field where the cloud's normals allow it, else the conformal map (default).
+    /// The height field, or the conformal map where the cloud has no principal plane or the
+    /// height field leaves more than [`FOLD_FAILING_SHARE`] of its quads outside the quality
+    /// thresholds and the map does better
+    /// (default).
     #[default]
     Auto,
     /// Over the cloud's principal plane (node heights along its normal).
@@ -124,6 +145,14 @@ pub struct SheetStats {
     pub pinch_cells: usize,
     /// Fairing passes run over the corners of quads failing a quality threshold.
     pub fairing_passes: usize,
+    /// Quads of the shell.
+    pub quads: usize,
+    /// Quads still outside a quality threshold after fairing.
+    pub failing_quads: usize,
+    /// Map `Auto` chose the conformal map because the height field left this many quads
+    /// outside the thresholds (more than [`FOLD_FAILING_SHARE`]: a fold or a slope too steep
+    /// for it); `None` otherwise.
+    pub height_failing_quads: Option<usize>,
     /// Cells dropped with the pieces other than the largest.
     pub dropped_cells: usize,
     /// Pieces dropped.
@@ -135,6 +164,13 @@ pub struct SheetStats {
     pub mean_height_deviation: f64,
     /// 95th percentile of that distance (m).
     pub p95_height_deviation: f64,
+}
+
+impl SheetStats {
+    /// Share of the quads within every quality threshold, [0, 1].
+    pub fn passing_share(&self) -> f64 {
+        1.0 - self.failing_quads as f64 / self.quads.max(1) as f64
+    }
 }
 
 /// Check the settings.
@@ -186,6 +222,17 @@ pub fn sheet_quads(
             message: "the cloud lies along a line: it spans no sheet".into(),
         });
     }
+    // a cloud far longer than wide is a line with noise, not a sheet (and its noise would give
+    // the conformal map a scaffold without a surface to unfold): rejected before any grid
+    let (spread1, spread2) = (l1.sqrt(), l2.sqrt());
+    if spread1 < THIN_SPREAD * spread2 {
+        return Err(MeshError::Parameter {
+            name: "method",
+            message: format!(
+                "the cloud lies almost along a line (spreads {spread2:.3} m along it and {spread1:.3} m across, under {THIN_SPREAD} of it): it spans no sheet"
+            ),
+        });
+    }
     // no principal plane (the two smallest spreads within a factor 2: a tube, a deep dome):
     // the cloud is no height field over any plane
     let no_plane = l1 <= 2.0 * l0.max(0.0);
@@ -216,6 +263,16 @@ pub fn sheet_quads(
             message: "the cloud's spacing is zero: give a cell edge".into(),
         });
     }
+    // width of a uniform strip of the second spread: w^2 / 12 = l1
+    let width = (12.0 * l1).sqrt();
+    if width < 2.0 * cell {
+        return Err(MeshError::Parameter {
+            name: "method",
+            message: format!(
+                "the cloud is about {width:.3} m wide across its length, under two {cell} m cells: it spans no sheet at this cell (give a smaller cell)"
+            ),
+        });
+    }
     // normals steep or turned away: the cloud's normals on the side of n (a consistently
     // oriented cloud points one way; a sign flip of all of them is no fold)
     let side = if cloud.normals.iter().map(|m| m.dot(n)).sum::<f64>() < 0.0 {
@@ -230,18 +287,53 @@ pub fn sheet_quads(
         .filter(|m| side * m.dot(n) < cos_steep * m.length())
         .count() as f64
         / cloud.normals.len().max(1) as f64;
-    let map = match p.map {
-        SheetMap::Auto if no_plane => SheetMap::Conformal,
-        SheetMap::Auto => SheetMap::Height,
-        m => m,
-    };
-    let mut stats = SheetStats {
+    let base = SheetStats {
         cell,
         plane_normal: n.to_array(),
-        map,
         steep_share,
         ..SheetStats::default()
     };
+    let lay = |map| lay_sheet(cloud, &fit, n, map, p, thresholds, base);
+    match p.map {
+        SheetMap::Auto if no_plane => lay(SheetMap::Conformal),
+        SheetMap::Auto => {
+            // the height field holds the sheet unless more than FOLD_FAILING_SHARE of its quads
+            // stay outside the thresholds after fairing (a slope past 78 deg stretches quads
+            // beyond the aspect limit, a fold over the plane averages its two layers; a quad or
+            // two warped by the cloud's noise is no fold): then the conformal map is tried and
+            // kept where it does better on both the passing share and the deviation from the
+            // cloud (on a trail network's cloud its scaffold can tear, so it is no default)
+            let height = lay(SheetMap::Height)?;
+            if height.1.failing_quads as f64 <= FOLD_FAILING_SHARE * height.1.quads as f64 {
+                return Ok(height);
+            }
+            match lay(SheetMap::Conformal) {
+                Ok(mut conformal)
+                    if conformal.1.passing_share() > height.1.passing_share()
+                        && conformal.1.p95_height_deviation <= height.1.p95_height_deviation =>
+                {
+                    conformal.1.height_failing_quads = Some(height.1.failing_quads);
+                    Ok(conformal)
+                }
+                _ => Ok(height),
+            }
+        }
+        m => lay(m),
+    }
+}
+
+/// Lay the grid on `map` (`Height` or `Conformal`), smooth and fair it.
+fn lay_sheet(
+    cloud: &OrientedCloud,
+    fit: &crate::geom::PlaneFit,
+    n: DVec3,
+    map: SheetMap,
+    p: &SheetParams,
+    thresholds: &QualityThresholds,
+    base: SheetStats,
+) -> Result<(QuadMesh, SheetStats), MeshError> {
+    let (pts, cell) = (&cloud.points, base.cell);
+    let mut stats = SheetStats { map, ..base };
     let (topology, mut positions, normals, kept) = if map == SheetMap::Conformal {
         let u = unfold_nodes(pts, &cloud.normals, cell, p)?;
         stats.grid = [u.cells.nu, u.cells.nv];
@@ -258,7 +350,7 @@ pub fn sheet_quads(
             Kept::Points(u.kept_points),
         )
     } else {
-        let h = height_nodes(pts, &fit, n, cell, p, &mut stats)?;
+        let h = height_nodes(pts, fit, n, cell, p, &mut stats)?;
         let normals = vec![n; h.positions.len()];
         (h.topology, h.positions, normals, Kept::Grid(h.grid))
     };
@@ -296,6 +388,12 @@ pub fn sheet_quads(
         positions = smooth_along_normals(&positions, &normals, neighbours, Some(&grown));
         stats.fairing_passes += 1;
     }
+    stats.quads = topology.quads.len();
+    stats.failing_quads = topology
+        .quads
+        .iter()
+        .filter(|q| !element_quality(&q.map(|v| positions[v as usize])).passes(thresholds, true))
+        .count();
     let mut dev = match kept {
         Kept::Grid(g) => g.deviations(&topology, &positions, n),
         Kept::Points(points) => nearest_node_deviations(&points, &positions, &normals, cell)?,

@@ -200,3 +200,97 @@ fn half_cylinder_unrolls_to_a_rectangle() {
     let around = d(id(0, nl), id(na, nl));
     assert!((around - arc).abs() < 0.01 * arc, "length around {around}");
 }
+
+/// A vault of radius 1 m bent 15 deg past vertical on both sides (200 deg of arc), 2.5 m
+/// long, 0.01 m noise and 3 % strays. Unlike the 3/4 cylinder it has a principal plane (the
+/// floor: spreads about 0.39, 0.72 and 0.75 m), so only the height field's own shell shows the fold:
+/// over the rim the slope passes 78 deg, where a grid quad is stretched beyond the aspect limit
+/// 5, and the two layers of the overhang average into one. `Auto` then lays the conformal map,
+/// which gives one FE-ready piece on the cylinder (bounds as for the 3/4 cylinder; its rim is
+/// 12.3 m long: up to a 0.15 m cell along it, 1.8 m^2 of the 9.2 m^2, may be off the map: 80 %
+/// to 102 % of the area).
+#[test]
+fn vault_bent_past_vertical_unfolds_by_default() {
+    let bend = 15f64.to_radians();
+    let s = Surface {
+        shape: Shape::Vault { r: 1.0 },
+        u: (-bend, PI + bend),
+        v: (0.0, 2.5),
+        curves: 0,
+    };
+    let mut rng = SplitMix(7);
+    let cloud = folded_cloud(&s, 6000, 0.01, 180, &mut rng);
+    let (mesh, report) = reconstruct(cloud, &sheet(0.15)).expect("sheet");
+    assert_unfolded(&report, "bent vault");
+    let st = report.sheet.expect("sheet stats");
+    assert!(
+        st.height_failing_quads.is_some_and(|n| n > 0),
+        "bent vault: the height field's failing quads chose the map: {st:?}"
+    );
+    assert_fe_ready(&report, "bent vault");
+    let (mean, max) = surface_error(&mesh, &s);
+    assert!(
+        mean <= 0.02 && max <= 0.05,
+        "bent vault error mean {mean} max {max}"
+    );
+    let area = s.area();
+    assert!(
+        (0.80 * area..=1.02 * area).contains(&report.area),
+        "area {} of {area}",
+        report.area
+    );
+}
+
+/// Noisy samples along a 4 m line, +-`across` m in the two directions across it.
+fn line_cloud(n: usize, across: f64, rng: &mut SplitMix) -> OrientedCloud {
+    let (mut points, mut normals) = (Vec::new(), Vec::new());
+    for _ in 0..n {
+        let c = |rng: &mut SplitMix| across * (2.0 * rng.unit() - 1.0);
+        points.push(DVec3::new(4.0 * rng.unit(), c(rng), c(rng)));
+        normals.push(DVec3::Z);
+    }
+    OrientedCloud::new(points, normals)
+}
+
+/// A line of planes with noise (spreads 1.15 m along, 0.029 m across: 0.025 of it) is no
+/// sheet: every map refuses it before laying a grid (the conformal map would otherwise build
+/// and unfold a scaffold of noise), naming the reason.
+#[test]
+fn a_cloud_along_a_line_is_refused_before_any_map() {
+    let mut rng = SplitMix(3);
+    let cloud = line_cloud(4000, 0.05, &mut rng);
+    for map in [SheetMap::Auto, SheetMap::Height, SheetMap::Conformal] {
+        let p = MeshParams {
+            method: MeshMethod::Sheet(SheetParams {
+                cell: 0.15,
+                map,
+                ..SheetParams::default()
+            }),
+            ..MeshParams::default()
+        };
+        let e = reconstruct(cloud.clone(), &p).expect_err("a line is no sheet");
+        let text = e.to_string();
+        assert!(text.contains("along a line"), "{map:?}: {text}");
+    }
+}
+
+/// A strip 2 m long and 0.2 m wide (spread ratio 0.1, so no line) is refused at a 0.15 m cell
+/// (under two cells across) and meshed at a 0.04 m one (five across).
+#[test]
+fn a_strip_narrower_than_two_cells_is_refused_at_that_cell_only() {
+    let mut rng = SplitMix(4);
+    let (mut points, mut normals) = (Vec::new(), Vec::new());
+    for _ in 0..3000 {
+        points.push(DVec3::new(
+            2.0 * rng.unit(),
+            0.2 * rng.unit(),
+            0.002 * rng.unit(),
+        ));
+        normals.push(DVec3::Z);
+    }
+    let cloud = OrientedCloud::new(points, normals);
+    let e = reconstruct(cloud.clone(), &sheet(0.15)).expect_err("two cells are needed");
+    assert!(e.to_string().contains("wide across"), "{e}");
+    let (_, report) = reconstruct(cloud, &sheet(0.04)).expect("five cells across");
+    assert_eq!(report.components, 1);
+}
