@@ -34,9 +34,8 @@
 //! smallest spreads within a factor 2, as a tube or a deep dome), steps 1 and 4 are replaced by a grid on the
 //! cloud's conformal map ([`super::unfold`]); where it has one but the height field's shell
 //! keeps more than [`FOLD_FAILING_SHARE`] of its quads outside the thresholds after fairing
-//! (a vault bent past 90 deg: the rim quads
-//! are stretched and its two layers averaged), the conformal map is tried too and kept if it
-//! does better. The cell grid, smoothing and fairing are shared. A cloud whose second spread
+//! (a vault bent past 90 deg: the rim quads are stretched and its two layers averaged), the
+//! conformal map is tried too and kept if it does better. The cell grid, smoothing and fairing are shared. A cloud whose second spread
 //! is under [`THIN_SPREAD`] of its first, or narrower than two cells, is refused at once: it
 //! lies along a line and spans no sheet.
 //! Smoothing and fairing move nodes along their normals only (on the height field, the plane
