@@ -18,7 +18,7 @@ use super::network::OrnamentNetwork;
 use crate::fe::material::{Elastic, Material};
 use crate::fe::model::{Model, Part, Section};
 use crate::fe::state::FeState;
-use crate::fe::strain_energy::{element_mass, element_strain_energy};
+use crate::fe::strain_energy::{EnergyParts, element_mass, element_strain_energy_parts};
 use crate::fe::{FeResults, StructureResults};
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Fault, Phase};
@@ -105,8 +105,12 @@ pub struct OrnamentSummary {
     pub max_von_mises_ornamented: f64,
     /// Mass of the ribs over the mass of the bare shell [1].
     pub ornament_mass_fraction: f64,
-    /// Share of the ornamented structure's strain energy held by the ribs [1].
+    /// Share of the ornamented structure's strain energy held by the ribs: in each rib strip
+    /// the bar's part of the stretching and bending energy by its part of the strip's axial
+    /// and bending rigidity [1].
     pub stress_share_ornament: f64,
+    /// Share held by the rib strips as a whole, bar and the shell under it [1].
+    pub strip_energy_share: f64,
     /// Rib elements.
     pub rib_elements: usize,
     /// Radius of the round carbon bar [m].
@@ -221,7 +225,9 @@ pub fn rib_elements(model: &Model, net: &OrnamentNetwork, half_width: f64) -> Ve
 /// t / 2 + r above the mid-surface, bending rigidity
 /// D = E (t^3 / 12 + t z^2) + E' (pi r^4 / 4 + A (e - z)^2) / w, mass per area
 /// m = rho t + rho' A / w; the plate of thickness sqrt(12 D / S), modulus S / thickness and
-/// density m / thickness has all three.
+/// density m / thickness has all three. The bar's parts of the rigidities, (E' A / w) / S and
+/// E' (pi r^4 / 4 + A (e - z)^2) / w / D, are its shares of the strip's stretching and bending
+/// energy.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StiffenedPlate {
     /// Thickness [m].
@@ -230,6 +236,10 @@ pub struct StiffenedPlate {
     pub modulus: f64,
     /// Density [kg/m^3].
     pub density: f64,
+    /// The bar's part of the axial rigidity S [1].
+    pub bar_axial_share: f64,
+    /// The bar's part of the bending rigidity D about the neutral axis [1].
+    pub bar_bending_share: f64,
 }
 
 impl StiffenedPlate {
@@ -240,15 +250,23 @@ impl StiffenedPlate {
         let ecc = 0.5 * t + r;
         let s = e * t + e_b * area / w;
         let z = e_b * area * ecc / w / s;
-        let d = e * (t.powi(3) / 12.0 + t * z * z)
-            + e_b * (std::f64::consts::PI * r.powi(4) / 4.0 + area * (ecc - z).powi(2)) / w;
+        let d_bar = e_b * (std::f64::consts::PI * r.powi(4) / 4.0 + area * (ecc - z).powi(2)) / w;
+        let d = e * (t.powi(3) / 12.0 + t * z * z) + d_bar;
         let m = rho * t + rho_b * area / w;
         let thickness = (12.0 * d / s).sqrt();
         Self {
             thickness,
             modulus: s / thickness,
             density: m / thickness,
+            bar_axial_share: e_b * area / w / s,
+            bar_bending_share: d_bar / d,
         }
+    }
+    /// The bar's part of a strip element's strain energy: its share of the axial rigidity of
+    /// the stretching (and transverse shear) energy plus its share of the bending rigidity of
+    /// the bending energy [J].
+    pub fn bar_energy(&self, u: &EnergyParts) -> f64 {
+        self.bar_axial_share * (u.membrane + u.shear) + self.bar_bending_share * u.bending
     }
 }
 
@@ -383,6 +401,8 @@ fn run_ornament(world: &mut World, p: &OrnamentAnalysis) -> Result<(), String> {
             thickness: t,
             modulus: e,
             density: rho,
+            bar_axial_share: 0.0,
+            bar_bending_share: 0.0,
         }
     };
     let thickness = plate.thickness;
@@ -405,12 +425,14 @@ fn run_ornament(world: &mut World, p: &OrnamentAnalysis) -> Result<(), String> {
     progress.finish();
     let results = results.map_err(|e| e.to_string())?;
     let state = fe_world.resource::<FeState>();
-    let (mut rib_energy, mut energy, mut rib_mass) = (0.0, 0.0, 0.0);
+    let (mut rib_energy, mut strip_energy, mut energy, mut rib_mass) = (0.0, 0.0, 0.0, 0.0);
     for (e, &r) in rib.iter().enumerate() {
-        let u = element_strain_energy(state, e);
-        energy += u;
+        let u = element_strain_energy_parts(state, e);
+        energy += u.total();
         if r {
-            rib_energy += u;
+            // the bar's part of the strip's energy, not the whole strip's
+            rib_energy += plate.bar_energy(&u);
+            strip_energy += u.total();
             // the carbon alone: the rib element's mass less the shell it replaces
             rib_mass += element_mass(state, e) - bare_masses.get(e).copied().unwrap_or(0.0);
         }
@@ -430,6 +452,11 @@ fn run_ornament(world: &mut World, p: &OrnamentAnalysis) -> Result<(), String> {
         },
         stress_share_ornament: if energy > 0.0 {
             rib_energy / energy
+        } else {
+            0.0
+        },
+        strip_energy_share: if energy > 0.0 {
+            strip_energy / energy
         } else {
             0.0
         },
