@@ -10,7 +10,8 @@
 //! - [`union_find`]: disjoint sets with a deterministic representative.
 //! - [`closest_point`]: the point of a triangle closest to a point.
 //! - [`surface_nets`]: the iso level of a scalar grid as a closed triangle mesh (naive
-//!   surface nets); [`surface_nets_sparse`]: the same on a sparse grid of listed blocks.
+//!   surface nets, one vertex per sheet of a cell: [`surface_nets_sheets`]);
+//!   [`surface_nets_sparse`]: the same on a sparse grid of listed blocks.
 //!
 //! The kernels are pure functions of their inputs; the stages call them, the kernels know
 //! nothing of the ECS.
@@ -22,6 +23,7 @@ pub mod orient;
 pub mod point_index;
 pub mod surface_nets;
 pub mod surface_nets_sparse;
+pub mod surface_nets_sheets;
 pub mod union_find;
 
 pub use closest_point::closest_point_on_triangle;

@@ -1,26 +1,32 @@
 //! Naive surface nets (Gibson 1998, "Constrained elastic surface nets"): the iso level of a
 //! scalar field sampled on a regular grid as an indexed triangle mesh.
 //!
-//! Every grid cell whose eight corners are not all on one side of the level gets one vertex,
-//! the mean of the points where the level crosses its edges (linear interpolation along each
-//! edge). Every grid edge the level crosses gets one quad joining the vertices of the four cells
-//! around it, wound counter-clockwise seen from the outside; each quad is split into two
-//! triangles along its shorter diagonal (the same rule as the mesh writers).
+//! Every grid cell whose eight corners are not all on one side of the level gets one vertex per
+//! sheet of the level within it ([`super::surface_nets_sheets`]: the crossed cube edges joined
+//! face by face as marching cubes joins them, an ambiguous face by the asymptotic decider),
+//! the mean of the points where the level crosses the sheet's edges (linear interpolation
+//! along each edge); most cells hold one sheet, and then this is Gibson's one vertex per cell.
+//! Every grid edge the level crosses gets one quad joining the vertices of its sheet in the
+//! four cells around it, wound counter-clockwise seen from the outside; each quad is split
+//! into two triangles along its shorter diagonal (the same rule as the mesh writers).
 //!
 //! Guarantees: the mesh is closed (every edge is used by an even number of triangles) when the
 //! level set lies inside the grid; pad the grid with an outside layer ([`ScalarGrid::padded`])
-//! when it may reach the grid's faces. It is a 2-manifold (every edge used by exactly two
-//! triangles, every vertex one fan) wherever no grid face has its inside corners on one
-//! diagonal and its outside corners on the other: for a smooth field that holds when the
-//! features are at least about two cells across. Vertex order is z-major (then y, then x)
-//! and triangle order follows the grid edges, so the output does not depend on the thread
-//! count. The cells are processed in parallel, one z layer per task.
+//! when it may reach the grid's faces. With one vertex per sheet every vertex is one fan and
+//! an edge joins two cells across one face along one sheet, so the mesh is a 2-manifold also
+//! where a cell holds two pieces of the surface (two features closer than a cell, a face with
+//! its inside corners on one diagonal); the one exception left is a face whose two inside
+//! corners are joined through both cells beside it (a tunnel of the inside narrower than a
+//! cell around the face), where four triangles share an edge. Vertex order is z-major (then
+//! y, then x, then sheet) and triangle order follows the grid edges, so the output does not
+//! depend on the thread count. The cells are processed in parallel, one z layer per task.
 //!
 //! Written here rather than taken from the `fast-surface-nets` crate: that crate works on
 //! compile-time shaped arrays of f32 positions and leaves the quads' winding to the caller,
 //! while the isomesh and the trails picture need any grid size, f64 positions and closed,
 //! outward-wound triangles.
 
+use super::surface_nets_sheets::{CellKey, NO_SHEET, cell_sheets, edge_corners, edge_id};
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -220,10 +226,12 @@ pub fn surface_nets(grid: &ScalarGrid, iso: f32, inside: Inside) -> IsoSurface {
     // cell vertices, one z layer of cells per task; local indices first
     let layer = cx * cy;
     let mut cell_vertex = vec![NONE; layer * cz];
+    let mut cell_key = vec![0 as CellKey; layer * cz];
     let layers: Vec<Vec<DVec3>> = cell_vertex
         .par_chunks_mut(layer)
+        .zip(cell_key.par_chunks_mut(layer))
         .enumerate()
-        .map(|(k, slots)| {
+        .map(|(k, (slots, keys))| {
             let mut out = Vec::new();
             for j in 0..cy {
                 for i in 0..cx {
@@ -238,28 +246,10 @@ pub fn surface_nets(grid: &ScalarGrid, iso: f32, inside: Inside) -> IsoSurface {
                     if mask == 0 || mask == 0xFF {
                         continue;
                     }
-                    let mut sum = DVec3::ZERO;
-                    let mut n = 0u32;
-                    for a in 0..8usize {
-                        for bit in [1usize, 2, 4] {
-                            let b = a | bit;
-                            if a & bit != 0 || ((mask >> a) & 1) == ((mask >> b) & 1) {
-                                continue;
-                            }
-                            let t = ((iso - val[a]) / (val[b] - val[a])) as f64;
-                            let t = if t.is_finite() {
-                                t.clamp(0.0, 1.0)
-                            } else {
-                                0.5
-                            };
-                            let pa = corner(a);
-                            sum += pa + (corner(b) - pa) * t;
-                            n += 1;
-                        }
-                    }
                     slots[i + cx * j] = out.len() as u32;
-                    let local = sum / n as f64;
-                    out.push(grid.point(i, j, k) + local * grid.spacing);
+                    let key = super::surface_nets_sheets::cell_key(&val, mask, iso, is_in);
+                    keys[i + cx * j] = key;
+                    cell_vertices(&val, key, iso, grid.point(i, j, k), grid.spacing, &mut out);
                 }
             }
             out
@@ -280,7 +270,11 @@ pub fn surface_nets(grid: &ScalarGrid, iso: f32, inside: Inside) -> IsoSurface {
             }
         });
     let positions: Vec<DVec3> = layers.into_iter().flatten().collect();
-    let cell = |i: usize, j: usize, k: usize| cell_vertex[i + cx * (j + cy * k)];
+    // the vertex of the sheet of cell m holding its cube edge `edge`
+    let cell = |m: [usize; 3], edge: usize| {
+        let c = m[0] + cx * (m[1] + cy * m[2]);
+        cell_vertex[c] + u32::from(cell_sheets(cell_key[c]).sheet_of_edge[edge])
+    };
     // one quad per crossed grid edge, one z layer of grid points per task
     let tris: Vec<Vec<[u32; 3]>> = (0..nz)
         .into_par_iter()
@@ -311,7 +305,7 @@ pub fn surface_nets(grid: &ScalarGrid, iso: f32, inside: Inside) -> IsoSurface {
                             let mut m = p;
                             m[b] -= db;
                             m[c] -= dc;
-                            cell(m[0], m[1], m[2])
+                            cell(m, edge_id(a, db << b | dc << c))
                         };
                         let quad = [at(1, 1), at(0, 1), at(0, 0), at(1, 0)];
                         push_quad(&positions, quad, there, &mut out);
@@ -355,6 +349,37 @@ pub(super) fn push_quad(
 #[inline]
 fn corner(c: usize) -> DVec3 {
     DVec3::new((c & 1) as f64, ((c >> 1) & 1) as f64, (c >> 2) as f64)
+}
+
+/// Pushes onto `out` the vertices of a crossed cell whose first corner lies at `base` (corner
+/// values `val`, configuration `key`): one per sheet ([`cell_sheets`], in sheet order), the
+/// mean of the points where the level crosses the sheet's edges (linear interpolation along
+/// each edge).
+pub(super) fn cell_vertices(
+    val: &[f32; 8],
+    key: CellKey,
+    iso: f32,
+    base: DVec3,
+    spacing: f64,
+    out: &mut Vec<DVec3>,
+) {
+    let sheets = cell_sheets(key);
+    let mut sum = [DVec3::ZERO; 4];
+    let mut n = [0u32; 4];
+    for (id, &sheet) in sheets.sheet_of_edge.iter().enumerate() {
+        if sheet == NO_SHEET {
+            continue;
+        }
+        let (a, b) = edge_corners(id);
+        let t = f64::from((iso - val[a]) / (val[b] - val[a]));
+        let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.5 };
+        let pa = corner(a);
+        sum[sheet as usize] += pa + (corner(b) - pa) * t;
+        n[sheet as usize] += 1;
+    }
+    for s in 0..sheets.count as usize {
+        out.push(base + sum[s] / f64::from(n[s]) * spacing);
+    }
 }
 
 #[cfg(test)]

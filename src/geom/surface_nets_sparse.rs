@@ -7,21 +7,22 @@
 //! each listed block's `(BLOCK + 1)^3` samples (its own and the first layer of its +x, +y, +z
 //! neighbours, x fastest); a sample is a pure function of its position, so a sample two blocks
 //! share gets the same value from both. Samples of unlisted blocks count as outside. The mesh is
-//! that of [`super::surface_nets`] on the same samples: one vertex per cell whose corners are
-//! not all on one side (the mean of the edge crossings), one quad per crossed grid edge, split
-//! along its shorter diagonal, counter-clockwise seen from outside.
+//! that of [`super::surface_nets`] on the same samples: one vertex per sheet of each cell whose
+//! corners are not all on one side (the mean of the sheet's edge crossings), one quad per
+//! crossed grid edge, split along its shorter diagonal, counter-clockwise seen from outside.
 //!
 //! The caller's guarantee: every cell the level crosses lies in a listed block (list every block
 //! within one cell of the level set, e.g. every block within the field's narrow band). Then the
-//! mesh is closed, and a 2-manifold where the features are about two cells across, as for the
-//! dense grid.
+//! mesh is closed and, as for the dense grid, a 2-manifold also where two features come closer
+//! than a cell.
 //!
 //! Blocks are processed in parallel, each on its own; vertices come block by block in the order
 //! of the list, then z-major within a block, and triangles likewise, so the output does not
 //! depend on the thread count. Memory beyond the output is one block of samples per thread
 //! and, per block, its crossed cells and edges.
 
-use super::surface_nets::{Inside, IsoSurface, push_quad};
+use super::surface_nets::{Inside, IsoSurface, cell_vertices, push_quad};
+use super::surface_nets_sheets::{CellKey, NO_SHEET, cell_key, cell_sheets, edge_id};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -68,19 +69,18 @@ pub fn sample_index(i: usize, j: usize, k: usize) -> usize {
 }
 
 /// What one block found in its first pass.
+#[derive(Default)]
 struct BlockCells {
     /// Local indices (`i + BLOCK * (j + BLOCK * k)`) of the crossed cells, ascending.
     cells: Vec<u16>,
+    /// Per crossed cell, its first vertex in `positions` (one per sheet follow).
+    first: Vec<u32>,
+    /// Per crossed cell, its configuration.
+    keys: Vec<CellKey>,
     /// Their vertices.
     positions: Vec<DVec3>,
     /// Crossed edges: local sample index (as for cells) << 3 | axis << 1 | inside at the far end.
     edges: Vec<u32>,
-}
-
-/// Offset of cell corner `c` (bit 0: +x, bit 1: +y, bit 2: +z) in cell units.
-#[inline]
-fn corner(c: usize) -> DVec3 {
-    DVec3::new((c & 1) as f64, ((c >> 1) & 1) as f64, (c >> 2) as f64)
 }
 
 /// One block: fill its samples with `fill`, then its crossed cells (with vertices) and edges.
@@ -92,11 +92,7 @@ fn block_cells(
     iso: f32,
 ) -> BlockCells {
     let start = SparseLattice::block_start(key);
-    let mut out = BlockCells {
-        cells: Vec::new(),
-        positions: Vec::new(),
-        edges: Vec::new(),
-    };
+    let mut out = BlockCells::default();
     for k in 0..BLOCK {
         for j in 0..BLOCK {
             for i in 0..BLOCK {
@@ -122,32 +118,16 @@ fn block_cells(
                 if mask == 0 || mask == 0xFF {
                     continue;
                 }
-                let mut sum = DVec3::ZERO;
-                let mut n = 0u32;
-                for a in 0..8usize {
-                    for bit in [1usize, 2, 4] {
-                        let b = a | bit;
-                        if a & bit != 0 || ((mask >> a) & 1) == ((mask >> b) & 1) {
-                            continue;
-                        }
-                        let t = f64::from((iso - val[a]) / (val[b] - val[a]));
-                        let t = if t.is_finite() {
-                            t.clamp(0.0, 1.0)
-                        } else {
-                            0.5
-                        };
-                        let pa = corner(a);
-                        sum += pa + (corner(b) - pa) * t;
-                        n += 1;
-                    }
-                }
                 out.cells.push((i + BLOCK * (j + BLOCK * k)) as u16);
+                out.first.push(out.positions.len() as u32);
+                let config = cell_key(&val, mask, iso, &is_in);
+                out.keys.push(config);
                 let p = lattice.point(
                     start[0] + i as i64,
                     start[1] + j as i64,
                     start[2] + k as i64,
                 );
-                out.positions.push(p + sum / f64::from(n) * lattice.spacing);
+                cell_vertices(&val, config, iso, p, lattice.spacing, &mut out.positions);
             }
         }
     }
@@ -181,11 +161,7 @@ pub fn sparse_surface_nets(
             || vec![0f32; BLOCK_SAMPLES.pow(3)],
             |values, n| {
                 if !first(n) {
-                    return BlockCells {
-                        cells: Vec::new(),
-                        positions: Vec::new(),
-                        edges: Vec::new(),
-                    };
+                    return BlockCells::default();
                 }
                 fill(n, blocks[n], values);
                 block_cells(lattice, blocks[n], values, is_in, iso)
@@ -202,15 +178,18 @@ pub fn sparse_surface_nets(
         .iter()
         .flat_map(|b| b.positions.iter().copied())
         .collect();
-    // the vertex of the cell at global cell index `c`, if its block found one
-    let vertex = |c: [i64; 3]| -> Option<u32> {
+    // the vertex of the sheet holding cube edge `edge` of the cell at global cell index `c`,
+    // if its block found the cell
+    let vertex = |c: [i64; 3], edge: usize| -> Option<u32> {
         let key = SparseLattice::block_of(c);
         let n = *slot.get(&key)?;
         let s = SparseLattice::block_start(key);
         let local =
             ((c[0] - s[0]) + BLOCK as i64 * ((c[1] - s[1]) + BLOCK as i64 * (c[2] - s[2]))) as u16;
-        let at = found[n].cells.binary_search(&local).ok()?;
-        Some(offsets[n] + at as u32)
+        let b = &found[n];
+        let at = b.cells.binary_search(&local).ok()?;
+        let sheet = cell_sheets(b.keys[at]).sheet_of_edge[edge];
+        (sheet != NO_SHEET).then(|| offsets[n] + b.first[at] + u32::from(sheet))
     };
     let tris: Vec<Vec<[u32; 3]>> = (0..found.len())
         .into_par_iter()
@@ -233,7 +212,7 @@ pub fn sparse_surface_nets(
                     let mut m = p;
                     m[b] -= db;
                     m[c] -= dc;
-                    vertex(m)
+                    vertex(m, edge_id(a, (db as usize) << b | (dc as usize) << c))
                 };
                 let (Some(q0), Some(q1), Some(q2), Some(q3)) =
                     (at(1, 1), at(0, 1), at(0, 0), at(1, 0))

@@ -260,3 +260,78 @@ fn sparse_sphere_equals_the_dense_one() {
     assert!((s.volume() / d.volume() - 1.0).abs() < 1e-12);
     assert!((s.area() / d.area() - 1.0).abs() < 1e-12);
 }
+
+/// A grid of `dims` samples 1 apart, `outside` except the `inside` samples (`inside_value`).
+fn hand_grid(dims: [usize; 3], inside: &[[usize; 3]], values: (f32, f32)) -> ScalarGrid {
+    let mut v = vec![values.1; dims[0] * dims[1] * dims[2]];
+    for &[i, j, k] in inside {
+        v[i + dims[0] * (j + dims[1] * k)] = values.0;
+    }
+    ScalarGrid::new(DVec3::ZERO, 1.0, dims, v).unwrap()
+}
+
+/// The same samples on the sparse grid (one block covers them).
+fn sparse_of(grid: &ScalarGrid, outside: f32) -> deep_trails::geom::IsoSurface {
+    let lattice = SparseLattice {
+        origin: grid.origin(),
+        spacing: grid.spacing(),
+    };
+    let [nx, ny, nz] = grid.dims();
+    let fill = |_: usize, _: BlockKey, v: &mut [f32]| {
+        for k in 0..BLOCK_SAMPLES {
+            for j in 0..BLOCK_SAMPLES {
+                for i in 0..BLOCK_SAMPLES {
+                    v[sample_index(i, j, k)] = if i < nx && j < ny && k < nz {
+                        grid.values()[grid.index(i, j, k)]
+                    } else {
+                        outside
+                    };
+                }
+            }
+        }
+    };
+    sparse_surface_nets(&lattice, &[[0, 0, 0]], fill, 0.0, Inside::Below)
+}
+
+/// Two inside samples on the diagonal of a grid face, and two on the diagonal of a cell: the
+/// ambiguous configurations where one vertex per cell joins two pieces through one vertex (a
+/// non-manifold mesh: naive surface nets give 14 or 15 vertices and a pinch). With one vertex
+/// per sheet: on the cell diagonal, and on the face diagonal when the face's bilinear saddle
+/// value (a d - b c) / (a + d - b - c) = (1 - 4) / (-2 - 4) = 0.5 lies outside, two closed
+/// manifold pieces of 8 vertices each (Euler characteristic 2 + 2); on the face diagonal with
+/// the saddle inside ((4 - 1) / (-4 - 2) = -0.5), one piece joined through the face (8 + 8 - 2
+/// vertices, Euler characteristic 2). The dense and the sparse grid agree.
+#[test]
+fn ambiguous_cells_give_one_vertex_per_sheet_and_a_manifold_mesh() {
+    let face = [[1, 1, 1], [2, 2, 1]];
+    let cell = [[1, 1, 1], [2, 2, 2]];
+    // (inside samples, inside value, outside value, pieces, vertices)
+    for (inside, values, pieces, vertices) in [
+        (face, (-1.0, 2.0), 2, 16),
+        (cell, (-1.0, 2.0), 2, 16),
+        (cell, (-2.0, 1.0), 2, 16),
+        (face, (-2.0, 1.0), 1, 14),
+    ] {
+        let grid = hand_grid([4, 4, 4], &inside, values);
+        for (name, s) in [
+            ("dense", surface_nets(&grid, 0.0, Inside::Below)),
+            ("sparse", sparse_of(&grid, values.1)),
+        ] {
+            let mesh = PolyMesh {
+                positions: s.positions.clone(),
+                triangles: s.triangles.clone(),
+                quads: Vec::new(),
+            };
+            let t = topology(&mesh);
+            let case = format!("{name} {inside:?} {values:?}: {t:?}");
+            assert!(t.watertight(), "{case}");
+            assert_eq!(t.nonmanifold_edges, 0, "{case}");
+            assert_eq!(t.nonmanifold_vertices, 0, "{case}");
+            assert_eq!(t.misoriented_edges, 0, "{case}");
+            assert_eq!(t.components, pieces, "{case}");
+            assert_eq!(t.euler, 2 * pieces as i64, "{case}");
+            assert_eq!(s.positions.len(), vertices, "{case}");
+            assert!(s.volume() > 0.0, "{case}");
+        }
+    }
+}
