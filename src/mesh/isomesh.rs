@@ -53,6 +53,9 @@ pub struct Isomesh {
     /// Largest narrow band (sampled blocks x 16^3 samples, about 10 ns each); a larger one is
     /// refused with a spacing that fits [samples].
     pub max_samples: u64,
+    /// Also write `isomesh.stl` (binary, 50 bytes a triangle) beside `isomesh.glb` (indexed,
+    /// about 20 bytes a triangle) [-].
+    pub stl: bool,
 }
 }
 
@@ -63,6 +66,7 @@ impl Default for Isomesh {
             spacing: 0.0,
             blend: 0.5,
             max_samples: 2_000_000_000,
+            stl: true,
         }
     }
 }
@@ -139,6 +143,8 @@ pub struct ShellIsomesh {
     pub mesh: PolyMesh,
     /// What was measured.
     pub report: IsomeshReport,
+    /// Whether `isomesh.stl` is written too.
+    pub stl: bool,
 }
 
 /// Capsules of one radius around straight segments [m].
@@ -542,7 +548,7 @@ fn validate(p: &Isomesh) -> Result<(), SystemError> {
 impl SimSystem for Isomesh {
     const NAME: &'static str = "Isomesh";
     const PHASE: Phase = Phase::Finish;
-    const DOC: &'static str = "The shell (offset by half its thickness) and the ornament's ribs fused by a smooth union into one closed mesh (isomesh.stl, isomesh.glb).";
+    const DOC: &'static str = "The shell (offset by half its thickness) and the ornament's ribs fused by a smooth union into one closed mesh (isomesh.glb, and isomesh.stl unless stl: false).";
     fn needs(&self, world: &World) -> Vec<Need> {
         if world.contains_resource::<super::ShellMesh>() {
             return Vec::new();
@@ -595,7 +601,11 @@ impl SimSystem for Isomesh {
                                 report.nonmanifold_vertices
                             );
                         }
-                        commands.insert_resource(ShellIsomesh { mesh, report });
+                        commands.insert_resource(ShellIsomesh {
+                            mesh,
+                            report,
+                            stl: p.stl,
+                        });
                     }
                     Err(e) => fault.raise(format!("Isomesh: {e}")),
                 }

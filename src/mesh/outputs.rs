@@ -34,17 +34,20 @@ pub fn mesh_section(world: &World) -> Option<Value> {
     serde_json::to_value(&m.report).ok()
 }
 
-/// `isomesh.stl` (binary) and `isomesh.glb` of the fused shell and ribs.
+/// `isomesh.stl` (binary; unless the stage said `stl: false`) and `isomesh.glb` of the fused
+/// shell and ribs.
 pub fn isomesh_files(world: &World) -> Result<Option<Files>, OutputError> {
     let Some(iso) = world.get_resource::<super::isomesh::ShellIsomesh>() else {
         return Ok(None);
     };
-    let stl = encode_stl(&iso.mesh).map_err(|e| OutputError::encode("isomesh.stl", e))?;
+    let mut files = Vec::new();
+    if iso.stl {
+        let stl = encode_stl(&iso.mesh).map_err(|e| OutputError::encode("isomesh.stl", e))?;
+        files.push(("isomesh.stl".into(), stl));
+    }
     let glb = encode_glb(&iso.mesh).map_err(|e| OutputError::encode("isomesh.glb", e))?;
-    Ok(Some(vec![
-        ("isomesh.stl".into(), stl),
-        ("isomesh.glb".into(), glb),
-    ]))
+    files.push(("isomesh.glb".into(), glb));
+    Ok(Some(files))
 }
 
 /// The `isomesh` section: what the isomesh measured.
