@@ -2,13 +2,14 @@
 //! ornament network turned into a stiffened carbon-fibre shell part (the ribs), run under the
 //! same supports and load; bare and ornamented results side by side.
 //!
-//! A rib is a round carbon bar of radius r lying on the shell along a network line. The
-//! elements under the line (one strip, about one element of width w wide) carry shell and bar
-//! together as one equivalent plate, the stiffened-plate smearing of Timoshenko &
-//! Woinowsky-Krieger (Theory of Plates and Shells, 2nd ed. 1959, section 86: a plate with ribs
-//! a apart has rigidity E h^3 / 12 + E' I / a, I the rib's second moment about the section's
-//! neutral axis): the strip keeps the axial rigidity, the bending rigidity and the mass per
-//! area of shell plus bar, so a rib adds the weight of its carbon alone, and its stiffness.
+//! A rib is a round carbon bar of radius r along a network line, centred on the shell's
+//! mid-surface as the isomesh fuses it. The elements under the line (one strip, about one
+//! element of width w wide) carry shell and bar together as one equivalent plate, the
+//! stiffened-plate smearing of Timoshenko & Woinowsky-Krieger (Theory of Plates and Shells, 2nd
+//! ed. 1959, section 86: a plate with ribs a apart has rigidity E h^3 / 12 + E' I / a, I the
+//! rib's second moment about the section's neutral axis): the strip keeps the axial rigidity,
+//! the bending rigidity and the mass per area of shell plus bar, so a rib adds the weight of
+//! its carbon less the shell it replaces, and its stiffness.
 //! (An earlier model gave the strip the bar's diameter as a solid carbon plate: 20 times the
 //! bar's weight over an element's width; on a four-point canopy that weight, on ribs that did
 //! not bridge to the supports, pushed the shell through a fold, 0.33 m to 1.56 m.)
@@ -103,7 +104,7 @@ pub struct OrnamentSummary {
     pub max_von_mises_bare: f64,
     /// Largest von Mises stress of the ornamented shell [Pa].
     pub max_von_mises_ornamented: f64,
-    /// Mass of the ribs over the mass of the bare shell [1].
+    /// Mass of the ribs' carbon over the mass of the bare shell [1].
     pub ornament_mass_fraction: f64,
     /// Share of the ornamented structure's strain energy held by the ribs: in each rib strip
     /// the bar's part of the stretching and bending energy by its part of the strip's axial
@@ -219,15 +220,22 @@ pub fn rib_elements(model: &Model, net: &OrnamentNetwork, half_width: f64) -> Ve
 }
 
 /// The equivalent plate of a shell (modulus `shell.1`, thickness `t`, density `shell.0`)
-/// stiffened by a round bar of radius `r` (modulus `bar.1`, density `bar.0`) lying on it,
-/// smeared over a strip of width `w` (Timoshenko & Woinowsky-Krieger 1959, section 86): axial
-/// rigidity S = E t + E' A / w, neutral axis z = (E' A e / w) / S with the bar's centre e =
-/// t / 2 + r above the mid-surface, bending rigidity
-/// D = E (t^3 / 12 + t z^2) + E' (pi r^4 / 4 + A (e - z)^2) / w, mass per area
-/// m = rho t + rho' A / w; the plate of thickness sqrt(12 D / S), modulus S / thickness and
-/// density m / thickness has all three. The bar's parts of the rigidities, (E' A / w) / S and
-/// E' (pi r^4 / 4 + A (e - z)^2) / w / D, are its shares of the strip's stretching and bending
-/// energy.
+/// stiffened by a round bar of radius `r` (modulus `bar.1`, density `bar.0`) centred on its
+/// mid-surface, as the isomesh builds it (capsules around the network's lines, which lie on the
+/// mid-surface), smeared over a strip of width `w` (Timoshenko & Woinowsky-Krieger 1959,
+/// section 86). The bar replaces the shell inside it: the slab |z| <= t / 2 cut by the bar's
+/// circle has area a = 2 (p sqrt(r^2 - p^2) + r^2 asin(p / r)) and second moment
+/// i = (p (2 p^2 - r^2) sqrt(r^2 - p^2) + r^4 asin(p / r)) / 2 with p = t / 2 (the whole
+/// circle, pi r^2 and pi r^4 / 4, when r <= p). The section is symmetric, its neutral axis the
+/// mid-surface: axial rigidity S = E (t - a / w) + E' pi r^2 / w, bending rigidity
+/// D = E (t^3 / 12 - i / w) + E' pi r^4 / (4 w), mass per area m = rho (t - a / w) +
+/// rho' pi r^2 / w; the plate of thickness sqrt(12 D / S), modulus S / thickness and density
+/// m / thickness has all three. The bar's parts of the rigidities, (E' pi r^2 / w) / S and
+/// (E' pi r^4 / (4 w)) / D, are its shares of the strip's stretching and bending energy.
+///
+/// (The bar was earlier set on top of the shell, centre t / 2 + r above the mid-surface: a
+/// T-section whose neutral axis lies near the bar, where the shell acts as a flange holding a
+/// third of the strip's bending energy; not the shape the isomesh makes.)
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StiffenedPlate {
     /// Thickness [m].
@@ -238,8 +246,22 @@ pub struct StiffenedPlate {
     pub density: f64,
     /// The bar's part of the axial rigidity S [1].
     pub bar_axial_share: f64,
-    /// The bar's part of the bending rigidity D about the neutral axis [1].
+    /// The bar's part of the bending rigidity D [1].
     pub bar_bending_share: f64,
+}
+
+/// Area and second moment about the mid-plane of the slab |z| <= p cut by a circle of radius
+/// `r` centred on the mid-plane [m^2, m^4] (see [`StiffenedPlate::new`]).
+pub fn slab_in_circle(p: f64, r: f64) -> (f64, f64) {
+    use std::f64::consts::PI;
+    if r <= p {
+        return (PI * r * r, PI * r.powi(4) / 4.0);
+    }
+    let (root, angle) = ((r * r - p * p).sqrt(), (p / r).asin());
+    (
+        2.0 * (p * root + r * r * angle),
+        0.5 * (p * (2.0 * p * p - r * r) * root + r.powi(4) * angle),
+    )
 }
 
 impl StiffenedPlate {
@@ -247,18 +269,18 @@ impl StiffenedPlate {
     pub fn new(shell: (f64, f64), t: f64, bar: (f64, f64), r: f64, w: f64) -> Self {
         let ((rho, e), (rho_b, e_b)) = (shell, bar);
         let area = std::f64::consts::PI * r * r;
-        let ecc = 0.5 * t + r;
-        let s = e * t + e_b * area / w;
-        let z = e_b * area * ecc / w / s;
-        let d_bar = e_b * (std::f64::consts::PI * r.powi(4) / 4.0 + area * (ecc - z).powi(2)) / w;
-        let d = e * (t.powi(3) / 12.0 + t * z * z) + d_bar;
-        let m = rho * t + rho_b * area / w;
+        let (a_in, i_in) = slab_in_circle(0.5 * t, r);
+        let s_bar = e_b * area / w;
+        let d_bar = e_b * std::f64::consts::PI * r.powi(4) / 4.0 / w;
+        let s = e * (t - a_in / w) + s_bar;
+        let d = e * (t.powi(3) / 12.0 - i_in / w) + d_bar;
+        let m = rho * (t - a_in / w) + rho_b * area / w;
         let thickness = (12.0 * d / s).sqrt();
         Self {
             thickness,
             modulus: s / thickness,
             density: m / thickness,
-            bar_axial_share: e_b * area / w / s,
+            bar_axial_share: s_bar / s,
             bar_bending_share: d_bar / d,
         }
     }
@@ -406,6 +428,11 @@ fn run_ornament(world: &mut World, p: &OrnamentAnalysis) -> Result<(), String> {
         }
     };
     let thickness = plate.thickness;
+    let carbon_per_area = if width > 0.0 {
+        m.density * std::f64::consts::PI * radius * radius / width
+    } else {
+        0.0
+    };
     let model = ornamented_model(&bare.model, &rib, plate, nu);
     let progress = crate::sim::Progress::of(world);
     let mut fe_world = World::new();
@@ -433,8 +460,8 @@ fn run_ornament(world: &mut World, p: &OrnamentAnalysis) -> Result<(), String> {
             // the bar's part of the strip's energy, not the whole strip's
             rib_energy += plate.bar_energy(&u);
             strip_energy += u.total();
-            // the carbon alone: the rib element's mass less the shell it replaces
-            rib_mass += element_mass(state, e) - bare_masses.get(e).copied().unwrap_or(0.0);
+            // the carbon: its part of the strip's mass per area
+            rib_mass += element_mass(state, e) * carbon_per_area / (plate.density * thickness);
         }
     }
     let (u_bare, vm_bare) = final_maxima(&bare.results);

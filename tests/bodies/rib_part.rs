@@ -116,25 +116,54 @@ fn a_two_part_model_reads_back_from_its_deck() {
 #[test]
 fn stiffened_plate_keeps_mass_axial_and_bending_rigidity() {
     let (shell, t) = ((1950.0, 13e9), 0.004);
-    let bare = StiffenedPlate::new(shell, t, (1536.0, 54e9), 0.0, 0.13);
+    let bar = (1536.0, 54e9);
+    let bare = StiffenedPlate::new(shell, t, bar, 0.0, 0.13);
     assert!((bare.thickness - t).abs() < 1e-15 && (bare.modulus - 13e9).abs() < 1e-3);
     assert!((bare.density - 1950.0).abs() < 1e-9);
+    // the strip's cross-section summed cell by cell (midpoint rule, 0.02 mm cells): the bar's
+    // circle, centred on the mid-surface, and the shell outside it
     let (r, w) = (0.015, 0.13);
-    let p = StiffenedPlate::new(shell, t, (1536.0, 54e9), r, w);
-    let a = std::f64::consts::PI * r * r;
-    let mass = 1950.0 * t + 1536.0 * a / w;
-    let axial = 13e9 * t + 54e9 * a / w;
-    assert!((p.density * p.thickness / mass - 1.0).abs() < 1e-12);
-    assert!((p.modulus * p.thickness / axial - 1.0).abs() < 1e-12);
-    // bending rigidity about the mid-surface less the shift to the neutral axis,
-    // D = D_mid - S z^2 with z = first moment / S (parallel-axis theorem)
-    let e = 0.5 * t + r;
-    let first = 54e9 * a * e / w;
-    let d_mid =
-        13e9 * t.powi(3) / 12.0 + 54e9 * (std::f64::consts::PI * r.powi(4) / 4.0 + a * e * e) / w;
-    let d = d_mid - first * first / axial;
-    let plate_d = p.modulus * p.thickness.powi(3) / 12.0;
-    assert!((plate_d / d - 1.0).abs() < 1e-9, "{plate_d} {d}");
-    // a 15 mm bar on a 4 mm shell over 0.13 m: about 400 times the shell's bending rigidity
-    assert!(plate_d / (13e9 * t.powi(3) / 12.0) > 100.0);
+    let p = StiffenedPlate::new(shell, t, bar, r, w);
+    let h = 2e-5;
+    let (mut axial, mut bending, mut mass, mut bar_axial, mut bar_bending) =
+        (0.0, 0.0, 0.0, 0.0, 0.0);
+    let (ny, nz) = ((w / h).round() as i64, (2.0 * r / h).round() as i64);
+    for iy in 0..ny {
+        let y = -0.5 * w + (iy as f64 + 0.5) * h;
+        for iz in 0..nz {
+            let z = -r + (iz as f64 + 0.5) * h;
+            let (rho, e, is_bar) = if y * y + z * z <= r * r {
+                (bar.0, bar.1, true)
+            } else if z.abs() <= 0.5 * t {
+                (shell.0, shell.1, false)
+            } else {
+                continue;
+            };
+            let da = h * h / w;
+            axial += e * da;
+            bending += e * z * z * da;
+            mass += rho * da;
+            if is_bar {
+                bar_axial += e * da;
+                bar_bending += e * z * z * da;
+            }
+        }
+    }
+    eprintln!(
+        "section sums: S {axial:.4e} vs {:.4e}, D {bending:.4e} vs {:.4e}, m {mass:.4} vs {:.4}",
+        p.modulus * p.thickness,
+        p.modulus * p.thickness.powi(3) / 12.0,
+        p.density * p.thickness
+    );
+    // the cells resolve the circle's rim and the slab's faces to about 0.1 %
+    let close = |a: f64, b: f64| (a / b - 1.0).abs() < 2e-3;
+    assert!(close(p.density * p.thickness, mass));
+    assert!(close(p.modulus * p.thickness, axial));
+    assert!(close(p.modulus * p.thickness.powi(3) / 12.0, bending));
+    assert!(close(p.bar_axial_share, bar_axial / axial));
+    assert!(close(p.bar_bending_share, bar_bending / bending));
+    // a 15 mm bar in a 4 mm shell over 0.13 m: about 240 times the shell's bending rigidity,
+    // nearly all of it the bar's
+    assert!(p.modulus * p.thickness.powi(3) / 12.0 / (13e9 * t.powi(3) / 12.0) > 100.0);
+    assert!(p.bar_bending_share > 0.99 && p.bar_axial_share > 0.8);
 }
