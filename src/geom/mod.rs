@@ -22,8 +22,8 @@ pub mod normal;
 pub mod orient;
 pub mod point_index;
 pub mod surface_nets;
-pub mod surface_nets_sparse;
 pub mod surface_nets_sheets;
+pub mod surface_nets_sparse;
 pub mod union_find;
 
 pub use closest_point::closest_point_on_triangle;

@@ -15,9 +15,10 @@
 //! when it may reach the grid's faces. With one vertex per sheet every vertex is one fan and
 //! an edge joins two cells across one face along one sheet, so the mesh is a 2-manifold also
 //! where a cell holds two pieces of the surface (two features closer than a cell, a face with
-//! its inside corners on one diagonal); the one exception left is a face whose two inside
-//! corners are joined through both cells beside it (a tunnel of the inside narrower than a
-//! cell around the face), where four triangles share an edge. Vertex order is z-major (then
+//! its inside corners on one diagonal); the one exception left is a face the level crosses
+//! twice whose two crossings belong to one sheet in both cells beside it (e.g. two inside
+//! samples on a face diagonal, joined across the face by the decider and nowhere else): the
+//! two cells' vertices then share an edge of four triangles. Vertex order is z-major (then
 //! y, then x, then sheet) and triangle order follows the grid edges, so the output does not
 //! depend on the thread count. The cells are processed in parallel, one z layer per task.
 //!
@@ -372,7 +373,11 @@ pub(super) fn cell_vertices(
         }
         let (a, b) = edge_corners(id);
         let t = f64::from((iso - val[a]) / (val[b] - val[a]));
-        let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.5 };
+        let t = if t.is_finite() {
+            t.clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
         let pa = corner(a);
         sum[sheet as usize] += pa + (corner(b) - pa) * t;
         n[sheet as usize] += 1;
