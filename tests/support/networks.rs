@@ -132,3 +132,13 @@ pub fn rasterise(layout: &Layout, dims: [usize; 3], radius: f64, peak: f32) -> V
     }
     field
 }
+
+/// A cube grid of `n` voxels a side, 1 m voxels, corner at the origin: the frame of the
+/// hand-drawn masks and skeletons of the network-analysis tests.
+pub fn unit_cube_grid(n: usize) -> deep_trails::trails::network::grid::Grid {
+    deep_trails::trails::network::grid::Grid {
+        dims: [n, n, n],
+        origin: DVec3::ZERO,
+        voxel_size: 1.0,
+    }
+}

@@ -6,13 +6,7 @@ use glam::DVec3;
 
 use deep_trails::trails::network::mask::*;
 
-fn grid(n: usize) -> Grid {
-    Grid {
-        dims: [n, n, n],
-        origin: DVec3::ZERO,
-        voxel_size: 1.0,
-    }
-}
+use crate::support::networks::unit_cube_grid as grid;
 
 #[test]
 fn a_hollow_ball_is_filled_and_an_open_cup_is_not() {

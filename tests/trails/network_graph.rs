@@ -1,18 +1,10 @@
 //! Tests of `trails::network::graph` (the skeleton graph).
 
-use deep_trails::trails::network::grid::Grid;
 use deep_trails::trails::network::simplify::Measure;
-use glam::DVec3;
 
 use deep_trails::trails::network::graph::*;
 
-fn grid(n: usize) -> Grid {
-    Grid {
-        dims: [n, n, n],
-        origin: DVec3::ZERO,
-        voxel_size: 1.0,
-    }
-}
+use crate::support::networks::unit_cube_grid as grid;
 
 #[test]
 fn a_digital_y_has_one_junction_and_three_branches() {
