@@ -54,7 +54,71 @@ fn c_loop(threads: usize) -> Option<f64> {
         .find_map(|l| l.split(": ").nth(1)?.split(' ').next()?.parse::<f64>().ok())
 }
 
+/// A small scene with cues, a closed field, random turns and a population shrinkage, run for
+/// 60 steps: every path of the kernels (sorting, despawn reordering, walls, deposits).
+const CHECK_SCENE: &str = r#"Scene(
+    name: "check",
+    seed: 7,
+    field: Field(dims: (72, 64, 48), voxel_size: 0.05, boundary: Closed),
+    stages: [Stage(
+        name: "trails",
+        spawn: [
+            Cues(cues: [
+                Sphere(center: (1.0, 1.0, 1.2), radius: 0.1, stimulus: 5.0, weight: 1.0),
+                Sphere(center: (2.6, 2.2, 1.0), radius: 0.1, stimulus: 5.0, weight: 1.0),
+            ]),
+            Agents(count: 30000),
+        ],
+        run: Steps(60),
+        systems: [EmitCues(), Sense(sensors: 17, angle_deg: 45.0, offset: 9.0, turn_deg: 45.0), Move(random_turn: 0.05), Deposit(), Diffuse(stencil: N26, evaporation: 0.1), Shrink(from_step: 20, to_step: 40, to_count: 20000)],
+    )],
+)"#;
+
+/// FNV-1a over bytes.
+fn fnv(h: u64, bytes: &[u8]) -> u64 {
+    bytes
+        .iter()
+        .fold(h, |h, &b| (h ^ b as u64).wrapping_mul(0x100000001b3))
+}
+
+/// With `DT_BITS_CHECK` set: run [`CHECK_SCENE`] and print a hash of the field bytes and of
+/// the agents' positions and headings (by stable id), to compare builds and thread counts.
+fn bits_check() {
+    let mut sim = Simulation::from_scene_str(CHECK_SCENE).expect("check scene");
+    while sim.step().unwrap() {}
+    let w = sim.world_mut();
+    let field: Vec<u8> = w
+        .resource::<VoxelField>()
+        .values()
+        .iter()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    let mut q = w.query::<(&StableId, &Position, &Heading)>();
+    let mut a: Vec<(u64, [f32; 6])> = q
+        .iter(w)
+        .map(|(id, p, h)| (id.0, [p.0.x, p.0.y, p.0.z, h.0.x, h.0.y, h.0.z]))
+        .collect();
+    a.sort_by_key(|x| x.0);
+    let mut h = 0xcbf29ce484222325;
+    for (id, v) in &a {
+        h = fnv(h, &id.to_le_bytes());
+        for x in v {
+            h = fnv(h, &x.to_le_bytes());
+        }
+    }
+    println!(
+        "bits check: {} agents, field {:016x}, agents {h:016x}, threads {}",
+        a.len(),
+        fnv(0xcbf29ce484222325, &field),
+        rayon::current_num_threads()
+    );
+}
+
 fn bench(c: &mut Criterion) {
+    if std::env::var_os("DT_BITS_CHECK").is_some() {
+        bits_check();
+        return;
+    }
     let mut sim = Simulation::from_scene_str(SCENE).expect("bench scene");
     {
         let w = sim.world_mut();

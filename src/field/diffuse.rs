@@ -163,7 +163,7 @@ impl VoxelField {
                 };
                 SCRATCH.with(|cell| {
                     let mut scratch = cell.borrow_mut();
-                    scratch.resize(plane + 2 * nx, 0.0);
+                    scratch.resize(plane + 2 * nx * STRIP_ROWS, 0.0);
                     let (pz, rows) = scratch.split_at_mut(plane);
                     // The pairs (y, z - 1) + (y, z + 1) of every row of the plane, once: each
                     // is the two z-faces of row y and half the edges of rows y - 1 and y + 1.
@@ -172,7 +172,9 @@ impl VoxelField {
                         pair_sums(&mut pz[y * nx..(y + 1) * nx], lo, hi, wide);
                     }
                     let pz = &*pz;
-                    for y in 0..ny {
+                    // One output row with the rows it reads looked up one by one: any row of
+                    // any plane, under any boundary.
+                    let any_row = |y: usize, out: &mut [f32], rows: &mut [f32]| {
                         let at = |dy: i64| wrap(y as i64 + dy, ny, boundary);
                         let row2 = |dy: i64, dz: i64| row(at(dy)?, dz);
                         let centre = row2(0, 0).expect("centre row exists");
@@ -181,7 +183,6 @@ impl VoxelField {
                         let pz_row =
                             |y: Option<usize>| y.map_or(zeros, |y| &pz[y * nx..(y + 1) * nx]);
                         let pairs = [pz_row(at(-1)), pz_row(Some(y)), pz_row(at(1))];
-                        let out = &mut out_plane[y * nx..(y + 1) * nx];
                         let sweep = Sweep {
                             c0: centre,
                             faces: &faces,
@@ -193,12 +194,149 @@ impl VoxelField {
                             wide,
                         };
                         sweep_row(out, &sweep, rows);
+                    };
+                    let inner =
+                        boundary != Boundary::Periodic && z > 0 && z + 1 < nz && ny >= 3 && nx >= 3;
+                    if !inner {
+                        for (y, out) in out_plane.chunks_mut(nx).enumerate() {
+                            any_row(y, out, rows);
+                        }
+                        return;
+                    }
+                    any_row(0, &mut out_plane[..nx], rows);
+                    any_row(ny - 1, &mut out_plane[(ny - 1) * nx..], rows);
+                    let planes = Planes {
+                        below: &src[(z - 1) * plane..z * plane],
+                        centre: &src[z * plane..(z + 1) * plane],
+                        above: &src[(z + 1) * plane..(z + 2) * plane],
+                        pairs: pz,
+                        nx,
+                    };
+                    let mut ya = 1;
+                    while ya + 1 < ny {
+                        let yb = (ya + STRIP_ROWS).min(ny - 1);
+                        planes.strip(
+                            &mut out_plane[ya * nx..yb * nx],
+                            ya,
+                            yb,
+                            rows,
+                            c,
+                            boundary,
+                            wide,
+                        );
+                        ya = yb;
                     }
                 });
             });
         self.data = dst;
         self.back = src;
         self.apply_mask();
+    }
+}
+
+/// Rows of a plane swept as one run of voxels by [`Planes::strip`]: their face and edge sums
+/// stay in L1 (2 x 16 rows of 256 voxels are 32 KiB).
+const STRIP_ROWS: usize = 16;
+
+/// The three source planes around an inner plane (0 < z < nz - 1) of a field without periodic
+/// faces, and the plane's z pair sums.
+struct Planes<'a> {
+    below: &'a [f32],
+    centre: &'a [f32],
+    above: &'a [f32],
+    pairs: &'a [f32],
+    nx: usize,
+}
+
+impl Planes<'_> {
+    /// The output rows `ya..yb` (all with a row above and below in the plane) into `out`.
+    ///
+    /// Every voxel away from the x faces has all 26 neighbours, and then its row's
+    /// [`interior`] formula reads only the rows above and below and the pair sums, at x - 1,
+    /// x and x + 1: shifting by whole rows, the strip is one run of voxels through the same
+    /// formula, without the per-row set-up (measured: a fifth of the sweep went into the
+    /// per-row set-up and the two end voxels of each row). The end voxels, where the run
+    /// wrapped to the neighbouring row, are then written by [`end_voxel`], the same
+    /// arithmetic [`sweep_row`] does for them. Same bits as [`sweep_row`] row by row.
+    #[allow(clippy::too_many_arguments)]
+    fn strip(
+        &self,
+        out: &mut [f32],
+        ya: usize,
+        yb: usize,
+        scratch: &mut [f32],
+        c: Coefficients,
+        boundary: Boundary,
+        wide: bool,
+    ) {
+        let nx = self.nx;
+        let (base, m) = (ya * nx, (yb - ya) * nx);
+        let (fs, es) = scratch[..2 * m].split_at_mut(m);
+        let z0 = self.centre;
+        let c0 = &z0[base..base + m];
+        let f = [
+            &z0[base - nx..base - nx + m],
+            &z0[base + nx..base + nx + m],
+            c0,
+            c0,
+        ];
+        let p = self.pairs;
+        let pairs = [
+            &p[base - nx..base - nx + m],
+            &p[base..base + m],
+            &p[base + nx..base + nx + m],
+        ];
+        // All four faces and four edge rows present: 6 faces, 12 edges, 8 corners.
+        let k = (6.0, 12.0, 8.0);
+        #[cfg(target_arch = "x86_64")]
+        if wide {
+            // SAFETY: `wide` is only true where AVX2 was detected (`wide_lanes`).
+            unsafe { interior_wide(out, c0, f, pairs, fs, es, c, k) };
+        } else {
+            interior(out, c0, f, pairs, fs, es, c, k);
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            let _ = wide;
+            interior(out, c0, f, pairs, fs, es, c, k);
+        }
+        let closed = boundary == Boundary::Closed;
+        for y in ya..yb {
+            let (first, last) = (y * nx, y * nx + nx - 1);
+            out[first - base] = self.end_voxel(first, first + 1, c, closed);
+            out[last - base] = self.end_voxel(last, last - 1, c, closed);
+        }
+    }
+
+    /// Voxel `i` at an x face of a row with all four face rows (its x neighbour in the row
+    /// is `o`, the other one is outside): [`sweep_row`]'s end-voxel sums, term by term in the
+    /// same order (faces (y-1), (y+1), (z-1), (z+1), then edges (y-1,z-1), (y-1,z+1),
+    /// (y+1,z-1), (y+1,z+1)), so the same bits.
+    #[inline]
+    fn end_voxel(&self, i: usize, o: usize, c: Coefficients, closed: bool) -> f32 {
+        let (z0, zm, zp, nx) = (self.centre, self.below, self.above, self.nx);
+        // A row's sum over the x neighbours that exist, as `sweep_row` accumulates it.
+        let side = |r: &[f32], j: usize| 0.0 + r[j];
+        let (up, dn, oup, odn) = (i - nx, i + nx, o - nx, o + nx);
+        let u = z0[i];
+        let sf = side(z0, o) + z0[up] + z0[dn] + zm[i] + zp[i];
+        let se = 0.0
+            + side(z0, oup)
+            + side(z0, odn)
+            + side(zm, o)
+            + side(zp, o)
+            + zm[up]
+            + zp[up]
+            + zm[dn]
+            + zp[dn];
+        let sc = 0.0 + side(zm, oup) + side(zp, oup) + side(zm, odn) + side(zp, odn);
+        // Closed faces count only the neighbours that exist; absorbing ones all 26.
+        let (nf, ne, nc) = if closed {
+            (5.0, 8.0, 4.0)
+        } else {
+            (6.0, 12.0, 8.0)
+        };
+        c.keep * (u + c.face * (sf - nf * u) + c.edge * (se - ne * u) + c.corner * (sc - nc * u))
     }
 }
 
