@@ -6,6 +6,9 @@
 //! count and their ratio (the figure of merit; target >= 0.5).
 //!
 //! `cargo bench --features bench --bench agent_step -- --warm-up-time 1 --measurement-time 3 --sample-size 10`
+//!
+//! `DT_BITS_CHECK=1` (with `RAYON_NUM_THREADS=1` or `2`) runs only the small check scene and
+//! prints hashes of its field and agents: a kernel change must leave them unchanged.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use deep_trails::prelude::*;

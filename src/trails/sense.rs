@@ -12,6 +12,7 @@ use bevy_ecs::prelude::*;
 use glam::Vec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
 
 crate::sim_params! {
 /// Sensing and turning parameters (Jones 2010 symbols in brackets).
@@ -113,13 +114,9 @@ impl SimSystem for Sense {
                 if resort {
                     locality_order(&field, scratch, &mut order);
                 }
-                out.resize(n, Vec3::ZERO);
-                kernel.run_ordered(&field, scratch, &order, out);
-                // Back to query order (the headings of `scratch` are not needed any more).
-                for (&i, &h) in order.iter().zip(out.iter()) {
-                    scratch[i as usize].1 = h;
-                }
-                for ((_, mut h), &(_, new)) in agents.iter_mut().zip(scratch.iter()) {
+                kernel.run_scattered(&field, scratch, &order, out);
+                for ((_, mut h), slot) in agents.iter_mut().zip(out.iter()) {
+                    let new = slot.get();
                     if h.0 != new {
                         h.0 = new;
                     }
@@ -158,6 +155,9 @@ pub struct SenseKernel {
     /// Per sensor, cos and sin of its turn angle `polar x RA / SA` (computed once: the cone has
     /// only one polar angle per ring).
     turn_cs: Vec<(f32, f32)>,
+    /// The first 17 local sensor directions by component (x, y, z), zero-padded: the layout
+    /// the sensor loop of [`cone_voxels`](Self::cone_voxels) runs across in vector lanes.
+    soa: [[f32; 17]; 3],
 }
 
 /// Agents per parallel work item (fixed, so the split never depends on the thread count).
@@ -177,12 +177,17 @@ impl SenseKernel {
                 (a.cos(), a.sin())
             })
             .collect();
+        let mut soa = [[0f32; 17]; 3];
+        for (j, d) in cone.local.iter().take(17).enumerate() {
+            (soa[0][j], soa[1][j], soa[2][j]) = (d.x, d.y, d.z);
+        }
         Self {
             cone,
             offset: p.offset,
             ra_over_sa,
             threshold: p.threshold,
             turn_cs,
+            soa,
         }
     }
 
@@ -219,8 +224,9 @@ impl SenseKernel {
         super::sensor::turn_by(w, best_dir, ca, sa)
     }
 
-    /// New headings for all agents (`agents[i] = (position, heading)`), visited in `order`,
-    /// written to `out[i]`. See [`run_ordered`](Self::run_ordered).
+    /// New headings for all agents (`agents[i] = (position, heading)`), visited in `order`
+    /// (a permutation of the agents), written to `out[i]`. See
+    /// [`run_ordered`](Self::run_ordered).
     pub fn run(
         &self,
         field: &VoxelField,
@@ -228,23 +234,33 @@ impl SenseKernel {
         order: &[u32],
         out: &mut [Vec3],
     ) {
-        let mut res = vec![Vec3::ZERO; order.len()];
-        self.run_ordered(field, agents, order, &mut res);
-        for (&i, h) in order.iter().zip(res) {
-            out[i as usize] = h;
+        let mut slots = Vec::new();
+        self.run_scattered(field, agents, order, &mut slots);
+        for (o, s) in out.iter_mut().zip(&slots) {
+            *o = s.get();
         }
+    }
+
+    /// [`run`](Self::run) into `slots[i]` (resized to the agents), written from the parallel
+    /// chunks as they go: no serial scatter from visiting order to agent order after the
+    /// kernel (a cache miss per agent, one at a time).
+    pub(crate) fn run_scattered(
+        &self,
+        field: &VoxelField,
+        agents: &[(Vec3, Vec3)],
+        order: &[u32],
+        slots: &mut Vec<HeadingSlot>,
+    ) {
+        slots.resize_with(agents.len(), HeadingSlot::default);
+        let slots = &slots[..];
+        order.par_chunks(CHUNK).for_each(|chunk| {
+            self.run_chunk(field, agents, chunk, |k, h| slots[chunk[k] as usize].set(h))
+        });
     }
 
     /// New headings of the agents `order[k]`, written to `out[k]` (in visiting order).
     /// Parallel over fixed chunks of `order`; each agent's result depends only on its own
     /// state, so the output is the same for any thread count.
-    ///
-    /// Bit for bit [`sense_one`](Self::sense_one) per agent, in three passes over blocks of
-    /// [`BLOCK`] agents: the voxel of every sensor (arithmetic only), then the samples (memory
-    /// only), then the turn. Measured at 256^3 with 1 M agents: 84 % of sensing was the wait
-    /// for the samples' cache misses, one agent at a time, while the per-agent arithmetic
-    /// between the loads kept the core from having the next agent's misses in flight; the
-    /// gather pass alone issues them back to back.
     pub fn run_ordered(
         &self,
         field: &VoxelField,
@@ -252,30 +268,54 @@ impl SenseKernel {
         order: &[u32],
         out: &mut [Vec3],
     ) {
+        out.par_chunks_mut(CHUNK)
+            .zip(order.par_chunks(CHUNK))
+            .for_each(|(out, chunk)| self.run_chunk(field, agents, chunk, |k, h| out[k] = h));
+    }
+
+    /// New headings of the agents `chunk[k]`, handed to `emit(k, heading)`.
+    ///
+    /// Bit for bit [`sense_one`](Self::sense_one) per agent, in three passes over blocks of
+    /// [`BLOCK`] agents: the voxel of every sensor (arithmetic only), then the samples (memory
+    /// only), then the turn. Measured at 256^3 with 1 M agents: 84 % of sensing was the wait
+    /// for the samples' cache misses, one agent at a time, while the per-agent arithmetic
+    /// between the loads kept the core from having the next agent's misses in flight; the
+    /// gather pass alone issues them back to back.
+    fn run_chunk(
+        &self,
+        field: &VoxelField,
+        agents: &[(Vec3, Vec3)],
+        chunk: &[u32],
+        mut emit: impl FnMut(usize, Vec3),
+    ) {
         let k = self.cone.len().min(64);
         if field.len() >= OUTSIDE as usize || k > 17 {
             // Grids beyond u32 indices and cones beyond the usual 17 sensors: one pass.
-            out.par_chunks_mut(CHUNK)
-                .zip(order.par_chunks(CHUNK))
-                .for_each(|(out, chunk)| {
-                    for (o, &i) in out.iter_mut().zip(chunk) {
-                        let (p, w) = agents[i as usize];
-                        *o = self.sense_one(field, p, w);
-                    }
-                });
+            for (j, &i) in chunk.iter().enumerate() {
+                let (p, w) = agents[i as usize];
+                emit(j, self.sense_one(field, p, w));
+            }
             return;
         }
         let local = &self.cone.local[..k];
         let values = field.values();
-        out.par_chunks_mut(CHUNK)
-            .zip(order.par_chunks(CHUNK))
-            .for_each(|(out, chunk)| {
-                let mut voxels = [0u32; BLOCK * 17];
-                let mut frames = [(Vec3::ZERO, Vec3::ZERO); BLOCK];
-                let mut picks = [(0u8, 0f32); BLOCK];
-                for (out, block) in out.chunks_mut(BLOCK).zip(chunk.chunks(BLOCK)) {
-                    for (a, &i) in block.iter().enumerate() {
-                        let (p, w) = agents[i as usize];
+        let grid = Grid::of(field);
+        let wide = wide_lanes();
+        let mut voxels = [0u32; BLOCK * 17];
+        let mut frames = [(Vec3::ZERO, Vec3::ZERO); BLOCK];
+        let mut state = [(Vec3::ZERO, Vec3::ZERO); BLOCK];
+        let mut picks = [(0u8, 0f32); BLOCK];
+        for (nb, block) in chunk.chunks(BLOCK).enumerate() {
+            // The block's agents first, in one loop of independent loads: `order`
+            // visits them out of table order, and each is a cache miss.
+            for (s, &i) in state.iter_mut().zip(block) {
+                *s = agents[i as usize];
+            }
+            let state = &state[..block.len()];
+            match grid {
+                Some(grid) => self.cone_voxels(&grid, state, &mut frames, &mut voxels, wide),
+                None => {
+                    for (a, &(p, w)) in state.iter().enumerate() {
                         let (u, v) = super::sensor::frame(w);
                         frames[a] = (u, v);
                         for (slot, d) in voxels[a * k..(a + 1) * k].iter_mut().zip(local) {
@@ -284,41 +324,187 @@ impl SenseKernel {
                             *slot = voxel_of(field, p + dir * self.offset) as u32;
                         }
                     }
-                    for (a, pick) in picks[..block.len()].iter_mut().enumerate() {
-                        let s = &voxels[a * k..(a + 1) * k];
-                        let at = |j: usize| {
-                            if s[j] == OUTSIDE {
-                                -1.0
-                            } else {
-                                values[s[j] as usize]
-                            }
-                        };
-                        let mut b = 0;
-                        let mut best_val = at(0);
-                        for j in 1..k {
-                            let v = at(j);
-                            // Strict `>`: ties keep the earlier sensor, as `best` does.
-                            if v > best_val {
-                                best_val = v;
-                                b = j;
-                            }
-                        }
-                        *pick = (b as u8, best_val);
-                    }
-                    for (a, (o, &i)) in out.iter_mut().zip(block).enumerate() {
-                        let w = agents[i as usize].1;
-                        let (b, best_val) = (picks[a].0 as usize, picks[a].1);
-                        *o = if b == 0 || best_val < self.threshold || self.cone.polar[b] == 0.0 {
-                            w
-                        } else {
-                            let (u, v) = frames[a];
-                            let d = local[b];
-                            let (ca, sa) = self.turn_cs[b];
-                            super::sensor::turn_by(w, d.x * u + d.y * v + d.z * w, ca, sa)
-                        };
+                }
+            }
+            if let Some(mask) = field.mask() {
+                for s in &mut voxels[..block.len() * k] {
+                    if *s != OUTSIDE && !mask[*s as usize] {
+                        *s = OUTSIDE;
                     }
                 }
-            });
+            }
+            for (a, pick) in picks[..block.len()].iter_mut().enumerate() {
+                let s = &voxels[a * k..(a + 1) * k];
+                let at = |j: usize| {
+                    if s[j] == OUTSIDE {
+                        -1.0
+                    } else {
+                        values[s[j] as usize]
+                    }
+                };
+                let mut b = 0;
+                let mut best_val = at(0);
+                for j in 1..k {
+                    let v = at(j);
+                    // Strict `>`: ties keep the earlier sensor, as `best` does.
+                    if v > best_val {
+                        best_val = v;
+                        b = j;
+                    }
+                }
+                *pick = (b as u8, best_val);
+            }
+            for (a, &(_, w)) in state.iter().enumerate() {
+                let (b, best_val) = (picks[a].0 as usize, picks[a].1);
+                let h = if b == 0 || best_val < self.threshold || self.cone.polar[b] == 0.0 {
+                    w
+                } else {
+                    let (u, v) = frames[a];
+                    let d = local[b];
+                    let (ca, sa) = self.turn_cs[b];
+                    super::sensor::turn_by(w, d.x * u + d.y * v + d.z * w, ca, sa)
+                };
+                emit(nb * BLOCK + a, h);
+            }
+        }
+    }
+}
+
+/// One agent's new heading, written from any thread: three relaxed atomic stores of the
+/// components' bits (plain stores on x86-64), so the parallel chunks can each write their
+/// agents' slots in agent order without `unsafe`. Each agent is written by one chunk.
+#[derive(Debug, Default)]
+pub(crate) struct HeadingSlot([AtomicU32; 3]);
+
+impl HeadingSlot {
+    #[inline]
+    fn set(&self, h: Vec3) {
+        for (s, v) in self.0.iter().zip(h.to_array()) {
+            s.store(v.to_bits(), Relaxed);
+        }
+    }
+    /// The heading written last.
+    #[inline]
+    pub(crate) fn get(&self) -> Vec3 {
+        let [x, y, z] = &self.0;
+        Vec3::new(
+            f32::from_bits(x.load(Relaxed)),
+            f32::from_bits(y.load(Relaxed)),
+            f32::from_bits(z.load(Relaxed)),
+        )
+    }
+}
+
+impl SenseKernel {
+    /// Pass 1 of [`run_ordered`](Self::run_ordered) on a grid without periodic faces: each
+    /// agent's frame, and the voxel of each of its sensors (`OUTSIDE` off the grid, before
+    /// the mask) into `voxels[a * k..]`.
+    ///
+    /// The same arithmetic as [`voxel_of`] on `p + (d.x u + d.y v + d.z w) offset`, component
+    /// by component in the same order, but across the sensors at once: the cone's directions
+    /// by component, the floor by truncation (see [`floor_i64`]; saturating, so a coordinate
+    /// beyond 2^31 or NaN lands where `floor_i64` puts it: off the grid, or at 0 for NaN) and
+    /// the bounds as unsigned compares, without a branch, so the loop runs in vector lanes.
+    /// Measured: `voxel_of`, called per sensor and not inlined, was 13 % of the full step.
+    #[inline]
+    fn cone_voxels(
+        &self,
+        grid: &Grid,
+        state: &[(Vec3, Vec3)],
+        frames: &mut [(Vec3, Vec3); BLOCK],
+        voxels: &mut [u32; BLOCK * 17],
+        wide: bool,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if wide {
+            // SAFETY: `wide` is only true where AVX2 was detected (`wide_lanes`).
+            return unsafe { cone_voxels_wide(self, grid, state, frames, voxels) };
+        }
+        let _ = wide;
+        cone_voxels_body(self, grid, state, frames, voxels)
+    }
+}
+
+/// [`cone_voxels_body`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn cone_voxels_wide(
+    kernel: &SenseKernel,
+    grid: &Grid,
+    state: &[(Vec3, Vec3)],
+    frames: &mut [(Vec3, Vec3); BLOCK],
+    voxels: &mut [u32; BLOCK * 17],
+) {
+    cone_voxels_body(kernel, grid, state, frames, voxels)
+}
+
+/// See [`SenseKernel::cone_voxels`].
+#[inline(always)]
+fn cone_voxels_body(
+    kernel: &SenseKernel,
+    grid: &Grid,
+    state: &[(Vec3, Vec3)],
+    frames: &mut [(Vec3, Vec3); BLOCK],
+    voxels: &mut [u32; BLOCK * 17],
+) {
+    let k = kernel.cone.len();
+    let [lx, ly, lz] = &kernel.soa;
+    let (lx, ly, lz) = (&lx[..k], &ly[..k], &lz[..k]);
+    let off = kernel.offset;
+    let [nx, ny, nz] = grid.dims;
+    for (a, &(p, w)) in state.iter().enumerate() {
+        let (u, v) = super::sensor::frame(w);
+        frames[a] = (u, v);
+        let slots = &mut voxels[a * k..(a + 1) * k];
+        for j in 0..k {
+            // `d.x * u + d.y * v + d.z * w` and `p + dir * offset`, per component.
+            let qx = p.x + (lx[j] * u.x + ly[j] * v.x + lz[j] * w.x) * off;
+            let qy = p.y + (lx[j] * u.y + ly[j] * v.y + lz[j] * w.y) * off;
+            let qz = p.z + (lx[j] * u.z + ly[j] * v.z + lz[j] * w.z) * off;
+            let (x, y, z) = (floor_u32(qx), floor_u32(qy), floor_u32(qz));
+            let inside = (x < nx) & (y < ny) & (z < nz);
+            let i = x.wrapping_add(nx.wrapping_mul(y.wrapping_add(ny.wrapping_mul(z))));
+            slots[j] = if inside { i } else { OUTSIDE };
+        }
+    }
+}
+
+/// `floor(x)` as `u32` bits of the `i32` floor: exact for |x| < 2^31, where it equals
+/// [`floor_i64`]; saturating beyond (NaN gives 0, as `floor_i64` does), so that a negative or
+/// huge coordinate never compares below a grid size.
+#[inline(always)]
+fn floor_u32(x: f32) -> u32 {
+    let t = x as i32;
+    t.wrapping_sub(i32::from(x < t as f32)) as u32
+}
+
+/// A grid without periodic faces whose voxel indices fit in `u32` below [`OUTSIDE`]: the
+/// sizes the vectorised sensor pass compares against.
+#[derive(Debug, Clone, Copy)]
+struct Grid {
+    dims: [u32; 3],
+}
+
+impl Grid {
+    /// The field's grid, unless it is periodic (sensors wrap) or too large.
+    fn of(field: &VoxelField) -> Option<Self> {
+        let [nx, ny, nz] = field.dims();
+        (field.boundary() != Boundary::Periodic && field.len() < OUTSIDE as usize).then_some(Self {
+            dims: [nx as u32, ny as u32, nz as u32],
+        })
+    }
+}
+
+/// Whether this CPU runs the sensor pass 8 lanes wide (AVX2, detected at run time; the
+/// default x86-64 target compiles it 4 wide). The same IEEE operations either way.
+fn wide_lanes() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
     }
 }
 
@@ -331,7 +517,7 @@ const BLOCK: usize = 128;
 const OUTSIDE: u32 = u32::MAX;
 
 /// The voxel [`sample`] reads at `p`, or `usize::MAX` where it reads -1.
-#[inline]
+#[inline(always)]
 fn voxel_of(field: &VoxelField, p: Vec3) -> usize {
     let [nx, ny, nz] = field.dims();
     let (mut x, mut y, mut z) = (floor_i64(p.x), floor_i64(p.y), floor_i64(p.z));
