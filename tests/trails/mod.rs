@@ -3,6 +3,7 @@
 
 mod agents;
 mod convergence;
+mod kernels;
 mod network_steiner;
 mod network_synthetic;
 mod steiner;
