@@ -24,8 +24,13 @@ fn bench(c: &mut Criterion) {
         })
     });
     for stencil in [Stencil::N26, Stencil::N6] {
+        // No evaporation: the bench sweeps the same field thousands of times, and at 10 % per
+        // sweep it decays into subnormal floats within a few hundred sweeps, which then time the
+        // CPU's slow subnormal path (measured: N6 at 10x N26). The fused multiply by
+        // 1 - evaporation is still done, so the work per voxel is the step's.
         let k = Diffuse {
             stencil,
+            evaporation: 0.0,
             ..Default::default()
         }
         .coefficients();
