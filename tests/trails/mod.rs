@@ -10,6 +10,7 @@ mod angles;
 mod convergence;
 mod deposit;
 mod field_diffuse;
+mod kernels;
 mod layout;
 mod mask;
 mod motor;
