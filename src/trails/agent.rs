@@ -91,7 +91,7 @@ pub struct AgentScratch {
     /// (position, heading) per agent, in query order.
     pub state: Vec<(Vec3, Vec3)>,
     /// New headings by agent (query order), written by the sensing chunks.
-    pub headings: Vec<super::sense::HeadingSlot>,
+    pub(crate) headings: Vec<super::sense::HeadingSlot>,
     /// Stable id per agent, in query order.
     pub ids: Vec<u64>,
     /// The motor's (from, to) voxel per agent, [`NO_PROBE`] when it needs no occupancy probe.
