@@ -320,7 +320,53 @@ pub fn select_supports<P: Point3>(
     if support.is_empty() {
         return Err(bad("the support selection picked no nodes".into()));
     }
+    if !p.clamped
+        && let Some(why) = pinned_mechanism(&pts, &support)
+    {
+        tracing::warn!(
+            "{why}: the shell can turn about its supports as a rigid body, so its sag means \
+             little (is the mesh's ground at its lowest boundary? `Coplanar` supports orient it)"
+        );
+    }
     Ok(support)
+}
+
+/// Why pins at `supports` (translations fixed, rotations free) leave the shell a rigid-body
+/// rotation, or `None` when they do not: a rigid body is held by pins at three points not on one
+/// line, and by no fewer (the six rigid-body motions of statics: pins on one line leave the
+/// rotation about it free).
+pub fn pinned_mechanism(points: &[[f64; 3]], supports: &[u32]) -> Option<String> {
+    let p: Vec<glam::DVec3> = supports
+        .iter()
+        .map(|&i| glam::DVec3::from_array(points[i as usize]))
+        .collect();
+    if p.len() < 3 {
+        return Some(format!("{} pinned support node(s)", p.len()));
+    }
+    // The farthest pair spans the candidate line; the support set is collinear when every other
+    // node lies on it to round-off.
+    let (mut a, mut b, mut far) = (p[0], p[0], 0.0);
+    for &q in &p {
+        let d = q.distance_squared(p[0]);
+        if d > far {
+            (b, far) = (q, d);
+        }
+    }
+    far = 0.0;
+    for &q in &p {
+        let d = q.distance_squared(b);
+        if d > far {
+            (a, far) = (q, d);
+        }
+    }
+    let axis = (b - a).normalize_or_zero();
+    let len = far.sqrt();
+    let off = p
+        .iter()
+        .map(|&q| (q - a).reject_from_normalized(axis).length())
+        .fold(0.0, f64::max);
+    (len == 0.0 || off <= 1e-9 * len)
+        .then(|| format!("the {} pinned support nodes lie on one line", p.len()))
 }
 
 /// The mesh with its supports as `p.supports` asks: `Coplanar` orients (or trims) it onto the

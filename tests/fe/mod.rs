@@ -15,6 +15,7 @@ mod mass;
 mod material;
 mod orientation;
 mod patch;
+mod pinned;
 mod render;
 mod structure_cli;
 mod structure_stage;
