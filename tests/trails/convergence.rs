@@ -459,20 +459,27 @@ fn reanalyse_dumped_fields() {
             .collect();
         let r = analyse(&field, dims, DVec3::ZERO, VOXEL, &sites, &params).unwrap();
         let tree = steiner_minimal_tree(&cues);
-        let offsets: Vec<String> = r
+        // Distances (voxels, one decimal) from each point to the nearest of `to`.
+        let nearest = |from: &[DVec3], to: &[DVec3]| -> Vec<String> {
+            from.iter()
+                .map(|&p| {
+                    let d = to
+                        .iter()
+                        .map(|q| q.distance(p))
+                        .fold(f64::INFINITY, f64::min);
+                    format!("{d:.1}")
+                })
+                .collect()
+        };
+        let junctions: Vec<DVec3> = r
             .graph
             .nodes
             .iter()
             .filter(|n| n.degree >= 3 && n.cue.is_none())
-            .map(|n| {
-                let p = n.position / VOXEL;
-                let d = tree.points[tree.terminals..]
-                    .iter()
-                    .map(|s| s.distance(p))
-                    .fold(f64::INFINITY, f64::min);
-                format!("{d:.1}")
-            })
+            .map(|n| n.position / VOXEL)
             .collect();
+        let steiner_points = &tree.points[tree.terminals..];
+        let offsets = nearest(&junctions, steiner_points);
         top_view(
             &dir.join(format!("layout{k}.png")),
             &field,
@@ -481,30 +488,8 @@ fn reanalyse_dumped_fields() {
             &r,
             &tree,
         );
-        let steiner_to_cue: Vec<String> = tree.points[tree.terminals..]
-            .iter()
-            .map(|s| {
-                let d = cues
-                    .iter()
-                    .map(|c| c.distance(*s))
-                    .fold(f64::INFINITY, f64::min);
-                format!("{d:.1}")
-            })
-            .collect();
-        let network_to_cue: Vec<String> = r
-            .graph
-            .nodes
-            .iter()
-            .filter(|n| n.degree >= 3 && n.cue.is_none())
-            .map(|n| {
-                let p = n.position / VOXEL;
-                let d = cues
-                    .iter()
-                    .map(|c| c.distance(p))
-                    .fold(f64::INFINITY, f64::min);
-                format!("{d:.1}")
-            })
-            .collect();
+        let steiner_to_cue = nearest(steiner_points, &cues);
+        let network_to_cue = nearest(&junctions, &cues);
         eprintln!(
             "layout {k}: Steiner points to the nearest cue {steiner_to_cue:?}, network junctions to the nearest cue {network_to_cue:?}"
         );
