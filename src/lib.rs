@@ -21,6 +21,7 @@
 
 pub mod bodies;
 pub mod cli;
+pub mod cpu;
 pub mod fe;
 pub mod field;
 pub mod geom;

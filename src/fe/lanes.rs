@@ -227,15 +227,30 @@ fn row(b: &[L; 4], a: &[L; 4]) -> L {
     from_fn(|l| b[0][l] * a[0][l] + b[1][l] * a[1][l] + b[2][l] * a[2][l] + b[3][l] * a[3][l])
 }
 
-#[allow(
-    clippy::too_many_arguments,
-    reason = "the batched hot kernel takes its inputs by reference, as the scalar one"
-)]
-/// One cycle of four elements: the lane-wise [`super::shell::element_forces`] for quads that
-/// are not eroded, of one part `p`. `ips` holds `stride` points per element, `st` and `out` one
-/// entry per element. On a non-finite force the lane index is returned with the failure.
-#[inline]
-pub fn element_forces(
+crate::cpu::avx2_dispatch! {
+    /// One cycle of four elements: the lane-wise [`super::shell::element_forces`] for quads
+    /// that are not eroded, of one part `p`. `ips` holds `stride` points per element, `st` and
+    /// `out` one entry per element. On a non-finite force the lane index is returned with the
+    /// failure. The hot kernel takes its inputs by reference, as the scalar one.
+    pub fn element_forces(
+        g: &Geometry,
+        vel: &[[DVec3; 4]; LANES],
+        omega: &[[DVec3; 4]; LANES],
+        p: &ShellProps,
+        rho: &L,
+        dt: f64,
+        ips: &mut [IpState],
+        stride: usize,
+        st: &mut [ElementState],
+        out: &mut [[DVec3; 8]],
+    ) -> Result<[ElementStep; LANES], (usize, ElementFailure)> => forces_of_nodes,
+        if crate::cpu::has_avx2()
+}
+
+/// [`forces`] of the elements' nodal velocities, put into lane layout first.
+#[inline(always)]
+#[allow(clippy::too_many_arguments, reason = "see element_forces")]
+fn forces_of_nodes(
     g: &Geometry,
     vel: &[[DVec3; 4]; LANES],
     omega: &[[DVec3; 4]; LANES],
@@ -247,13 +262,6 @@ pub fn element_forces(
     st: &mut [ElementState],
     out: &mut [[DVec3; 8]],
 ) -> Result<[ElementStep; LANES], (usize, ElementFailure)> {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
-            return unsafe { forces_avx2(g, vel, omega, p, rho, dt, ips, stride, st, out) };
-        }
-    }
     forces(
         g,
         &lanes(vel),
@@ -272,35 +280,6 @@ pub fn element_forces(
 #[inline(always)]
 fn lanes(a: &[[DVec3; 4]; LANES]) -> [V; 4] {
     from_fn(|i| V::load(a, i))
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments, reason = "see element_forces")]
-unsafe fn forces_avx2(
-    g: &Geometry,
-    vel: &[[DVec3; 4]; LANES],
-    omega: &[[DVec3; 4]; LANES],
-    p: &ShellProps,
-    rho: &L,
-    dt: f64,
-    ips: &mut [IpState],
-    stride: usize,
-    st: &mut [ElementState],
-    out: &mut [[DVec3; 8]],
-) -> Result<[ElementStep; LANES], (usize, ElementFailure)> {
-    forces(
-        g,
-        &lanes(vel),
-        &lanes(omega),
-        p,
-        rho,
-        dt,
-        ips,
-        stride,
-        st,
-        out,
-    )
 }
 
 /// The nodal arrays a batch reads (positions, velocities, angular velocities), indexed by the
@@ -335,51 +314,23 @@ fn gather(a: &[DVec3], conn: &[[u32; 4]; LANES]) -> [V; 4] {
     p
 }
 
-#[allow(
-    clippy::too_many_arguments,
-    reason = "the batched hot kernel takes its inputs by reference, as the scalar one"
-)]
-/// The whole cycle of four elements of part `p` with connectivity `conn`: gather of their nodal
-/// positions and velocities, [`geometry`], [`element_forces`] (material update included), all
-/// in one SIMD-compiled function. `None` when [`geometry`] refuses one of them (nothing is
-/// written then, so the caller can fall back to the scalar kernel).
-#[inline]
-pub fn batch(
-    nodes: &Nodes,
-    conn: &[[u32; 4]; LANES],
-    p: &ShellProps,
-    rho: &L,
-    dt: f64,
-    ips: &mut [IpState],
-    stride: usize,
-    st: &mut [ElementState],
-    out: &mut [[DVec3; 8]],
-) -> Option<Result<[ElementStep; LANES], (usize, ElementFailure)>> {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
-            return unsafe { batch_avx2(nodes, conn, p, rho, dt, ips, stride, st, out) };
-        }
-    }
-    batch_lanes(nodes, conn, p, rho, dt, ips, stride, st, out)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments, reason = "see batch")]
-unsafe fn batch_avx2(
-    nodes: &Nodes,
-    conn: &[[u32; 4]; LANES],
-    p: &ShellProps,
-    rho: &L,
-    dt: f64,
-    ips: &mut [IpState],
-    stride: usize,
-    st: &mut [ElementState],
-    out: &mut [[DVec3; 8]],
-) -> Option<Result<[ElementStep; LANES], (usize, ElementFailure)>> {
-    batch_lanes(nodes, conn, p, rho, dt, ips, stride, st, out)
+crate::cpu::avx2_dispatch! {
+    /// The whole cycle of four elements of part `p` with connectivity `conn`: gather of their
+    /// nodal positions and velocities, [`geometry`], [`element_forces`] (material update
+    /// included), all in one SIMD-compiled function. `None` when [`geometry`] refuses one of
+    /// them (nothing is written then, so the caller can fall back to the scalar kernel).
+    pub fn batch(
+        nodes: &Nodes,
+        conn: &[[u32; 4]; LANES],
+        p: &ShellProps,
+        rho: &L,
+        dt: f64,
+        ips: &mut [IpState],
+        stride: usize,
+        st: &mut [ElementState],
+        out: &mut [[DVec3; 8]],
+    ) -> Option<Result<[ElementStep; LANES], (usize, ElementFailure)>> => batch_lanes,
+        if crate::cpu::has_avx2()
 }
 
 #[inline(always)]

@@ -88,38 +88,17 @@ pub struct NodeBlockOut {
     pub finite: [bool; LANES],
 }
 
-/// Leapfrog update of four nodes (formulas in the module docs). `dt_avg` is the velocity step
-/// (half of dt_new from rest, else the mean of the two steps).
-#[inline]
-pub fn update(
-    u: &NodeUpdate,
-    dt_avg: f64,
-    b: &NodeBlock,
-    x: &Lanes3,
-    v: &Lanes3,
-    w: &Lanes3,
-) -> NodeBlockOut {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
-            return unsafe { update_avx2(u, dt_avg, b, x, v, w) };
-        }
-    }
-    update_lanes(u, dt_avg, b, x, v, w)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn update_avx2(
-    u: &NodeUpdate,
-    dt_avg: f64,
-    b: &NodeBlock,
-    x: &Lanes3,
-    v: &Lanes3,
-    w: &Lanes3,
-) -> NodeBlockOut {
-    update_lanes(u, dt_avg, b, x, v, w)
+crate::cpu::avx2_dispatch! {
+    /// Leapfrog update of four nodes (formulas in the module docs). `dt_avg` is the velocity
+    /// step (half of dt_new from rest, else the mean of the two steps).
+    pub fn update(
+        u: &NodeUpdate,
+        dt_avg: f64,
+        b: &NodeBlock,
+        x: &Lanes3,
+        v: &Lanes3,
+        w: &Lanes3,
+    ) -> NodeBlockOut => update_lanes, if crate::cpu::has_avx2()
 }
 
 /// x x + y y + z z per lane (glam's `length_squared` order).

@@ -152,7 +152,7 @@ impl VoxelField {
             zeros_owned = vec![0.0; nx];
             &zeros_owned
         };
-        let wide = wide_lanes();
+        let wide = crate::cpu::has_avx2();
         dst.par_chunks_mut(plane)
             .enumerate()
             .for_each(|(z, out_plane)| {
@@ -252,7 +252,7 @@ impl Planes<'_> {
     /// The output rows `ya..yb` (all with a row above and below in the plane) into `out`.
     ///
     /// Every voxel away from the x faces has all 26 neighbours, and then its row's
-    /// [`interior`] formula reads only the rows above and below and the pair sums, at x - 1,
+    /// [`interior_body`] formula reads only the rows above and below and the pair sums, at x - 1,
     /// x and x + 1: shifting by whole rows, the strip is one run of voxels through the same
     /// formula, without the per-row set-up (measured: a fifth of the sweep went into the
     /// per-row set-up and the two end voxels of each row). The end voxels, where the run
@@ -288,18 +288,7 @@ impl Planes<'_> {
         ];
         // All four faces and four edge rows present: 6 faces, 12 edges, 8 corners.
         let k = (6.0, 12.0, 8.0);
-        #[cfg(target_arch = "x86_64")]
-        if wide {
-            // SAFETY: `wide` is only true where AVX2 was detected (`wide_lanes`).
-            unsafe { interior_wide(out, c0, f, pairs, fs, es, c, k) };
-        } else {
-            interior(out, c0, f, pairs, fs, es, c, k);
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        {
-            let _ = wide;
-            interior(out, c0, f, pairs, fs, es, c, k);
-        }
+        interior(out, c0, f, pairs, fs, es, c, k, wide);
         let closed = boundary == Boundary::Closed;
         for y in ya..yb {
             let (first, last) = (y * nx, y * nx + nx - 1);
@@ -340,20 +329,6 @@ impl Planes<'_> {
     }
 }
 
-/// Whether this CPU runs the row loops 8 lanes wide (AVX2, detected at run time; the default
-/// x86-64 target compiles them 4 wide). The lanes compute the same IEEE operations in the same
-/// order, so the result is the same bits either way.
-fn wide_lanes() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
-
 /// Neighbour index along one axis under the boundary policy; None when it falls outside.
 #[inline]
 fn wrap(i: i64, n: usize, b: Boundary) -> Option<usize> {
@@ -367,25 +342,16 @@ fn wrap(i: i64, n: usize, b: Boundary) -> Option<usize> {
 }
 
 /// `out[i] = a[i] + b[i]`.
-fn pair_sums(out: &mut [f32], a: &[f32], b: &[f32], wide: bool) {
-    #[inline(always)]
-    fn body(out: &mut [f32], a: &[f32], b: &[f32]) {
-        for ((o, &a), &b) in out.iter_mut().zip(a).zip(b) {
-            *o = a + b;
-        }
+#[inline(always)]
+fn pair_sums_body(out: &mut [f32], a: &[f32], b: &[f32]) {
+    for ((o, &a), &b) in out.iter_mut().zip(a).zip(b) {
+        *o = a + b;
     }
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn wide_body(out: &mut [f32], a: &[f32], b: &[f32]) {
-        body(out, a, b)
-    }
-    #[cfg(target_arch = "x86_64")]
-    if wide {
-        // SAFETY: `wide` is only true where AVX2 was detected (`wide_lanes`).
-        return unsafe { wide_body(out, a, b) };
-    }
-    let _ = wide;
-    body(out, a, b)
+}
+
+crate::cpu::avx2_dispatch! {
+    /// [`pair_sums_body`], 8 lanes wide where `wide` (AVX2, read once by the sweep).
+    fn pair_sums(out: &mut [f32], a: &[f32], b: &[f32]; wide: bool) => pair_sums_body, if wide
 }
 
 /// The rows one output row of the sweep reads.
@@ -423,15 +389,7 @@ fn sweep_row(out: &mut [f32], s: &Sweep<'_>, scratch: &mut [f32]) {
     if nx >= 3 {
         let (fs, es) = scratch[..2 * nx].split_at_mut(nx);
         let k = (nf, ne, nc);
-        #[cfg(target_arch = "x86_64")]
-        if s.wide {
-            // SAFETY: `wide` is only true where AVX2 was detected (`wide_lanes`).
-            unsafe { interior_wide(out, c0, f, s.pairs, fs, es, c, k) };
-        } else {
-            interior(out, c0, f, s.pairs, fs, es, c, k);
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        interior(out, c0, f, s.pairs, fs, es, c, k);
+        interior(out, c0, f, s.pairs, fs, es, c, k, s.wide);
     }
     // The two end voxels of the row: x - 1 or x + 1 may fall outside.
     let ends: &[usize] = if nx == 1 { &[0] } else { &[0, nx - 1] };
@@ -483,21 +441,19 @@ fn sweep_row(out: &mut [f32], s: &Sweep<'_>, scratch: &mut [f32]) {
     }
 }
 
-/// [`interior`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
-fn interior_wide(
-    out: &mut [f32],
-    c0: &[f32],
-    f: [&[f32]; 4],
-    pairs: [&[f32]; 3],
-    fs: &mut [f32],
-    es: &mut [f32],
-    c: Coefficients,
-    k: (f32, f32, f32),
-) {
-    interior(out, c0, f, pairs, fs, es, c, k)
+crate::cpu::avx2_dispatch! {
+    /// [`interior_body`], 8 lanes wide where `wide` (AVX2, read once by the sweep).
+    fn interior(
+        out: &mut [f32],
+        c0: &[f32],
+        f: [&[f32]; 4],
+        pairs: [&[f32]; 3],
+        fs: &mut [f32],
+        es: &mut [f32],
+        c: Coefficients,
+        k: (f32, f32, f32);
+        wide: bool
+    ) => interior_body, if wide
 }
 
 /// The voxels 1 ..= nx - 2 of a row, whose x - 1 and x + 1 are in the row.
@@ -512,7 +468,7 @@ fn interior_wide(
 /// vectorise without bounds checks (measured 3x faster than indexing the nine rows directly).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn interior(
+fn interior_body(
     out: &mut [f32],
     c0: &[f32],
     f: [&[f32]; 4],

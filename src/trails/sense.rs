@@ -305,7 +305,7 @@ impl SenseKernel {
         let local = &self.cone.local[..k];
         let values = field.values();
         let grid = Grid::of(field);
-        let wide = wide_lanes();
+        let wide = crate::cpu::has_avx2();
         let mut voxels = [0u32; BLOCK * 17];
         let mut frames = [(Vec3::ZERO, Vec3::ZERO); BLOCK];
         let mut state = [(Vec3::ZERO, Vec3::ZERO); BLOCK];
@@ -420,27 +420,20 @@ impl SenseKernel {
         voxels: &mut [u32; BLOCK * 17],
         wide: bool,
     ) {
-        #[cfg(target_arch = "x86_64")]
-        if wide {
-            // SAFETY: `wide` is only true where AVX2 was detected (`wide_lanes`).
-            return unsafe { cone_voxels_wide(self, grid, state, frames, voxels) };
-        }
-        let _ = wide;
-        cone_voxels_body(self, grid, state, frames, voxels)
+        cone_voxels_dispatch(self, grid, state, frames, voxels, wide)
     }
 }
 
-/// [`cone_voxels_body`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn cone_voxels_wide(
-    kernel: &SenseKernel,
-    grid: &Grid,
-    state: &[(Vec3, Vec3)],
-    frames: &mut [(Vec3, Vec3); BLOCK],
-    voxels: &mut [u32; BLOCK * 17],
-) {
-    cone_voxels_body(kernel, grid, state, frames, voxels)
+crate::cpu::avx2_dispatch! {
+    /// [`cone_voxels_body`], 8 lanes wide where `wide` (AVX2, read once per sensing pass).
+    fn cone_voxels_dispatch(
+        kernel: &SenseKernel,
+        grid: &Grid,
+        state: &[(Vec3, Vec3)],
+        frames: &mut [(Vec3, Vec3); BLOCK],
+        voxels: &mut [u32; BLOCK * 17];
+        wide: bool
+    ) => cone_voxels_body, if wide
 }
 
 /// See [`SenseKernel::cone_voxels`].
@@ -497,19 +490,6 @@ impl Grid {
         (field.boundary() != Boundary::Periodic && field.len() < OUTSIDE as usize).then_some(Self {
             dims: [nx as u32, ny as u32, nz as u32],
         })
-    }
-}
-
-/// Whether this CPU runs the sensor pass 8 lanes wide (AVX2, detected at run time; the
-/// default x86-64 target compiles it 4 wide). The same IEEE operations either way.
-fn wide_lanes() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
     }
 }
 
