@@ -162,10 +162,12 @@ impl SimSystem for PlaneIntegrate {
                     .origins
                     .iter()
                     .zip(&anchor)
-                    .map(|(o, a)| o.distance(*a) as f64 / since as f64)
+                    .map(|(o, a)| o.distance(*a) as f64)
                     .collect();
-                let drift = drifts.iter().sum::<f64>() / n as f64;
+                let drift = drifts.iter().sum::<f64>() / (n as f64 * since as f64);
                 stats.last_mean_drift = drift;
+                // per plane and step, for the spread
+                drifts.iter_mut().for_each(|d| *d /= since as f64);
                 stats.drift = DriftSpread::of(&mut drifts);
                 anchor.copy_from_slice(&state.origins);
                 since = 0;
