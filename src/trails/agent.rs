@@ -87,7 +87,7 @@ pub struct TrailsStats {
 /// own (voxel order for sensing, parallel chunks for the motor's plan), which a query cannot
 /// give; gathering 1 M agents is one linear pass over the component table.
 #[derive(Resource, Debug, Default)]
-pub struct AgentScratch {
+pub(crate) struct AgentScratch {
     /// (position, heading) per agent, in query order.
     pub state: Vec<(Vec3, Vec3)>,
     /// New headings by agent (query order), written by the sensing chunks.
@@ -105,4 +105,4 @@ pub struct AgentScratch {
 }
 
 /// Marks an agent whose motor step does not probe the occupancy grid.
-pub const NO_PROBE: u32 = u32::MAX;
+pub(crate) const NO_PROBE: u32 = u32::MAX;

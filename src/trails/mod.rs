@@ -10,7 +10,7 @@
 
 pub mod agent;
 mod analyse_system;
-pub mod cue;
+mod cue;
 pub mod deposit;
 pub mod layout;
 pub mod motor;
