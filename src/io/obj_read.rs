@@ -167,12 +167,17 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
         if content.trim().is_empty() {
             continue;
         }
-        // 1-based column (in characters) of a token of `content`
+        // 1-based column (in characters) of a token of `content`; on an ASCII line (almost
+        // every OBJ line) a byte offset is a character count, so nothing is counted per token
+        let ascii = content.is_ascii();
         let column = |t: &str| {
             let at = t.as_ptr() as usize - content.as_ptr() as usize;
-            content[..at].chars().count() + 1
+            if ascii {
+                at + 1
+            } else {
+                content[..at].chars().count() + 1
+            }
         };
-        let end_column = content.chars().count() + 1;
         if content.contains('\0') {
             return Err(ObjError::NotObj {
                 path: p(),
@@ -192,7 +197,11 @@ pub fn parse_obj(bytes: &[u8], path: &Path) -> Result<ObjData, ObjError> {
                     xyz[a] = v.ok_or_else(|| ObjError::BadCoordinate {
                         path: p(),
                         line: line_no,
-                        column: if t.is_empty() { end_column } else { column(t) },
+                        column: column(if t.is_empty() {
+                            &content[content.len()..]
+                        } else {
+                            t
+                        }),
                         field,
                         text: if t.is_empty() {
                             "(missing)".into()

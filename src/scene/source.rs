@@ -23,9 +23,11 @@ pub fn read_scene_file(path: &Path, file: &str) -> Result<String, SceneError> {
 /// `bytes` as UTF-8 text, or an error at the line and column of the first byte that is not
 /// (the file is binary, or saved in another encoding).
 pub fn decode(bytes: Vec<u8>, file: &str) -> Result<String, SceneError> {
-    let Some((line, col, byte)) = crate::io::text::first_bad_utf8(&bytes) else {
-        return Ok(String::from_utf8(bytes).unwrap_or_default());
+    let bytes = match String::from_utf8(bytes) {
+        Ok(text) => return Ok(text),
+        Err(e) => e.into_bytes(),
     };
+    let (line, col, byte) = crate::io::text::first_bad_utf8(&bytes).unwrap_or((1, 1, 0));
     let mut message = crate::io::text::not_utf8_message(&bytes, byte);
     let lossy = String::from_utf8_lossy(&bytes);
     let mut e = SceneError::at(file, &lossy, line, col, String::new());

@@ -78,11 +78,16 @@ pub fn read_deck_file(path: &Path, unsupported: Unsupported) -> Result<Deck, Dec
     let name = path.display().to_string();
     let bytes = std::fs::read(path)
         .map_err(|e| DeckError::whole(&name, format!("cannot read the deck: {e}")))?;
-    if let Some((line, column, byte)) = crate::io::text::first_bad_utf8(&bytes) {
-        let message = crate::io::text::not_utf8_message(&bytes, byte);
-        return Err(DeckError::at(&name, line, column, "", message));
-    }
-    read_deck(&name, &String::from_utf8_lossy(&bytes), unsupported)
+    let text = match String::from_utf8(bytes) {
+        Ok(text) => text,
+        Err(e) => {
+            let bytes = e.into_bytes();
+            let (line, column, byte) = crate::io::text::first_bad_utf8(&bytes).unwrap_or((1, 1, 0));
+            let message = crate::io::text::not_utf8_message(&bytes, byte);
+            return Err(DeckError::at(&name, line, column, "", message));
+        }
+    };
+    read_deck(&name, &text, unsupported)
 }
 
 /// Read a deck from text; `file` names it in messages. Unknown keywords and unhonoured field
@@ -99,10 +104,8 @@ pub fn read_deck(file: &str, text: &str, unsupported: Unsupported) -> Result<Dec
         model: Model::default(),
         dr: None,
         ended: false,
-        node_lines: Default::default(),
         shell_lines: Vec::new(),
         shell_ids: Default::default(),
-        last_line: text.lines().count().max(1),
         places: Places {
             last_line: text.lines().count().max(1),
             ..Places::default()
@@ -205,14 +208,10 @@ struct Reader<'a> {
     model: Model,
     dr: Option<(DynamicRelaxation, i64, usize)>,
     ended: bool,
-    /// Node id -> (line, column) of its card.
-    node_lines: BTreeMap<u32, (usize, usize)>,
     /// (line, column of N1, column of PID) of each shell card, in `model.shells` order.
     shell_lines: Vec<(usize, [usize; 5])>,
     /// Shell id -> line of its card.
     shell_ids: BTreeMap<u32, usize>,
-    /// Number of lines of the deck (where "missing" errors point).
-    last_line: usize,
     /// Where each object was defined.
     places: Places,
 }
@@ -806,12 +805,6 @@ impl<'a> Reader<'a> {
                     dofs: mask,
                 });
             }
-            if let Some((first, _)) = self.node_lines.insert(id, (c.line, c.fields[0].column)) {
-                return Err(c.err(
-                    0,
-                    format!("node {id} is defined twice (first on line {first})"),
-                ));
-            }
             self.record(Subject::Node(id), &[&c])?;
             self.model.nodes.push(Node { id, x });
         }
@@ -1083,7 +1076,7 @@ impl<'a> Reader<'a> {
         if self.model.shells.is_empty() {
             return Err(DeckError::at(
                 self.file,
-                self.last_line,
+                self.places.last_line,
                 1,
                 "",
                 "the deck has no *ELEMENT_SHELL cards; expected at least one shell element",
@@ -1091,7 +1084,7 @@ impl<'a> Reader<'a> {
         }
         for (s, (line, cols)) in self.model.shells.iter().zip(&self.shell_lines) {
             for (k, n) in s.nodes.iter().enumerate() {
-                if !self.node_lines.contains_key(n) {
+                if !self.places.cards.contains_key(&Subject::Node(*n)) {
                     return Err(DeckError::at(
                         self.file,
                         *line,
