@@ -103,8 +103,10 @@ fn validate_params(p: &StructureParams) -> Result<(), String> {
         [1.0, 1.0, 0.0],
         [0.0, 1.0, 0.0],
     ];
+    // Three pinned corners: a probe held against rigid-body motion, so that its check of the
+    // supports does not warn about a mechanism the user's mesh may not have.
     let probe = StructureParams {
-        supports: SupportSelection::Nodes(vec![0]),
+        supports: SupportSelection::Nodes(vec![0, 1, 2]),
         history_nodes: Vec::new(),
         ..p.clone()
     };

@@ -1,6 +1,7 @@
 //! Pinned supports that leave the shell a rigid-body rotation are named
 //! (`fe::stage::pinned_mechanism`).
 
+use crate::support::cli::{Workdir, expect_ok};
 use deep_trails::fe::stage::pinned_mechanism;
 
 const PTS: [[f64; 3]; 5] = [
@@ -31,4 +32,44 @@ fn pins_on_one_line_are_a_mechanism_and_a_triangle_is_not() {
     assert_eq!(pinned_mechanism(&PTS, &[2, 0, 4, 3]), None);
     // Coincident nodes span no line at all.
     assert!(pinned_mechanism(&[[1.0; 3]; 3], &[0, 1, 2]).is_some());
+}
+
+/// A 3 x 3 quad plate at z = 0 (nodes row by row, 4 per row) as OBJ text.
+fn plate_obj() -> String {
+    let mut s = String::new();
+    for j in 0..4 {
+        for i in 0..4 {
+            s += &format!("v {} {} 0\n", 0.5 * i as f64, 0.5 * j as f64);
+        }
+    }
+    for j in 0..3 {
+        for i in 0..3 {
+            let a = 1 + i + 4 * j;
+            s += &format!("f {} {} {} {}\n", a, a + 1, a + 5, a + 4);
+        }
+    }
+    s
+}
+
+/// The warning through the CLI: a plate pinned along its whole boundary runs without it (the
+/// stage's own parameter check once warned for every scene), one pinned corner draws it.
+#[test]
+fn the_run_warns_only_for_a_mechanism() {
+    let w = Workdir::new();
+    w.write("plate.obj", plate_obj());
+    let scene = |supports: &str| {
+        format!(
+            "Scene(name: \"plate\", seed: 1, stages: [Stage(name: \"structure\", run: Once, \
+             systems: [LoadMesh(path: \"plate.obj\"), Structure(thickness: 0.004, supports: \
+             {supports}, ramp_time: 0.01, end_time: 0.02, output_interval: 0.01)])])"
+        )
+    };
+    let warning = "as a rigid body";
+    w.write("held.ron", scene("LowestBoundary(tolerance: 0.001)"));
+    let held = expect_ok(w.dir(), &["run", "held.ron", "--out", "held"]);
+    assert!(!held.stderr.contains(warning), "{}", held.stderr);
+    w.write("corner.ron", scene("Nodes([0])"));
+    let corner = expect_ok(w.dir(), &["run", "corner.ron", "--out", "corner"]);
+    assert!(corner.stderr.contains("1 pinned"), "{}", corner.stderr);
+    assert!(corner.stderr.contains(warning), "{}", corner.stderr);
 }
