@@ -400,13 +400,12 @@ fn run_ornament(world: &mut World, p: &OrnamentAnalysis) -> Result<(), String> {
         .get_resource::<OrnamentNetwork>()
         .ok_or("needs the ornament network (a BuildOrnament entry)")?
         .clone();
-    let bare_masses: Vec<f64> = {
+    let bare_mass: f64 = {
         let s = world
             .get_resource::<FeState>()
             .ok_or("needs the bare shell's FE state")?;
-        (0..s.conn.len()).map(|e| element_mass(s, e)).collect()
+        (0..s.conn.len()).map(|e| element_mass(s, e)).sum()
     };
-    let bare_mass: f64 = bare_masses.iter().sum();
     let radius = if p.rib_radius > 0.0 {
         p.rib_radius
     } else {
@@ -435,8 +434,9 @@ fn run_ornament(world: &mut World, p: &OrnamentAnalysis) -> Result<(), String> {
     };
     let model = ornamented_model(&bare.model, &rib, plate, nu);
     let progress = crate::sim::Progress::of(world);
-    let mut fe_world = World::new();
-    let solver = crate::fe::Solver::new(&mut fe_world, &model).map_err(|e| e.to_string())?;
+    // The ornamented model replaces the bare one in the scene's world (its FE node entities and
+    // dense state): the bare shell's results stay in `StructureResults`, read above.
+    let solver = crate::fe::Solver::new(world, &model).map_err(|e| e.to_string())?;
     tracing::info!(
         "ornament: {} of {} elements are carbon ribs ({:.4} m bars smeared over {:.4} m: {:.4} m, {:.3e} Pa, {:.1} kg/m^3)",
         rib.iter().filter(|r| **r).count(),
@@ -451,7 +451,7 @@ fn run_ornament(world: &mut World, p: &OrnamentAnalysis) -> Result<(), String> {
     let results = solver.run(|f| progress.advance((f * 1000.0) as u64));
     progress.finish();
     let results = results.map_err(|e| e.to_string())?;
-    let state = fe_world.resource::<FeState>();
+    let state = world.resource::<FeState>();
     let (mut rib_energy, mut strip_energy, mut energy, mut rib_mass) = (0.0, 0.0, 0.0, 0.0);
     for (e, &r) in rib.iter().enumerate() {
         let u = element_strain_energy_parts(state, e);

@@ -130,8 +130,9 @@ pub fn main() -> u8 {
     }
 }
 
-/// Refuse, before any work, an output folder `out` that cannot take the outputs: it is a
-/// file, it lies inside a file, or its nearest existing folder is not writable (tried by
+/// Refuse, before the job runs, an output folder `out` that cannot take the outputs (the
+/// commands read and check their inputs first, which is quick, so a bad input is named before a
+/// bad folder): it is a file, it lies inside a file, or its nearest existing folder is not writable (tried by
 /// creating and removing a probe file there, which works for root as the system decides it).
 /// Nothing is left behind.
 pub fn check_out_dir(out: &std::path::Path) -> Result<(), CliError> {
