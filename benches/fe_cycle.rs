@@ -229,12 +229,12 @@ fn summary() {
     println!("summary: static instruction counts of the kernels in this binary");
     for (what, name) in [
         (
-            "element lane kernel, 4 elements (lanes::batch_avx2)",
-            "deep_trails::fe::lanes::batch_avx2",
+            "element lane kernel, 4 elements (lanes::batch, AVX2 build)",
+            "deep_trails::fe::lanes::batch::avx2_build",
         ),
         (
-            "nodal lane update, 4 nodes (node_lanes::update_avx2)",
-            "deep_trails::fe::node_lanes::update_avx2",
+            "nodal gather and lane update, one chunk (node_lanes::update_chunk, AVX2 build)",
+            "deep_trails::fe::node_lanes::update_chunk::avx2_build",
         ),
         (
             "element loop with the scalar kernel inlined (integrator::element_chunk)",
@@ -329,6 +329,18 @@ fn profile(cycles: usize) {
     });
     let ns = t0.elapsed().as_secs_f64() * 1e9 / (cycles as f64 * 1e4);
     println!("{cycles} cycles, {threads} threads: {ns:.1} ns per element-cycle");
+    // FNV-1a 64 of the final positions, velocities, angular velocities and nodal forces, so
+    // that a change to the cycle can be checked for the same bits.
+    let s = solver.state();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for a in [&s.x, &s.v, &s.w, &s.f_int, &s.m_int] {
+        for c in a.iter().flat_map(|p| p.to_array()) {
+            for b in c.to_bits().to_le_bytes() {
+                h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+            }
+        }
+    }
+    println!("state fnv1a64 {h:016x}");
 }
 
 fn main() {

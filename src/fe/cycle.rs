@@ -96,11 +96,9 @@ pub struct FeCycle;
 pub enum CycleStep {
     /// Element loop: stress update, element nodal forces, next stable step.
     Elements,
-    /// Nodal gather of the element forces.
-    Gather,
     /// External loads.
     Loads,
-    /// Central-difference update, energies, time.
+    /// Nodal gather of the element forces, central-difference update, energies, time.
     Integrate,
 }
 
@@ -155,12 +153,6 @@ fn element_forces(
                 },
             });
         }
-    }
-}
-
-fn gather_forces(mut s: ResMut<FeState>, halt: Res<FeHalt>) {
-    if halt.0.is_none() {
-        integrator::gather(&mut s);
     }
 }
 
@@ -238,18 +230,9 @@ fn integrate(
 pub fn schedule() -> Schedule {
     let mut s = Schedule::new(FeCycle);
     s.set_executor(SingleThreadedExecutor::new());
-    s.configure_sets(
-        (
-            CycleStep::Elements,
-            CycleStep::Gather,
-            CycleStep::Loads,
-            CycleStep::Integrate,
-        )
-            .chain(),
-    );
+    s.configure_sets((CycleStep::Elements, CycleStep::Loads, CycleStep::Integrate).chain());
     s.add_systems((
         element_forces.in_set(CycleStep::Elements),
-        gather_forces.in_set(CycleStep::Gather),
         external_loads.in_set(CycleStep::Loads),
         integrate.in_set(CycleStep::Integrate),
     ));

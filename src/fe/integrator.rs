@@ -1,7 +1,7 @@
 //! Central-difference (leapfrog) integration with a variable step (LS-DYNA Theory Manual, time
 //! integration: v(n+1/2) = v(n-1/2) + (dt_old + dt_new) / 2 a(n)), and the
-//! per-cycle kernels the ECS systems run: the element loop, the nodal gather, external loads and
-//! the nodal update.
+//! per-cycle kernels the ECS systems run: the element loop, external loads and the nodal update
+//! (which gathers the element forces first, node block by node block).
 //!
 //! Inside a chunk, runs of four quads of one part go through the lane kernel [`super::lanes`]
 //! (bit-identical to [`super::shell::element_forces`], which takes the rest).
@@ -222,37 +222,6 @@ pub fn element_pass_with(
     Ok(total.expect("at least one element"))
 }
 
-/// Gather element nodal forces into nodal internal forces and moments (fixed order per node).
-pub fn gather(s: &mut FeState) {
-    let (start, inc, ef) = (&s.incidence_start, &s.incidence, &s.elem_force);
-    let node = |i: usize, f: &mut DVec3, m: &mut DVec3| {
-        let mut a = DVec3::ZERO;
-        let mut b = DVec3::ZERO;
-        for &slot in &inc[start[i] as usize..start[i + 1] as usize] {
-            let (e, k) = ((slot / 4) as usize, (slot % 4) as usize);
-            a += ef[e][k];
-            b += ef[e][4 + k];
-        }
-        *f = a;
-        *m = b;
-    };
-    if s.f_int.len() <= 4 * CHUNK {
-        for (i, (f, m)) in s.f_int.iter_mut().zip(s.m_int.iter_mut()).enumerate() {
-            node(i, f, m);
-        }
-    } else {
-        s.f_int
-            .par_chunks_mut(4 * CHUNK)
-            .zip(s.m_int.par_chunks_mut(4 * CHUNK))
-            .enumerate()
-            .for_each(|(ci, (fs, ms))| {
-                for (k, (f, m)) in fs.iter_mut().zip(ms.iter_mut()).enumerate() {
-                    node(ci * 4 * CHUNK + k, f, m);
-                }
-            });
-    }
-}
-
 /// External forces at time `t`: body loads on the physical nodal mass and point loads.
 /// `dr` selects the dynamic-relaxation curves.
 pub fn external_forces(s: &mut FeState, loads: &FeLoads, t: f64, dr: bool) {
@@ -320,15 +289,12 @@ pub struct NodePass {
     pub bad_node: Option<usize>,
 }
 
+/// Gather and leapfrog update of one chunk of nodes (see [`node_lanes::update_chunk`]).
 fn node_chunk(
-    first: usize,
     u: &NodeUpdate,
-    x: &mut [DVec3],
-    v: &mut [DVec3],
-    w: &mut [DVec3],
-    ro: &NodeRo,
+    ro: &node_lanes::NodeInputs,
+    c: &mut node_lanes::NodeChunk,
 ) -> NodePass {
-    let mut p = NodePass::default();
     // From rest the first half step is dt/2 (the central-difference start v(1/2) = v(0) +
     // dt/2 a(0), Belytschko, Liu & Moran, *Nonlinear Finite Elements*, §6.2.1), so that the
     // velocity at the whole step is zero. A full dt_avg here, as before, left the whole-step
@@ -342,90 +308,56 @@ fn node_chunk(
     } else {
         0.5 * (u.dt_old + u.dt_new)
     };
-    // Four nodes at a time through the lane kernel; the per-node terms are added in node order,
-    // as the scalar loop did, so the sums do not depend on the blocking.
-    let n = x.len();
-    let mut k = 0;
-    while k < n {
-        let cnt = node_lanes::LANES.min(n - k);
-        let i = first + k;
-        let pad = |a: &[f64], p: f64| -> [f64; node_lanes::LANES] {
-            std::array::from_fn(|l| if l < cnt { a[i + l] } else { p })
-        };
-        let b = node_lanes::NodeBlock {
-            mass: pad(ro.mass, 1.0),
-            inertia: pad(ro.inertia, 1.0),
-            f_int: node_lanes::load(ro.f_int, i, cnt, 0.0),
-            m_int: node_lanes::load(ro.m_int, i, cnt, 0.0),
-            f_ext: node_lanes::load(ro.f_ext, i, cnt, 0.0),
-            m_ext: node_lanes::load(ro.m_ext, i, cnt, 0.0),
-            fixed: std::array::from_fn(|l| if l < cnt { ro.fixed[i + l] } else { 0 }),
-        };
-        let r = node_lanes::update(
-            u,
-            dt_avg,
-            &b,
-            &node_lanes::load(x, k, cnt, 0.0),
-            &node_lanes::load(v, k, cnt, 0.0),
-            &node_lanes::load(w, k, cnt, 0.0),
-        );
-        node_lanes::store(x, k, cnt, &r.x);
-        node_lanes::store(v, k, cnt, &r.v);
-        node_lanes::store(w, k, cnt, &r.w);
-        for l in 0..cnt {
-            if u.from_rest {
-                p.damping_work += r.rest_work[l];
-            }
-            p.external_work += r.external_work[l];
-            p.kinetic += r.kinetic[l];
-            if u.damping.is_some() {
-                p.damping_work += r.damping_work[l];
-            }
-            if u.velocity_scale != 1.0 {
-                p.damping_work += r.scale_work[l];
-            }
-            if p.bad_node.is_none() && !r.finite[l] {
-                p.bad_node = Some(i + l);
-            }
-        }
-        k += cnt;
-    }
-    p
+    node_lanes::update_chunk(u, dt_avg, ro, c)
 }
 
-struct NodeRo<'a> {
-    mass: &'a [f64],
-    inertia: &'a [f64],
-    f_int: &'a [DVec3],
-    m_int: &'a [DVec3],
-    f_ext: &'a [DVec3],
-    m_ext: &'a [DVec3],
-    fixed: &'a [u8],
-}
-
-/// Leapfrog update of all nodes: v(n+1/2) = v(n-1/2) + (dt_old + dt_new)/2 a(n),
+/// Gather of the element nodal forces into the nodal internal forces and moments f_int, m_int
+/// (per node in element order, so the sums do not depend on the thread count), then the
+/// leapfrog update of all nodes: v(n+1/2) = v(n-1/2) + (dt_old + dt_new)/2 a(n),
 /// x(n+1) = x(n) + dt_new v(n+1/2) (LS-DYNA Theory Manual), with damping and constraints.
+/// Reads the external forces of this cycle.
 pub fn update_nodes(s: &mut FeState, u: &NodeUpdate) -> NodePass {
-    let ro = NodeRo {
+    let ro = node_lanes::NodeInputs {
         mass: &s.mass,
         inertia: &s.inertia,
-        f_int: &s.f_int,
-        m_int: &s.m_int,
         f_ext: &s.f_ext,
         m_ext: &s.m_ext,
         fixed: &s.fixed,
+        incidence_start: &s.incidence_start,
+        incidence: &s.incidence,
+        elem_force: &s.elem_force,
     };
     let n = s.x.len();
     let block = 4 * CHUNK;
     if n <= block {
-        return node_chunk(0, u, &mut s.x, &mut s.v, &mut s.w, &ro);
+        let mut c = node_lanes::NodeChunk {
+            first: 0,
+            x: &mut s.x,
+            v: &mut s.v,
+            w: &mut s.w,
+            f_int: &mut s.f_int,
+            m_int: &mut s.m_int,
+        };
+        return node_chunk(u, &ro, &mut c);
     }
     let parts: Vec<NodePass> =
         s.x.par_chunks_mut(block)
             .zip(s.v.par_chunks_mut(block))
             .zip(s.w.par_chunks_mut(block))
+            .zip(s.f_int.par_chunks_mut(block))
+            .zip(s.m_int.par_chunks_mut(block))
             .enumerate()
-            .map(|(ci, ((x, v), w))| node_chunk(ci * block, u, x, v, w, &ro))
+            .map(|(ci, ((((x, v), w), f_int), m_int))| {
+                let mut c = node_lanes::NodeChunk {
+                    first: ci * block,
+                    x,
+                    v,
+                    w,
+                    f_int,
+                    m_int,
+                };
+                node_chunk(u, &ro, &mut c)
+            })
             .collect();
     parts
         .into_iter()

@@ -1,14 +1,18 @@
 //! The nodal central-difference update for four nodes at once, laid out lane-wise (one array of
 //! four per component), so that the compiler turns it into 4-wide SIMD (AVX2 when the CPU has
-//! it, chosen at run time; SSE2 otherwise).
+//! it, chosen at run time; SSE2 otherwise). [`update_chunk`] runs a whole chunk of nodes in one
+//! SIMD-compiled function: per block of four, the gather of the element nodal forces into f_int
+//! and m_int (per node over its element slots in element order, so the sums do not depend on
+//! the thread count), the load of the nodal state into lanes, the update, the store and the
+//! energy sums.
 //!
 //! The formulas are those of the scalar update that stood in `integrator::node_chunk`: the
 //! leapfrog step v(n+1/2) = v(n-1/2) + (dt_old + dt_new) / 2 a(n), x(n+1) = x(n) + dt_new
 //! v(n+1/2) (LS-DYNA Theory Manual, time integration), the damped form of
 //! [`super::damping::damped_velocity`], the constraints of [`super::constraints::apply`] and the
 //! trapezoidal energy terms, evaluated per component with the same operations in the same order.
-//! The per-node energy terms are returned lane by lane; the caller adds them in node order, so
-//! the sums are those of the scalar loop bit for bit.
+//! The per-node energy terms are added in node order, so the sums are those of the scalar loop
+//! bit for bit.
 
 #![allow(
     clippy::needless_range_loop,
@@ -17,7 +21,7 @@
 
 use super::constraints;
 use super::damping::damped_velocity;
-use super::integrator::NodeUpdate;
+use super::integrator::{NodePass, NodeUpdate};
 use glam::DVec3;
 use std::array::from_fn;
 
@@ -27,11 +31,11 @@ pub const LANES: usize = 4;
 type L = [f64; LANES];
 
 /// Three components of four nodes: `[component][lane]`.
-pub type Lanes3 = [L; 3];
+type Lanes3 = [L; 3];
 
 /// Loads `n <= LANES` vectors from `a[first..]` into lanes; missing lanes are `pad`.
 #[inline(always)]
-pub fn load(a: &[DVec3], first: usize, n: usize, pad: f64) -> Lanes3 {
+fn load(a: &[DVec3], first: usize, n: usize, pad: f64) -> Lanes3 {
     let mut r = [[pad; LANES]; 3];
     for l in 0..n.min(LANES) {
         let v = a[first + l];
@@ -42,14 +46,14 @@ pub fn load(a: &[DVec3], first: usize, n: usize, pad: f64) -> Lanes3 {
 
 /// Stores the first `n` lanes into `a[first..]`.
 #[inline(always)]
-pub fn store(a: &mut [DVec3], first: usize, n: usize, v: &Lanes3) {
+fn store(a: &mut [DVec3], first: usize, n: usize, v: &Lanes3) {
     for l in 0..n {
         a[first + l] = DVec3::new(v[0][l], v[1][l], v[2][l]);
     }
 }
 
 /// Inputs of one block of four nodes.
-pub struct NodeBlock {
+struct NodeBlock {
     /// Nodal mass in kg.
     pub mass: L,
     /// Rotary inertia in kg m^2.
@@ -67,7 +71,7 @@ pub struct NodeBlock {
 }
 
 /// Results of one block: new state and per-node energy terms (in J) to be added in node order.
-pub struct NodeBlockOut {
+struct NodeBlockOut {
     /// Positions after the step in m.
     pub x: Lanes3,
     /// Velocities at the new half step in m/s.
@@ -88,17 +92,148 @@ pub struct NodeBlockOut {
     pub finite: [bool; LANES],
 }
 
+/// The arrays a nodal update reads: per-node constants and loads, and the element nodal forces
+/// with the node -> element-slot incidence they are gathered through (see
+/// [`super::state::FeState`], whose fields these are).
+pub struct NodeInputs<'a> {
+    /// Nodal mass in kg.
+    pub mass: &'a [f64],
+    /// Rotary inertia in kg m^2.
+    pub inertia: &'a [f64],
+    /// External forces in N.
+    pub f_ext: &'a [DVec3],
+    /// External moments in N m.
+    pub m_ext: &'a [DVec3],
+    /// Fixed-DOF masks.
+    pub fixed: &'a [u8],
+    /// CSR offsets into `incidence` per node.
+    pub incidence_start: &'a [u32],
+    /// Node -> incident (element * 4 + slot) entries, in element order.
+    pub incidence: &'a [u32],
+    /// Element nodal forces in N (slots 0..4) and moments in N m (slots 4..8).
+    pub elem_force: &'a [[DVec3; 8]],
+}
+
+/// The arrays of one chunk of nodes, from node index `first`, that a nodal update writes.
+pub struct NodeChunk<'a> {
+    /// Index of the chunk's first node.
+    pub first: usize,
+    /// Positions in m.
+    pub x: &'a mut [DVec3],
+    /// Velocities in m/s.
+    pub v: &'a mut [DVec3],
+    /// Angular velocities in rad/s.
+    pub w: &'a mut [DVec3],
+    /// Internal forces in N (written by the gather).
+    pub f_int: &'a mut [DVec3],
+    /// Internal moments in N m (written by the gather).
+    pub m_int: &'a mut [DVec3],
+}
+
 crate::cpu::avx2_dispatch! {
-    /// Leapfrog update of four nodes (formulas in the module docs). `dt_avg` is the velocity
-    /// step (half of dt_new from rest, else the mean of the two steps).
-    pub fn update(
+    /// Gather and leapfrog update of the nodes of chunk `c`, four at a time (formulas in the
+    /// module docs). `dt_avg` is the velocity step (half of dt_new from rest, else the mean of
+    /// the two steps). The energy terms are summed in node order.
+    pub fn update_chunk(
         u: &NodeUpdate,
         dt_avg: f64,
-        b: &NodeBlock,
-        x: &Lanes3,
-        v: &Lanes3,
-        w: &Lanes3,
-    ) -> NodeBlockOut => update_lanes, if crate::cpu::has_avx2()
+        ro: &NodeInputs,
+        c: &mut NodeChunk,
+    ) -> NodePass => chunk_lanes, if crate::cpu::has_avx2()
+}
+
+#[inline(always)]
+fn chunk_lanes(u: &NodeUpdate, dt_avg: f64, ro: &NodeInputs, c: &mut NodeChunk) -> NodePass {
+    let mut p = NodePass::default();
+    let n = c.x.len();
+    let mut k = 0;
+    while k < n {
+        // A full block with a constant count, so that its loops are unrolled into lanes; the
+        // last, short block with its own count.
+        if n - k >= LANES {
+            block(u, dt_avg, ro, c, k, LANES, &mut p);
+            k += LANES;
+        } else {
+            block(u, dt_avg, ro, c, k, n - k, &mut p);
+            k = n;
+        }
+    }
+    p
+}
+
+/// Internal force and moment of node `i`: its element nodal forces summed in element order.
+#[inline(always)]
+fn gather(ro: &NodeInputs, i: usize) -> (DVec3, DVec3) {
+    let mut f = DVec3::ZERO;
+    let mut m = DVec3::ZERO;
+    let slots = &ro.incidence[ro.incidence_start[i] as usize..ro.incidence_start[i + 1] as usize];
+    for &slot in slots {
+        let (e, s) = ((slot / 4) as usize, (slot % 4) as usize);
+        let ef = &ro.elem_force[e];
+        f += ef[s];
+        m += ef[4 + s];
+    }
+    (f, m)
+}
+
+/// The `cnt <= LANES` nodes of chunk `c` from its node `k`: gather, update, store, sums.
+#[inline(always)]
+fn block(
+    u: &NodeUpdate,
+    dt_avg: f64,
+    ro: &NodeInputs,
+    c: &mut NodeChunk,
+    k: usize,
+    cnt: usize,
+    p: &mut NodePass,
+) {
+    let i = c.first + k;
+    let mut b = NodeBlock {
+        mass: [1.0; LANES],
+        inertia: [1.0; LANES],
+        f_int: [[0.0; LANES]; 3],
+        m_int: [[0.0; LANES]; 3],
+        f_ext: load(ro.f_ext, i, cnt, 0.0),
+        m_ext: load(ro.m_ext, i, cnt, 0.0),
+        fixed: [0; LANES],
+    };
+    for l in 0..cnt {
+        let (f, m) = gather(ro, i + l);
+        c.f_int[k + l] = f;
+        c.m_int[k + l] = m;
+        (b.f_int[0][l], b.f_int[1][l], b.f_int[2][l]) = (f.x, f.y, f.z);
+        (b.m_int[0][l], b.m_int[1][l], b.m_int[2][l]) = (m.x, m.y, m.z);
+        b.mass[l] = ro.mass[i + l];
+        b.inertia[l] = ro.inertia[i + l];
+        b.fixed[l] = ro.fixed[i + l];
+    }
+    let r = update_lanes(
+        u,
+        dt_avg,
+        &b,
+        &load(c.x, k, cnt, 0.0),
+        &load(c.v, k, cnt, 0.0),
+        &load(c.w, k, cnt, 0.0),
+    );
+    store(c.x, k, cnt, &r.x);
+    store(c.v, k, cnt, &r.v);
+    store(c.w, k, cnt, &r.w);
+    for l in 0..cnt {
+        if u.from_rest {
+            p.damping_work += r.rest_work[l];
+        }
+        p.external_work += r.external_work[l];
+        p.kinetic += r.kinetic[l];
+        if u.damping.is_some() {
+            p.damping_work += r.damping_work[l];
+        }
+        if u.velocity_scale != 1.0 {
+            p.damping_work += r.scale_work[l];
+        }
+        if p.bad_node.is_none() && !r.finite[l] {
+            p.bad_node = Some(i + l);
+        }
+    }
 }
 
 /// x x + y y + z z per lane (glam's `length_squared` order).

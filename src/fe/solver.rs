@@ -14,11 +14,11 @@
 //!    strains from x^n and v^(n-1/2), the material update at each integration point, hourglass
 //!    forces, the element's nodal forces and its stable step L_s / c; the global step is
 //!    dt^(n+1/2) = TSSFAC * min over elements.
-//! 2. Gather ([`CycleStep::Gather`](super::cycle::CycleStep::Gather)): internal nodal forces and moments f_int summed per node in
-//!    element order (fixed order, so the sums do not depend on the thread count).
-//! 3. Loads ([`CycleStep::Loads`](super::cycle::CycleStep::Loads)): f_ext from body loads (gravity through its load curve at t^n;
+//! 2. Loads ([`CycleStep::Loads`](super::cycle::CycleStep::Loads)): f_ext from body loads (gravity through its load curve at t^n;
 //!    the DR curves during relaxation) and point loads.
-//! 4. Integrate ([`CycleStep::Integrate`](super::cycle::CycleStep::Integrate)): a^n = (f_ext - f_int) / m (damped when asked),
+//! 3. Integrate ([`CycleStep::Integrate`](super::cycle::CycleStep::Integrate)): internal nodal forces and moments f_int gathered
+//!    per node in element order (fixed order, so the sums do not depend on the thread count),
+//!    a^n = (f_ext - f_int) / m (damped when asked),
 //!    v^(n+1/2) = v^(n-1/2) + (dt^(n-1/2) + dt^(n+1/2)) / 2 * a^n, x^(n+1) = x^n + dt^(n+1/2)
 //!    v^(n+1/2), the same for rotations with the rotary inertia; constraints; energies
 //!    (kinetic, internal, hourglass, external work, damping); kinetic-energy damping resets;

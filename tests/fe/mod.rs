@@ -13,6 +13,7 @@ mod lane_pass;
 mod loads;
 mod mass;
 mod material;
+mod node_update;
 mod orientation;
 mod patch;
 mod pinned;
