@@ -227,6 +227,33 @@ fn row(b: &[L; 4], a: &[L; 4]) -> L {
     from_fn(|l| b[0][l] * a[0][l] + b[1][l] * a[1][l] + b[2][l] * a[2][l] + b[3][l] * a[3][l])
 }
 
+/// All bits set in the lanes that are on, none elsewhere: the mask of [`pick`].
+#[inline(always)]
+fn mask(on: &[bool; LANES]) -> [u64; LANES] {
+    from_fn(|l| if on[l] { u64::MAX } else { 0 })
+}
+
+/// `new` in the lanes of mask `m`, else `old`: a select per lane on the bit patterns, so that
+/// it compiles to vector and / and-not / or (a select on `bool` lanes was left scalar here).
+#[inline(always)]
+fn pick(m: &[u64; LANES], new: L, old: L) -> L {
+    let mut r = [0.0; LANES];
+    for l in 0..LANES {
+        r[l] = f64::from_bits((new[l].to_bits() & m[l]) | (old[l].to_bits() & !m[l]));
+    }
+    r
+}
+
+/// a + b c per lane.
+#[inline(always)]
+fn add_product(a: L, b: L, c: L) -> L {
+    let mut r = [0.0; LANES];
+    for l in 0..LANES {
+        r[l] = a[l] + b[l] * c[l];
+    }
+    r
+}
+
 crate::cpu::avx2_dispatch! {
     /// One cycle of four elements: the lane-wise [`super::shell::element_forces`] for quads
     /// that are not eroded, of one part `p`. `ips` holds `stride` points per element, `st` and
@@ -412,6 +439,8 @@ fn forces(
             active[l] = false;
         }
     }
+    // Lanes of elements that eroded in this step keep the resultant forces and their states.
+    let on = mask(&active);
     // shell::resultant_forces
     let a = g.area;
     let mut f: [[L; 4]; 3] = [[[0.0; LANES]; 4]; 3];
@@ -431,8 +460,13 @@ fn forces(
             from_fn(|l| H[0] * g.x[0][l] + H[1] * g.x[1][l] + H[2] * g.x[2][l] + H[3] * g.x[3][l]);
         let hy: L =
             from_fn(|l| H[0] * g.y[0][l] + H[1] * g.y[1][l] + H[2] * g.y[2][l] + H[3] * g.y[3][l]);
-        let gamma: [L; 4] =
-            from_fn(|i| from_fn(|l| 0.25 * (H[i] - hx[l] * g.b1[i][l] - hy[l] * g.b2[i][l])));
+        // Plain loops: a nested `from_fn` here was compiled out of line, without AVX2.
+        let mut gamma: [L; 4] = [[0.0; LANES]; 4];
+        for i in 0..4 {
+            for l in 0..LANES {
+                gamma[i][l] = 0.25 * (H[i] - hx[l] * g.b1[i][l] - hy[l] * g.b2[i][l]);
+            }
+        }
         let bb: L = from_fn(|l| {
             let t = |i: usize| g.b1[i][l] * g.b1[i][l] + g.b2[i][l] * g.b2[i][l];
             t(0) + t(1) + t(2) + t(3)
@@ -453,17 +487,15 @@ fn forces(
         match p.hourglass.form {
             HourglassForm::Stiffness => {
                 for i in 0..5 {
+                    let (mut new, mut work) = ([0.0; LANES], [0.0; LANES]);
                     for l in 0..LANES {
                         let old = qh[i][l];
-                        let new = old + dt * p.hourglass.qm * k[i][l] * qdot[i][l];
-                        let dw = dt * 0.5 * (old + new) * qdot[i][l];
-                        qh[i][l] = if active[l] { new } else { old };
-                        hg_work[l] = if active[l] {
-                            hg_work[l] + dw
-                        } else {
-                            hg_work[l]
-                        };
+                        new[l] = old + dt * p.hourglass.qm * k[i][l] * qdot[i][l];
+                        let dw = dt * 0.5 * (old + new[l]) * qdot[i][l];
+                        work[l] = hg_work[l] + dw;
                     }
+                    qh[i] = pick(&on, new, qh[i]);
+                    hg_work = pick(&on, work, hg_work);
                 }
             }
             HourglassForm::Viscous => {
@@ -472,33 +504,25 @@ fn forces(
                     from_fn(|l| crate::fe::mass::rotary_inertia(mass[l], a[l], t, 1.0 / 9.0));
                 let mmv = [mass, mass, mass, inertia, inertia];
                 for i in 0..5 {
+                    let (mut new, mut work) = ([0.0; LANES], [0.0; LANES]);
                     for l in 0..LANES {
-                        let new = 2.0 * p.hourglass.qm * (k[i][l] * mmv[i][l]).sqrt() * qdot[i][l];
-                        let dw = dt * new * qdot[i][l];
-                        qh[i][l] = if active[l] { new } else { qh[i][l] };
-                        hg_work[l] = if active[l] {
-                            hg_work[l] + dw
-                        } else {
-                            hg_work[l]
-                        };
+                        new[l] = 2.0 * p.hourglass.qm * (k[i][l] * mmv[i][l]).sqrt() * qdot[i][l];
+                        let dw = dt * new[l] * qdot[i][l];
+                        work[l] = hg_work[l] + dw;
                     }
+                    qh[i] = pick(&on, new, qh[i]);
+                    hg_work = pick(&on, work, hg_work);
                 }
             }
         }
         for nd in 0..4 {
-            for l in 0..LANES {
-                let gm = gamma[nd][l];
-                let on = active[l];
-                // Forces from q[0..3], moments from q[3..5]; a select, not a branch, so
-                // the lanes stay vectorised.
-                for c in 0..3 {
-                    let v = f[c][nd][l];
-                    f[c][nd][l] = if on { v + gm * qh[c][l] } else { v };
-                }
-                for c in 0..2 {
-                    let v = m[c][nd][l];
-                    m[c][nd][l] = if on { v + gm * qh[3 + c][l] } else { v };
-                }
+            // Forces from q[0..3], moments from q[3..5].
+            let gm = gamma[nd];
+            for c in 0..3 {
+                f[c][nd] = pick(&on, add_product(f[c][nd], gm, qh[c]), f[c][nd]);
+            }
+            for c in 0..2 {
+                m[c][nd] = pick(&on, add_product(m[c][nd], gm, qh[3 + c]), m[c][nd]);
             }
         }
         for (l, s) in st.iter_mut().enumerate().take(LANES) {
@@ -515,26 +539,30 @@ fn forces(
         let mut dr: [L; 4] = from_fn(|i| from_fn(|l| st[l].drill[i]));
         let mut sum: L = [0.0; LANES];
         for i in 0..4 {
+            let (mut new, mut work) = ([0.0; LANES], [0.0; LANES]);
+            let (mut moment, mut total) = ([0.0; LANES], [0.0; LANES]);
             for l in 0..LANES {
                 let rate = w[2][i][l] - spin[l];
                 let old = dr[i][l];
-                let new = old + dt * kd[l] * rate;
-                let dw = dt * 0.5 * (old + new) * rate;
-                let on = active[l];
-                dr[i][l] = if on { new } else { old };
-                hg_work[l] = if on { hg_work[l] + dw } else { hg_work[l] };
-                m[2][i][l] = if on { m[2][i][l] + new } else { m[2][i][l] };
-                sum[l] = if on { sum[l] + new } else { sum[l] };
+                new[l] = old + dt * kd[l] * rate;
+                let dw = dt * 0.5 * (old + new[l]) * rate;
+                work[l] = hg_work[l] + dw;
+                moment[l] = m[2][i][l] + new[l];
+                total[l] = sum[l] + new[l];
             }
+            dr[i] = pick(&on, new, dr[i]);
+            hg_work = pick(&on, work, hg_work);
+            m[2][i] = pick(&on, moment, m[2][i]);
+            sum = pick(&on, total, sum);
         }
         for j in 0..4 {
+            let (mut fx, mut fy) = ([0.0; LANES], [0.0; LANES]);
             for l in 0..LANES {
-                let on = active[l];
-                let fx = f[0][j][l] + 0.5 * g.b2[j][l] * sum[l];
-                let fy = f[1][j][l] - 0.5 * g.b1[j][l] * sum[l];
-                f[0][j][l] = if on { fx } else { f[0][j][l] };
-                f[1][j][l] = if on { fy } else { f[1][j][l] };
+                fx[l] = f[0][j][l] + 0.5 * g.b2[j][l] * sum[l];
+                fy[l] = f[1][j][l] - 0.5 * g.b1[j][l] * sum[l];
             }
+            f[0][j] = pick(&on, fx, f[0][j]);
+            f[1][j] = pick(&on, fy, f[1][j]);
         }
         for (l, s) in st.iter_mut().enumerate().take(LANES) {
             s.drill = from_fn(|i| dr[i][l]);
@@ -688,15 +716,19 @@ fn integrate_thickness(
             }
         }
         let live: [bool; LANES] = from_fn(|l| !(was_failed[l] || failed[l]));
-        let mut sig: [L; 5] = [[0.0; LANES]; 5];
-        for l in 0..LANES {
-            for c in 0..5 {
-                let v = match c {
-                    0..3 => s3[c][l],
-                    _ => old[c][l] + kg * shear[c - 3][l],
-                };
-                sig[c][l] = if live[l] { v } else { 0.0 };
+        // The stresses of live points, +0 at failed ones.
+        let keep = mask(&live);
+        let zero = [0.0; LANES];
+        let mut sig: [L; 5] = [zero; 5];
+        for c in 0..3 {
+            sig[c] = pick(&keep, s3[c], zero);
+        }
+        for c in 3..5 {
+            let mut v = [0.0; LANES];
+            for l in 0..LANES {
+                v[l] = old[c][l] + kg * shear[c - 3][l];
             }
+            sig[c] = pick(&keep, v, zero);
         }
         for l in 0..LANES {
             let q = &mut ips[ip(l)];
@@ -705,16 +737,17 @@ fn integrate_thickness(
             }
             t.alive[l] += usize::from(live[l]);
         }
+        // A plain loop: as a `from_fn` this was compiled out of line, without AVX2.
         let s = &sig;
-        t.power = from_fn(|l| {
-            t.power[l]
-                + wt * 0.5
-                    * ((old[0][l] + s[0][l]) * d[0][l]
-                        + (old[1][l] + s[1][l]) * d[1][l]
-                        + (old[2][l] + s[2][l]) * d[2][l]
-                        + (old[3][l] + s[3][l]) * shear[0][l]
-                        + (old[4][l] + s[4][l]) * shear[1][l])
-        });
+        for l in 0..LANES {
+            t.power[l] += wt
+                * 0.5
+                * ((old[0][l] + s[0][l]) * d[0][l]
+                    + (old[1][l] + s[1][l]) * d[1][l]
+                    + (old[2][l] + s[2][l]) * d[2][l]
+                    + (old[3][l] + s[3][l]) * shear[0][l]
+                    + (old[4][l] + s[4][l]) * shear[1][l]);
+        }
         for c in 0..3 {
             t.n[c] = from_fn(|l| t.n[c][l] + wt * s[c][l]);
             t.m[c] = from_fn(|l| t.m[c][l] + wt * z * s[c][l]);
