@@ -581,11 +581,12 @@ fn forces(
     let gf = back(&g.r, &f);
     let gm = back(&g.r, &m);
     let work: L = from_fn(|l| dt * a[l] * power[l]);
+    // `&`, not `&&`: without the short-circuit branches the checks compile to vector compares.
     let mut finite: [bool; LANES] = from_fn(|l| work[l].is_finite());
     for i in 0..4 {
         for l in 0..LANES {
-            finite[l] &= gf[i].x[l].is_finite() && gf[i].y[l].is_finite() && gf[i].z[l].is_finite();
-            finite[l] &= gm[i].x[l].is_finite() && gm[i].y[l].is_finite() && gm[i].z[l].is_finite();
+            finite[l] &= gf[i].x[l].is_finite() & gf[i].y[l].is_finite() & gf[i].z[l].is_finite();
+            finite[l] &= gm[i].x[l].is_finite() & gm[i].y[l].is_finite() & gm[i].z[l].is_finite();
         }
     }
     let mut steps = [ElementStep::default(); LANES];

@@ -338,7 +338,8 @@ fn update_lanes(
     let mut finite = [true; LANES];
     for l in 0..LANES {
         for c in 0..3 {
-            finite[l] &= x1[c][l].is_finite() && v1[c][l].is_finite() && w1[c][l].is_finite();
+            // `&`, not `&&`: without the short-circuit branches this compiles to vector compares.
+            finite[l] &= x1[c][l].is_finite() & v1[c][l].is_finite() & w1[c][l].is_finite();
         }
     }
     NodeBlockOut {
