@@ -9,6 +9,9 @@
 //!
 //! `DT_BITS_CHECK=1` (with `RAYON_NUM_THREADS=1` or `2`) runs only the small check scene and
 //! prints hashes of its field and agents: a kernel change must leave them unchanged.
+//!
+//! `DT_PHASES=1` first times the bench scene with its systems cut after Sense, Move, Deposit
+//! and Diffuse (best of 3 steps each) and prints what each phase adds to the step.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use deep_trails::prelude::*;
@@ -26,9 +29,60 @@ const SCENE: &str = r#"Scene(
         name: "trails",
         spawn: [Agents(count: 1000000)],
         run: Steps(1000000),
-        systems: [Sense(sensors: 17, angle_deg: 45.0, offset: 9.0, turn_deg: 45.0), Move(), Deposit(), Diffuse(stencil: N26, evaporation: 0.1)],
+        systems: [SYSTEMS],
     )],
 )"#;
+
+/// The systems of [`SCENE`], in step order.
+const SYSTEMS: [&str; 4] = [
+    "Sense(sensors: 17, angle_deg: 45.0, offset: 9.0, turn_deg: 45.0)",
+    "Move()",
+    "Deposit()",
+    "Diffuse(stencil: N26, evaporation: 0.1)",
+];
+
+/// The bench scene with its first `k` systems, the field filled with a fixed pattern and one
+/// step taken (the agents' first sort).
+fn bench_sim(k: usize) -> Simulation {
+    let scene = SCENE.replace("SYSTEMS", &SYSTEMS[..k].join(", "));
+    let mut sim = Simulation::from_scene_str(&scene).expect("bench scene");
+    {
+        let w = sim.world_mut();
+        let mut f = w.resource_mut::<VoxelField>();
+        for (i, v) in f.values_mut().iter_mut().enumerate() {
+            *v = ((i as u64).wrapping_mul(2654435761) % 1000) as f32 * 0.001;
+        }
+    }
+    sim.step().unwrap();
+    sim
+}
+
+/// Best of `n` steps of `sim`, after 2 warm-up steps [s].
+fn best_step(sim: &mut Simulation, n: usize) -> f64 {
+    sim.step_n(2).unwrap();
+    (0..n)
+        .map(|_| {
+            let t = Instant::now();
+            sim.step().unwrap();
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// With `DT_PHASES` set: the step cut after each system, and what each adds.
+fn phases() {
+    let mut before = 0.0;
+    for k in 1..=SYSTEMS.len() {
+        let t = best_step(&mut bench_sim(k), 3);
+        let name = SYSTEMS[k - 1].split('(').next().unwrap_or("");
+        println!(
+            "phases: up to {name}: {:.1} ms, {name} adds {:.1} ms",
+            t * 1e3,
+            (t - before) * 1e3
+        );
+        before = t;
+    }
+}
 
 /// Build and run the C loop; its agent-senses/s for cell-sorted agents at `threads` threads.
 fn c_loop(threads: usize) -> Option<f64> {
@@ -122,15 +176,10 @@ fn bench(c: &mut Criterion) {
         bits_check();
         return;
     }
-    let mut sim = Simulation::from_scene_str(SCENE).expect("bench scene");
-    {
-        let w = sim.world_mut();
-        let mut f = w.resource_mut::<VoxelField>();
-        for (i, v) in f.values_mut().iter_mut().enumerate() {
-            *v = ((i as u64).wrapping_mul(2654435761) % 1000) as f32 * 0.001;
-        }
+    if std::env::var_os("DT_PHASES").is_some() {
+        phases();
     }
-    sim.step().unwrap();
+    let mut sim = bench_sim(SYSTEMS.len());
     let agents: Vec<(Vec3, Vec3)> = {
         let w = sim.world_mut();
         let mut q = w.query::<(&Position, &Heading, &Agent)>();
@@ -140,24 +189,17 @@ fn bench(c: &mut Criterion) {
 
     // Same run: the full step timed directly (best of 5 after 2 warm-up steps), then the C loop.
     let threads = rayon::current_num_threads();
-    sim.step_n(2).unwrap();
-    let best_step = (0..5)
-        .map(|_| {
-            let t = Instant::now();
-            sim.step().unwrap();
-            t.elapsed().as_secs_f64()
-        })
-        .fold(f64::INFINITY, f64::min);
-    let ours = n as f64 / best_step / 1e6;
+    let step_s = best_step(&mut sim, 5);
+    let ours = n as f64 / step_s / 1e6;
     match c_loop(threads) {
         Some(c) => println!(
             "full step at {threads} threads: {ours:.2} M agent-steps/s ({:.1} ms); C sense-only loop: {c:.2} M agent-senses/s; ratio {:.3}",
-            best_step * 1e3,
+            step_s * 1e3,
             ours / c
         ),
         None => println!(
             "full step at {threads} threads: {ours:.2} M agent-steps/s ({:.1} ms); C loop not run (no gcc)",
-            best_step * 1e3
+            step_s * 1e3
         ),
     }
 
