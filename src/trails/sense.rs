@@ -126,17 +126,37 @@ impl SimSystem for Sense {
     }
 }
 
-/// `order` = the agent indices sorted by the linear index of their voxel (agents outside the
-/// grid last, ties by index), so that neighbouring agents sample neighbouring memory. Any order
-/// gives the same headings; this one is a pure function of the positions.
+/// `order` = the agent indices sorted by the tile of [`TILE`]^3 voxels they are in (tiles in
+/// x, then y, then z order), then by their voxel in the tile (agents outside the grid last,
+/// ties by index), so that neighbouring agents sample neighbouring memory. Any order gives
+/// the same headings; this one is a pure function of the positions.
+///
+/// Why tiles and not the linear voxel index: the sensors of the agents in one tile, up to
+/// the sensor offset around it, span (16 + 2 x 10)^3 voxels, 190 KB of the field, which stays
+/// in the core's L2 cache while they are sensed; in linear order the agents of one x row
+/// follow each other and their sensors span 19 z-planes of the grid, 5 MB at 256^3.
 fn locality_order(field: &VoxelField, agents: &[(Vec3, Vec3)], order: &mut Vec<u32>) {
-    // Packed (voxel << 32 | agent) keys are unique, so the unstable parallel sort has one
+    let [nx, ny, nz] = field.dims();
+    let tiles = [nx, ny, nz].map(|n| n.div_ceil(TILE));
+    // Tiled keys fit in 32 bits whenever the grid padded to whole tiles does; else the
+    // linear index.
+    let tiled = tiles.iter().product::<usize>() * TILE.pow(3) < u32::MAX as usize;
+    let key = |v: usize| {
+        if !tiled {
+            return v as u64;
+        }
+        let [x, y, z] = field.coords(v);
+        let tile = (z / TILE * tiles[1] + y / TILE) * tiles[0] + x / TILE;
+        let within = ((z % TILE) * TILE + y % TILE) * TILE + x % TILE;
+        (tile * TILE.pow(3) + within) as u64
+    };
+    // Packed (key << 32 | agent) keys are unique, so the unstable parallel sort has one
     // result whatever the thread count.
     let mut keys: Vec<u64> = agents
         .par_iter()
         .enumerate()
         .map(|(i, (p, _))| {
-            let v = field.index_of(*p).map_or(u32::MAX as u64, |v| v as u64);
+            let v = field.index_of(*p).map_or(u32::MAX as u64, key);
             (v << 32) | i as u64
         })
         .collect();
@@ -144,6 +164,9 @@ fn locality_order(field: &VoxelField, agents: &[(Vec3, Vec3)], order: &mut Vec<u
     order.clear();
     order.extend(keys.iter().map(|&k| k as u32));
 }
+
+/// Edge of the cubic tiles of [`locality_order`] [voxels].
+const TILE: usize = 16;
 
 /// The sensing kernel: precomputed cone, applied to agents in a locality order.
 #[derive(Debug, Clone)]
