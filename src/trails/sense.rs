@@ -178,8 +178,8 @@ pub struct SenseKernel {
     /// Per sensor, cos and sin of its turn angle `polar x RA / SA` (computed once: the cone has
     /// only one polar angle per ring).
     turn_cs: Vec<(f32, f32)>,
-    /// The first 17 local sensor directions by component (x, y, z), zero-padded: the layout
-    /// the sensor loop of [`cone_voxels`](Self::cone_voxels) runs across in vector lanes.
+    /// The first 17 local sensor directions by component (x, y, z), zero-padded: what
+    /// [`cone_voxels`](Self::cone_voxels) reads one sensor at a time.
     soa: [[f32; 17]; 3],
 }
 
@@ -346,28 +346,30 @@ impl SenseKernel {
                     for (a, &(p, w)) in state.iter().enumerate() {
                         let (u, v) = super::sensor::frame(w);
                         frames[a] = (u, v);
-                        for (slot, d) in voxels[a * k..(a + 1) * k].iter_mut().zip(local) {
+                        for (j, d) in local.iter().enumerate() {
                             let dir = d.x * u + d.y * v + d.z * w;
                             // A grid below u32::MAX voxels: `usize::MAX` becomes OUTSIDE.
-                            *slot = voxel_of(field, p + dir * self.offset) as u32;
+                            voxels[j * BLOCK + a] = voxel_of(field, p + dir * self.offset) as u32;
                         }
                     }
                 }
             }
             if let Some(mask) = field.mask() {
-                for s in &mut voxels[..block.len() * k] {
-                    if *s != OUTSIDE && !mask[*s as usize] {
-                        *s = OUTSIDE;
+                for row in voxels[..k * BLOCK].chunks_mut(BLOCK) {
+                    for s in &mut row[..block.len()] {
+                        if *s != OUTSIDE && !mask[*s as usize] {
+                            *s = OUTSIDE;
+                        }
                     }
                 }
             }
             for (a, pick) in picks[..block.len()].iter_mut().enumerate() {
-                let s = &voxels[a * k..(a + 1) * k];
                 let at = |j: usize| {
-                    if s[j] == OUTSIDE {
+                    let s = voxels[j * BLOCK + a];
+                    if s == OUTSIDE {
                         -1.0
                     } else {
-                        values[s[j] as usize]
+                        values[s as usize]
                     }
                 };
                 let mut b = 0;
@@ -425,15 +427,17 @@ impl HeadingSlot {
 
 impl SenseKernel {
     /// Pass 1 of [`run_ordered`](Self::run_ordered) on a grid without periodic faces: each
-    /// agent's frame, and the voxel of each of its sensors (`OUTSIDE` off the grid, before
-    /// the mask) into `voxels[a * k..]`.
+    /// agent's frame, and the voxel of sensor `j` of agent `a` (`OUTSIDE` off the grid,
+    /// before the mask) into `voxels[j * BLOCK + a]`.
     ///
     /// The same arithmetic as [`voxel_of`] on `p + (d.x u + d.y v + d.z w) offset`, component
-    /// by component in the same order, but across the sensors at once: the cone's directions
-    /// by component, the floor by truncation (see [`floor_i64`]; saturating, so a coordinate
-    /// beyond 2^31 or NaN lands where `floor_i64` puts it: off the grid, or at 0 for NaN) and
-    /// the bounds as unsigned compares, without a branch, so the loop runs in vector lanes.
-    /// Measured: `voxel_of`, called per sensor and not inlined, was 13 % of the full step.
+    /// by component in the same order, but across the block's agents at once: their
+    /// positions and frames by component, one sensor direction at a time, the floor in float
+    /// arithmetic ([`floor_lane`]: a coordinate off the grid lands off it, NaN at 0, as with
+    /// `floor_i64`) and the bounds as unsigned compares, without a branch, so the loop runs
+    /// in vector lanes over a whole block. Measured: `voxel_of`, called per sensor and not
+    /// inlined, was 13 % of the full step; lanes across the 17 sensors of one agent (two of 8
+    /// and a scalar one) with a float-to-int cast per lane were 20 %.
     #[inline]
     fn cone_voxels(
         &self,
@@ -470,34 +474,60 @@ fn cone_voxels_body(
 ) {
     let k = kernel.cone.len();
     let [lx, ly, lz] = &kernel.soa;
-    let (lx, ly, lz) = (&lx[..k], &ly[..k], &lz[..k]);
     let off = kernel.offset;
     let [nx, ny, nz] = grid.dims;
+    // The block's positions and frames (u, v, w) by component; lanes past the block's agents
+    // stay zero and their voxels are never read.
+    let mut c = [[0f32; BLOCK]; 12];
     for (a, &(p, w)) in state.iter().enumerate() {
         let (u, v) = super::sensor::frame(w);
         frames[a] = (u, v);
-        let slots = &mut voxels[a * k..(a + 1) * k];
-        for j in 0..k {
+        let all = [p.x, p.y, p.z, u.x, u.y, u.z, v.x, v.y, v.z, w.x, w.y, w.z];
+        for (lane, x) in c.iter_mut().zip(all) {
+            lane[a] = x;
+        }
+    }
+    let [px, py, pz, ux, uy, uz, vx, vy, vz, wx, wy, wz] = &c;
+    for (j, row) in voxels.chunks_exact_mut(BLOCK).take(k).enumerate() {
+        let (dx, dy, dz) = (lx[j], ly[j], lz[j]);
+        for a in 0..BLOCK {
             // `d.x * u + d.y * v + d.z * w` and `p + dir * offset`, per component.
-            let qx = p.x + (lx[j] * u.x + ly[j] * v.x + lz[j] * w.x) * off;
-            let qy = p.y + (lx[j] * u.y + ly[j] * v.y + lz[j] * w.y) * off;
-            let qz = p.z + (lx[j] * u.z + ly[j] * v.z + lz[j] * w.z) * off;
-            let (x, y, z) = (floor_u32(qx), floor_u32(qy), floor_u32(qz));
+            let qx = px[a] + (dx * ux[a] + dy * vx[a] + dz * wx[a]) * off;
+            let qy = py[a] + (dx * uy[a] + dy * vy[a] + dz * wy[a]) * off;
+            let qz = pz[a] + (dx * uz[a] + dy * vz[a] + dz * wz[a]) * off;
+            let (x, y, z) = (floor_lane(qx), floor_lane(qy), floor_lane(qz));
             let inside = (x < nx) & (y < ny) & (z < nz);
             let i = x.wrapping_add(nx.wrapping_mul(y.wrapping_add(ny.wrapping_mul(z))));
-            slots[j] = if inside { i } else { OUTSIDE };
+            row[a] = if inside { i } else { OUTSIDE };
         }
     }
 }
 
-/// `floor(x)` as `u32` bits of the `i32` floor: exact for |x| < 2^31, where it equals
-/// [`floor_i64`]; saturating beyond (NaN gives 0, as `floor_i64` does), so that a negative or
-/// huge coordinate never compares below a grid size.
+/// `floor(x)` as `u32` bits of an `i32`, in float arithmetic only so that it runs in vector
+/// lanes (a float-to-int cast saturates in Rust, which the compiler does one lane at a time):
+/// [`floor_i64`] for x in [-2, 2^22] and NaN (0); below -2 it gives -2 and above 2^22 it
+/// gives 2^22, which lie off any grid of [`Grid`] as `floor_i64`'s values do.
+///
+/// The clamped x plus 1.5 x 2^23 lies in [2^23, 2^24], where floats are the integers: the
+/// sum rounds x to the nearest integer r, exactly; floor is r, or r - 1 where r > x, and its
+/// integer is the bit pattern of floor + 1.5 x 2^23 less that of 1.5 x 2^23 (one unit in the
+/// last place per integer up there). The magic-number rounding of Hacker's Delight (H. S.
+/// Warren, 2nd ed., 2013, sec. 17-2).
 #[inline(always)]
-fn floor_u32(x: f32) -> u32 {
-    let t = x as i32;
-    t.wrapping_sub(i32::from(x < t as f32)) as u32
+fn floor_lane(x: f32) -> u32 {
+    const MAGIC: f32 = 12_582_912.0; // 1.5 x 2^23
+    let c = if x.is_nan() {
+        0.0
+    } else {
+        x.clamp(-2.0, FLOOR_LANE_MAX)
+    };
+    let r = (c + MAGIC) - MAGIC;
+    let f = if r > c { r - 1.0 } else { r };
+    (f + MAGIC).to_bits().wrapping_sub(MAGIC.to_bits())
 }
+
+/// Largest grid size per axis of [`Grid`]: where [`floor_lane`] stops being exact (2^22).
+const FLOOR_LANE_MAX: f32 = 4_194_304.0;
 
 /// A grid without periodic faces whose voxel indices fit in `u32` below [`OUTSIDE`]: the
 /// sizes the vectorised sensor pass compares against.
@@ -510,7 +540,9 @@ impl Grid {
     /// The field's grid, unless it is periodic (sensors wrap) or too large.
     fn of(field: &VoxelField) -> Option<Self> {
         let [nx, ny, nz] = field.dims();
-        (field.boundary() != Boundary::Periodic && field.len() < OUTSIDE as usize).then_some(Self {
+        let fits = field.len() < OUTSIDE as usize
+            && [nx, ny, nz].iter().all(|&n| n as f32 <= FLOOR_LANE_MAX);
+        (field.boundary() != Boundary::Periodic && fits).then_some(Self {
             dims: [nx as u32, ny as u32, nz as u32],
         })
     }
