@@ -75,13 +75,15 @@ const SLABS: usize = 64;
 /// Every deposit adds the same amount, so the order of the additions to one voxel does not
 /// change a bit of the sum, and neither does the order between voxels. That lets the voxels
 /// be bucketed by slab of the field (a counting sort) and the slabs filled in parallel: each
-/// slab is 1/64 of the field, so its random writes hit cache instead of memory, where visiting
-/// the agents in id order wrote all over the field.
+/// slab is 1/64 to 1/32 of the field, so its random writes hit cache instead of memory, where
+/// visiting the agents in id order wrote all over the field. Slabs are a power of two voxels
+/// long, so a voxel's slab is a shift, not a division (two per deposit, in the serial part).
 pub fn deposit(values: &mut [f32], voxels: &[u32], bucketed: &mut Vec<u32>, amount: f32) {
-    let slab = values.len().div_ceil(SLABS).max(1);
+    let slab = values.len().div_ceil(SLABS).max(1).next_power_of_two();
+    let shift = slab.trailing_zeros();
     let mut start = [0usize; SLABS + 1];
     for &v in voxels {
-        start[v as usize / slab + 1] += 1;
+        start[(v as usize >> shift) + 1] += 1;
     }
     for s in 0..SLABS {
         start[s + 1] += start[s];
@@ -89,7 +91,7 @@ pub fn deposit(values: &mut [f32], voxels: &[u32], bucketed: &mut Vec<u32>, amou
     bucketed.resize(voxels.len(), 0);
     let mut next = start;
     for &v in voxels {
-        let s = v as usize / slab;
+        let s = v as usize >> shift;
         bucketed[next[s]] = v;
         next[s] += 1;
     }
