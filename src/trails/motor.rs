@@ -150,16 +150,27 @@ impl SimSystem for Move {
                     by_id.iter().for_each(|&i| probe(i as usize));
                 }
                 // 3. Every agent's outcome, in parallel: the plan again (it is a pure function
-                // of the agent and its stream) resolved by the probe.
+                // of the agent and its stream) resolved by the probe. A probe that found its
+                // voxel free moves the agent to the plan's target with the plan's heading,
+                // which are [`advance`]'s: no stream, no voxel lookups.
+                let size = grid_size(&field);
                 state
                     .par_chunks_mut(CHUNK)
                     .zip(flags.par_chunks_mut(CHUNK))
-                    .zip(ids.par_chunks(CHUNK))
-                    .for_each(|((state, flags), ids)| {
-                        for ((s, f), &id) in state.iter_mut().zip(flags).zip(ids) {
-                            let mut rng = StreamRng::new(seed, id, step);
-                            let (pos, h, moved) =
-                                resolve(plan(&p, &field, s.0, s.1, &mut rng), s.0, *f, &mut rng);
+                    .zip(ids.par_chunks(CHUNK).zip(probes.par_chunks(CHUNK)))
+                    .for_each(|((state, flags), (ids, probes))| {
+                        for ((s, f), (&id, pr)) in
+                            state.iter_mut().zip(flags).zip(ids.iter().zip(probes))
+                        {
+                            let free = pr[0] != NO_PROBE && !*f;
+                            let (pos, h, moved) = match advance(&p, size, s.0, s.1) {
+                                Ok((target, h)) if free => (target, h, true),
+                                _ => {
+                                    let mut rng = StreamRng::new(seed, id, step);
+                                    let plan = plan(&p, &field, s.0, s.1, &mut rng);
+                                    resolve(plan, s.0, *f, &mut rng)
+                                }
+                            };
                             *s = (pos, h);
                             *f = moved;
                         }
@@ -224,32 +235,11 @@ pub fn plan(p: &Move, field: &VoxelField, pos: Vec3, heading: Vec3, rng: &mut St
     if p.random_turn > 0.0 && rng.f32() < p.random_turn {
         return Plan::Done(pos, rng.unit_vec3(), false);
     }
-    let dims = field.dims();
-    let size = Vec3::new(dims[0] as f32, dims[1] as f32, dims[2] as f32);
-    let mut target = pos + heading * p.step;
-    let mut h = heading;
-    let outside = target.cmplt(Vec3::ZERO) | target.cmpge(size);
-    if outside.any() {
-        match p.border {
-            Border::Wrap => {
-                target = target.rem_euclid(size);
-                // rem_euclid can round up to the size itself for tiny negatives.
-                target = target.min(size - Vec3::splat(1e-3));
-            }
-            Border::Clamp => return Plan::Done(pos, rng.unit_vec3(), false),
-            Border::Reflect => {
-                for a in 0..3 {
-                    if target[a] < 0.0 || target[a] >= size[a] {
-                        h[a] = -h[a];
-                    }
-                }
-                target = pos + h * p.step;
-                if (target.cmplt(Vec3::ZERO) | target.cmpge(size)).any() {
-                    return Plan::Done(pos, h, false);
-                }
-            }
-        }
-    }
+    let (target, h) = match advance(p, grid_size(field), pos, heading) {
+        Ok(step) => step,
+        Err(Stop::Turn) => return Plan::Done(pos, rng.unit_vec3(), false),
+        Err(Stop::Stay(h)) => return Plan::Done(pos, h, false),
+    };
     let (Some(from), Some(to)) = (field.index_of(pos), field.index_of(target)) else {
         return Plan::Done(pos, rng.unit_vec3(), false);
     };
@@ -265,6 +255,52 @@ pub fn plan(p: &Move, field: &VoxelField, pos: Vec3, heading: Vec3, rng: &mut St
         target,
         heading: h,
     }
+}
+
+/// The grid's size per axis [voxels].
+fn grid_size(field: &VoxelField) -> Vec3 {
+    let dims = field.dims();
+    Vec3::new(dims[0] as f32, dims[1] as f32, dims[2] as f32)
+}
+
+/// Why [`advance`] ends the step at a face without a target.
+enum Stop {
+    /// `Clamp`: stay and take a random heading.
+    Turn,
+    /// `Reflect` with the mirrored step still off the grid: stay with this heading.
+    Stay(Vec3),
+}
+
+/// The step of [`plan`] from `pos` along `heading` under the border policy (grid of `size`
+/// voxels per axis): the target and the heading after it, before the grid's voxels are looked
+/// at. A [`Plan::Probe`] holds exactly these.
+#[inline]
+fn advance(p: &Move, size: Vec3, pos: Vec3, heading: Vec3) -> Result<(Vec3, Vec3), Stop> {
+    let mut target = pos + heading * p.step;
+    let mut h = heading;
+    let outside = target.cmplt(Vec3::ZERO) | target.cmpge(size);
+    if outside.any() {
+        match p.border {
+            Border::Wrap => {
+                target = target.rem_euclid(size);
+                // rem_euclid can round up to the size itself for tiny negatives.
+                target = target.min(size - Vec3::splat(1e-3));
+            }
+            Border::Clamp => return Err(Stop::Turn),
+            Border::Reflect => {
+                for a in 0..3 {
+                    if target[a] < 0.0 || target[a] >= size[a] {
+                        h[a] = -h[a];
+                    }
+                }
+                target = pos + h * p.step;
+                if (target.cmplt(Vec3::ZERO) | target.cmpge(size)).any() {
+                    return Err(Stop::Stay(h));
+                }
+            }
+        }
+    }
+    Ok((target, h))
 }
 
 /// The outcome of a plan made at `pos` once the probe is known (`taken`: the target voxel was
