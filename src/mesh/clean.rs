@@ -242,11 +242,31 @@ fn flip_slivers(mesh: &mut TriMesh, table: &EdgeTable, limit_deg: f64) -> usize 
     let min_angle = |m: &TriMesh, t: [u32; 3]| {
         element_quality(&t.map(|v| m.positions[v as usize])).min_angle_deg
     };
+    // a corner angle below the limit has cos^2 above cos^2 of a slightly larger angle: a test
+    // without roots or arc cosines that keeps every sliver (the margin is far above rounding)
+    // and leaves the exact test for the few triangles it passes
+    let near_limit = (limit_deg + 0.5).to_radians();
+    let cos2 = if near_limit < std::f64::consts::FRAC_PI_2 {
+        near_limit.cos().powi(2)
+    } else {
+        -1.0
+    };
+    let maybe_sliver = |t: [u32; 3]| {
+        let p = t.map(|v| mesh.positions[v as usize]);
+        (0..3).any(|k| {
+            let (a, b) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+            let d = a.dot(b);
+            cos2 < 0.0 || (d > 0.0 && d * d > cos2 * a.length_squared() * b.length_squared())
+        })
+    };
     let slivers: Vec<usize> = {
         use rayon::prelude::*;
         (0..mesh.triangles.len())
             .into_par_iter()
-            .filter(|&t| min_angle(mesh, mesh.triangles[t]) < limit_deg)
+            .filter(|&t| {
+                let tri = mesh.triangles[t];
+                maybe_sliver(tri) && min_angle(mesh, tri) < limit_deg
+            })
             .collect()
     };
     if slivers.is_empty() {

@@ -6,6 +6,7 @@
 mod bad_meshes;
 mod ball_pivot;
 mod cells;
+mod clean;
 mod cli;
 mod edges;
 mod glb;

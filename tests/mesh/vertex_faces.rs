@@ -12,3 +12,58 @@ fn faces_of_a_fan_are_listed_per_vertex() {
     assert_eq!(vf.of(3), &[1, 2]);
     assert!(vf.of(4).is_empty());
 }
+
+/// Fans at vertex 0 of `tris`: (count, the fan root of each face at 0).
+fn fans_at_0(tris: &[[u32; 3]]) -> (usize, Vec<u32>) {
+    use deep_trails::mesh::edges::EdgeTable;
+    let n = 1 + *tris.iter().flatten().max().unwrap() as usize;
+    let vf = VertexFaces::build(n, || tris.iter().map(|t| t.as_slice()));
+    let table = EdgeTable::build(tris.iter().map(|t| t.as_slice()));
+    let mut roots = Vec::new();
+    let fans = fans_at(0, vf.of(0), &table, &mut roots);
+    (fans, roots)
+}
+
+#[test]
+fn fans_at_a_vertex_match_their_drawing() {
+    let cases: [(&str, &[[u32; 3]], usize, &[u32]); 5] = [
+        // three triangles in a row about vertex 0, listed out of walk order
+        (
+            "half-disc",
+            &[[0, 2, 3], [0, 1, 2], [0, 3, 4]],
+            1,
+            &[0, 0, 0],
+        ),
+        (
+            "closed disc",
+            &[[0, 1, 2], [0, 2, 3], [0, 3, 1]],
+            1,
+            &[0, 0, 0],
+        ),
+        // fans {0, 2} and {1}, interleaved in the list
+        ("bowtie", &[[0, 1, 2], [0, 3, 4], [0, 2, 5]], 2, &[0, 1, 0]),
+        (
+            "two closed discs pinched at 0",
+            &[
+                [0, 1, 2],
+                [0, 2, 3],
+                [0, 3, 1],
+                [0, 4, 5],
+                [0, 5, 6],
+                [0, 6, 4],
+            ],
+            2,
+            &[0, 0, 0, 3, 3, 3],
+        ),
+        // side 0-2 has three faces: all join through it
+        (
+            "over-used side",
+            &[[0, 1, 2], [0, 2, 3], [0, 2, 4]],
+            1,
+            &[0, 0, 0],
+        ),
+    ];
+    for (name, tris, fans, roots) in cases {
+        assert_eq!(fans_at_0(tris), (fans, roots.to_vec()), "{name}");
+    }
+}
