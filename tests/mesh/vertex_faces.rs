@@ -24,9 +24,12 @@ fn fans_at_0(tris: &[[u32; 3]]) -> (usize, Vec<u32>) {
     (fans, roots)
 }
 
+/// A drawing of faces around vertex 0: name, triangles, fans, each face's fan root.
+type FanCase<'a> = (&'a str, &'a [[u32; 3]], usize, &'a [u32]);
+
 #[test]
 fn fans_at_a_vertex_match_their_drawing() {
-    let cases: [(&str, &[[u32; 3]], usize, &[u32]); 5] = [
+    let cases: [FanCase; 5] = [
         // three triangles in a row about vertex 0, listed out of walk order
         (
             "half-disc",
