@@ -82,7 +82,7 @@ impl SimSystem for CurveCohesion {
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         let p = self.clone();
-        curve_steering_system(world, move |state, i, hit| {
+        curve_steering_system(world, Self::NAME, move |state, i, hit| {
             (cohesion(&p, state.origins[i], hit), Vec3::ZERO)
         })
     }

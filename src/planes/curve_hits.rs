@@ -58,12 +58,13 @@ pub fn curve_needs() -> Vec<crate::sim::registry::Need> {
 }
 
 /// The system shared by the curve behaviours: every plane's steering gains `f(state, i, hit)`
-/// = (acceleration, spin), where `hit` is its closest trajectory point this step (computed once
-/// per step for all curve behaviours). The behaviours declare that they need a `Planes` and a
+/// = (acceleration, spin), kept as behaviour `name`'s part, where `hit` is its closest
+/// trajectory point this step (computed once per step for all curve behaviours). The behaviours declare that they need a `Planes` and a
 /// `Trajectories` spawner ([`SimSystem::needs`](crate::sim::SimSystem::needs)), checked when the
 /// scene is built.
 pub fn curve_steering_system(
     world: &mut World,
+    name: &'static str,
     f: impl Fn(&PlaneState, usize, Option<&CurveHit>) -> (glam::Vec3, glam::Vec3)
     + Send
     + Sync
@@ -82,7 +83,9 @@ pub fn curve_steering_system(
             };
             let state = &*state;
             let hits = hits.for_step(step, state, &tr);
-            super::plane::add_steering::<()>(&mut steering, |i, _| f(state, i, hits[i].as_ref()));
+            super::plane::add_steering::<()>(&mut steering, name, |i, _| {
+                f(state, i, hits[i].as_ref())
+            });
         },
     ))
 }

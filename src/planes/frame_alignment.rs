@@ -64,7 +64,7 @@ impl SimSystem for FrameAlignment {
     }
     fn build(&self, world: &mut World) -> Result<SystemConfig, SystemError> {
         let p = self.clone();
-        curve_steering_system(world, move |state, i, hit| match hit {
+        curve_steering_system(world, Self::NAME, move |state, i, hit| match hit {
             Some(h) if h.distance <= p.radius => {
                 (Vec3::ZERO, alignment_spin(&p, state.rotations[i], h))
             }

@@ -8,6 +8,14 @@
 //! separation and the cohesions trade a few tenths of a millimetre every step), so their
 //! per-step displacement never falls below a tight tolerance while their net drift does; a
 //! plane still travelling toward the surface drifts as far as it moves.
+//!
+//! The drift budget says which behaviour keeps the planes moving. Summing the update
+//! v ← (1 − c)(v + a), x ← x + v over a window of W steps gives each plane's net move
+//! D = ((1 − c)/c) (Σ a + v₀ − v_W) exactly while the speed cap does not bind (a geometric
+//! series of the damped velocity; Hairer, Lubich & Wanner 2006, §I.1 for the scheme). Split
+//! Σ a by behaviour and project on the move's direction D/|D|: the projections of the
+//! behaviours and of the velocity change add up to |D|, so their means over the planes, per
+//! step, add up to the mean drift ([`PlanesStats::contributions`]).
 
 use super::plane::{AgentPlane, CHUNK, PlaneState, PlaneVelocity, Steering};
 use super::stats::{DriftSpread, PlanesStats};
@@ -89,6 +97,7 @@ impl SimSystem for PlaneIntegrate {
         // origins at the start of the current window, and the steps since
         let mut anchor: Vec<Vec3> = Vec::new();
         let mut since: u64 = 0;
+        let mut budget = DriftBudget::default();
         Ok(system(
             move |clock: Res<Clock>,
                   state: Option<ResMut<PlaneState>>,
@@ -115,6 +124,7 @@ impl SimSystem for PlaneIntegrate {
                     steering.reset(n);
                 }
                 let moved = integrate(&p, &mut state, &steering);
+                budget.add(&steering);
                 steering.reset(n);
                 if let Some(k) = (0..n).find(|&k| {
                     !(state.origins[k].is_finite()
@@ -151,6 +161,7 @@ impl SimSystem for PlaneIntegrate {
                 if anchor.len() != n {
                     anchor = state.origins.clone();
                     since = 0;
+                    budget.restart(&state.velocities);
                     return;
                 }
                 since += 1;
@@ -169,6 +180,8 @@ impl SimSystem for PlaneIntegrate {
                 // per plane and step, for the spread
                 drifts.iter_mut().for_each(|d| *d /= since as f64);
                 stats.drift = DriftSpread::of(&mut drifts);
+                stats.contributions = budget.shares(&p, &state, &anchor, since);
+                budget.restart(&state.velocities);
                 anchor.copy_from_slice(&state.origins);
                 since = 0;
                 if drift < p.tolerance as f64 {
@@ -225,4 +238,87 @@ fn integrate(p: &PlaneIntegrate, state: &mut PlaneState, steering: &Steering) ->
             }
         });
     moved
+}
+
+/// The behaviours' accelerations summed over the current window, per plane, and the velocities
+/// at its start: the terms of the drift budget (see the module doc).
+#[derive(Default)]
+struct DriftBudget {
+    /// (behaviour, Σ a per plane over the window, m/step²); one entry per behaviour name.
+    sums: Vec<(&'static str, Vec<Vec3>)>,
+    /// Velocities at the window's start, m/step.
+    start_velocity: Vec<Vec3>,
+}
+
+impl DriftBudget {
+    /// Start a window at the planes' current `velocities`.
+    fn restart(&mut self, velocities: &[Vec3]) {
+        self.sums.clear();
+        self.start_velocity = velocities.to_vec();
+    }
+
+    /// Add this step's parts (same-named behaviours share one sum).
+    fn add(&mut self, steering: &Steering) {
+        for (name, part) in &steering.parts {
+            let k = match self.sums.iter().position(|(n, _)| n == name) {
+                Some(k) => k,
+                None => {
+                    self.sums.push((name, vec![Vec3::ZERO; part.len()]));
+                    self.sums.len() - 1
+                }
+            };
+            let sum = &mut self.sums[k].1;
+            if sum.len() != part.len() {
+                sum.clear();
+                sum.resize(part.len(), Vec3::ZERO);
+            }
+            sum.iter_mut().zip(part).for_each(|(s, a)| *s += *a);
+        }
+    }
+
+    /// Each behaviour's share of the mean drift over the `steps`-step window that began at
+    /// `anchor`, m/step, then the velocity change's as `"velocity change"`: the mean over the
+    /// planes of ((1 − c)/c) Σ a · D/|D| per step (see the module doc). Empty when the damping
+    /// is 0 (the budget needs c > 0) or the planes changed in the window. Sequential sums in
+    /// index order: the same for any thread count.
+    fn shares(
+        &self,
+        p: &PlaneIntegrate,
+        state: &PlaneState,
+        anchor: &[Vec3],
+        steps: u64,
+    ) -> Vec<(String, f64)> {
+        let n = state.len();
+        if p.damping <= 0.0
+            || self.start_velocity.len() != n
+            || self.sums.iter().any(|(_, s)| s.len() != n)
+        {
+            return Vec::new();
+        }
+        let gain = f64::from((1.0 - p.damping) / p.damping) / (n as f64 * steps as f64);
+        let dirs: Vec<Vec3> = state
+            .origins
+            .iter()
+            .zip(anchor)
+            .map(|(o, a)| (*o - *a).normalize_or_zero())
+            .collect();
+        let share = |terms: &mut dyn Iterator<Item = Vec3>| {
+            gain * terms
+                .zip(&dirs)
+                .map(|(t, d)| f64::from(t.dot(*d)))
+                .sum::<f64>()
+        };
+        let mut out: Vec<(String, f64)> = self
+            .sums
+            .iter()
+            .map(|(name, sum)| (name.to_string(), share(&mut sum.iter().copied())))
+            .collect();
+        let dv = &mut self
+            .start_velocity
+            .iter()
+            .zip(&state.velocities)
+            .map(|(v0, v)| *v0 - *v);
+        out.push(("velocity change".to_string(), share(dv)));
+        out
+    }
 }

@@ -193,6 +193,9 @@ pub struct Steering {
     pub accel: Vec<Vec3>,
     /// Rotation vector (axis × angle, rad) to apply to the frame this step.
     pub spin: Vec<Vec3>,
+    /// Each behaviour's share of `accel` this step: (behaviour name, per-plane acceleration,
+    /// m/step²), in the order the behaviours ran.
+    pub parts: Vec<(&'static str, Vec<Vec3>)>,
 }
 
 impl Steering {
@@ -202,6 +205,7 @@ impl Steering {
         self.accel.resize(n, Vec3::ZERO);
         self.spin.clear();
         self.spin.resize(n, Vec3::ZERO);
+        self.parts.clear();
     }
 }
 
@@ -209,25 +213,31 @@ impl Steering {
 pub const CHUNK: usize = 256;
 
 /// Add `f(i, scratch)` = (acceleration, spin) to every plane's steering, in parallel over fixed
-/// chunks; `scratch` is a per-chunk buffer for neighbour lists (its contents never carry over
-/// between planes).
+/// chunks, and keep the accelerations as behaviour `name`'s part (for the drift budget of
+/// [`PlaneIntegrate`](super::PlaneIntegrate)); `scratch` is a per-chunk buffer for neighbour
+/// lists (its contents never carry over between planes).
 pub fn add_steering<S: Default + Send>(
     steering: &mut Steering,
+    name: &'static str,
     f: impl Fn(usize, &mut S) -> (Vec3, Vec3) + Sync,
 ) {
+    let mut part = vec![Vec3::ZERO; steering.accel.len()];
     steering
         .accel
         .par_chunks_mut(CHUNK)
         .zip(steering.spin.par_chunks_mut(CHUNK))
+        .zip(part.par_chunks_mut(CHUNK))
         .enumerate()
-        .for_each(|(c, (acc, spin))| {
+        .for_each(|(c, ((acc, spin), part))| {
             let mut scratch = S::default();
             for k in 0..acc.len() {
                 let (a, s) = f(c * CHUNK + k, &mut scratch);
                 acc[k] += a;
                 spin[k] += s;
+                part[k] = a;
             }
         });
+    steering.parts.push((name, part));
 }
 
 /// The rotation vector (axis × angle) that turns unit vector `from` onto unit vector `to` along

@@ -61,7 +61,7 @@ impl SimSystem for Separation {
             move |seed: Res<Seed>, mut view: PlaneView, mut steering: ResMut<Steering>| {
                 let Some(state) = view.current() else { return };
                 let (seed, state) = (seed.0, &*state);
-                add_steering::<Vec<Hit>>(&mut steering, |i, hits| {
+                add_steering::<Vec<Hit>>(&mut steering, Self::NAME, |i, hits| {
                     (separation(&p, seed, state, i, hits), Vec3::ZERO)
                 });
             },

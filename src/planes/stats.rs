@@ -24,6 +24,11 @@ pub struct PlanesStats {
     pub window: u64,
     /// Per-plane net drift over the last full window, per step: its distribution.
     pub drift: DriftSpread,
+    /// The drift budget of the last full window: (behaviour name, its share of the mean drift,
+    /// m/step), then `"velocity change"`; the shares add up to `last_mean_drift` while the
+    /// speed cap does not bind (see [`super::PlaneIntegrate`]). A positive share drives the
+    /// planes where they went, a negative one holds them back.
+    pub contributions: Vec<(String, f64)>,
 }
 
 /// Distribution of the planes' per-plane net drift per step over one window, m/step: where
@@ -113,7 +118,9 @@ pub fn mean_distance_to_trajectories(state: &PlaneState, tr: &Trajectories) -> O
 /// The `planes` summary section: `count`, `steps`, `converged`, `stopped_by` (`"equilibrium"`
 /// or `"step cap"`), `equilibrium` (`tolerance` m/step, `window` steps,
 /// `last_mean_displacement` m/step, `last_mean_drift` m/step over the last window, `drift`: per-plane drift `median`, `p90`, `p99`,
-/// `max` m/step and `decades`, planes per decade from below 1e-6 to 1e-2 and more), `mean_distance_to_trajectories`, `spacing_cv`,
+/// `max` m/step and `decades`, planes per decade from below 1e-6 to 1e-2 and more,
+/// `contributions`: each behaviour's and the velocity change's share of the drift, m/step),
+/// `mean_distance_to_trajectories`, `spacing_cv`,
 /// `flipped_normals_fixed`; `None` when no planes ran. [`super::PlanesPlugin`]
 /// registers it as the `planes` section.
 pub fn planes_section(world: &World) -> Option<Value> {
@@ -139,6 +146,11 @@ pub fn planes_section(world: &World) -> Option<Value> {
                 "max": stats.drift.max,
                 "decades": stats.drift.decades,
             },
+            "contributions": stats
+                .contributions
+                .iter()
+                .map(|(name, share)| (name.clone(), json!(share)))
+                .collect::<serde_json::Map<String, Value>>(),
         },
         "mean_distance_to_trajectories": mean_distance,
         "spacing_cv": spacing_cv(state),

@@ -117,12 +117,16 @@ impl SimSystem for SurfaceCohesion {
                 let state = &*state;
                 let curves = trajectories.as_deref().filter(|_| p.curve_weight > 0.0);
                 match p.fit {
-                    SurfaceFit::Centroid => add_steering::<Vec<Hit>>(&mut steering, |i, hits| {
-                        centroid(&p, state, i, hits)
-                    }),
-                    SurfaceFit::Quadric => add_steering::<Scratch>(&mut steering, |i, s| {
-                        quadric(&p, state, curves, i, s)
-                    }),
+                    SurfaceFit::Centroid => {
+                        add_steering::<Vec<Hit>>(&mut steering, Self::NAME, |i, hits| {
+                            centroid(&p, state, i, hits)
+                        })
+                    }
+                    SurfaceFit::Quadric => {
+                        add_steering::<Scratch>(&mut steering, Self::NAME, |i, s| {
+                            quadric(&p, state, curves, i, s)
+                        })
+                    }
                 }
             },
         ))
