@@ -3,7 +3,7 @@
 
 use super::obj_curves::read_obj_polylines;
 use super::plane::{AgentPlane, PlaneState, PlaneVelocity, Steering};
-use super::trajectories::Trajectories;
+use super::trajectories::{Trajectories, moving_average};
 use crate::field::VoxelField;
 use crate::scene::Region;
 use crate::sim::registry::{Need, SimSpawner, SystemError};
@@ -34,6 +34,10 @@ pub struct LoadTrajectories {
     pub source: TrajectorySource,
     /// Resampling spacing along the curves [m].
     pub spacing: f32,
+    /// Moving-average window along each polyline before resampling, in polyline points (the
+    /// recorded trail points, or the `.obj` vertices); the endpoints are kept. 0 = off
+    /// (default) [points].
+    pub smoothing: u32,
 }
 }
 
@@ -42,6 +46,7 @@ impl Default for LoadTrajectories {
         Self {
             source: TrajectorySource::Trails,
             spacing: 0.05,
+            smoothing: 0,
         }
     }
 }
@@ -58,6 +63,14 @@ impl LoadTrajectories {
                 trails.polylines().cloned().collect()
             }
         };
+        let polylines: Vec<Vec<Vec3>> = polylines
+            .iter()
+            // A non-finite point is left for `from_polylines` to report at its own index.
+            .map(|l| match l.iter().all(|p| p.is_finite()) {
+                true => moving_average(l, self.smoothing as usize),
+                false => l.clone(),
+            })
+            .collect();
         Trajectories::from_polylines(&polylines, self.spacing).map_err(|e| match &self.source {
             TrajectorySource::Obj(path) => format!("{}: {e}", path.display()),
             TrajectorySource::Trails => format!("trails: {e}"),

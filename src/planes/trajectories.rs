@@ -217,6 +217,38 @@ fn interpolate_frame(a: &FrameSample, b: &FrameSample, u: f32) -> FrameSample {
     }
 }
 
+/// Centred moving average of `window` points along `line` (a box filter, Smith, "The
+/// Scientist and Engineer's Guide to Digital Signal Processing", 1997, ch. 15): point `i`
+/// becomes the mean of points `i - h ..= i + h`, `h = window / 2`, the half-width shrunk to
+/// `min(h, i, n - 1 - i)` near the ends so the window stays centred. So the endpoints are kept,
+/// collinear points stay on their line and equally spaced collinear points do not move; over a
+/// whole number of periods of a periodic wiggle the average is the wiggle's mean. `window` 0
+/// or 1 returns the line unchanged; an even `window` acts as `window + 1`.
+pub fn moving_average(line: &[Vec3], window: usize) -> Vec<Vec3> {
+    let h = window / 2;
+    let n = line.len();
+    if h == 0 || n < 3 {
+        return line.to_vec();
+    }
+    // Prefix sums in f64 so the mean of a window does not depend on rounding order.
+    let mut prefix = Vec::with_capacity(n + 1);
+    let mut acc = glam::DVec3::ZERO;
+    prefix.push(acc);
+    for p in line {
+        acc += p.as_dvec3();
+        prefix.push(acc);
+    }
+    (0..n)
+        .map(|i| {
+            let k = h.min(i).min(n - 1 - i);
+            if k == 0 {
+                return line[i];
+            }
+            ((prefix[i + k + 1] - prefix[i - k]) / (2 * k + 1) as f64).as_vec3()
+        })
+        .collect()
+}
+
 /// Points at equal arc-length steps along `line`, `ceil(L / spacing)` segments (at least one);
 /// empty when the polyline has zero length.
 pub fn resample(line: &[Vec3], spacing: f32) -> Vec<Vec3> {

@@ -61,3 +61,53 @@ fn nearest_is_on_the_segment_not_the_sample() {
     assert!(hit.point.distance(Vec3::new(0.5, 0.0, 0.0)) < 1e-6);
     assert!((hit.frame.t.dot(Vec3::X).abs() - 1.0).abs() < 1e-6);
 }
+
+#[test]
+fn moving_average_flattens_a_zigzag_to_its_midline_and_keeps_lines() {
+    // Zigzag y = ±a about the midline y = 0, one point per half-period, dx apart. A centred
+    // window of 2k + 1 points spans k whole periods plus one point, so its mean is exactly
+    // ±a / (2k + 1) (the wave's mean 0 plus the one extra point), and x is unmoved because
+    // the window is symmetric about each point.
+    let (a, dx, window) = (0.01f32, 0.005f32, 25usize);
+    let k = window / 2;
+    let zig: Vec<Vec3> = (0..200)
+        .map(|i| Vec3::new(i as f32 * dx, if i % 2 == 0 { a } else { -a }, 0.3))
+        .collect();
+    let s = moving_average(&zig, window);
+    assert_eq!(s.len(), zig.len());
+    assert_eq!(s[0], zig[0]);
+    assert_eq!(s[199], zig[199]);
+    let bound = a / (2 * k + 1) as f32 + 1e-7;
+    for (i, (p, q)) in s.iter().zip(&zig).enumerate() {
+        // Near the ends the window shrinks to half-width j = min(k, i, n-1-i): |y| = a/(2j+1).
+        let j = k.min(i).min(199 - i);
+        assert!(
+            (p.y.abs() - a / (2 * j + 1) as f32).abs() < 1e-7,
+            "point {i}: y {}",
+            p.y
+        );
+        assert!(
+            (p.x - q.x).abs() < 1e-6 && (p.z - 0.3).abs() < 1e-6,
+            "point {i}: {p}"
+        );
+        if j == k {
+            assert!(p.y.abs() <= bound, "point {i}: y {} > {bound}", p.y);
+        }
+    }
+    // Collinear points, unevenly spaced and with repeats: they stay on their line, and
+    // equally spaced ones do not move.
+    let (o, d) = (Vec3::new(1.0, -2.0, 0.5), Vec3::new(0.6, 0.0, 0.8));
+    let ts = [0.0f32, 0.1, 0.1, 0.35, 0.4, 0.9, 1.0, 1.7, 1.75, 2.0, 2.6];
+    let line: Vec<Vec3> = ts.iter().map(|&t| o + d * t).collect();
+    for p in moving_average(&line, 5) {
+        let t = (p - o).dot(d);
+        assert!((p - (o + d * t)).length() < 1e-5, "{p} off the line");
+    }
+    let even: Vec<Vec3> = (0..30).map(|i| o + d * (0.1 * i as f32)).collect();
+    for (p, q) in moving_average(&even, 7).iter().zip(&even) {
+        assert!(p.distance(*q) < 1e-5, "{p} moved from {q}");
+    }
+    // Window 0 and 1 are off.
+    assert_eq!(moving_average(&zig, 0), zig);
+    assert_eq!(moving_average(&zig, 1), zig);
+}
