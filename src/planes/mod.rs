@@ -33,7 +33,10 @@
 //! on the surface the curves span, without the inward pull of centroid averaging on convex
 //! sheets (Taubin 1995), and [`CurveCohesion`]'s `slack` lets them spread between curves.
 //!
-//! Spawn with `Trajectories(source: Trails | Obj("curves.obj"), spacing)` then `Planes(count)`.
+//! Spawn with `Trajectories(source: Trails | Obj("curves.obj"), spacing, smoothing)` then
+//! `Planes(count)`. `smoothing` (points, default 0 = off) averages each polyline over that many
+//! points before resampling: wiggly curves a few mm apart otherwise make a washboard of
+//! nearest-point wells the planes creep across without settling.
 //!
 //! ```ron
 //! Stage(
