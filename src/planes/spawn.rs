@@ -36,7 +36,7 @@ pub struct LoadTrajectories {
     pub spacing: f32,
     /// Moving-average window along each polyline before resampling, in polyline points (the
     /// recorded trail points, or the `.obj` vertices); the endpoints are kept. 0 = off
-    /// (default) [points].
+    /// [points].
     pub smoothing: u32,
 }
 }
