@@ -253,11 +253,12 @@ fn flip_slivers(mesh: &mut TriMesh, table: &EdgeTable, limit_deg: f64) -> usize 
     };
     let maybe_sliver = |t: [u32; 3]| {
         let p = t.map(|v| mesh.positions[v as usize]);
-        (0..3).any(|k| {
-            let (a, b) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
-            let d = a.dot(b);
-            cos2 < 0.0 || (d > 0.0 && d * d > cos2 * a.length_squared() * b.length_squared())
-        })
+        cos2 < 0.0
+            || (0..3).any(|k| {
+                let (a, b) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+                let d = a.dot(b);
+                d > 0.0 && d * d > cos2 * a.length_squared() * b.length_squared()
+            })
     };
     let slivers: Vec<usize> = {
         use rayon::prelude::*;

@@ -63,14 +63,17 @@ impl LoadTrajectories {
                 trails.polylines().cloned().collect()
             }
         };
-        let polylines: Vec<Vec<Vec3>> = polylines
-            .iter()
-            // A non-finite point is left for `from_polylines` to report at its own index.
-            .map(|l| match l.iter().all(|p| p.is_finite()) {
-                true => moving_average(l, self.smoothing as usize),
-                false => l.clone(),
-            })
-            .collect();
+        let polylines: Vec<Vec<Vec3>> = match self.smoothing {
+            0 | 1 => polylines,
+            window => polylines
+                .into_iter()
+                // A non-finite point is left for `from_polylines` to report at its own index.
+                .map(|l| match l.iter().all(|p| p.is_finite()) {
+                    true => moving_average(&l, window as usize),
+                    false => l,
+                })
+                .collect(),
+        };
         Trajectories::from_polylines(&polylines, self.spacing).map_err(|e| match &self.source {
             TrajectorySource::Obj(path) => format!("{}: {e}", path.display()),
             TrajectorySource::Trails => format!("trails: {e}"),

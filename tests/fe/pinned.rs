@@ -2,7 +2,9 @@
 //! (`fe::stage::pinned_mechanism`).
 
 use crate::support::cli::{Workdir, expect_ok};
+use crate::support::meshes::plate;
 use deep_trails::fe::stage::pinned_mechanism;
+use deep_trails::io::obj::write_mesh_obj;
 
 const PTS: [[f64; 3]; 5] = [
     [0.0, 0.0, 0.0],
@@ -34,29 +36,13 @@ fn pins_on_one_line_are_a_mechanism_and_a_triangle_is_not() {
     assert!(pinned_mechanism(&[[1.0; 3]; 3], &[0, 1, 2]).is_some());
 }
 
-/// A 3 x 3 quad plate at z = 0 (nodes row by row, 4 per row) as OBJ text.
-fn plate_obj() -> String {
-    let mut s = String::new();
-    for j in 0..4 {
-        for i in 0..4 {
-            s += &format!("v {} {} 0\n", 0.5 * i as f64, 0.5 * j as f64);
-        }
-    }
-    for j in 0..3 {
-        for i in 0..3 {
-            let a = 1 + i + 4 * j;
-            s += &format!("f {} {} {} {}\n", a, a + 1, a + 5, a + 4);
-        }
-    }
-    s
-}
-
 /// The warning through the CLI: a plate pinned along its whole boundary runs without it (the
 /// stage's own parameter check once warned for every scene), one pinned corner draws it.
 #[test]
 fn the_run_warns_only_for_a_mechanism() {
     let w = Workdir::new();
-    w.write("plate.obj", plate_obj());
+    // 3 x 3 quads, 1.5 m square, at z = 0
+    write_mesh_obj(&w.path("plate.obj"), &plate(3, 3, 1.5, 1.5)).expect("the plate written");
     let scene = |supports: &str| {
         format!(
             "Scene(name: \"plate\", seed: 1, stages: [Stage(name: \"structure\", run: Once, \
