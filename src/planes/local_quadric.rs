@@ -16,8 +16,21 @@ use glam::DVec3;
 /// when the points do not fix a curvature term (all on one line across the tangent plane, or
 /// on two parallel lines), that term goes to zero instead of the solve failing [-].
 const CURVATURE_RIDGE: f64 = 1e-3;
-/// Ridge on the slope rows, relative as above [-].
-const SLOPE_RIDGE: f64 = 1e-6;
+/// Ridge on the slope rows, relative to the total kernel weight `Σ w` (Tikhonov
+/// regularisation, Hoerl and Kennard, "Ridge regression", Technometrics 12(1), 1970): a slope
+/// whose points spread across the tangent direction by a weighted variance below
+/// `SLOPE_RIDGE · radius²` (a single line, with a few unsettled points off it) shrinks toward the
+/// frame's tangent plane instead of following those few points; a sheet's spread (about 0.05
+/// radius² under the kernel) keeps at least 80 % of its slope, and the slopes in the
+/// principal-component frame are small anyway [-].
+const SLOPE_RIDGE: f64 = 1e-2;
+/// Least second eigenvalue of the frame's covariance, relative to its trace, below which the
+/// prior normal `n₀` fills in: `M + max(0, FRAME_PRIOR · tr(M) − λ₁) (I − n₀' n₀'ᵀ)`, `n₀'` the
+/// prior with its component along the main axis removed. A sheet, whose second eigenvalue is a
+/// quarter to a half of the trace, keeps its own frame untouched; points along a line (their
+/// direction fixed, the turn about it not) take the plane through the line nearest to
+/// perpendicular to `n₀` [-].
+const FRAME_PRIOR: f64 = 0.1;
 
 /// The surface under a query point `o` fitted to its weighted neighbours.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,12 +46,17 @@ pub struct LocalSurface {
 /// The tangent frame is the principal-component frame of the points, each counted with its
 /// weight (Hoppe, DeRose, Duchamp,
 /// McDonald and Stuetzle, "Surface reconstruction from unorganized points", SIGGRAPH 1992,
-/// §3.2), its normal on the side of `up`; the coordinates are taken from `o` and the tangent
+/// §3.2), its normal on the side of `up`. `up` (unit) is also the prior normal: where the
+/// points' second eigenvalue is thin it tops it up across `up` (see [`FRAME_PRIOR`]), so it
+/// fixes the frame where the points do not (points along one line, with at most a thin scatter off it, give the plane
+/// through the line that is closest to perpendicular to `up`). The coordinates are taken from `o` and the tangent
 /// ones scaled by `radius`, so the six unknowns are of one size. Each point's weight is
 /// multiplied by Wendland's compactly supported kernel `(1 − r)⁴ (4 r + 1)`, `r = |p − o| /
 /// radius` (Wendland, "Piecewise polynomial, positive definite and compactly supported radial
-/// functions of minimal degree", Adv. Comput. Math. 4, 1995). `None` with fewer than six
-/// points, points along a line, or a singular system.
+/// functions of minimal degree", Adv. Comput. Math. 4, 1995); the curvature and slope rows
+/// carry small ridges ([`CURVATURE_RIDGE`], [`SLOPE_RIDGE`]) so terms the points do not support
+/// go to the frame's tangent plane. `None` with fewer than six points, points at one spot or
+/// along `up`'s line, or a singular system.
 #[allow(
     clippy::needless_range_loop,
     reason = "the subscripts are the normal equations' row and column"
@@ -52,7 +70,7 @@ pub fn fit_local_surface(
     if points.len() < 6 {
         return None;
     }
-    let (n, t1) = weighted_frame(points)?;
+    let (n, t1) = weighted_frame(points, up)?;
     let n = if n.dot(up) < 0.0 { -n } else { n };
     let t2 = n.cross(t1);
     // Normal equations (Σ w φ φᵀ) c = Σ w φ h of φ = (u², uv, v², u, v, 1).
@@ -83,8 +101,13 @@ pub fn fit_local_surface(
     if scale.is_nan() || scale <= 0.0 {
         return None;
     }
-    for (i, row) in a.iter_mut().enumerate() {
-        row[i] += scale * if i < 3 { CURVATURE_RIDGE } else { SLOPE_RIDGE };
+    let total = a[5][5];
+    for (i, row) in a.iter_mut().enumerate().take(5) {
+        row[i] += if i < 3 {
+            scale * CURVATURE_RIDGE
+        } else {
+            total * SLOPE_RIDGE
+        };
     }
     let c = cholesky_solve(a, b)?;
     // Slopes of h over the unscaled tangent coordinates at the origin: ∂h/∂u = d / radius.
@@ -96,10 +119,12 @@ pub fn fit_local_surface(
 }
 
 /// Normal and first tangent of the weighted points' principal-component frame (Hoppe et al.
-/// 1992, §3.2: the normal is the eigenvector of the smallest eigenvalue of the covariance);
-/// `None` when the points lie along a line (the two smallest eigenvalues within a factor 2, as
-/// [`crate::geom::PlaneFit::is_line_like`]).
-fn weighted_frame(points: &[(DVec3, f64)]) -> Option<(DVec3, DVec3)> {
+/// 1992, §3.2: the normal is the eigenvector of the smallest eigenvalue of the covariance), the
+/// covariance's second eigenvalue topped up to [`FRAME_PRIOR`] of its trace across the prior
+/// normal `up`; `None`
+/// when even so the two smallest eigenvalues are within a factor 2 (as
+/// [`crate::geom::PlaneFit::is_line_like`]: points at one spot, or along `up`).
+fn weighted_frame(points: &[(DVec3, f64)], up: DVec3) -> Option<(DVec3, DVec3)> {
     let (sw, sum) = points
         .iter()
         .fold((0.0, DVec3::ZERO), |(w, s), &(p, pw)| (w + pw, s + p * pw));
@@ -113,6 +138,18 @@ fn weighted_frame(points: &[(DVec3, f64)]) -> Option<(DVec3, DVec3)> {
         for (i, row) in m.iter_mut().enumerate() {
             for (j, x) in row.iter_mut().enumerate() {
                 *x += w * d[i] * d[j];
+            }
+        }
+    }
+    let ([_, l1, _], axes) = symmetric_eigen(m);
+    let prior = FRAME_PRIOR * (m[0][0] + m[1][1] + m[2][2]) - l1;
+    if prior > 0.0 {
+        let u = (up - axes[2] * up.dot(axes[2]))
+            .normalize_or_zero()
+            .to_array();
+        for (i, row) in m.iter_mut().enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                *x += prior * (f64::from(u8::from(i == j)) - u[i] * u[j]);
             }
         }
     }

@@ -177,7 +177,10 @@ type Scratch = (Vec<Hit>, Vec<Hit>, Vec<(DVec3, f64)>);
 
 /// Plane `i`'s (acceleration, spin) toward the moving least squares surface of its neighbour
 /// planes and the trajectory samples within the radius (Alexa et al., IEEE TVCG 2003): the
-/// move is `weight · offset` along the fitted normal, Z turns toward that normal.
+/// move is `weight · offset` along the fitted normal, Z turns toward that normal. The fit's
+/// prior normal is the sum of the plane's and its neighbours' Z (on Z's side), so a plane next
+/// to a single straight curve lies in the sheet its neighbours agree on instead of standing
+/// across it.
 fn quadric(
     p: &SurfaceCohesion,
     state: &PlaneState,
@@ -207,7 +210,15 @@ fn quadric(
         return (Vec3::ZERO, Vec3::ZERO);
     }
     let z = state.rotations[i] * Vec3::Z;
-    let Some(s) = fit_local_surface(o.as_dvec3(), z.as_dvec3(), p.radius as f64, points) else {
+    // The prior normal of the fit: the plane's Z and its neighbours' (each turned to Z's side),
+    // summed; it fixes the tangent plane where the points do not (along a single curve).
+    let prior = hits
+        .iter()
+        .filter(|h| h.index as usize != i)
+        .map(|h| state.rotations[h.index as usize] * Vec3::Z)
+        .fold(z, |s, zj| s + zj * zj.dot(z).signum());
+    let prior = prior.try_normalize().unwrap_or(z);
+    let Some(s) = fit_local_surface(o.as_dvec3(), prior.as_dvec3(), p.radius as f64, points) else {
         return (Vec3::ZERO, Vec3::ZERO);
     };
     let normal = s.normal.as_vec3();

@@ -66,11 +66,12 @@ fn parallel_lines() -> Vec<Vec<Vec3>> {
         .collect()
 }
 
-/// The paper's centroid cohesion: on a flat sheet it does not shrink, and with the quadric fit
-/// a plane beyond the outermost straight line can stand across the sheet (a line alone does not
-/// fix a tangent plane).
+/// The default (quadric) surface cohesion. A plane beyond the outermost straight line sees one
+/// line and a few unsettled planes: the line alone does not fix a tangent plane, so the fit takes
+/// the turn about the line from the neighbours' Z (its prior normal) and does not stand across
+/// the sheet.
 const SHEET_SYSTEMS: &str = "CurveCohesion(weight: 0.02, radius: 0.5), FrameAlignment(rate: 0.2, radius: 0.5), \
-    SurfaceCohesion(fit: Centroid, weight: 0.1, radius: 0.3, align_rate: 0.3), SEPARATION \
+    SurfaceCohesion(weight: 0.1, radius: 0.3, align_rate: 0.3), SEPARATION \
     PlaneIntegrate(damping: 0.3, max_speed: 0.02, tolerance: 2e-5, window: 20), PlaneCloud(k: 8)";
 
 fn run_sheet(separation: &str) -> (Simulation, u64) {

@@ -53,7 +53,17 @@ fn the_normal_follows_a_tilted_plane_and_the_up_side() {
 }
 
 #[test]
-fn collinear_points_give_no_surface() {
+fn collinear_points_give_the_plane_through_them_nearest_the_prior() {
+    // Ten points on the x axis: the line fixes the tangent plane up to a turn about x, which the
+    // prior normal `up` decides: the plane through the line whose normal is `up` with its x part
+    // removed, (0, 0.6, 0.8). The point o is o . n = 0.05 m above it.
     let pts: Vec<_> = (0..10).map(|k| (DVec3::X * k as f64 * 0.01, 1.0)).collect();
-    assert!(fit_local_surface(DVec3::ZERO, DVec3::Z, 0.5, &pts).is_none());
+    let up = DVec3::new(0.5, 0.6, 0.8).normalize();
+    let n = DVec3::new(0.0, 0.6, 0.8);
+    let o = DVec3::new(0.05, 0.03, 0.04);
+    let s = fit_local_surface(o, up, 0.5, &pts).unwrap();
+    assert!((s.normal - n).length() < 1e-9, "normal {}", s.normal);
+    assert!((s.offset + 0.05).abs() < 1e-9, "offset {}", s.offset);
+    // A prior along the line itself fixes nothing.
+    assert!(fit_local_surface(o, DVec3::X, 0.5, &pts).is_none());
 }
