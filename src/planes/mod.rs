@@ -33,10 +33,12 @@
 //! on the surface the curves span, without the inward pull of centroid averaging on convex
 //! sheets (Taubin 1995), and [`CurveCohesion`]'s `slack` lets them spread between curves.
 //!
-//! Spawn with `Trajectories(source: Trails | Obj("curves.obj"), spacing, smoothing)` then
-//! `Planes(count)`. `smoothing` (points, default 0 = off) averages each polyline over that many
-//! points before resampling: wiggly curves a few mm apart otherwise make a washboard of
-//! nearest-point wells the planes creep across without settling.
+//! Spawn with `Trajectories(source: Trails | Obj("curves.obj"), spacing, smoothing, trim_start,
+//! trim_end)` then `Planes(count)`. `smoothing` (points, default 0 = off) averages each polyline
+//! over that many points before resampling: wiggly curves a few mm apart otherwise make a
+//! washboard of nearest-point wells the planes creep across without settling. `trim_start` and
+//! `trim_end` (points, default 0) drop a polyline's first and last points first: a recorded
+//! trail starts with the agent's walk from its spawn point to the network, off the sheet.
 //!
 //! ```ron
 //! Stage(

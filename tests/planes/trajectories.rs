@@ -111,3 +111,44 @@ fn moving_average_flattens_a_zigzag_to_its_midline_and_keeps_lines() {
     assert_eq!(moving_average(&zig, 0), zig);
     assert_eq!(moving_average(&zig, 1), zig);
 }
+
+#[test]
+fn repeats_are_dropped_and_the_first_point_kept() {
+    let (a, b) = (Vec3::ZERO, Vec3::X);
+    assert_eq!(drop_repeats(&[a, a, b, b, b, a]), vec![a, b, a]);
+    assert_eq!(drop_repeats(&[]), Vec::<Vec3>::new());
+}
+
+/// The `Trajectories` spawner on one straight OBJ line of points x = 0, 1, ..., 9 m (with the
+/// point x = 5 m recorded three times), returning the loaded curves' x range and sample count.
+fn trimmed(trim: &str) -> Result<(f32, f32, usize), String> {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("line.obj");
+    let mut xs: Vec<f32> = (0..10).map(|k| k as f32).collect();
+    xs.splice(5..5, [5.0, 5.0]);
+    let line: Vec<Vec3> = xs.iter().map(|&x| Vec3::new(x, 0.0, 0.0)).collect();
+    std::fs::write(&path, crate::support::surfaces::polylines_obj(&[line])).unwrap();
+    let scene = format!(
+        r#"Scene(name: "t", seed: 1, stages: [Stage(name: "planes",
+            spawn: [Trajectories(source: Obj("{}"), spacing: 0.5, smoothing: 3, {trim}), Planes(count: 4)],
+            run: Until(max_steps: 1), systems: [PlaneIntegrate(), PlaneCloud()])])"#,
+        path.display()
+    );
+    let mut sim =
+        deep_trails::sim::Simulation::from_scene_str(&scene).map_err(|e| e.to_string())?;
+    sim.run(|_, _, _| {}).map_err(|e| e.to_string())?;
+    let tr = sim.world().resource::<Trajectories>();
+    let (lo, hi) = tr.bounds();
+    Ok((lo.x, hi.x, tr.samples().len()))
+}
+
+#[test]
+fn trimming_drops_the_first_and_last_recorded_points() {
+    // 12 points; dropping 3 at the start and 2 at the end keeps x = 3 ..= 7 m (the repeats of
+    // x = 5 m included), 4 m resampled at 0.5 m: 8 segments, 9 samples.
+    assert_eq!(trimmed("trim_start: 3, trim_end: 2"), Ok((3.0, 7.0, 9)));
+    assert_eq!(trimmed("trim_start: 0"), Ok((0.0, 9.0, 19)));
+    // Trimming everything leaves no curve: an error, not an empty stage.
+    let e = trimmed("trim_start: 8, trim_end: 4").unwrap_err();
+    assert!(e.contains("no polyline has a positive length"), "{e}");
+}
