@@ -37,8 +37,10 @@ type Lanes3 = [L; 3];
 #[inline(always)]
 fn load(a: &[DVec3], first: usize, n: usize, pad: f64) -> Lanes3 {
     let mut r = [[pad; LANES]; 3];
-    for l in 0..n.min(LANES) {
-        let v = a[first + l];
+    // One bounds check for the block (n is a constant in full blocks), none per lane.
+    let a = &a[first..first + n.min(LANES)];
+    for l in 0..a.len() {
+        let v = a[l];
         (r[0][l], r[1][l], r[2][l]) = (v.x, v.y, v.z);
     }
     r
@@ -47,8 +49,9 @@ fn load(a: &[DVec3], first: usize, n: usize, pad: f64) -> Lanes3 {
 /// Stores the first `n` lanes into `a[first..]`.
 #[inline(always)]
 fn store(a: &mut [DVec3], first: usize, n: usize, v: &Lanes3) {
-    for l in 0..n {
-        a[first + l] = DVec3::new(v[0][l], v[1][l], v[2][l]);
+    let a = &mut a[first..first + n.min(LANES)];
+    for l in 0..a.len() {
+        a[l] = DVec3::new(v[0][l], v[1][l], v[2][l]);
     }
 }
 
@@ -144,6 +147,25 @@ crate::cpu::avx2_dispatch! {
 
 #[inline(always)]
 fn chunk_lanes(u: &NodeUpdate, dt_avg: f64, ro: &NodeInputs, c: &mut NodeChunk) -> NodePass {
+    // The plain update (no start from rest, no global damping, no velocity scale: every
+    // transient cycle without damping) compiled on its own, without the other terms' branches
+    // and values; the same operations as the general build in that case.
+    if !u.from_rest && u.damping.is_none() && u.velocity_scale == 1.0 {
+        chunk_with::<true>(u, dt_avg, ro, c)
+    } else {
+        chunk_with::<false>(u, dt_avg, ro, c)
+    }
+}
+
+/// [`chunk_lanes`] with `PLAIN` true only where the update has no start from rest, damping or
+/// velocity scale.
+#[inline(always)]
+fn chunk_with<const PLAIN: bool>(
+    u: &NodeUpdate,
+    dt_avg: f64,
+    ro: &NodeInputs,
+    c: &mut NodeChunk,
+) -> NodePass {
     let mut p = NodePass::default();
     let n = c.x.len();
     let mut k = 0;
@@ -151,10 +173,10 @@ fn chunk_lanes(u: &NodeUpdate, dt_avg: f64, ro: &NodeInputs, c: &mut NodeChunk) 
         // A full block with a constant count, so that its loops are unrolled into lanes; the
         // last, short block with its own count.
         if n - k >= LANES {
-            block(u, dt_avg, ro, c, k, LANES, &mut p);
+            block::<PLAIN>(u, dt_avg, ro, c, k, LANES, &mut p);
             k += LANES;
         } else {
-            block(u, dt_avg, ro, c, k, n - k, &mut p);
+            block::<PLAIN>(u, dt_avg, ro, c, k, n - k, &mut p);
             k = n;
         }
     }
@@ -167,18 +189,22 @@ fn gather(ro: &NodeInputs, i: usize) -> (DVec3, DVec3) {
     let mut f = DVec3::ZERO;
     let mut m = DVec3::ZERO;
     let slots = &ro.incidence[ro.incidence_start[i] as usize..ro.incidence_start[i + 1] as usize];
+    // Element e's force at slot s is entry 8 e + s of the flat array, its moment 8 e + 4 + s;
+    // 8 e + s = 2 (4 e + s) - s.
+    let flat = ro.elem_force.as_flattened();
     for &slot in slots {
-        let (e, s) = ((slot / 4) as usize, (slot % 4) as usize);
-        let ef = &ro.elem_force[e];
-        f += ef[s];
-        m += ef[4 + s];
+        let slot = slot as usize;
+        let at = 2 * slot - (slot & 3);
+        let fm = &flat[at..at + 5];
+        f += fm[0];
+        m += fm[4];
     }
     (f, m)
 }
 
 /// The `cnt <= LANES` nodes of chunk `c` from its node `k`: gather, update, store, sums.
 #[inline(always)]
-fn block(
+fn block<const PLAIN: bool>(
     u: &NodeUpdate,
     dt_avg: f64,
     ro: &NodeInputs,
@@ -197,17 +223,24 @@ fn block(
         m_ext: load(ro.m_ext, i, cnt, 0.0),
         fixed: [0; LANES],
     };
+    let cnt = cnt.min(LANES);
+    let (f_int, m_int) = (&mut c.f_int[k..k + cnt], &mut c.m_int[k..k + cnt]);
+    let (mass, inertia, fixed) = (
+        &ro.mass[i..i + cnt],
+        &ro.inertia[i..i + cnt],
+        &ro.fixed[i..i + cnt],
+    );
     for l in 0..cnt {
         let (f, m) = gather(ro, i + l);
-        c.f_int[k + l] = f;
-        c.m_int[k + l] = m;
+        f_int[l] = f;
+        m_int[l] = m;
         (b.f_int[0][l], b.f_int[1][l], b.f_int[2][l]) = (f.x, f.y, f.z);
         (b.m_int[0][l], b.m_int[1][l], b.m_int[2][l]) = (m.x, m.y, m.z);
-        b.mass[l] = ro.mass[i + l];
-        b.inertia[l] = ro.inertia[i + l];
-        b.fixed[l] = ro.fixed[i + l];
+        b.mass[l] = mass[l];
+        b.inertia[l] = inertia[l];
+        b.fixed[l] = fixed[l];
     }
-    let r = update_lanes(
+    let r = update_lanes::<PLAIN>(
         u,
         dt_avg,
         &b,
@@ -219,20 +252,25 @@ fn block(
     store(c.v, k, cnt, &r.v);
     store(c.w, k, cnt, &r.w);
     for l in 0..cnt {
-        if u.from_rest {
+        if !PLAIN && u.from_rest {
             p.damping_work += r.rest_work[l];
         }
         p.external_work += r.external_work[l];
         p.kinetic += r.kinetic[l];
-        if u.damping.is_some() {
+        if !PLAIN && u.damping.is_some() {
             p.damping_work += r.damping_work[l];
         }
-        if u.velocity_scale != 1.0 {
+        if !PLAIN && u.velocity_scale != 1.0 {
             p.damping_work += r.scale_work[l];
         }
-        if p.bad_node.is_none() && !r.finite[l] {
-            p.bad_node = Some(i + l);
-        }
+    }
+    // `&`, not `&&`: one branch per block on the vector compare.
+    let mut all_finite = true;
+    for l in 0..cnt {
+        all_finite &= r.finite[l];
+    }
+    if !all_finite && p.bad_node.is_none() {
+        p.bad_node = (0..cnt).find(|&l| !r.finite[l]).map(|l| i + l);
     }
 }
 
@@ -253,10 +291,17 @@ fn dot(a: &Lanes3, b: &Lanes3) -> L {
 /// Plain loops in a function, not a closure: a closure is compiled without the caller's AVX2
 /// when it is not inlined.
 #[inline(always)]
-fn step(u: &NodeUpdate, dt_avg: f64, v0: &Lanes3, a: &Lanes3, dof: usize) -> Lanes3 {
+fn step<const PLAIN: bool>(
+    u: &NodeUpdate,
+    dt_avg: f64,
+    v0: &Lanes3,
+    a: &Lanes3,
+    dof: usize,
+) -> Lanes3 {
     let mut r = [[0.0; LANES]; 3];
+    let damping = if PLAIN { None } else { u.damping };
     for c in 0..3 {
-        match u.damping {
+        match damping {
             None => {
                 for l in 0..LANES {
                     r[c][l] = v0[c][l] + dt_avg * a[c][l];
@@ -274,7 +319,7 @@ fn step(u: &NodeUpdate, dt_avg: f64, v0: &Lanes3, a: &Lanes3, dof: usize) -> Lan
 }
 
 #[inline(always)]
-fn update_lanes(
+fn update_lanes<const PLAIN: bool>(
     u: &NodeUpdate,
     dt_avg: f64,
     b: &NodeBlock,
@@ -286,15 +331,16 @@ fn update_lanes(
     let a: Lanes3 = from_fn(|c| from_fn(|l| (b.f_ext[c][l] - b.f_int[c][l]) / m[l]));
     let al: Lanes3 = from_fn(|c| from_fn(|l| (b.m_ext[c][l] - b.m_int[c][l]) / inertia[l]));
     let zero: Lanes3 = [[0.0; LANES]; 3];
-    let rest_work: L = if u.from_rest {
+    let from_rest = !PLAIN && u.from_rest;
+    let rest_work: L = if from_rest {
         let (v2, w2) = (len2(v), len2(w));
         from_fn(|l| 0.5 * (m[l] * v2[l] + inertia[l] * w2[l]))
     } else {
         [0.0; LANES]
     };
-    let (v0, w0) = if u.from_rest { (zero, zero) } else { (*v, *w) };
-    let mut v1 = step(u, dt_avg, &v0, &a, 0);
-    let mut w1 = step(u, dt_avg, &w0, &al, 3);
+    let (v0, w0) = if from_rest { (zero, zero) } else { (*v, *w) };
+    let mut v1 = step::<PLAIN>(u, dt_avg, &v0, &a, 0);
+    let mut w1 = step::<PLAIN>(u, dt_avg, &w0, &al, 3);
     for c in 0..3 {
         let (tm, rm) = (constraints::translation(c), constraints::rotation(c));
         v1[c] = from_fn(|l| if b.fixed[l] & tm != 0 { 0.0 } else { v1[c][l] });
@@ -309,7 +355,7 @@ fn update_lanes(
     let external_work = from_fn(|l| 0.5 * (fdx[l] + mdr[l]));
     let (vm2, wm2) = (len2(&vm), len2(&wm));
     let kinetic = from_fn(|l| 0.5 * (m[l] * vm2[l] + inertia[l] * wm2[l]));
-    let damping_work = match u.damping {
+    let damping_work = match if PLAIN { None } else { u.damping } {
         None => [0.0; LANES],
         Some((d, sc)) => {
             let sq = |s: f64, a: &L| -> L { from_fn(|l| s * a[l] * a[l]) };
@@ -322,7 +368,7 @@ fn update_lanes(
             })
         }
     };
-    let scale_work = if u.velocity_scale != 1.0 {
+    let scale_work = if !PLAIN && u.velocity_scale != 1.0 {
         let s = u.velocity_scale;
         let (v2, w2) = (len2(&v1), len2(&w1));
         let ke1: L = from_fn(|l| 0.5 * (m[l] * v2[l] + inertia[l] * w2[l]));
