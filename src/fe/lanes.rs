@@ -373,8 +373,12 @@ fn batch_lanes(
     st: &mut [ElementState],
     out: &mut [[DVec3; 8]],
 ) -> Option<Result<[ElementStep; LANES], (usize, ElementFailure)>> {
-    let g = geometry_lanes(&gather(nodes.x, conn), p.isdo)?;
-    let (vel, omega) = (gather(nodes.v, conn), gather(nodes.w, conn));
+    // v and w sliced to the length of x, so that the bounds check of a node index on x
+    // covers the other two.
+    let nn = nodes.x.len();
+    let (xs, vs, ws) = (nodes.x, &nodes.v[..nn], &nodes.w[..nn]);
+    let g = geometry_lanes(&gather(xs, conn), p.isdo)?;
+    let (vel, omega) = (gather(vs, conn), gather(ws, conn));
     Some(forces(&g, &vel, &omega, p, rho, dt, ips, stride, st, out))
 }
 
@@ -441,6 +445,9 @@ fn forces(
     }
     // Lanes of elements that eroded in this step keep the resultant forces and their states.
     let on = mask(&active);
+    // As arrays: no bounds checks per lane below.
+    let st: &mut [ElementState; LANES] = (&mut st[..LANES]).try_into().expect("four elements");
+    let out: &mut [[DVec3; 8]; LANES] = (&mut out[..LANES]).try_into().expect("four elements");
     // shell::resultant_forces
     let a = g.area;
     let mut f: [[L; 4]; 3] = [[[0.0; LANES]; 4]; 3];
