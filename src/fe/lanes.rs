@@ -651,15 +651,20 @@ fn integrate_thickness(
         alive: [0; LANES],
     };
     let kg = p.shrf * p.g * dt;
+    // The points of each lane's element as a slice of `stride`: one bounds check per batch
+    // (k < stride), none per lane.
+    let (i0, r) = ips.split_at_mut(stride);
+    let (i1, r) = r.split_at_mut(stride);
+    let (i2, r) = r.split_at_mut(stride);
+    let lane: [&mut [IpState]; LANES] = [i0, i1, i2, &mut r[..stride]];
     for k in 0..p.nip.min(stride) {
         let z = p.z[k];
         let wt = p.w[k];
         let d: [L; 3] = from_fn(|c| from_fn(|l| membrane[c][l] + z * curvature[c][l]));
-        let ip = |l: usize| l * stride + k;
         let mut old: [L; 5] = [[0.0; LANES]; 5];
         let mut was_failed = [false; LANES];
         for l in 0..LANES {
-            let q = &ips[ip(l)];
+            let q = &lane[l][k];
             for c in 0..5 {
                 old[c][l] = q.sigma[c];
             }
@@ -679,7 +684,7 @@ fn integrate_thickness(
                 let mut alpha: [L; 3] = [[0.0; LANES]; 3];
                 let mut eps_p: L = [0.0; LANES];
                 for l in 0..LANES {
-                    let q = &ips[ip(l)];
+                    let q = &lane[l][k];
                     for c in 0..3 {
                         alpha[c][l] = q.alpha[c];
                     }
@@ -710,7 +715,7 @@ fn integrate_thickness(
                     let r = m.return_map_lanes(on, &s3, &alpha, &eps_p, &d, dt);
                     for l in 0..LANES {
                         if on[l] {
-                            let ip = &mut ips[ip(l)];
+                            let ip = &mut lane[l][k];
                             ip.alpha = from_fn(|c| r.alpha[c][l]);
                             ip.eps_p = r.eps_p[l];
                             ip.failed = r.failed[l];
@@ -739,7 +744,7 @@ fn integrate_thickness(
             sig[c] = pick(&keep, v, zero);
         }
         for l in 0..LANES {
-            let q = &mut ips[ip(l)];
+            let q = &mut lane[l][k];
             for c in 0..5 {
                 q.sigma[c] = sig[c][l];
             }
