@@ -368,10 +368,26 @@ fn generated_layouts_converge() {
 
 /// The study at full size: 20 generated layouts of 3 to 8 cues in a 96 x 96 x 48 field, three
 /// at a time, each checked against its exact Steiner tree; the target is 80 % passing. About
-/// 20 minutes on 2 cores, so not part of the test run:
-/// `cargo test --release --test suite full_size_study -- --ignored --nocapture`.
+/// 4 minutes on 2 cores (at a load of 6), so not part of the test run:
+/// `cargo test --test suite full_size_study -- --ignored --nocapture`.
+///
+/// Measured on seed 1: 9 of 20 pass; every failure is a junction angle (worst 18-44 degrees
+/// off 120), with the network junction a median 3.7 voxels from the exact Steiner point. The
+/// trail network itself is off there, not its measurement (`reanalyse_dumped_fields` on the
+/// dumped fields): the field's 3x3x3 mean is higher at the skeleton junction than at the
+/// Steiner point at 31 of 40 junctions (medians 0.86 and 0.77 of the local maximum); the
+/// least-squares junction of the branch centre-lines fitted beyond the blob is nearer the
+/// Steiner point than the skeleton junction at 2 of 40; the chords from the skeleton junction
+/// to the arms' far cues give the same wrong angles as the fitted directions; and fit windows
+/// from [3, 10] to [7, 21] voxels pass 7-10 of 20. Where the tree turns at a cue (layouts 13
+/// and 19), the tube cuts the corner at the cue and its junction sits 5 voxels from the
+/// Steiner point, toward the cue beyond. Offsets of a tube radius
+/// (4-6 voxels) on arms of 10-16 voxels turn the arms by 15-25 degrees. Model variants run
+/// on the same 20 layouts: cue stimulus 20 (4x) 9 / 20; evaporation 0.2 (2x) worse on the
+/// first 9 layouts (2 of their 5 passes lost, none gained); a 9000-step run (2-3x longer
+/// settling) 7 / 20; sensor offset 6 disconnects the cues.
 #[test]
-#[ignore = "full-size study, about 20 minutes on 2 cores"]
+#[ignore = "full-size study, about 4 minutes on 2 cores"]
 fn full_size_study() {
     let dims = [96, 96, 48];
     let mut pass = 0;
@@ -423,19 +439,19 @@ fn full_size_study() {
 }
 
 /// Re-analyses the fields a study run dumped (`STEINER_STUDY_DUMP=dir`), with the study's
-/// analysis or the `NetworkParams` given in RON by `STEINER_PARAMS`, and prints each check and
-/// the distance of each network junction from the nearest Steiner point of the exact tree.
+/// analysis or the `NetworkParams` given in RON by `STEINER_PARAMS`, and prints each check,
+/// the distance of each network junction from the nearest Steiner point of the exact tree and
+/// the junction diagnostics of [`diagnose`].
 #[test]
 #[ignore = "needs fields dumped by full_size_study"]
 fn reanalyse_dumped_fields() {
-    use deep_trails::trails::network::{CueSite, NetworkParams, analyse};
+    use deep_trails::trails::network::{CueSite, analyse};
     let dir = std::path::PathBuf::from(std::env::var("STEINER_STUDY_DUMP").unwrap());
     let dims = [96, 96, 48];
-    let params: NetworkParams = ron::from_str(&part(
+    let params = study_params(&part(
         "STEINER_PARAMS",
         ANALYSIS.trim_start_matches("AnalyseNetwork"),
-    ))
-    .unwrap();
+    ));
     let (mut pass, mut count) = (0, 0);
     for k in 0..20 {
         let Ok(bytes) = std::fs::read(dir.join(format!("layout{k}.f32"))) else {
@@ -493,6 +509,7 @@ fn reanalyse_dumped_fields() {
         eprintln!(
             "layout {k}: Steiner points to the nearest cue {steiner_to_cue:?}, network junctions to the nearest cue {network_to_cue:?}"
         );
+        diagnose(&field, dims, &r, &tree);
         let v = check(&cues, &r);
         eprintln!(
             "layout {k} ({} cues): {v:?}; junction offsets (voxels) {offsets:?}",
@@ -573,4 +590,300 @@ fn top_view(
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     enc.write_header().unwrap().write_image_data(&img).unwrap();
+}
+
+/// Points along `poly` (voxels) every voxel of arc length from its start.
+fn resample(poly: &[DVec3]) -> Vec<DVec3> {
+    let mut out = vec![poly[0]];
+    let mut carry = 0.0;
+    for w in poly.windows(2) {
+        let seg = w[1] - w[0];
+        let len = seg.length();
+        let mut t = 1.0 - carry;
+        while t <= len {
+            out.push(w[0] + seg * (t / len));
+            t += 1.0;
+        }
+        carry = len - (t - 1.0);
+    }
+    out
+}
+
+/// Prints, for each network junction J of a re-analysed field: its distance from the nearest
+/// exact Steiner point S; the field's 3x3x3 box mean at S, at J and its maximum within 8
+/// voxels of S (is the trail's junction where the skeleton's is?); and, for three fit windows
+/// (the study's, and starting at 2 and 3 tube radii), the angles, each branch direction's
+/// deviation from the nearest Steiner edge at S, and the distance from S of the least-squares
+/// intersection P of the fitted branch lines (the point nearest all of them: does a junction
+/// located on the centre-lines beyond the blob sit nearer the Steiner point?).
+fn diagnose(
+    field: &[f32],
+    dims: [usize; 3],
+    r: &NetworkReport,
+    tree: &deep_trails::trails::network::SteinerTree,
+) {
+    use deep_trails::trails::network::angles::{branch_direction, junction_angles};
+    let radius = r.scale.tube_radius;
+    let steiner = &tree.points[tree.terminals..];
+    eprintln!(
+        "  tube radius {radius:.2} voxels, thresholds {:?}; {} Steiner points",
+        r.thresholds,
+        steiner.len()
+    );
+    for (n, node) in r.graph.nodes.iter().enumerate() {
+        if node.degree < 3 || node.cue.is_some() {
+            continue;
+        }
+        let j = node.position / VOXEL;
+        let mut arms: Vec<(Vec<DVec3>, String)> = Vec::new();
+        for b in &r.graph.branches {
+            for (end, other) in [(b.from, b.to), (b.to, b.from)] {
+                if end != n {
+                    continue;
+                }
+                let mut poly: Vec<DVec3> = b.polyline.iter().map(|p| *p / VOXEL).collect();
+                if b.from != n {
+                    poly.reverse();
+                }
+                let o = &r.graph.nodes[other];
+                let tag = match o.cue {
+                    Some(c) => format!("cue{c}"),
+                    None => format!("n{other}(d{})", o.degree),
+                };
+                arms.push((
+                    resample(&poly),
+                    format!("{tag} len {:.1}", b.length / VOXEL),
+                ));
+                if b.from == b.to {
+                    break;
+                }
+            }
+        }
+        let (s_near, ds) = steiner
+            .iter()
+            .map(|s| (*s, s.distance(j)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap_or((DVec3::ZERO, f64::NAN));
+        // Steiner edge directions at s_near.
+        let si = tree.points.iter().position(|p| *p == s_near);
+        let sdirs: Vec<DVec3> = si
+            .map(|si| {
+                tree.edges
+                    .iter()
+                    .filter_map(|&(a, b)| {
+                        if a == si {
+                            Some((tree.points[b] - s_near).normalize())
+                        } else if b == si {
+                            Some((tree.points[a] - s_near).normalize())
+                        } else {
+                            None
+                        }
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        // The field's ridge near the Steiner point: the maximum of the 3x3x3 box mean within
+        // 8 voxels of it, and the box means at S and at J.
+        let at = |x: i64, y: i64, z: i64| -> f64 {
+            let mut s = 0.0;
+            for dz in -1..=1 {
+                for dy in -1..=1 {
+                    for dx in -1..=1 {
+                        let (a, b, c) = (x + dx, y + dy, z + dz);
+                        if a >= 0
+                            && b >= 0
+                            && c >= 0
+                            && (a as usize) < dims[0]
+                            && (b as usize) < dims[1]
+                            && (c as usize) < dims[2]
+                        {
+                            s += field[a as usize + dims[0] * (b as usize + dims[1] * c as usize)]
+                                as f64;
+                        }
+                    }
+                }
+            }
+            s / 27.0
+        };
+        let vox = |p: DVec3| (p.x.floor() as i64, p.y.floor() as i64, p.z.floor() as i64);
+        let mut best = (f64::MIN, DVec3::ZERO);
+        let (sx, sy, sz) = vox(s_near);
+        for dz in -8..=8i64 {
+            for dy in -8..=8i64 {
+                for dx in -8..=8i64 {
+                    if dx * dx + dy * dy + dz * dz > 64 {
+                        continue;
+                    }
+                    let v = at(sx + dx, sy + dy, sz + dz);
+                    if v > best.0 {
+                        best = (
+                            v,
+                            DVec3::new(
+                                (sx + dx) as f64 + 0.5,
+                                (sy + dy) as f64 + 0.5,
+                                (sz + dz) as f64 + 0.5,
+                            ),
+                        );
+                    }
+                }
+            }
+        }
+        let (jx, jy, jz) = vox(j);
+        eprintln!(
+            "  ridge: box mean at S {:.3}, at J {:.3}, max {:.3} at {:.1} from S, {:.1} from J (threshold {:.3})",
+            at(sx, sy, sz),
+            at(jx, jy, jz),
+            best.0,
+            best.1.distance(s_near),
+            best.1.distance(j),
+            r.threshold
+        );
+        eprintln!(
+            "  junction n{n} at {:.1?}, |J-S| {ds:.1}, arms {:?}",
+            j,
+            arms.iter().map(|a| a.1.clone()).collect::<Vec<_>>()
+        );
+        for w in [
+            [5.0, 20.0],
+            [2.0 * radius, 2.0 * radius + 15.0],
+            [3.0 * radius, 3.0 * radius + 20.0],
+        ] {
+            let dirs: Vec<DVec3> = arms.iter().map(|(p, _)| branch_direction(p, w)).collect();
+            // Least-squares intersection of the fitted lines (through the window's centroid).
+            let mut a = glam::DMat3::ZERO;
+            let mut rhs = DVec3::ZERO;
+            for ((p, _), d) in arms.iter().zip(&dirs) {
+                let mut s = 0.0;
+                let mut pts = Vec::new();
+                for (i, q) in p.iter().enumerate() {
+                    if i > 0 {
+                        s += q.distance(p[i - 1]);
+                    }
+                    if s >= w[0] && s <= w[1] {
+                        pts.push(*q);
+                    }
+                }
+                let c = if pts.is_empty() {
+                    p[0]
+                } else {
+                    pts.iter().sum::<DVec3>() / pts.len() as f64
+                };
+                let m =
+                    glam::DMat3::IDENTITY - glam::DMat3::from_cols(*d * d.x, *d * d.y, *d * d.z);
+                a += m;
+                rhs += m * c;
+            }
+            let pnt = if a.determinant().abs() > 1e-9 {
+                a.inverse() * rhs
+            } else {
+                DVec3::NAN
+            };
+            let dev: Vec<String> = dirs
+                .iter()
+                .map(|d| {
+                    let best = sdirs
+                        .iter()
+                        .map(|s| d.dot(*s).clamp(-1.0, 1.0).acos().to_degrees())
+                        .fold(f64::INFINITY, f64::min);
+                    format!("{best:.0}")
+                })
+                .collect();
+            let ang: Vec<String> = junction_angles(&dirs)
+                .iter()
+                .map(|a| format!("{a:.0}"))
+                .collect();
+            eprintln!(
+                "    window [{:.1},{:.1}]: angles {ang:?}, dev from Steiner edges {dev:?}, |P-S| {:.1}, |P-J| {:.1}",
+                w[0],
+                w[1],
+                pnt.distance(s_near),
+                pnt.distance(j)
+            );
+        }
+    }
+}
+
+/// Analysis parameters in RON (the scene's reading: a bare value stands for `Some`).
+fn study_params(text: &str) -> deep_trails::trails::network::NetworkParams {
+    ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .from_str(text)
+        .unwrap()
+}
+
+/// The check applied to a rasterised network: tubes of Gaussian profile (radius 4 voxels, the
+/// trail tubes' size) along `segments`, cue peaks at `cues` (voxels), in a test-size field,
+/// analysed with the study's analysis and with every threshold derived from the field.
+fn check_drawn(cues: &[DVec3], segments: &[(DVec3, DVec3)]) -> [Result<(), String>; 2] {
+    use crate::support::networks::{Layout, rasterise};
+    use deep_trails::trails::network::{CueSite, analyse};
+    let layout = Layout {
+        segments: segments.to_vec(),
+        terminals: cues.to_vec(),
+    };
+    let field = rasterise(&layout, DIMS, 4.0, 5.0);
+    let sites: Vec<CueSite> = cues
+        .iter()
+        .map(|c| CueSite::new(*c * VOXEL, VOXEL))
+        .collect();
+    [ANALYSIS.trim_start_matches("AnalyseNetwork"), "()"].map(|text| {
+        let r = analyse(
+            &field,
+            DIMS,
+            DVec3::ZERO,
+            VOXEL,
+            &sites,
+            &study_params(text),
+        )
+        .unwrap();
+        eprintln!(
+            "{text}: tube radius {:.2}, {:?}: {} junctions {:?}",
+            r.scale.tube_radius, r.thresholds, r.junctions, r.junction_angles_deg
+        );
+        check(cues, &r)
+    })
+}
+
+/// A narrow triangle of cues (voxels) in the test-size field: angles 32.8, 73.6 and 73.6
+/// degrees; its exact tree's spokes are 39.9, 16.3 and 16.3 voxels long.
+fn narrow_triangle() -> Vec<DVec3> {
+    vec![
+        DVec3::new(10.0, 10.0, 16.0),
+        DVec3::new(34.0, 54.0, 16.0),
+        DVec3::new(54.0, 34.0, 16.0),
+    ]
+}
+
+#[test]
+fn the_check_passes_the_exact_tree_and_fails_wrong_junctions() {
+    use deep_trails::trails::network::steiner::fermat_point;
+    let c = narrow_triangle();
+    // The exact tree: the three spokes to the Fermat point, 120 degrees apart.
+    let f = fermat_point([c[0], c[1], c[2]]);
+    for (how, v) in ["study analysis", "derived thresholds"]
+        .iter()
+        .zip(check_drawn(&c, &[(f, c[0]), (f, c[1]), (f, c[2])]))
+    {
+        assert!(v.is_ok(), "exact tree, {how}: {v:?}");
+    }
+    // A star through the centroid: spokes at 138.6, 82.8 and 138.6 degrees (from the cue
+    // coordinates), 3.1 % longer than the tree: the length and the count pass, the angles
+    // must not.
+    let g = (c[0] + c[1] + c[2]) / 3.0;
+    for (how, v) in ["study analysis", "derived thresholds"]
+        .iter()
+        .zip(check_drawn(&c, &[(g, c[0]), (g, c[1]), (g, c[2])]))
+    {
+        let e = v.expect_err(&format!("centroid star, {how}"));
+        assert!(e.starts_with("junction angle"), "centroid star, {how}: {e}");
+    }
+    // A T: the foot of the perpendicular from cue 2 onto the side 0-1, angles 90/90/180.
+    let ab = (c[1] - c[0]).normalize();
+    let t = c[0] + ab * (c[2] - c[0]).dot(ab);
+    for (how, v) in ["study analysis", "derived thresholds"]
+        .iter()
+        .zip(check_drawn(&c, &[(t, c[0]), (t, c[1]), (t, c[2])]))
+    {
+        assert!(v.is_err(), "T junction, {how}");
+    }
 }

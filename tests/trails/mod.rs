@@ -19,6 +19,7 @@ mod network_analyse;
 mod network_graph;
 mod network_grid;
 mod network_params;
+mod network_scale;
 mod network_steiner;
 mod network_synthetic;
 mod prune;

@@ -8,10 +8,15 @@ use deep_trails::trails::network::params::*;
 #[test]
 fn defaults_validate_and_fields_default_when_omitted() {
     NetworkParams::default().validate().unwrap();
-    let p: NetworkParams = ron::from_str("(spur_length: 5.0, keep: All)").unwrap();
-    assert_eq!(p.spur_length, 5.0);
+    // A bare value stands for `Some`, as in a scene.
+    let p: NetworkParams = ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .from_str("(spur_length: 5.0, keep: All)")
+        .unwrap();
+    assert_eq!(p.spur_length, Some(5.0));
     assert_eq!(p.keep, KeepComponents::All);
     assert_eq!(p.percentile, 99.5);
+    assert_eq!(p.angle_window, None, "omitted: derived from the field");
 }
 
 #[test]
@@ -31,7 +36,7 @@ fn out_of_range_values_name_the_field() {
         other => panic!("{other:?}"),
     }
     let p = NetworkParams {
-        angle_window: [5.0, 5.0],
+        angle_window: Some([5.0, 5.0]),
         ..Default::default()
     };
     assert!(matches!(
@@ -42,7 +47,7 @@ fn out_of_range_values_name_the_field() {
         })
     ));
     let p = NetworkParams {
-        spur_length: f64::NAN,
+        spur_length: Some(f64::NAN),
         ..Default::default()
     };
     assert!(p.validate().is_err());

@@ -1,7 +1,7 @@
 //! Tests of `trails::network::prune` (clean-up of the skeleton graph).
 
-use deep_trails::trails::network::NetworkParams;
 use deep_trails::trails::network::graph::{Branch, Node, SkeletonGraph};
+use deep_trails::trails::network::{NetworkParams, Thresholds};
 use glam::DVec3;
 
 use deep_trails::trails::network::prune::*;
@@ -59,7 +59,13 @@ fn terminals_join_cues_spurs_go_and_the_y_remains() {
             radius: 1.0,
         })
         .collect();
-    clean(&mut g, &cues, &NetworkParams::default());
+    // The former fixed thresholds, which this graph was drawn for.
+    let thresholds = Thresholds {
+        spur_length: 8.0,
+        junction_merge_distance: 4.0,
+        angle_window: [5.0, 15.0],
+    };
+    clean(&mut g, &cues, &NetworkParams::default(), &thresholds);
     let deg = g.degrees();
     let alive: Vec<usize> = (0..g.nodes.len())
         .filter(|&n| g.nodes[n].alive && deg[n] > 0)

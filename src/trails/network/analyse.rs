@@ -8,6 +8,7 @@ use super::mask::{fill_cavities, keep_components};
 use super::mst::minimum_spanning_tree_length;
 use super::prune::{VoxelCue, clean};
 use super::report::measure;
+use super::scale::NetworkScale;
 use super::steiner::steiner_minimal_tree_length;
 use super::thinning::thin_anchored;
 use super::threshold::{binary_mask, reference_level};
@@ -23,8 +24,10 @@ use super::{CueSite, NetworkError, NetworkParams, NetworkReport};
 /// 1. Threshold at `threshold_fraction` x the `percentile`-th percentile of the field away
 ///    from the cues; fill cavities; keep the components `params.keep` selects.
 /// 2. Thin to a curve skeleton (Lee, Kashyap & Chu 1994).
-/// 3. Build the skeleton graph; join terminals to the cues they reach; merge close junctions;
-///    prune spurs; dissolve degree-2 nodes.
+/// 3. Measure the tube radius (mask volume over skeleton length) and derive the omitted
+///    thresholds from it and the cue spacing ([`NetworkParams::thresholds`]). Build the
+///    skeleton graph; join terminals to the cues they reach; merge close junctions; prune
+///    spurs; dissolve degree-2 nodes.
 /// 4. Measure branch lengths along Douglas-Peucker polylines, junction angles, cue
 ///    connectivity, and the Steiner and spanning tree lengths of the cue centres.
 pub fn analyse(
@@ -75,19 +78,29 @@ pub fn analyse(
         threshold,
         foreground,
         sweeps,
-        skeleton = mask.iter().filter(|m| **m).count(),
         nodes = graph.nodes.len(),
         branches = graph.branches.len(),
         "network skeleton"
     );
-    clean(&mut graph, &voxel_cues, params);
+    let skeleton = mask.iter().filter(|m| **m).count();
+    let centres: Vec<DVec3> = voxel_cues.iter().map(|c| c.centre).collect();
+    let scale = NetworkScale::new(foreground, skeleton, &centres);
+    let thresholds = params.thresholds(&scale);
+    tracing::debug!(
+        tube_radius = scale.tube_radius,
+        spur_length = thresholds.spur_length,
+        junction_merge_distance = thresholds.junction_merge_distance,
+        angle_window = ?thresholds.angle_window,
+        "network thresholds"
+    );
+    clean(&mut graph, &voxel_cues, params, &thresholds);
     let m = measure(
         &graph,
         &grid,
         &voxel_cues,
         params.cue_tolerance,
         params.measure(),
-        params.angle_window,
+        thresholds.angle_window,
     );
     let centres: Vec<DVec3> = cues.iter().map(|c| c.centre).collect();
     let (steiner_length, mst_length) = if centres.len() >= 2 {
@@ -107,6 +120,8 @@ pub fn analyse(
         mst_length,
         graph: m.graph,
         threshold,
+        scale,
+        thresholds,
     })
 }
 

@@ -7,7 +7,8 @@
 //!    cue peaks; [`mask`]: cavity filling and component selection.
 //! 2. [`thinning`]: Lee, Kashyap & Chu (1994) 3D thinning to a curve skeleton, with
 //!    [`simple_point`] tests by topological numbers.
-//! 3. [`graph`]: the skeleton graph; [`prune`]: cue joining, junction merging, spur pruning.
+//! 3. [`graph`]: the skeleton graph; [`scale`]: the tube radius and cue spacing that the
+//!    omitted thresholds follow; [`prune`]: cue joining, junction merging, spur pruning.
 //! 4. [`simplify`]: lengths on Douglas-Peucker polylines; [`angles`]: junction angles;
 //!    [`report`]: the result. [`steiner`] and [`mst`] are usable on their own.
 
@@ -22,6 +23,7 @@ pub mod mst;
 pub mod params;
 pub mod prune;
 pub mod report;
+pub mod scale;
 pub mod simple_point;
 pub mod simplify;
 pub mod steiner;
@@ -34,6 +36,7 @@ pub use error::NetworkError;
 pub use mst::{minimum_spanning_tree, minimum_spanning_tree_length};
 pub use params::{KeepComponents, NetworkParams};
 pub use report::{NetworkBranch, NetworkGraph, NetworkNode, NetworkReport};
+pub use scale::{NetworkScale, Thresholds};
 pub use steiner::{
     SteinerTree, fermat_torricelli_length, steiner_minimal_tree, steiner_minimal_tree_length,
 };

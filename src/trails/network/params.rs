@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::NetworkError;
+use super::scale::{NetworkScale, Thresholds};
 use super::simplify::Measure;
 
 /// Which connected components of the thresholded mask are analysed.
@@ -20,7 +21,9 @@ pub enum KeepComponents {
 
 crate::sim_params! {
 /// Parameters of [`analyse`](super::analyse). Distances on the skeleton are in voxels (they
-/// scale with the resolution); every field has a default.
+/// scale with the resolution); every field has a default. The spur length, junction merge
+/// distance and angle window default to rules on the field's tube radius and the cues' spacing
+/// ([`NetworkScale`](super::scale::NetworkScale)); values given in a scene win.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct NetworkParams {
@@ -39,8 +42,10 @@ pub struct NetworkParams {
     /// Which mask components to analyse: All, CueComponents or Largest [-].
     pub keep: KeepComponents,
     /// Terminal branches shorter than this (voxels, measured along the simplified polyline)
-    /// that end at no cue are pruned, shortest first, until none is left [voxels].
-    pub spur_length: f64,
+    /// that end at no cue are pruned, shortest first, until none is left; omitted: three tube
+    /// radii, at most half the shortest cue spacing
+    /// ([`NetworkScale::spur_length`](super::scale::NetworkScale::spur_length)) [voxels].
+    pub spur_length: Option<f64>,
     /// With cues, prune every terminal branch that ends at no cue, whatever its length
     /// (shortest first, until none is left): every leaf of a Steiner tree is a cue, so a free
     /// end is no part of the network joining them (arms grown past a cue into a wall of the
@@ -48,8 +53,10 @@ pub struct NetworkParams {
     /// kept, so that the report shows such arms [bool].
     pub prune_free_ends: bool,
     /// Junctions joined by a branch shorter than this (voxels) are merged into one node at the
-    /// centroid of their junction voxels [voxels].
-    pub junction_merge_distance: f64,
+    /// centroid of their junction voxels; omitted: 1.5 tube radii
+    /// ([`NetworkScale::junction_merge_distance`](super::scale::NetworkScale::junction_merge_distance))
+    /// [voxels].
+    pub junction_merge_distance: Option<f64>,
     /// A terminal node within cue radius + this tolerance (voxels) of a cue centre is joined
     /// to the cue centre (a skeleton stops short of a thick tube's end) [voxels].
     pub cue_tolerance: f64,
@@ -68,10 +75,10 @@ pub struct NetworkParams {
     /// on [voxels].
     pub simplify_tolerance: f64,
     /// Arc-length window `[from, to]` (voxels from the junction) over which a branch's initial
-    /// direction is fitted (on the smoothed chain) for the junction angles: past the few voxels
-    /// where a thick junction bends the skeleton (calibrated on rasterised exact Steiner trees)
-    /// [voxels].
-    pub angle_window: [f64; 2],
+    /// direction is fitted (on the smoothed chain) for the junction angles: past the voxels
+    /// where a thick junction bends the skeleton; omitted: 1.15 to 3.46 tube radii
+    /// ([`NetworkScale::angle_window`](super::scale::NetworkScale::angle_window)) [voxels].
+    pub angle_window: Option<[f64; 2]>,
 }
 }
 
@@ -83,14 +90,14 @@ impl Default for NetworkParams {
             cue_exclusion: 4.0,
             fill_holes: true,
             keep: KeepComponents::CueComponents,
-            spur_length: 8.0,
+            spur_length: None,
             prune_free_ends: false,
-            junction_merge_distance: 4.0,
+            junction_merge_distance: None,
             cue_tolerance: 4.0,
             cue_snap: 8.0,
             smoothing: 3,
             simplify_tolerance: 1.0,
-            angle_window: [5.0, 15.0],
+            angle_window: None,
         }
     }
 }
@@ -132,19 +139,34 @@ impl NetworkParams {
             "a percentile in (0, 100]",
         )?;
         for (field, v) in [
-            ("cue_exclusion", self.cue_exclusion),
+            ("cue_exclusion", Some(self.cue_exclusion)),
             ("spur_length", self.spur_length),
             ("junction_merge_distance", self.junction_merge_distance),
-            ("cue_tolerance", self.cue_tolerance),
-            ("cue_snap", self.cue_snap),
+            ("cue_tolerance", Some(self.cue_tolerance)),
+            ("cue_snap", Some(self.cue_snap)),
         ] {
-            check(field, v, v >= 0.0, "a distance >= 0 (voxels)")?;
+            if let Some(v) = v {
+                check(field, v, v >= 0.0, "a distance >= 0 (voxels)")?;
+            }
         }
         let t = self.simplify_tolerance;
         check("simplify_tolerance", t, t > 0.0, "a distance > 0 (voxels)")?;
-        let [a, b] = self.angle_window;
-        check("angle_window", a, a >= 0.0, "a start >= 0 (voxels)")?;
-        check("angle_window", b, b > a, "an end > the start (voxels)")?;
+        if let Some([a, b]) = self.angle_window {
+            check("angle_window", a, a >= 0.0, "a start >= 0 (voxels)")?;
+            check("angle_window", b, b > a, "an end > the start (voxels)")?;
+        }
         Ok(())
+    }
+
+    /// The clean-up and angle thresholds: the values given, the omitted ones derived from
+    /// `scale` (the tube radius and cue spacing of the analysed field).
+    pub fn thresholds(&self, scale: &NetworkScale) -> Thresholds {
+        Thresholds {
+            spur_length: self.spur_length.unwrap_or_else(|| scale.spur_length()),
+            junction_merge_distance: self
+                .junction_merge_distance
+                .unwrap_or_else(|| scale.junction_merge_distance()),
+            angle_window: self.angle_window.unwrap_or_else(|| scale.angle_window()),
+        }
     }
 }

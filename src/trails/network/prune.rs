@@ -12,6 +12,7 @@ use glam::DVec3;
 
 use super::NetworkParams;
 use super::graph::{Branch, Node, SkeletonGraph};
+use super::scale::Thresholds;
 use super::simplify::Measure;
 
 /// A cue in voxel coordinates.
@@ -24,21 +25,27 @@ pub struct VoxelCue {
 }
 
 /// Run every clean-up step until the graph stops changing. Distances in `params` are voxels.
-pub fn clean(graph: &mut SkeletonGraph, cues: &[VoxelCue], params: &NetworkParams) {
+/// `thresholds` are the spur length and junction merge distance in use (given or derived).
+pub fn clean(
+    graph: &mut SkeletonGraph,
+    cues: &[VoxelCue],
+    params: &NetworkParams,
+    thresholds: &Thresholds,
+) {
     let tol = params.measure();
     let mut cue_node: Vec<Option<usize>> = vec![None; cues.len()];
     let spur_length = if params.prune_free_ends && !cues.is_empty() {
         f64::INFINITY
     } else {
-        params.spur_length
+        thresholds.spur_length
     };
     // Each pass changes the graph or ends the loop; the cap only guards against a bug.
     for _ in 0..(4 * (graph.branches.len() + graph.nodes.len()) + 8) {
         let changed = join_terminals_to_cues(graph, cues, params.cue_tolerance, &mut cue_node)
             || attach_passed_cues(graph, cues, params.cue_snap, &mut cue_node)
             || snap_junctions_to_cues(graph, params.cue_snap, tol)
-            || merge_close_junctions(graph, params.junction_merge_distance, tol)
-            || drop_redundant_branches(graph, params.spur_length, tol)
+            || merge_close_junctions(graph, thresholds.junction_merge_distance, tol)
+            || drop_redundant_branches(graph, thresholds.spur_length, tol)
             || prune_shortest_spur(graph, spur_length, tol)
             || dissolve_degree_two(graph);
         if !changed {

@@ -7,6 +7,7 @@ use super::angles::{branch_direction, junction_angles};
 use super::graph::SkeletonGraph;
 use super::grid::Grid;
 use super::prune::VoxelCue;
+use super::scale::{NetworkScale, Thresholds};
 use super::simplify::{Measure, polyline_length, smooth};
 use crate::geom::UnionFind;
 
@@ -69,6 +70,13 @@ pub struct NetworkReport {
     /// The field level the mask was cut at (field units; not serialised).
     #[serde(skip)]
     pub threshold: f32,
+    /// The tube radius and cue spacing of the field (voxels; not serialised).
+    #[serde(skip)]
+    pub scale: NetworkScale,
+    /// The spur length, junction merge distance and angle window used (voxels; not
+    /// serialised).
+    #[serde(skip)]
+    pub thresholds: Thresholds,
 }
 
 /// The graph measurements of a cleaned skeleton graph, in world units.
@@ -79,9 +87,25 @@ pub struct Measured {
     pub cues_connected: bool,
 }
 
+/// The direction-fit window on a branch of points `pts` (from the junction outward), kept as
+/// clear of the far end's node as of this one: it ends at most `window[0]` before the branch
+/// does, where the blob of the node there (a junction or a cue) bends the skeleton as this
+/// junction's does near it. A branch shorter than `2 window[0] + 1` voxels is all blob, and
+/// its whole chain (about its chord) gives the direction.
+fn clear_of_far_end(pts: &[DVec3], window: [f64; 2]) -> [f64; 2] {
+    let length: f64 = pts.windows(2).map(|w| w[0].distance(w[1])).sum();
+    let end = window[1].min(length - window[0]);
+    if end >= window[0] + 1.0 {
+        [window[0], end]
+    } else {
+        [0.0, length]
+    }
+}
+
 /// Compact the cleaned graph (alive nodes with a branch), measure lengths (along
-/// `measure`'s polylines), junction angles and
-/// cue connectivity. `reach` is the cue tolerance (voxels).
+/// `measure`'s polylines), junction angles (branch directions fitted over `angle_window`,
+/// voxels, ended clear of the branch's far node) and cue connectivity. `reach` is the cue
+/// tolerance (voxels).
 pub fn measure(
     g: &SkeletonGraph,
     grid: &Grid,
@@ -123,11 +147,11 @@ pub fn measure(
         for b in &alive {
             if b.a == n {
                 let pts = smooth(&b.points_from(true), measure.smoothing);
-                dirs.push(branch_direction(&pts, angle_window));
+                dirs.push(branch_direction(&pts, clear_of_far_end(&pts, angle_window)));
             }
             if b.b == n {
                 let pts = smooth(&b.points_from(false), measure.smoothing);
-                dirs.push(branch_direction(&pts, angle_window));
+                dirs.push(branch_direction(&pts, clear_of_far_end(&pts, angle_window)));
             }
         }
         junction_angles_deg.push(junction_angles(&dirs));
