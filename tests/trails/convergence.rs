@@ -385,7 +385,13 @@ fn generated_layouts_converge() {
 /// (4-6 voxels) on arms of 10-16 voxels turn the arms by 15-25 degrees. Model variants run
 /// on the same 20 layouts: cue stimulus 20 (4x) 9 / 20; evaporation 0.2 (2x) worse on the
 /// first 9 layouts (2 of their 5 passes lost, none gained); a 9000-step run (2-3x longer
-/// settling) 7 / 20; sensor offset 6 disconnects the cues.
+/// settling) 7 / 20; sensor offset 6 disconnects the cues. With the junction merge distance
+/// derived from the tube radius and the fit window ended clear of the far node: 8 of 20
+/// (layouts 0, 1, 6, 7, 8, 9, 12, 18; layout 14 is lost, its junctions 7.9 voxels apart now
+/// fitted on their whole joining branch); all cues connected, lengths within 10 % and junction
+/// counts right in all 20, the 12 failures are junction angles 15-42 degrees off. The same 8
+/// pass with every threshold derived (`AnalyseNetwork()`, spur length 10-16 voxels instead of
+/// 40: layouts 5 and 15 then keep a free arm, L/SMT 1.15).
 #[test]
 #[ignore = "full-size study, about 4 minutes on 2 cores"]
 fn full_size_study() {
