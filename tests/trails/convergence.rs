@@ -385,7 +385,8 @@ fn generated_layouts_converge() {
 /// (4-6 voxels) on arms of 10-16 voxels turn the arms by 15-25 degrees. Model variants run
 /// on the same 20 layouts: cue stimulus 20 (4x) 9 / 20; evaporation 0.2 (2x) worse on the
 /// first 9 layouts (2 of their 5 passes lost, none gained); a 9000-step run (2-3x longer
-/// settling) 7 / 20; sensor offset 6 disconnects the cues. With the junction merge distance
+/// settling) 7 / 20; sensor offset 6 disconnects the cues; sensor and turn angles of 30
+/// degrees (from 45) 1 / 20, loops left (L/SMT up to 3.2). With the junction merge distance
 /// derived from the tube radius and the fit window ended clear of the far node: 8 of 20
 /// (layouts 0, 1, 6, 7, 8, 9, 12, 18; layout 14 is lost, its junctions 7.9 voxels apart now
 /// fitted on their whole joining branch); all cues connected, lengths within 10 % and junction
