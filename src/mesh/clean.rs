@@ -4,7 +4,7 @@
 use super::TriMesh;
 use super::edges::EdgeTable;
 use super::quality::element_quality;
-use super::vertex_faces::{VertexFaces, fans_at};
+use super::vertex_faces::{VertexFaces, fan_count, fans_at};
 use crate::geom::UnionFind;
 use std::collections::HashSet;
 
@@ -76,7 +76,7 @@ pub fn clean_with_edges(mesh: &mut TriMesh, p: &CleanParams) -> (CleanReport, Ed
     let mean_area = areas.iter().sum::<f64>() / mesh.triangles.len().max(1) as f64;
     let degenerate: Vec<bool> = mesh
         .triangles
-        .iter()
+        .par_iter()
         .zip(&areas)
         .map(|(t, &a)| {
             t[0] == t[1]
@@ -90,23 +90,29 @@ pub fn clean_with_edges(mesh: &mut TriMesh, p: &CleanParams) -> (CleanReport, Ed
         k.sort_unstable();
         k
     };
-    let mut drop = degenerate.clone();
-    for t in 0..mesh.triangles.len() {
-        if degenerate[t] {
-            r.degenerate_removed += 1;
-            continue;
-        }
-        let key = sorted(mesh.triangles[t]);
-        let e = table.face_edges(t)[0] as usize;
-        let dup = table.uses_of(e).iter().any(|u| {
-            let g = u.face as usize;
-            g < t && !degenerate[g] && sorted(mesh.triangles[g]) == key
-        });
-        if dup {
-            r.duplicates_removed += 1;
-            drop[t] = true;
-        }
-    }
+    // each triangle's verdict is a pure function of the mesh, so they are found in parallel
+    let duplicate: Vec<bool> = (0..mesh.triangles.len())
+        .into_par_iter()
+        .with_min_len(4096)
+        .map(|t| {
+            if degenerate[t] {
+                return false;
+            }
+            let key = sorted(mesh.triangles[t]);
+            let e = table.face_edges(t)[0] as usize;
+            table.uses_of(e).iter().any(|u| {
+                let g = u.face as usize;
+                g < t && !degenerate[g] && sorted(mesh.triangles[g]) == key
+            })
+        })
+        .collect();
+    r.degenerate_removed = degenerate.iter().filter(|d| **d).count();
+    r.duplicates_removed = duplicate.iter().filter(|d| **d).count();
+    let drop: Vec<bool> = degenerate
+        .iter()
+        .zip(&duplicate)
+        .map(|(a, b)| *a || *b)
+        .collect();
     if retain(mesh, &drop) > 0 {
         table = build(mesh);
     }
@@ -141,7 +147,6 @@ pub fn clean_with_edges(mesh: &mut TriMesh, p: &CleanParams) -> (CleanReport, Ed
         table = build(mesh);
     }
     // small components by area
-    let total = mesh.total_area();
     let mut uf = UnionFind::new(mesh.triangles.len());
     for e in 0..table.len() {
         let u = table.uses_of(e);
@@ -149,10 +154,15 @@ pub fn clean_with_edges(mesh: &mut TriMesh, p: &CleanParams) -> (CleanReport, Ed
             uf.union(w[0].face, w[1].face);
         }
     }
+    let areas: Vec<f64> = (0..mesh.triangles.len())
+        .into_par_iter()
+        .map(|t| mesh.area(t))
+        .collect();
+    let total: f64 = areas.iter().sum();
     let mut comp_area = vec![0.0; mesh.triangles.len()];
-    for t in 0..mesh.triangles.len() {
+    for (t, a) in areas.iter().enumerate() {
         let root = uf.find(t as u32) as usize;
-        comp_area[root] += mesh.area(t);
+        comp_area[root] += a;
     }
     let drop: Vec<bool> = (0..mesh.triangles.len())
         .map(|t| comp_area[uf.find(t as u32) as usize] < p.min_component_area_fraction * total)
@@ -204,7 +214,11 @@ fn nonmanifold_vertex_faces(mesh: &TriMesh, table: &EdgeTable) -> Vec<bool> {
             || (Vec::new(), Vec::new()),
             |(roots, sizes): &mut (Vec<u32>, Vec<(usize, u32)>), v| {
                 let faces = around.of(v);
-                if faces.len() < 2 || fans_at(v, faces, table, roots) < 2 {
+                if faces.len() < 2
+                    || fan_count(v as u32, faces, |f| mesh.triangles[f as usize].as_slice())
+                        == Some(1)
+                    || fans_at(v, faces, table, roots) < 2
+                {
                     return Vec::new();
                 }
                 sizes.clear();

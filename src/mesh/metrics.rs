@@ -5,7 +5,7 @@
 
 use super::PolyMesh;
 use super::edges::EdgeTable;
-use super::vertex_faces::{VertexFaces, fans_at};
+use super::vertex_faces::{VertexFaces, fan_count, fans_at};
 use crate::geom::UnionFind;
 use glam::DVec3;
 
@@ -108,6 +108,15 @@ fn nonmanifold_vertices(mesh: &PolyMesh, table: &EdgeTable) -> usize {
     use rayon::prelude::*;
     let n = mesh.positions.len();
     let around = VertexFaces::build(n, || mesh.faces());
+    // face f of `faces()`: the triangles, then the quads
+    fn face_of(mesh: &PolyMesh, f: u32) -> &[u32] {
+        let (f, nt) = (f as usize, mesh.triangles.len());
+        if f < nt {
+            &mesh.triangles[f]
+        } else {
+            &mesh.quads[f - nt]
+        }
+    }
     let mut bad = vec![false; n];
     for e in 0..table.len() {
         if table.valence(e) > 2 {
@@ -120,7 +129,12 @@ fn nonmanifold_vertices(mesh: &PolyMesh, table: &EdgeTable) -> usize {
         .with_min_len(4096)
         .map_init(Vec::new, |roots, (v, &on_bad_edge)| {
             let faces = around.of(v);
-            on_bad_edge || (faces.len() >= 2 && fans_at(v, faces, table, roots) > 1)
+            on_bad_edge
+                || (faces.len() >= 2
+                    && match fan_count(v as u32, faces, |f| face_of(mesh, f)) {
+                        Some(fans) => fans > 1,
+                        None => fans_at(v, faces, table, roots) > 1,
+                    })
         })
         .filter(|b| *b)
         .count()

@@ -211,30 +211,45 @@ pub struct QualityReport {
     pub inverted: usize,
 }
 
-fn summary(mut v: Vec<f64>, threshold: f64, lower_is_bad: bool) -> MetricSummary {
-    let over = v
-        .iter()
-        .filter(|&&x| {
-            if lower_is_bad {
-                x < threshold
-            } else {
-                x > threshold
-            }
-        })
-        .count();
-    // the order statistics of the sorted values, found in linear time (selection, not a sort)
-    let min = v.iter().copied().min_by(f64::total_cmp).unwrap_or(0.0);
-    let max = v.iter().copied().max_by(f64::total_cmp).unwrap_or(0.0);
-    let mid = v.len() / 2;
-    let median = if v.is_empty() {
-        0.0
-    } else {
-        *v.select_nth_unstable_by(mid, f64::total_cmp).1
+/// Summary of metric `f` over the elements `q`. One pass finds the extremes and the count
+/// over the threshold; the median is found by selection (linear, not a sort) over a column
+/// built only when the values differ (a metric that is constant over the mesh, as warpage,
+/// skew, Jacobian and taper are on triangles, has it at hand).
+fn summary(
+    q: &[ElementQuality],
+    f: fn(&ElementQuality) -> f64,
+    threshold: f64,
+    lower_is_bad: bool,
+) -> MetricSummary {
+    use std::cmp::Ordering;
+    let (mut min, mut max, mut over) = (None::<f64>, None::<f64>, 0usize);
+    for e in q {
+        let x = f(e);
+        over += usize::from(if lower_is_bad {
+            x < threshold
+        } else {
+            x > threshold
+        });
+        if min.is_none_or(|m| x.total_cmp(&m) == Ordering::Less) {
+            min = Some(x);
+        }
+        if max.is_none_or(|m| x.total_cmp(&m) != Ordering::Less) {
+            max = Some(x);
+        }
+    }
+    let median = match (min, max) {
+        (Some(lo), Some(hi)) if lo.total_cmp(&hi) == Ordering::Equal => lo,
+        (Some(_), Some(_)) => {
+            let mut v: Vec<f64> = q.iter().map(f).collect();
+            let mid = v.len() / 2;
+            *v.select_nth_unstable_by(mid, f64::total_cmp).1
+        }
+        _ => 0.0,
     };
     MetricSummary {
-        min,
+        min: min.unwrap_or(0.0),
         median,
-        max,
+        max: max.unwrap_or(0.0),
         over_threshold: over,
         threshold,
     }
@@ -258,41 +273,51 @@ pub fn mesh_quality(mesh: &PolyMesh) -> Vec<ElementQuality> {
 
 /// Summarise quality against thresholds.
 pub fn quality_report(mesh: &PolyMesh, t: &QualityThresholds) -> QualityReport {
+    use rayon::prelude::*;
     let q = mesh_quality(mesh);
     let nt = mesh.triangles.len();
     let any_quad = !mesh.quads.is_empty();
-    let col = |f: fn(&ElementQuality) -> f64| q.iter().map(f).collect::<Vec<_>>();
-    let passing = q
-        .iter()
+    let (amin, amax) = if any_quad {
+        (t.quad_min_angle_deg, t.quad_max_angle_deg)
+    } else {
+        (t.tria_min_angle_deg, t.tria_max_angle_deg)
+    };
+    type Metric = (fn(&ElementQuality) -> f64, f64, bool);
+    let metrics: [Metric; 7] = [
+        (|e| e.aspect, t.aspect, false),
+        (|e| e.warpage_deg, t.warpage_deg, false),
+        (|e| e.skew_deg, t.skew_deg, false),
+        (|e| e.jacobian, t.jacobian, true),
+        (|e| e.min_angle_deg, amin, true),
+        (|e| e.max_angle_deg, amax, false),
+        (|e| e.taper, t.taper, false),
+    ];
+    // the seven summaries side by side (each a pure function of `q`: no order reaches them)
+    let s: Vec<MetricSummary> = metrics
+        .par_iter()
+        .map(|&(f, threshold, lower)| summary(&q, f, threshold, lower))
+        .collect();
+    let (passing, inverted) = q
+        .par_iter()
         .enumerate()
-        .filter(|(i, e)| e.passes(t, *i >= nt))
-        .count();
+        .with_min_len(4096)
+        .map(|(i, e)| {
+            (
+                usize::from(e.passes(t, i >= nt)),
+                usize::from(e.jacobian <= 0.0),
+            )
+        })
+        .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
     QualityReport {
-        aspect: summary(col(|e| e.aspect), t.aspect, false),
-        warpage_deg: summary(col(|e| e.warpage_deg), t.warpage_deg, false),
-        skew_deg: summary(col(|e| e.skew_deg), t.skew_deg, false),
-        jacobian: summary(col(|e| e.jacobian), t.jacobian, true),
-        min_angle_deg: summary(
-            col(|e| e.min_angle_deg),
-            if any_quad {
-                t.quad_min_angle_deg
-            } else {
-                t.tria_min_angle_deg
-            },
-            true,
-        ),
-        max_angle_deg: summary(
-            col(|e| e.max_angle_deg),
-            if any_quad {
-                t.quad_max_angle_deg
-            } else {
-                t.tria_max_angle_deg
-            },
-            false,
-        ),
-        taper: summary(col(|e| e.taper), t.taper, false),
+        aspect: s[0],
+        warpage_deg: s[1],
+        skew_deg: s[2],
+        jacobian: s[3],
+        min_angle_deg: s[4],
+        max_angle_deg: s[5],
+        taper: s[6],
         elements_passing: passing,
         passing_pct: 100.0 * passing as f64 / q.len().max(1) as f64,
-        inverted: q.iter().filter(|e| e.jacobian <= 0.0).count(),
+        inverted,
     }
 }

@@ -92,3 +92,61 @@ pub fn fans_at(v: usize, faces: &[u32], table: &EdgeTable, roots: &mut Vec<u32>)
     }
     fans
 }
+
+/// Faces at a vertex up to which [`fan_count`] decides on the stack.
+const LINK_FACES: usize = 32;
+
+/// The number of fans around vertex `v` ([`fans_at`]'s count), decided on the link of `v`
+/// without the edge table: two faces at `v` share an edge incident to `v` exactly when they
+/// share the corner next to `v` along it, so the fans are the connected components of the
+/// graph whose nodes are the corners beside `v` and whose arcs are the faces (each face joins
+/// its corner before `v` to its corner after). `face(f)` gives the corners of face `f`.
+/// `None` when a face holds `v` at other than exactly one corner or more than 32 faces meet at
+/// `v` (then use [`fans_at`]).
+pub fn fan_count<'a>(v: u32, faces: &[u32], face: impl Fn(u32) -> &'a [u32]) -> Option<usize> {
+    if faces.len() > LINK_FACES {
+        return None;
+    }
+    let mut label = [0u32; 2 * LINK_FACES];
+    let mut parent = [0u8; 2 * LINK_FACES];
+    let mut nodes = 0usize;
+    let mut merges = 0usize;
+    fn find(p: &mut [u8], mut x: u8) -> u8 {
+        while p[x as usize] != x {
+            let up = p[p[x as usize] as usize];
+            p[x as usize] = up;
+            x = up;
+        }
+        x
+    }
+    for &f in faces {
+        let c = face(f);
+        let n = c.len();
+        let mut at = None;
+        for (k, &w) in c.iter().enumerate() {
+            if w == v {
+                if at.is_some() {
+                    return None;
+                }
+                at = Some(k);
+            }
+        }
+        let k = at?;
+        let mut node = |w: u32| {
+            if let Some(i) = label[..nodes].iter().position(|&l| l == w) {
+                return i as u8;
+            }
+            label[nodes] = w;
+            parent[nodes] = nodes as u8;
+            nodes += 1;
+            (nodes - 1) as u8
+        };
+        let (a, b) = (node(c[(k + n - 1) % n]), node(c[(k + 1) % n]));
+        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+        if ra != rb {
+            parent[ra.max(rb) as usize] = ra.min(rb);
+            merges += 1;
+        }
+    }
+    Some(nodes - merges)
+}
