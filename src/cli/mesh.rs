@@ -94,8 +94,32 @@ fn input_error(path: &Path, e: MeshError) -> CliError {
     }
 }
 
+/// Ask the C allocator (glibc) to keep freed memory for reuse: blocks up to 32 MiB come from
+/// the heap rather than from fresh mappings, and the heap is not trimmed back to the system.
+/// The stage allocates and frees tens of large arrays (edge tables, per-face columns) of a few
+/// MiB each; returned to the system, each one is faulted in again page by page (on a 200 000
+/// point cloud about 38 000 page faults, a fifth of the command's CPU time). Parameters
+/// M_TRIM_THRESHOLD (-1) and M_MMAP_THRESHOLD (-3), whose largest value on 64-bit systems is
+/// 32 MiB (glibc manual, "Malloc Tunable Parameters"; mallopt(3)). No effect elsewhere.
+fn keep_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        unsafe extern "C" {
+            fn mallopt(param: i32, value: i32) -> i32;
+        }
+        const M_TRIM_THRESHOLD: i32 = -1;
+        const M_MMAP_THRESHOLD: i32 = -3;
+        // SAFETY: mallopt only sets allocator parameters; invalid values are refused (return 0)
+        unsafe {
+            mallopt(M_MMAP_THRESHOLD, 32 << 20);
+            mallopt(M_TRIM_THRESHOLD, i32::MAX);
+        }
+    }
+}
+
 /// Run the command.
 pub fn run(args: MeshArgs) -> Result<(), CliError> {
+    keep_freed_memory();
     let format = out_format(&args.out)?;
     let normals = match args.normals.to_ascii_lowercase().as_str() {
         "auto" => NormalMode::Auto,

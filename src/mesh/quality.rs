@@ -70,8 +70,46 @@ fn angle_deg(a: DVec3, b: DVec3) -> f64 {
     a.angle_between(b).to_degrees()
 }
 
+/// Quality of triangle `p`: aspect, and the smallest and largest corner angles from the
+/// extreme corner cosines (the arc cosine falls as the cosine rises, so two arc cosines give
+/// both; each cosine is the one `angle_between` takes, so are the angles).
+fn triangle_quality(p: &[DVec3; 3]) -> ElementQuality {
+    let side = [p[1] - p[0], p[2] - p[1], p[0] - p[2]];
+    let len2 = side.map(|s| s.length_squared());
+    let len = len2.map(f64::sqrt);
+    let (lmax, lmin) = (
+        len[0].max(len[1]).max(len[2]),
+        len[0].min(len[1]).min(len[2]),
+    );
+    // corner k between the sides leaving it: to corner k + 1 and to corner k - 1
+    let cosine = |k: usize| {
+        let (a, b) = (side[k], -side[(k + 2) % 3]);
+        (a.dot(b) / (len2[k] * len2[(k + 2) % 3]).sqrt()).clamp(-1.0, 1.0)
+    };
+    let c = [cosine(0), cosine(1), cosine(2)];
+    // NaN cosines (a zero side) are skipped, as the angle folds below skip NaN angles
+    let cmax = c.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let cmin = c.iter().copied().fold(f64::INFINITY, f64::min);
+    ElementQuality {
+        aspect: if lmin > 0.0 {
+            lmax / lmin
+        } else {
+            f64::INFINITY
+        },
+        warpage_deg: 0.0,
+        skew_deg: 0.0,
+        jacobian: 1.0,
+        min_angle_deg: cmax.clamp(-1.0, 1.0).acos().to_degrees().min(180.0),
+        max_angle_deg: cmin.clamp(-1.0, 1.0).acos().to_degrees().max(0.0),
+        taper: 0.0,
+    }
+}
+
 /// Quality of the polygon with corners `p` (3 or 4, counter-clockwise).
 pub fn element_quality(p: &[DVec3]) -> ElementQuality {
+    if let Ok(t) = <&[DVec3; 3]>::try_from(p) {
+        return triangle_quality(t);
+    }
     let n = p.len();
     let edges = (0..n).map(|k| p[k].distance(p[(k + 1) % n]));
     let lmax = edges.clone().fold(0.0, f64::max);

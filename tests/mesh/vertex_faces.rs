@@ -68,5 +68,41 @@ fn fans_at_a_vertex_match_their_drawing() {
     ];
     for (name, tris, fans, roots) in cases {
         assert_eq!(fans_at_0(tris), (fans, roots.to_vec()), "{name}");
+        // the link of vertex 0 gives the same count without the edge table
+        let at_0: Vec<u32> = (0..tris.len() as u32)
+            .filter(|&f| tris[f as usize].contains(&0))
+            .collect();
+        let link = fan_count(0, &at_0, |f| tris[f as usize].as_slice());
+        assert_eq!(link, Some(fans), "{name} (link)");
     }
+}
+
+#[test]
+fn fan_count_on_quads_joins_only_through_sides_at_the_vertex() {
+    // two quads at 0 sharing only their far corner 2 (not a side at 0): two fans
+    let apart: [[u32; 4]; 2] = [[0, 1, 2, 3], [0, 4, 2, 5]];
+    assert_eq!(
+        fan_count(0, &[0, 1], |f| apart[f as usize].as_slice()),
+        Some(2)
+    );
+    // four quads around 0 in a closed ring, 0-1, 0-3, 0-5, 0-7 the sides at 0: one fan
+    let ring: [[u32; 4]; 4] = [[0, 1, 2, 3], [0, 3, 4, 5], [0, 5, 6, 7], [0, 7, 8, 1]];
+    assert_eq!(
+        fan_count(0, &[0, 1, 2, 3], |f| ring[f as usize].as_slice()),
+        Some(1)
+    );
+}
+
+#[test]
+fn fan_count_leaves_a_repeated_corner_and_a_crowded_vertex_to_the_edge_table() {
+    let twice: [[u32; 4]; 1] = [[0, 1, 0, 2]];
+    assert_eq!(fan_count(0, &[0], |f| twice[f as usize].as_slice()), None);
+    // 33 triangles in a closed disc about 0: more faces than the link is decided for
+    let disc: Vec<[u32; 3]> = (0..33u32).map(|k| [0, 1 + k, 1 + (k + 1) % 33]).collect();
+    let all: Vec<u32> = (0..33).collect();
+    assert_eq!(fan_count(0, &all, |f| disc[f as usize].as_slice()), None);
+    assert_eq!(
+        fan_count(0, &all[..32], |f| disc[f as usize].as_slice()),
+        Some(1)
+    );
 }
