@@ -90,6 +90,24 @@ fn triangle_quality(p: &[DVec3; 3]) -> ElementQuality {
     // NaN cosines (a zero side) are skipped, as the angle folds below skip NaN angles
     let cmax = c.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let cmin = c.iter().copied().fold(f64::INFINITY, f64::min);
+    sides_and_angles(
+        lmin,
+        lmax,
+        cmax.clamp(-1.0, 1.0).acos().to_degrees().min(180.0),
+        cmin.clamp(-1.0, 1.0).acos().to_degrees().max(0.0),
+    )
+}
+
+/// The quality of an element as far as its shortest and longest side (model units) and its
+/// smallest and largest corner angle (degrees) decide it: the aspect ratio lmax / lmin
+/// (infinite for a zero side) and the angles; warpage, skew and taper 0 and the Jacobian
+/// ratio 1, as for a triangle (a quad's own measures are set after).
+fn sides_and_angles(
+    lmin: f64,
+    lmax: f64,
+    min_angle_deg: f64,
+    max_angle_deg: f64,
+) -> ElementQuality {
     ElementQuality {
         aspect: if lmin > 0.0 {
             lmax / lmin
@@ -99,8 +117,8 @@ fn triangle_quality(p: &[DVec3; 3]) -> ElementQuality {
         warpage_deg: 0.0,
         skew_deg: 0.0,
         jacobian: 1.0,
-        min_angle_deg: cmax.clamp(-1.0, 1.0).acos().to_degrees().min(180.0),
-        max_angle_deg: cmin.clamp(-1.0, 1.0).acos().to_degrees().max(0.0),
+        min_angle_deg,
+        max_angle_deg,
         taper: 0.0,
     }
 }
@@ -115,19 +133,12 @@ pub fn element_quality(p: &[DVec3]) -> ElementQuality {
     let lmax = edges.clone().fold(0.0, f64::max);
     let lmin = edges.fold(f64::INFINITY, f64::min);
     let angles = (0..n).map(|k| angle_deg(p[(k + 1) % n] - p[k], p[(k + n - 1) % n] - p[k]));
-    let mut q = ElementQuality {
-        aspect: if lmin > 0.0 {
-            lmax / lmin
-        } else {
-            f64::INFINITY
-        },
-        warpage_deg: 0.0,
-        skew_deg: 0.0,
-        jacobian: 1.0,
-        min_angle_deg: angles.clone().fold(180.0, f64::min),
-        max_angle_deg: angles.fold(0.0, f64::max),
-        taper: 0.0,
-    };
+    let mut q = sides_and_angles(
+        lmin,
+        lmax,
+        angles.clone().fold(180.0, f64::min),
+        angles.fold(0.0, f64::max),
+    );
     if n != 4 {
         return q;
     }
