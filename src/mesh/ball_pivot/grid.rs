@@ -3,10 +3,8 @@
 //! cells": constant work per query on evenly spaced clouds).
 //!
 //! Points are counting-sorted by cell (x fastest, stable, so each cell keeps index order) and
-//! their coordinates copied into that order, one array per axis, so a query scans one
-//! contiguous slice per (y, z) row of cells, and a scan over a row can test many points
-//! without a branch per point ([`Grid::for_each_row`], [`Grid::columns`]). Query results come
-//! in that fixed order, independent of threads.
+//! their positions copied into that order, so a query scans one contiguous slice per (y, z)
+//! row of cells. Query results come in that fixed order, independent of threads.
 
 use glam::DVec3;
 
@@ -19,10 +17,10 @@ pub struct Grid {
     origin: DVec3,
     inv_h: f64,
     dims: [usize; 3],
-    /// Offset of each cell's first point in `xyz` / `ids` (`cells + 1` entries).
+    /// Offset of each cell's first point in `pos` / `ids` (`cells + 1` entries).
     starts: Vec<u32>,
-    /// Coordinates x, y, z of the points in cell order.
-    xyz: [Vec<f64>; 3],
+    /// Positions in cell order.
+    pos: Vec<DVec3>,
     /// Original index of each sorted point.
     ids: Vec<u32>,
 }
@@ -67,15 +65,12 @@ impl Grid {
             starts[c + 1] += starts[c];
         }
         let mut fill = starts.clone();
-        let mut xyz = [(); 3].map(|_| vec![0.0; points.len()]);
+        let mut pos = vec![DVec3::ZERO; points.len()];
         let mut ids = vec![0u32; points.len()];
         for (i, &k) in keys.iter().enumerate() {
             let at = fill[k as usize] as usize;
             fill[k as usize] += 1;
-            let p = points[i];
-            xyz[0][at] = p.x;
-            xyz[1][at] = p.y;
-            xyz[2][at] = p.z;
+            pos[at] = points[i];
             ids[at] = i as u32;
         }
         Self {
@@ -83,7 +78,7 @@ impl Grid {
             inv_h,
             dims,
             starts,
-            xyz,
+            pos,
             ids,
         }
     }
@@ -100,11 +95,11 @@ impl Grid {
         (lo <= hi).then_some((lo, hi))
     }
 
-    /// Call `f(rows)` for each run of sorted points (indices into [`Grid::columns`]) in the
-    /// cells overlapping the cube of half-side `radius` about `q`, one run per (y, z) row of
-    /// cells, in the grid's fixed order.
+    /// Call `f(index, position)` for every point in the cells overlapping the cube of
+    /// half-side `radius` about `q` (a superset of the points within `radius`), in the grid's
+    /// fixed order.
     #[inline]
-    pub fn for_each_row(&self, q: DVec3, radius: f64, mut f: impl FnMut(std::ops::Range<usize>)) {
+    pub fn for_each_near(&self, q: DVec3, radius: f64, mut f: impl FnMut(u32, DVec3)) {
         let (Some((x0, x1)), Some((y0, y1)), Some((z0, z1))) = (
             self.span(0, q.x, radius),
             self.span(1, q.y, radius),
@@ -117,29 +112,11 @@ impl Grid {
                 let row = self.dims[0] * (y + self.dims[1] * z);
                 let a = self.starts[row + x0] as usize;
                 let b = self.starts[row + x1 + 1] as usize;
-                if a < b {
-                    f(a..b);
+                for (p, &id) in self.pos[a..b].iter().zip(&self.ids[a..b]) {
+                    f(id, *p);
                 }
             }
         }
-    }
-
-    /// The sorted points: x, y and z coordinates and the original index, one array each.
-    pub fn columns(&self) -> (&[f64], &[f64], &[f64], &[u32]) {
-        (&self.xyz[0], &self.xyz[1], &self.xyz[2], &self.ids)
-    }
-
-    /// Call `f(index, position)` for every point in the cells overlapping the cube of
-    /// half-side `radius` about `q` (a superset of the points within `radius`), in the grid's
-    /// fixed order.
-    #[inline]
-    pub fn for_each_near(&self, q: DVec3, radius: f64, mut f: impl FnMut(u32, DVec3)) {
-        let (xs, ys, zs, ids) = self.columns();
-        self.for_each_row(q, radius, |rows| {
-            for i in rows {
-                f(ids[i], DVec3::new(xs[i], ys[i], zs[i]));
-            }
-        });
     }
 
     /// Call `f(index)` for every point within `radius` of `q` (inclusive), in the grid's

@@ -11,9 +11,6 @@ pub const ANGLE_EPS: f64 = 1e-9;
 /// Rotation (radians) searched first by [`pivot`], in a smaller neighbourhood.
 const FIRST_TURN: f64 = std::f64::consts::FRAC_PI_4;
 
-/// Points of a grid row tested against the pruning sphere at once by [`PivotFrame::scan`].
-const SCAN_CHUNK: usize = 64;
-
 /// Result of a pivot: the hit vertex, the rotation angle and the new ball centre.
 #[derive(Debug, Clone, Copy)]
 pub struct Hit {
@@ -173,42 +170,6 @@ impl PivotFrame {
         self.prune = (centre, radius * radius);
     }
 
-    /// [`PivotFrame::consider`] every point of `grid` in the cells overlapping the cube of
-    /// half-side `radius` about `q`, in the grid's order. Each run of up to [`SCAN_CHUNK`]
-    /// points of a row is first tested against the pruning sphere as it stands at the run's
-    /// start, without a branch per point (the sphere only shrinks during a scan, so every
-    /// point `consider` would accept passes); only the points inside reach `consider`, which
-    /// tests them again against the current sphere. The points considered, their order and
-    /// so the result are those of a plain scan.
-    fn scan(&mut self, grid: &Grid, q: DVec3, radius: f64) {
-        let (xs, ys, zs, ids) = grid.columns();
-        let mut inside = [0u32; SCAN_CHUNK];
-        grid.for_each_row(q, radius, |rows| {
-            let mut start = rows.start;
-            while start < rows.end {
-                let end = rows.end.min(start + SCAN_CHUNK);
-                let (c, r2) = self.prune;
-                let mut n = 0;
-                for (k, ((&x, &y), &z)) in xs[start..end]
-                    .iter()
-                    .zip(&ys[start..end])
-                    .zip(&zs[start..end])
-                    .enumerate()
-                {
-                    // the expression of `consider`'s test: (p - c) . (p - c) <= r^2
-                    let (dx, dy, dz) = (x - c.x, y - c.y, z - c.z);
-                    inside[n] = (start + k) as u32;
-                    n += usize::from(dx * dx + dy * dy + dz * dz <= r2);
-                }
-                for &i in &inside[..n] {
-                    let i = i as usize;
-                    self.consider(ids[i], DVec3::new(xs[i], ys[i], zs[i]));
-                }
-                start = end;
-            }
-        });
-    }
-
     /// The first candidate touched, if any.
     pub fn finish(self) -> Option<Hit> {
         self.best.map(|(_, vertex, c, s)| {
@@ -243,14 +204,14 @@ pub fn pivot(
     // turn by 20-40 deg); a hit within that turn is the first touch overall.
     let (c1, r1) = frame.swept(FIRST_TURN);
     frame.prune = (c1, r1 * r1);
-    frame.scan(grid, c1, r1);
+    grid.for_each_near(c1, r1, |x, px| frame.consider(x, px));
     let first_turn_key = diamond_angle(FIRST_TURN.cos(), FIRST_TURN.sin());
     if frame.best.is_none_or(|b| b.0 > first_turn_key) {
         if frame.best.is_none() {
             frame.prune = (frame.m, (frame.r + frame.d).powi(2));
         }
         let (m, reach) = frame.reach();
-        frame.scan(grid, m, reach);
+        grid.for_each_near(m, reach, |x, px| frame.consider(x, px));
     }
     frame.finish()
 }
