@@ -70,14 +70,45 @@ fn angle_deg(a: DVec3, b: DVec3) -> f64 {
     a.angle_between(b).to_degrees()
 }
 
-/// Quality of the polygon with corners `p` (3 or 4, counter-clockwise).
-pub fn element_quality(p: &[DVec3]) -> ElementQuality {
-    let n = p.len();
-    let edges = (0..n).map(|k| p[k].distance(p[(k + 1) % n]));
-    let lmax = edges.clone().fold(0.0, f64::max);
-    let lmin = edges.fold(f64::INFINITY, f64::min);
-    let angles = (0..n).map(|k| angle_deg(p[(k + 1) % n] - p[k], p[(k + n - 1) % n] - p[k]));
-    let mut q = ElementQuality {
+/// Quality of triangle `p`: aspect, and the smallest and largest corner angles from the
+/// extreme corner cosines (the arc cosine falls as the cosine rises, so two arc cosines give
+/// both; each cosine is the one `angle_between` takes, so are the angles).
+fn triangle_quality(p: &[DVec3; 3]) -> ElementQuality {
+    let side = [p[1] - p[0], p[2] - p[1], p[0] - p[2]];
+    let len2 = side.map(|s| s.length_squared());
+    let len = len2.map(f64::sqrt);
+    let (lmax, lmin) = (
+        len[0].max(len[1]).max(len[2]),
+        len[0].min(len[1]).min(len[2]),
+    );
+    // corner k between the sides leaving it: to corner k + 1 and to corner k - 1
+    let cosine = |k: usize| {
+        let (a, b) = (side[k], -side[(k + 2) % 3]);
+        (a.dot(b) / (len2[k] * len2[(k + 2) % 3]).sqrt()).clamp(-1.0, 1.0)
+    };
+    let c = [cosine(0), cosine(1), cosine(2)];
+    // NaN cosines (a zero side) are skipped, as the angle folds below skip NaN angles
+    let cmax = c.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let cmin = c.iter().copied().fold(f64::INFINITY, f64::min);
+    sides_and_angles(
+        lmin,
+        lmax,
+        cmax.clamp(-1.0, 1.0).acos().to_degrees().min(180.0),
+        cmin.clamp(-1.0, 1.0).acos().to_degrees().max(0.0),
+    )
+}
+
+/// The quality of an element as far as its shortest and longest side (model units) and its
+/// smallest and largest corner angle (degrees) decide it: the aspect ratio lmax / lmin
+/// (infinite for a zero side) and the angles; warpage, skew and taper 0 and the Jacobian
+/// ratio 1, as for a triangle (a quad's own measures are set after).
+fn sides_and_angles(
+    lmin: f64,
+    lmax: f64,
+    min_angle_deg: f64,
+    max_angle_deg: f64,
+) -> ElementQuality {
+    ElementQuality {
         aspect: if lmin > 0.0 {
             lmax / lmin
         } else {
@@ -86,10 +117,28 @@ pub fn element_quality(p: &[DVec3]) -> ElementQuality {
         warpage_deg: 0.0,
         skew_deg: 0.0,
         jacobian: 1.0,
-        min_angle_deg: angles.clone().fold(180.0, f64::min),
-        max_angle_deg: angles.fold(0.0, f64::max),
+        min_angle_deg,
+        max_angle_deg,
         taper: 0.0,
-    };
+    }
+}
+
+/// Quality of the polygon with corners `p` (3 or 4, counter-clockwise).
+pub fn element_quality(p: &[DVec3]) -> ElementQuality {
+    if let Ok(t) = <&[DVec3; 3]>::try_from(p) {
+        return triangle_quality(t);
+    }
+    let n = p.len();
+    let edges = (0..n).map(|k| p[k].distance(p[(k + 1) % n]));
+    let lmax = edges.clone().fold(0.0, f64::max);
+    let lmin = edges.fold(f64::INFINITY, f64::min);
+    let angles = (0..n).map(|k| angle_deg(p[(k + 1) % n] - p[k], p[(k + n - 1) % n] - p[k]));
+    let mut q = sides_and_angles(
+        lmin,
+        lmax,
+        angles.clone().fold(180.0, f64::min),
+        angles.fold(0.0, f64::max),
+    );
     if n != 4 {
         return q;
     }
@@ -211,30 +260,45 @@ pub struct QualityReport {
     pub inverted: usize,
 }
 
-fn summary(mut v: Vec<f64>, threshold: f64, lower_is_bad: bool) -> MetricSummary {
-    let over = v
-        .iter()
-        .filter(|&&x| {
-            if lower_is_bad {
-                x < threshold
-            } else {
-                x > threshold
-            }
-        })
-        .count();
-    // the order statistics of the sorted values, found in linear time (selection, not a sort)
-    let min = v.iter().copied().min_by(f64::total_cmp).unwrap_or(0.0);
-    let max = v.iter().copied().max_by(f64::total_cmp).unwrap_or(0.0);
-    let mid = v.len() / 2;
-    let median = if v.is_empty() {
-        0.0
-    } else {
-        *v.select_nth_unstable_by(mid, f64::total_cmp).1
+/// Summary of metric `f` over the elements `q`. One pass finds the extremes and the count
+/// over the threshold; the median is found by selection (linear, not a sort) over a column
+/// built only when the values differ (a metric that is constant over the mesh, as warpage,
+/// skew, Jacobian and taper are on triangles, has it at hand).
+fn summary(
+    q: &[ElementQuality],
+    f: fn(&ElementQuality) -> f64,
+    threshold: f64,
+    lower_is_bad: bool,
+) -> MetricSummary {
+    use std::cmp::Ordering;
+    let (mut min, mut max, mut over) = (None::<f64>, None::<f64>, 0usize);
+    for e in q {
+        let x = f(e);
+        over += usize::from(if lower_is_bad {
+            x < threshold
+        } else {
+            x > threshold
+        });
+        if min.is_none_or(|m| x.total_cmp(&m) == Ordering::Less) {
+            min = Some(x);
+        }
+        if max.is_none_or(|m| x.total_cmp(&m) != Ordering::Less) {
+            max = Some(x);
+        }
+    }
+    let median = match (min, max) {
+        (Some(lo), Some(hi)) if lo.total_cmp(&hi) == Ordering::Equal => lo,
+        (Some(_), Some(_)) => {
+            let mut v: Vec<f64> = q.iter().map(f).collect();
+            let mid = v.len() / 2;
+            *v.select_nth_unstable_by(mid, f64::total_cmp).1
+        }
+        _ => 0.0,
     };
     MetricSummary {
-        min,
+        min: min.unwrap_or(0.0),
         median,
-        max,
+        max: max.unwrap_or(0.0),
         over_threshold: over,
         threshold,
     }
@@ -258,41 +322,51 @@ pub fn mesh_quality(mesh: &PolyMesh) -> Vec<ElementQuality> {
 
 /// Summarise quality against thresholds.
 pub fn quality_report(mesh: &PolyMesh, t: &QualityThresholds) -> QualityReport {
+    use rayon::prelude::*;
     let q = mesh_quality(mesh);
     let nt = mesh.triangles.len();
     let any_quad = !mesh.quads.is_empty();
-    let col = |f: fn(&ElementQuality) -> f64| q.iter().map(f).collect::<Vec<_>>();
-    let passing = q
-        .iter()
+    let (amin, amax) = if any_quad {
+        (t.quad_min_angle_deg, t.quad_max_angle_deg)
+    } else {
+        (t.tria_min_angle_deg, t.tria_max_angle_deg)
+    };
+    type Metric = (fn(&ElementQuality) -> f64, f64, bool);
+    let metrics: [Metric; 7] = [
+        (|e| e.aspect, t.aspect, false),
+        (|e| e.warpage_deg, t.warpage_deg, false),
+        (|e| e.skew_deg, t.skew_deg, false),
+        (|e| e.jacobian, t.jacobian, true),
+        (|e| e.min_angle_deg, amin, true),
+        (|e| e.max_angle_deg, amax, false),
+        (|e| e.taper, t.taper, false),
+    ];
+    // the seven summaries side by side (each a pure function of `q`: no order reaches them)
+    let s: Vec<MetricSummary> = metrics
+        .par_iter()
+        .map(|&(f, threshold, lower)| summary(&q, f, threshold, lower))
+        .collect();
+    let (passing, inverted) = q
+        .par_iter()
         .enumerate()
-        .filter(|(i, e)| e.passes(t, *i >= nt))
-        .count();
+        .with_min_len(4096)
+        .map(|(i, e)| {
+            (
+                usize::from(e.passes(t, i >= nt)),
+                usize::from(e.jacobian <= 0.0),
+            )
+        })
+        .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
     QualityReport {
-        aspect: summary(col(|e| e.aspect), t.aspect, false),
-        warpage_deg: summary(col(|e| e.warpage_deg), t.warpage_deg, false),
-        skew_deg: summary(col(|e| e.skew_deg), t.skew_deg, false),
-        jacobian: summary(col(|e| e.jacobian), t.jacobian, true),
-        min_angle_deg: summary(
-            col(|e| e.min_angle_deg),
-            if any_quad {
-                t.quad_min_angle_deg
-            } else {
-                t.tria_min_angle_deg
-            },
-            true,
-        ),
-        max_angle_deg: summary(
-            col(|e| e.max_angle_deg),
-            if any_quad {
-                t.quad_max_angle_deg
-            } else {
-                t.tria_max_angle_deg
-            },
-            false,
-        ),
-        taper: summary(col(|e| e.taper), t.taper, false),
+        aspect: s[0],
+        warpage_deg: s[1],
+        skew_deg: s[2],
+        jacobian: s[3],
+        min_angle_deg: s[4],
+        max_angle_deg: s[5],
+        taper: s[6],
         elements_passing: passing,
         passing_pct: 100.0 * passing as f64 / q.len().max(1) as f64,
-        inverted: q.iter().filter(|e| e.jacobian <= 0.0).count(),
+        inverted,
     }
 }
