@@ -98,22 +98,15 @@ fn input_error(path: &Path, e: MeshError) -> CliError {
 /// the heap rather than from fresh mappings, and the heap is not trimmed back to the system.
 /// The stage allocates and frees tens of large arrays (edge tables, per-face columns) of a few
 /// MiB each; returned to the system, each one is faulted in again page by page (on a 200 000
-/// point cloud about 38 000 page faults, a fifth of the command's CPU time). Parameters
-/// M_TRIM_THRESHOLD (-1) and M_MMAP_THRESHOLD (-3), whose largest value on 64-bit systems is
-/// 32 MiB (glibc manual, "Malloc Tunable Parameters"; mallopt(3)). No effect elsewhere.
+/// point cloud about 38 000 page faults, a fifth of the command's CPU time). M_MMAP_THRESHOLD's
+/// largest value on 64-bit systems is 32 MiB (glibc manual, "Malloc Tunable Parameters";
+/// mallopt(3)). No effect on other C libraries.
 fn keep_freed_memory() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    {
-        unsafe extern "C" {
-            fn mallopt(param: i32, value: i32) -> i32;
-        }
-        const M_TRIM_THRESHOLD: i32 = -1;
-        const M_MMAP_THRESHOLD: i32 = -3;
-        // SAFETY: mallopt only sets allocator parameters; invalid values are refused (return 0)
-        unsafe {
-            mallopt(M_MMAP_THRESHOLD, 32 << 20);
-            mallopt(M_TRIM_THRESHOLD, i32::MAX);
-        }
+    // SAFETY: mallopt only sets allocator parameters; a value it refuses is ignored (returns 0)
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, i32::MAX);
     }
 }
 
