@@ -141,8 +141,8 @@ fn weighted_frame(points: &[(DVec3, f64)], up: DVec3) -> Option<(DVec3, DVec3)> 
             }
         }
     }
-    let ([_, l1, _], axes) = symmetric_eigen(m);
-    let prior = FRAME_PRIOR * (m[0][0] + m[1][1] + m[2][2]) - l1;
+    let (mut l, mut axes) = symmetric_eigen(m);
+    let prior = FRAME_PRIOR * (m[0][0] + m[1][1] + m[2][2]) - l[1];
     if prior > 0.0 {
         let u = (up - axes[2] * up.dot(axes[2]))
             .normalize_or_zero()
@@ -152,8 +152,9 @@ fn weighted_frame(points: &[(DVec3, f64)], up: DVec3) -> Option<(DVec3, DVec3)> 
                 *x += prior * (f64::from(u8::from(i == j)) - u[i] * u[j]);
             }
         }
+        (l, axes) = symmetric_eigen(m);
     }
-    let ([l0, l1, l2], axes) = symmetric_eigen(m);
+    let [l0, l1, l2] = l;
     if l1.is_nan() || l1 <= 2.0 * l0.max(0.0) || l1 <= 1e-6 * l2 {
         return None;
     }

@@ -3,7 +3,7 @@
 
 use super::obj_curves::read_obj_polylines;
 use super::plane::{AgentPlane, PlaneState, PlaneVelocity, Steering};
-use super::trajectories::{Trajectories, drop_repeats, moving_average};
+use super::trajectories::{Trajectories, moving_average};
 use crate::field::VoxelField;
 use crate::scene::Region;
 use crate::sim::registry::{Need, SimSpawner, SystemError};
@@ -78,16 +78,19 @@ impl LoadTrajectories {
         let (start, end) = (self.trim_start as usize, self.trim_end as usize);
         let polylines: Vec<Vec<Vec3>> = polylines
             .into_iter()
-            .map(|l| {
+            .map(|mut l| {
                 // A non-finite point is left for `from_polylines` to report at its own index.
                 if !l.iter().all(|p| p.is_finite()) {
                     return l;
                 }
-                let first = start.min(l.len());
-                let kept = &l[first..l.len().saturating_sub(end).max(first)];
+                l.truncate(l.len().saturating_sub(end));
+                l.drain(..start.min(l.len()));
                 match self.smoothing {
-                    0 | 1 => kept.to_vec(),
-                    window => moving_average(&drop_repeats(kept), window as usize),
+                    0 | 1 => l,
+                    window => {
+                        l.dedup();
+                        moving_average(&l, window as usize)
+                    }
                 }
             })
             .collect();

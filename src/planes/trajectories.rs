@@ -249,17 +249,6 @@ pub fn moving_average(line: &[Vec3], window: usize) -> Vec<Vec3> {
         .collect()
 }
 
-/// `line` without the points equal to their predecessor (the first point is always kept).
-pub fn drop_repeats(line: &[Vec3]) -> Vec<Vec3> {
-    let mut out: Vec<Vec3> = Vec::with_capacity(line.len());
-    for &p in line {
-        if out.last() != Some(&p) {
-            out.push(p);
-        }
-    }
-    out
-}
-
 /// Points at equal arc-length steps along `line`, `ceil(L / spacing)` segments (at least one);
 /// empty when the polyline has zero length.
 pub fn resample(line: &[Vec3], spacing: f32) -> Vec<Vec3> {

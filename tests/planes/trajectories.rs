@@ -112,13 +112,6 @@ fn moving_average_flattens_a_zigzag_to_its_midline_and_keeps_lines() {
     assert_eq!(moving_average(&zig, 1), zig);
 }
 
-#[test]
-fn repeats_are_dropped_and_the_first_point_kept() {
-    let (a, b) = (Vec3::ZERO, Vec3::X);
-    assert_eq!(drop_repeats(&[a, a, b, b, b, a]), vec![a, b, a]);
-    assert_eq!(drop_repeats(&[]), Vec::<Vec3>::new());
-}
-
 /// The `Trajectories` spawner on one straight OBJ line of points x = 0, 1, ..., 9 m (with the
 /// point x = 5 m recorded three times), returning the loaded curves' x range and sample count.
 fn trimmed(trim: &str) -> Result<(f32, f32, usize), String> {

@@ -83,8 +83,8 @@ pub fn analyse(
         "network skeleton"
     );
     let skeleton = mask.iter().filter(|m| **m).count();
-    let centres: Vec<DVec3> = voxel_cues.iter().map(|c| c.centre).collect();
-    let scale = NetworkScale::new(foreground, skeleton, &centres);
+    let voxel_centres: Vec<DVec3> = voxel_cues.iter().map(|c| c.centre).collect();
+    let scale = NetworkScale::new(foreground, skeleton, &voxel_centres);
     let thresholds = params.thresholds(&scale);
     tracing::debug!(
         tube_radius = scale.tube_radius,
