@@ -31,3 +31,36 @@ fn grid_query_matches_brute_force() {
     grid.within_into(DVec3::splat(-10.0), 1.0, &mut got);
     assert!(got.is_empty());
 }
+
+#[test]
+fn grid_query_keeps_points_exactly_on_its_sphere() {
+    // an integer lattice in cells of side 1: the queries' spheres pass exactly through
+    // lattice points, which sit on cell faces, edges and corners
+    let pts: Vec<DVec3> = (0..6)
+        .flat_map(|z| {
+            (0..6).flat_map(move |y| (0..6).map(move |x| DVec3::new(x as f64, y as f64, z as f64)))
+        })
+        .collect();
+    let grid = Grid::new(&pts, 1.0);
+    for (q, r2) in [
+        (DVec3::new(2.0, 2.0, 2.0), 1.0),
+        (DVec3::new(2.0, 3.0, 1.0), 2.0),
+        (DVec3::new(3.0, 3.0, 3.0), 3.0),
+        (DVec3::new(2.0, 2.0, 2.0), 5.0),
+        (DVec3::new(2.5, 2.5, 2.5), 0.75),
+        (DVec3::new(0.0, 0.0, 0.0), 4.0),
+    ] {
+        let mut seen = Vec::new();
+        grid.for_each_near(q, f64::sqrt(r2), |i, _| seen.push(i));
+        let on_or_in = pts.iter().filter(|p| p.distance_squared(q) <= r2).count();
+        assert!(on_or_in > 1, "query {q} holds lattice points");
+        for (i, p) in pts.iter().enumerate() {
+            if p.distance_squared(q) <= r2 {
+                assert!(
+                    seen.contains(&(i as u32)),
+                    "point {p} of query {q}, r^2 {r2}"
+                );
+            }
+        }
+    }
+}

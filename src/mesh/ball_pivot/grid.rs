@@ -12,6 +12,10 @@ use glam::DVec3;
 /// elongated clouds).
 const MAX_CELLS_PER_POINT: f64 = 8.0;
 
+/// Relative widening of a query radius (and absolute, in cells) that covers the rounding of
+/// cell coordinates and chords, so a query never misses a point within its radius.
+const ROUNDING_MARGIN: f64 = 1e-9;
+
 /// A uniform grid over a fixed point set.
 pub struct Grid {
     origin: DVec3,
@@ -83,40 +87,68 @@ impl Grid {
         }
     }
 
-    /// Cell coordinate range `[lo, hi]` along axis `k` covering `[a - r, a + r]`.
-    fn span(&self, k: usize, a: f64, r: f64) -> Option<(usize, usize)> {
-        let o = self.origin[k];
-        let hi = ((a + r - o) * self.inv_h).floor();
-        if hi < 0.0 {
-            return None;
-        }
-        let lo = ((a - r - o) * self.inv_h).floor().max(0.0) as usize;
-        let hi = (hi as usize).min(self.dims[k] - 1);
-        (lo <= hi).then_some((lo, hi))
-    }
-
-    /// Call `f(index, position)` for every point in the cells overlapping the cube of
-    /// half-side `radius` about `q` (a superset of the points within `radius`), in the grid's
-    /// fixed order.
+    /// Call `f(index, position)` for every point in the cells that meet the ball of radius
+    /// `radius` about `q` (a superset of the points within `radius`), in the grid's fixed order
+    /// (z, then y, then x of the cells).
+    ///
+    /// Distances are taken in cell units, t = (p - origin) / h computed exactly as when the
+    /// points were sorted into cells, so a point of cell c has t in [c, c + 1) with no rounding
+    /// slack. A (y, z) row of cells farther than the radius is skipped and the others scan only
+    /// the chord of the ball at the row's nearest point; the radius is widened by a relative
+    /// 1e-9 (plus 1e-9 cell) against the rounding of t and of the chord.
     #[inline]
     pub fn for_each_near(&self, q: DVec3, radius: f64, mut f: impl FnMut(u32, DVec3)) {
+        let t = (q - self.origin) * self.inv_h;
+        let reach = radius * self.inv_h * (1.0 + ROUNDING_MARGIN) + ROUNDING_MARGIN;
+        let reach2 = reach * reach;
         let (Some((x0, x1)), Some((y0, y1)), Some((z0, z1))) = (
-            self.span(0, q.x, radius),
-            self.span(1, q.y, radius),
-            self.span(2, q.z, radius),
+            self.span(0, t.x, reach),
+            self.span(1, t.y, reach),
+            self.span(2, t.z, reach),
         ) else {
             return;
         };
+        let (x0, x1) = (x0 as i32, x1 as i32);
         for z in z0..=z1 {
+            let left_z = reach2 - gap(z, t.z).powi(2);
+            if left_z < 0.0 {
+                continue;
+            }
             for y in y0..=y1 {
+                let left = left_z - gap(y, t.y).powi(2);
+                if left < 0.0 {
+                    continue;
+                }
+                // the chord; truncation is the floor where it matters (the cube's span clips
+                // negative values)
+                let w = left.sqrt();
+                let lo = ((t.x - w) as i32).max(x0);
+                let hi = ((t.x + w) as i32).min(x1);
+                if lo > hi {
+                    continue;
+                }
                 let row = self.dims[0] * (y + self.dims[1] * z);
-                let a = self.starts[row + x0] as usize;
-                let b = self.starts[row + x1 + 1] as usize;
+                let a = self.starts[row + lo as usize] as usize;
+                let b = self.starts[row + hi as usize + 1] as usize;
                 for (p, &id) in self.pos[a..b].iter().zip(&self.ids[a..b]) {
                     f(id, *p);
                 }
             }
         }
+    }
+
+    /// Cell range `[lo, hi]` along axis `k` covering `[t - w, t + w]` (cell units), `None` if
+    /// it misses the grid. The float-to-integer casts saturate (negative to 0), which is the
+    /// floor for the non-negative values that matter.
+    #[inline]
+    fn span(&self, k: usize, t: f64, w: f64) -> Option<(usize, usize)> {
+        let hi = t + w;
+        if hi < 0.0 {
+            return None;
+        }
+        let lo = (t - w) as usize;
+        let hi = (hi as usize).min(self.dims[k] - 1);
+        (lo <= hi).then_some((lo, hi))
     }
 
     /// Call `f(index)` for every point within `radius` of `q` (inclusive), in the grid's
@@ -136,4 +168,14 @@ impl Grid {
         self.for_each_within(q, radius, |i| out.push(i));
         out.sort_unstable();
     }
+}
+
+/// Distance (cell units) from coordinate `a` to the cell slab [c, c + 1) (cells number fewer
+/// than 2^32: the grid's offsets are `u32`).
+#[inline]
+fn gap(c: usize, a: f64) -> f64 {
+    let c = c as u32 as f64;
+    let below = c - a;
+    let g = if below > 0.0 { below } else { a - c - 1.0 };
+    if g > 0.0 { g } else { 0.0 }
 }
