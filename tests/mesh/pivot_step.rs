@@ -22,7 +22,7 @@ fn pivot_over_square_hits_far_corner_with_centre_above() {
     let hit = pivot(pts[2], pts[0], c_old, r, [2, 0, 1], &Grid::new(&pts, r)).unwrap();
     assert_eq!(hit.vertex, 3);
     // All four points are co-circular, so the same ball touches (0,1): angle zero.
-    assert!(hit.angle.abs() < 1e-9, "angle {}", hit.angle);
+    assert!(hit.angle().abs() < 1e-9, "angle {}", hit.angle());
     assert!((hit.centre - c_old).length() < 1e-9);
     assert!((hit.centre.distance(pts[3]) - r).abs() < 1e-12);
 }
@@ -95,7 +95,11 @@ fn pruned_grid_pivot_finds_the_brute_force_first_touch() {
             .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         match (got, want) {
             (Some(g), Some((a, x))) => {
-                assert!((g.angle - a).abs() < 1e-9, "edge {i}: {} vs {a}", g.angle);
+                assert!(
+                    (g.angle() - a).abs() < 1e-9,
+                    "edge {i}: {} vs {a}",
+                    g.angle()
+                );
                 assert_eq!(g.vertex as usize, x, "edge {i}");
                 assert!((g.centre.distance(pts[x]) - r).abs() < 1e-9);
                 checked += 1;
@@ -144,6 +148,6 @@ fn pivot_over_fold_turns_by_the_dihedral_angle() {
     };
     let (flat, bent) = (one(3), one(4));
     // Bending the far side down by 45 deg makes the ball turn 45 deg further.
-    assert!((bent.angle - flat.angle - std::f64::consts::FRAC_PI_4).abs() < 1e-9);
+    assert!((bent.angle() - flat.angle() - std::f64::consts::FRAC_PI_4).abs() < 1e-9);
     assert!((bent.centre.distance(pts[4]) - r).abs() < 1e-12);
 }
