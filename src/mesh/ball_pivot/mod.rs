@@ -102,26 +102,10 @@ pub fn ball_pivot(
             ..PivotStats::default()
         },
     };
-    for (pass, &r) in radii.iter().enumerate() {
-        if pass > 0 {
-            run.reactivate(r);
-        }
-        let mut cursor = 0;
-        let mut batch = Vec::with_capacity(PIVOT_BATCH);
-        loop {
-            loop {
-                run.front.pop_active_batch(PIVOT_BATCH, &mut batch);
-                if batch.is_empty() {
-                    break;
-                }
-                run.pivot_batch(&batch, r);
-            }
-            match run.next_seed(r, &mut cursor) {
-                Some((tri, centre)) => run.add_seed(tri, centre),
-                None => break,
-            }
-        }
-    }
+    // On a pool thread, each batch's pivots are split from that thread by work stealing; from
+    // an outside thread every batch (about 2 000 on 200 000 points) would be handed to the pool
+    // and back, a sleep and a wake-up each time.
+    rayon::scope(|_| run.passes(radii));
     tracing::debug!(
         "pivoting done at {:.3} s (cpu {:.2} s)",
         t0.elapsed().as_secs_f64(),
@@ -159,6 +143,30 @@ struct Pivoter<'a> {
 }
 
 impl Pivoter<'_> {
+    /// For each radius: re-activate (after the first), then pivot and seed until no seed is left.
+    fn passes(&mut self, radii: &[f64]) {
+        let mut batch = Vec::with_capacity(PIVOT_BATCH);
+        for (pass, &r) in radii.iter().enumerate() {
+            if pass > 0 {
+                self.reactivate(r);
+            }
+            let mut cursor = 0;
+            loop {
+                loop {
+                    self.front.pop_active_batch(PIVOT_BATCH, &mut batch);
+                    if batch.is_empty() {
+                        break;
+                    }
+                    self.pivot_batch(&batch, r);
+                }
+                match self.next_seed(r, &mut cursor) {
+                    Some((tri, centre)) => self.add_seed(tri, centre),
+                    None => break,
+                }
+            }
+        }
+    }
+
     fn has_edge(&self, a: u32, b: u32) -> bool {
         self.out.contains(a, b)
     }
