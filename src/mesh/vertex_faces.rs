@@ -104,9 +104,49 @@ const LINK_FACES: usize = 32;
 /// `None` when a face holds `v` at other than exactly one corner or more than 32 faces meet at
 /// `v` (then use [`fans_at`]).
 pub fn fan_count<'a>(v: u32, faces: &[u32], face: impl Fn(u32) -> &'a [u32]) -> Option<usize> {
-    if faces.len() > LINK_FACES {
+    let k = faces.len();
+    if k > LINK_FACES {
         return None;
     }
+    // the corners before and after `v` in each face: the arcs of the link graph
+    let mut before = [0u32; LINK_FACES];
+    let mut after = [0u32; LINK_FACES];
+    for (i, &f) in faces.iter().enumerate() {
+        let c = face(f);
+        let n = c.len();
+        let mut at = None;
+        for (j, &w) in c.iter().enumerate() {
+            if w == v {
+                if at.is_some() {
+                    return None;
+                }
+                at = Some(j);
+            }
+        }
+        let j = at?;
+        (before[i], after[i]) = (c[(j + n - 1) % n], c[(j + 1) % n]);
+    }
+    if k == 0 {
+        return Some(0);
+    }
+    // Usual case first: from face 0, each face's after-corner is the before-corner of a face
+    // not yet reached. If that chain reaches every face, the link graph is connected: one fan.
+    let mut reached = 1u64;
+    let mut at = 0;
+    for _ in 1..k {
+        let want = after[at];
+        match (0..k).find(|&i| before[i] == want && reached & (1 << i) == 0) {
+            Some(i) => {
+                reached |= 1 << i;
+                at = i;
+            }
+            None => break,
+        }
+    }
+    if reached.count_ones() as usize == k {
+        return Some(1);
+    }
+    // otherwise the components, by union-find over the corners
     let mut label = [0u32; 2 * LINK_FACES];
     let mut parent = [0u8; 2 * LINK_FACES];
     let mut nodes = 0usize;
@@ -119,19 +159,7 @@ pub fn fan_count<'a>(v: u32, faces: &[u32], face: impl Fn(u32) -> &'a [u32]) -> 
         }
         x
     }
-    for &f in faces {
-        let c = face(f);
-        let n = c.len();
-        let mut at = None;
-        for (k, &w) in c.iter().enumerate() {
-            if w == v {
-                if at.is_some() {
-                    return None;
-                }
-                at = Some(k);
-            }
-        }
-        let k = at?;
+    for i in 0..k {
         let mut node = |w: u32| {
             if let Some(i) = label[..nodes].iter().position(|&l| l == w) {
                 return i as u8;
@@ -141,7 +169,7 @@ pub fn fan_count<'a>(v: u32, faces: &[u32], face: impl Fn(u32) -> &'a [u32]) -> 
             nodes += 1;
             (nodes - 1) as u8
         };
-        let (a, b) = (node(c[(k + n - 1) % n]), node(c[(k + 1) % n]));
+        let (a, b) = (node(before[i]), node(after[i]));
         let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
         if ra != rb {
             parent[ra.max(rb) as usize] = ra.min(rb);

@@ -29,7 +29,7 @@ type FanCase<'a> = (&'a str, &'a [[u32; 3]], usize, &'a [u32]);
 
 #[test]
 fn fans_at_a_vertex_match_their_drawing() {
-    let cases: [FanCase; 5] = [
+    let cases: [FanCase; 6] = [
         // three triangles in a row about vertex 0, listed out of walk order
         (
             "half-disc",
@@ -57,6 +57,13 @@ fn fans_at_a_vertex_match_their_drawing() {
             ],
             2,
             &[0, 0, 0, 3, 3, 3],
+        ),
+        // a rim vertex whose fan is listed from its middle face
+        (
+            "open fan from the middle",
+            &[[0, 2, 3], [0, 1, 2], [0, 3, 4]],
+            1,
+            &[0, 0, 0],
         ),
         // side 0-2 has three faces: all join through it
         (
