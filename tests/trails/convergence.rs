@@ -103,12 +103,28 @@ fn part(var: &str, default: &str) -> String {
 /// it.
 fn scene_in(cues: &[DVec3], dims: [usize; 3]) -> String {
     let cue = part("STEINER_STUDY_CUE", "");
+    let equal = std::env::var("STEINER_STUDY_EQUAL_CUES").is_ok();
     let spheres: Vec<String> = cues
         .iter()
         .map(|c| {
-            let w = *c * VOXEL;
+            let w = (*c * VOXEL * 1e4).round() / 1e4;
+            let v = w / VOXEL;
+            let mut n = 0;
+            for z in (v.z as i64 - 2)..=(v.z as i64 + 2) {
+                for y in (v.y as i64 - 2)..=(v.y as i64 + 2) {
+                    for x in (v.x as i64 - 2)..=(v.x as i64 + 2) {
+                        let d = DVec3::new(x as f64, y as f64, z as f64) + 0.5 - v;
+                        n += (d.length_squared() <= 1.0) as usize;
+                    }
+                }
+            }
+            let weight = if equal {
+                format!(", weight: {:.4}", 4.18879 / n.max(1) as f64)
+            } else {
+                String::new()
+            };
             format!(
-                "Sphere(center: ({:.4}, {:.4}, {:.4}), radius: 0.05{cue})",
+                "Sphere(center: ({:.4}, {:.4}, {:.4}), radius: 0.05{weight}{cue})",
                 w.x, w.y, w.z
             )
         })
@@ -393,6 +409,35 @@ fn generated_layouts_converge() {
 /// counts right in all 20, the 12 failures are junction angles 15-42 degrees off. The same 8
 /// pass with every threshold derived (`AnalyseNetwork()`, spur length 10-16 voxels instead of
 /// 40: layouts 5 and 15 then keep a free arm, L/SMT 1.15).
+///
+/// Tested next on the dumped fields of that 8 / 20 run (`reanalyse_dumped_fields`) and on the
+/// 12 failing layouts (2, 3, 4, 5, 10, 11, 13, 14, 15, 16, 17, 19):
+/// - Unequal branch strength (a weighted Fermat point, sum w_i u_i = 0) does not explain the
+///   angles. Over the 32 junctions of degree 3 (96 angles, observed rms 15.4 degrees off 120)
+///   the angles predicted from each arm's centre-line field beyond the blob correlate with the
+///   observed ones at r = 0.34, rms residual 15.7 degrees (no better than 120 itself); from
+///   the field integrated over the tube cross-section r = 0.24, residual 29.4. The weights the
+///   observed angles imply (law of sines) correlate with the measured strengths at r = 0.23
+///   (centre-line) and 0.30 (section). A saturating sensor (each sensor reads min(f, 3), below
+///   the arms' centre-line field of 3-5) passed 1 of the 12 failing layouts.
+/// - Cue attraction: the 1-voxel cue spheres cover 2 to 8 voxels depending on where the centre
+///   falls in its voxel, so cues emit up to 4x apart; equal emission per cue (weight 4.19 /
+///   voxels covered) passed 2 of the 12 failing layouts and lost layout 8 of the 8 passing
+///   (a cue disconnected): 9 / 20. Half the cue stimulus (2.5) passed 1 of the 12, with
+///   junction-count and length failures added.
+/// - Where the junctions are: the network junction's offset from its Steiner point along
+///   the exact edges averages +1.2 voxels toward a neighbouring Steiner point (34 edges),
+///   -0.5 toward a cue (77) and -0.8 along the point's shortest edge (37): the offsets
+///   (median 3.7 voxels) are mostly scatter, not a pull toward cues or short arms.
+/// - Resolution of the check: only 1 of the 50 Steiner points of the 20 exact trees has all
+///   its edges 20 voxels (two tube diameters, the fit window's end) or longer, so leaving
+///   shorter ones unchecked would leave the angles unchecked. The analysis resolves them:
+///   the exact trees drawn as tubes pass the strict check on 18 of 20 layouts
+///   (`the_exact_trees_of_the_study_layouts_pass_the_check`: an arm of 9 voxels and Steiner
+///   points 7-12 voxels apart are below it); compared with the angles the
+///   analysis measures on the drawn exact tree instead of 120, the networks pass 9 / 20.
+///   The failing angles are the networks' junction placement, within about a tube radius of
+///   the Steiner point, on arms of 10-20 voxels.
 #[test]
 #[ignore = "full-size study, about 4 minutes on 2 cores"]
 fn full_size_study() {
@@ -445,6 +490,29 @@ fn full_size_study() {
     );
 }
 
+/// The study's bar is reachable: the exact Steiner trees of the 20 full-size layouts, drawn
+/// as tubes of the networks' typical radius (5 voxels; the study's networks measure 4-6),
+/// pass the strict check at least as often as the study asks of the networks (80 %). Where
+/// one does not, the analysis itself cannot resolve the tree inside its (5, 20)-voxel fit
+/// window: layout 7's 9-voxel arm to a cue comes out at 70 degrees from its neighbour, and
+/// layout 14's three Steiner points 7-8 voxels apart merge into one blob (no junction,
+/// L/SMT 1.12); drawn with each network's own measured radius, layouts 2 (two Steiner points
+/// 12 voxels apart as one junction of degree 4) and 7 fail. A junction angle that fails in
+/// the study on longer arms is the network's, not its measurement's.
+#[test]
+fn the_exact_trees_of_the_study_layouts_pass_the_check() {
+    let dims = [96, 96, 48];
+    let failed: Vec<String> = (0..20u64)
+        .filter_map(|k| {
+            let cues = random_layout(1000 + k, 3 + (k as usize) % 6, dims, SPACING);
+            let v = check(&cues, &exact_tree_as_measured(&cues, dims, 5.0));
+            v.err().map(|e| format!("layout {k}: {e}"))
+        })
+        .collect();
+    eprintln!("{failed:#?}");
+    assert!(failed.len() <= 4, "{failed:#?}");
+}
+
 /// Re-analyses the fields a study run dumped (`STEINER_STUDY_DUMP=dir`), with the study's
 /// analysis or the `NetworkParams` given in RON by `STEINER_PARAMS`, and prints each check,
 /// the distance of each network junction from the nearest Steiner point of the exact tree and
@@ -459,7 +527,8 @@ fn reanalyse_dumped_fields() {
         "STEINER_PARAMS",
         ANALYSIS.trim_start_matches("AnalyseNetwork"),
     ));
-    let (mut pass, mut count) = (0, 0);
+    let (mut pass, mut pass_measured, mut pass_drawn, mut count) = (0, 0, 0, 0);
+    let mut strengths = Strengths::default();
     for k in 0..20 {
         let Ok(bytes) = std::fs::read(dir.join(format!("layout{k}.f32"))) else {
             continue;
@@ -516,16 +585,38 @@ fn reanalyse_dumped_fields() {
         eprintln!(
             "layout {k}: Steiner points to the nearest cue {steiner_to_cue:?}, network junctions to the nearest cue {network_to_cue:?}"
         );
-        diagnose(&field, dims, &r, &tree);
+        diagnose(&field, dims, &r, &tree, &mut strengths);
         let v = check(&cues, &r);
         eprintln!(
             "layout {k} ({} cues): {v:?}; junction offsets (voxels) {offsets:?}",
             cues.len()
         );
+        let edges: Vec<String> = (tree.terminals..tree.points.len())
+            .map(|s| {
+                let e: Vec<String> = tree
+                    .edges
+                    .iter()
+                    .filter(|&&(a, b)| a == s || b == s)
+                    .map(|&(a, b)| format!("{:.0}", tree.points[a].distance(tree.points[b])))
+                    .collect();
+                e.join("/")
+            })
+            .collect();
+        eprintln!("layout {k}: exact edge lengths at each Steiner point {edges:?}");
         pass += v.is_ok() as usize;
+        let (m, matched) = check_as_measured(&cues, &r, dims);
+        eprintln!("layout {k} as measured ({matched} matched): {m:?}");
+        pass_measured += m.is_ok() as usize;
+        let drawn = exact_tree_as_measured(&cues, dims, r.scale.tube_radius);
+        let d = check(&cues, &drawn);
+        eprintln!("layout {k} drawn exact tree, strict check: {d:?}");
+        pass_drawn += d.is_ok() as usize;
         count += 1;
     }
-    eprintln!("pass share {pass} / {count}");
+    eprintln!(
+        "pass share {pass} / {count}, against the drawn exact tree {pass_measured} / {count}; the drawn exact trees themselves pass the strict check {pass_drawn} / {count}"
+    );
+    strengths.summary();
 }
 
 /// A top view for looking at a study run: the field's maximum along z (grey, 4 pixels per
@@ -628,6 +719,7 @@ fn diagnose(
     dims: [usize; 3],
     r: &NetworkReport,
     tree: &deep_trails::trails::network::SteinerTree,
+    strengths: &mut Strengths,
 ) {
     use deep_trails::trails::network::angles::{branch_direction, junction_angles};
     let radius = r.scale.tube_radius;
@@ -689,6 +781,41 @@ fn diagnose(
                     .collect()
             })
             .unwrap_or_default();
+        // Where the junction moved: the offset J - S along each exact edge at S (with the
+        // edge's length and whether it ends at a cue).
+        if let Some(si) = si {
+            let edges: Vec<(DVec3, f64, bool)> = tree
+                .edges
+                .iter()
+                .filter(|&&(a, b)| a == si || b == si)
+                .map(|&(a, b)| {
+                    let o = if a == si { b } else { a };
+                    let e = tree.points[o] - s_near;
+                    (e.normalize(), e.length(), o < tree.terminals)
+                })
+                .collect();
+            let d = j - s_near;
+            let shortest = edges.iter().map(|e| e.1).fold(f64::INFINITY, f64::min);
+            for (u, len, to_cue) in &edges {
+                strengths.offsets.push([
+                    d.dot(*u),
+                    *len,
+                    *to_cue as u8 as f64,
+                    (*len == shortest) as u8 as f64,
+                ]);
+            }
+            eprintln!(
+                "  offset J-S along the exact edges: {:?}",
+                edges
+                    .iter()
+                    .map(|(u, len, c)| format!(
+                        "{:+.1} (edge {len:.0} to {})",
+                        d.dot(*u),
+                        if *c { "cue" } else { "Steiner point" }
+                    ))
+                    .collect::<Vec<_>>()
+            );
+        }
         // The field's ridge near the Steiner point: the maximum of the 3x3x3 box mean within
         // 8 voxels of it, and the box means at S and at J.
         let at = |x: i64, y: i64, z: i64| -> f64 {
@@ -750,6 +877,10 @@ fn diagnose(
             j,
             arms.iter().map(|a| a.1.clone()).collect::<Vec<_>>()
         );
+        if arms.len() == 3 {
+            let polys: Vec<&[DVec3]> = arms.iter().map(|(p, _)| p.as_slice()).collect();
+            strengths.add(field, dims, &polys, radius);
+        }
         for w in [
             [5.0, 20.0],
             [2.0 * radius, 2.0 * radius + 15.0],
@@ -808,6 +939,93 @@ fn diagnose(
             );
         }
     }
+}
+
+/// The exact Steiner tree of `cues` as the study's analysis sees it: drawn as tubes of
+/// Gaussian profile with the network's measured tube radius along the tree's edges (cue peaks
+/// at the cues), in a `dims` field, analysed with the study's analysis.
+fn exact_tree_as_measured(cues: &[DVec3], dims: [usize; 3], tube_radius: f64) -> NetworkReport {
+    use crate::support::networks::{Layout, rasterise};
+    use deep_trails::trails::network::{CueSite, analyse};
+    let tree = steiner_minimal_tree(cues);
+    let layout = Layout {
+        segments: tree
+            .edges
+            .iter()
+            .map(|&(a, b)| (tree.points[a], tree.points[b]))
+            .collect(),
+        terminals: cues.to_vec(),
+    };
+    let field = rasterise(&layout, dims, tube_radius, 5.0);
+    let sites: Vec<CueSite> = cues
+        .iter()
+        .map(|c| CueSite::new(*c * VOXEL, VOXEL))
+        .collect();
+    analyse(
+        &field,
+        dims,
+        DVec3::ZERO,
+        VOXEL,
+        &sites,
+        &study_params(ANALYSIS.trim_start_matches("AnalyseNetwork")),
+    )
+    .unwrap()
+}
+
+/// [`check`] with each network junction's angles compared, within 15 degrees, with those the
+/// analysis measures at the nearest junction of the drawn exact tree
+/// ([`exact_tree_as_measured`]) when one of the same degree lies within
+/// `JUNCTION_RESOLUTION`; else with 120 degrees. Returns the verdict and the number of
+/// junctions compared with the drawn tree.
+fn check_as_measured(
+    cues: &[DVec3],
+    r: &NetworkReport,
+    dims: [usize; 3],
+) -> (Result<(), String>, usize) {
+    let ideal = exact_tree_as_measured(cues, dims, r.scale.tube_radius);
+    let ideal_junctions: Vec<(DVec3, &Vec<f64>)> = ideal
+        .graph
+        .nodes
+        .iter()
+        .filter(|n| n.degree >= 3)
+        .zip(&ideal.junction_angles_deg)
+        .map(|(n, a)| (n.position / VOXEL, a))
+        .collect();
+    let mut matched = 0;
+    let mut bad = Vec::new();
+    for (n, angles) in r
+        .graph
+        .nodes
+        .iter()
+        .filter(|n| n.degree >= 3)
+        .zip(&r.junction_angles_deg)
+    {
+        let j = n.position / VOXEL;
+        let reference = ideal_junctions
+            .iter()
+            .filter(|(p, a)| p.distance(j) <= JUNCTION_RESOLUTION && a.len() == angles.len())
+            .min_by(|a, b| a.0.distance(j).total_cmp(&b.0.distance(j)));
+        let mut got = angles.clone();
+        got.sort_by(f64::total_cmp);
+        let want: Vec<f64> = match reference {
+            Some((_, a)) => {
+                matched += 1;
+                let mut a = (*a).clone();
+                a.sort_by(f64::total_cmp);
+                a
+            }
+            None => vec![120.0; got.len()],
+        };
+        if got.iter().zip(&want).any(|(g, w)| (g - w).abs() > 15.0) {
+            bad.push(format!("{got:.0?} against {want:.0?}"));
+        }
+    }
+    let v = match check(cues, r) {
+        Err(e) if !e.starts_with("junction angle") => Err(e),
+        _ if !bad.is_empty() => Err(format!("junction angle: {bad:?}")),
+        _ => Ok(()),
+    };
+    (v, matched)
 }
 
 /// Analysis parameters in RON (the scene's reading: a bare value stands for `Some`).
@@ -893,4 +1111,207 @@ fn the_check_passes_the_exact_tree_and_fails_wrong_junctions() {
     {
         assert!(v.is_err(), "T junction, {how}");
     }
+}
+
+/// Trilinear interpolation of `field` at `p` (voxel coordinates, voxel centres at +0.5); 0
+/// outside.
+fn trilinear(field: &[f32], dims: [usize; 3], p: DVec3) -> f64 {
+    let q = p - DVec3::splat(0.5);
+    let b = q.floor();
+    let f = q - b;
+    let mut s = 0.0;
+    for c in 0..8 {
+        let o = DVec3::new((c & 1) as f64, ((c >> 1) & 1) as f64, ((c >> 2) & 1) as f64);
+        let v = b + o;
+        if v.min_element() < 0.0
+            || v.x >= dims[0] as f64
+            || v.y >= dims[1] as f64
+            || v.z >= dims[2] as f64
+        {
+            continue;
+        }
+        let w = (0..3)
+            .map(|a| if o[a] > 0.0 { f[a] } else { 1.0 - f[a] })
+            .product::<f64>();
+        s += w * field[v.x as usize + dims[0] * (v.y as usize + dims[1] * v.z as usize)] as f64;
+    }
+    s
+}
+
+/// The weighted-junction test: per degree-3 junction, each arm's trail strength beyond the
+/// junction blob and the angles a junction in equilibrium under those tensions would take
+/// (sum w_i u_i = 0, the vector force balance at a junction of transport channels, Durand
+/// 2006, Phys. Rev. E 73, 016116), against the observed angles.
+#[derive(Default)]
+struct Strengths {
+    /// Per angle: observed - 120, predicted from the centre-line strength - 120, predicted
+    /// from the cross-section integral - 120 (degrees).
+    angles: Vec<[f64; 3]>,
+    /// Per arm: log of the weight the observed angles imply (w_i ~ sin of the angle between
+    /// the other two, by the law of sines), of the centre-line strength, of the cross-section
+    /// integral, each over its junction's geometric mean.
+    weights: Vec<[f64; 3]>,
+    /// Per exact edge at a junction's nearest Steiner point: the junction's offset from the
+    /// Steiner point along the edge (voxels, + toward the edge's far end), the edge's length
+    /// (voxels), 1 if it ends at a cue, 1 if it is the point's shortest edge.
+    offsets: Vec<[f64; 4]>,
+}
+
+impl Strengths {
+    /// Measures one junction's three arms (`polys` resampled every voxel from the junction).
+    fn add(&mut self, field: &[f32], dims: [usize; 3], polys: &[&[DVec3]], radius: f64) {
+        let dirs: Vec<DVec3> = polys
+            .iter()
+            .map(|p| deep_trails::trails::network::angles::branch_direction(p, [5.0, 20.0]))
+            .collect();
+        let mut line = [0.0; 3];
+        let mut section = [0.0; 3];
+        for (a, p) in polys.iter().enumerate() {
+            // Beyond the blob (two tube radii), clear of the far node (two radii short of it),
+            // at most 8 voxels long; the middle third of a shorter arm.
+            let n = p.len() as f64;
+            let (mut lo, mut hi) = (2.0 * radius, (2.0 * radius + 8.0).min(n - 2.0 * radius));
+            if hi - lo < 2.0 {
+                (lo, hi) = (n / 3.0, 2.0 * n / 3.0);
+            }
+            let (lo, hi) = (
+                lo as usize,
+                (hi as usize).max(lo as usize + 1).min(p.len() - 1),
+            );
+            let (mut sl, mut ss, mut k) = (0.0, 0.0, 0.0);
+            for i in lo..=hi {
+                let c = p[i];
+                let d = (p[(i + 1).min(p.len() - 1)] - p[i.saturating_sub(1)]).normalize_or_zero();
+                sl += trilinear(field, dims, c);
+                // Integral over the disc of radius 2 tube radii across the centre-line, one
+                // voxel thick.
+                let reach = (2.0 * radius).ceil() as i64;
+                let cv = c.floor();
+                let mut sum = 0.0;
+                for dz in -reach..=reach {
+                    for dy in -reach..=reach {
+                        for dx in -reach..=reach {
+                            let v = cv + DVec3::new(dx as f64, dy as f64, dz as f64);
+                            if v.min_element() < 0.0
+                                || v.x >= dims[0] as f64
+                                || v.y >= dims[1] as f64
+                                || v.z >= dims[2] as f64
+                            {
+                                continue;
+                            }
+                            let off = v + DVec3::splat(0.5) - c;
+                            let along = off.dot(d);
+                            if along.abs() > 0.5 || (off - d * along).length() > 2.0 * radius {
+                                continue;
+                            }
+                            sum += field
+                                [v.x as usize + dims[0] * (v.y as usize + dims[1] * v.z as usize)]
+                                as f64;
+                        }
+                    }
+                }
+                ss += sum;
+                k += 1.0;
+            }
+            line[a] = sl / k;
+            section[a] = ss / k;
+        }
+        let angle = |i: usize, j: usize| dirs[i].dot(dirs[j]).clamp(-1.0, 1.0).acos().to_degrees();
+        // Equilibrium angle between arms i and j under weights w (the force triangle's law of
+        // cosines), NaN when no triangle exists.
+        let predicted = |w: &[f64; 3], i: usize, j: usize| {
+            let k = 3 - i - j;
+            ((w[k] * w[k] - w[i] * w[i] - w[j] * w[j]) / (2.0 * w[i] * w[j]))
+                .acos()
+                .to_degrees()
+        };
+        for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+            self.angles.push([
+                angle(i, j) - 120.0,
+                predicted(&line, i, j) - 120.0,
+                predicted(&section, i, j) - 120.0,
+            ]);
+        }
+        let implied = [
+            angle(1, 2).to_radians().sin(),
+            angle(0, 2).to_radians().sin(),
+            angle(0, 1).to_radians().sin(),
+        ];
+        let centred = |w: [f64; 3]| {
+            let g = w.iter().map(|x| x.ln()).sum::<f64>() / 3.0;
+            w.map(|x| x.ln() - g)
+        };
+        let (a, b, c) = (centred(implied), centred(line), centred(section));
+        for i in 0..3 {
+            self.weights.push([a[i], b[i], c[i]]);
+        }
+        eprintln!(
+            "    strengths: centre-line {line:.3?}, section {section:.2?}; angles {:.0?}, predicted (line) {:.0?}, (section) {:.0?}",
+            [angle(0, 1), angle(0, 2), angle(1, 2)],
+            [(0, 1), (0, 2), (1, 2)].map(|(i, j)| predicted(&line, i, j)),
+            [(0, 1), (0, 2), (1, 2)].map(|(i, j)| predicted(&section, i, j)),
+        );
+    }
+
+    /// Correlations over all junctions: does the weighted balance predict the angles?
+    fn summary(&self) {
+        let mean = |f: &dyn Fn(&[f64; 4]) -> bool| {
+            let v: Vec<f64> = self.offsets.iter().filter(|o| f(o)).map(|o| o[0]).collect();
+            (v.iter().sum::<f64>() / v.len() as f64, v.len())
+        };
+        eprintln!(
+            "junction offsets along exact edges (mean voxels, count): shortest edge {:?}, others {:?}; edges to cues {:?}, to Steiner points {:?}; edges under 15 voxels {:?}, 15 or more {:?}",
+            mean(&|o| o[3] > 0.5),
+            mean(&|o| o[3] < 0.5),
+            mean(&|o| o[2] > 0.5),
+            mean(&|o| o[2] < 0.5),
+            mean(&|o| o[1] < 15.0),
+            mean(&|o| o[1] >= 15.0),
+        );
+        let corr = |rows: &[[f64; 3]], x: usize, y: usize| {
+            let rows: Vec<&[f64; 3]> = rows
+                .iter()
+                .filter(|r| r[x].is_finite() && r[y].is_finite())
+                .collect();
+            let n = rows.len() as f64;
+            let mx = rows.iter().map(|r| r[x]).sum::<f64>() / n;
+            let my = rows.iter().map(|r| r[y]).sum::<f64>() / n;
+            let sxy: f64 = rows.iter().map(|r| (r[x] - mx) * (r[y] - my)).sum();
+            let sxx: f64 = rows.iter().map(|r| (r[x] - mx).powi(2)).sum();
+            let syy: f64 = rows.iter().map(|r| (r[y] - my).powi(2)).sum();
+            (sxy / (sxx * syy).sqrt(), rows.len())
+        };
+        let rms = |rows: &[[f64; 3]], y: usize| {
+            let d: Vec<f64> = rows
+                .iter()
+                .filter(|r| r[y].is_finite())
+                .map(|r| (r[0] - r[y]).powi(2))
+                .collect();
+            (d.iter().sum::<f64>() / d.len() as f64).sqrt()
+        };
+        let obs_rms = (self.angles.iter().map(|r| r[0] * r[0]).sum::<f64>()
+            / self.angles.len() as f64)
+            .sqrt();
+        eprintln!(
+            "weighted balance over {} angles: observed rms off 120 {obs_rms:.1} deg; correlation with the prediction from the centre-line strength {:?} (rms residual {:.1}), from the section integral {:?} (rms residual {:.1})",
+            self.angles.len(),
+            corr(&self.angles, 0, 1),
+            rms(&self.angles, 1),
+            corr(&self.angles, 0, 2),
+            rms(&self.angles, 2)
+        );
+        eprintln!(
+            "implied weights over {} arms: correlation of log weight with log centre-line strength {:?}, with log section integral {:?}; spread (sd of log) implied {:.3}, line {:.3}, section {:.3}",
+            self.weights.len(),
+            corr(&self.weights, 0, 1),
+            corr(&self.weights, 0, 2),
+            sd(&self.weights, 0),
+            sd(&self.weights, 1),
+            sd(&self.weights, 2)
+        );
+    }
+}
+
+fn sd(rows: &[[f64; 3]], c: usize) -> f64 {
+    (rows.iter().map(|r| r[c] * r[c]).sum::<f64>() / rows.len() as f64).sqrt()
 }
