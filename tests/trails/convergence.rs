@@ -425,6 +425,8 @@ fn generated_layouts_converge() {
 ///   voxels covered) passed 2 of the 12 failing layouts and lost layout 8 of the 8 passing
 ///   (a cue disconnected): 9 / 20. Half the cue stimulus (2.5) passed 1 of the 12, with
 ///   junction-count and length failures added.
+/// - A longer sensor reach (offset 12 voxels, from 9) passed none of the 12, with cues
+///   disconnected (layouts 11, 17) and lengths 11-12 % over (10, 15, 19).
 /// - Where the junctions are: the network junction's offset from its Steiner point along
 ///   the exact edges averages +1.2 voxels toward a neighbouring Steiner point (34 edges),
 ///   -0.5 toward a cue (77) and -0.8 along the point's shortest edge (37): the offsets
