@@ -8,7 +8,7 @@
 use crate::support::split_mix::SplitMix;
 use deep_trails::sim::Simulation;
 use deep_trails::trails::Network;
-use deep_trails::trails::layout::{CueLayout, FACE_MARGIN};
+use deep_trails::trails::layout::{CueLayout, FACE_MARGIN, SPAWN_RADIUS};
 use deep_trails::trails::network::{NetworkReport, steiner_minimal_tree};
 use glam::DVec3;
 
@@ -100,7 +100,9 @@ fn part(var: &str, default: &str) -> String {
 /// `STEINER_STUDY_CUE` (appended to each cue sphere, e.g. `, stimulus: 10.0`),
 /// `STEINER_STUDY_SPAWN` (after the cues; default `Agents()`), `STEINER_STUDY_MODEL` (the
 /// systems between `EmitCues()` and the analysis) and `STEINER_STUDY_STEPS` replace parts of
-/// it.
+/// it; `STEINER_STUDY_DENSITY` (agents per voxel of the cues' spanning tree length, in place
+/// of the spawn) and `STEINER_STUDY_SHRINK_TO` (the share of them left after `Shrink()`) try
+/// the layout's population rules.
 fn scene_in(cues: &[DVec3], dims: [usize; 3]) -> String {
     let cue = part("STEINER_STUDY_CUE", "");
     let spheres: Vec<String> = cues
@@ -117,7 +119,11 @@ fn scene_in(cues: &[DVec3], dims: [usize; 3]) -> String {
         "STEINER_STUDY_STEPS",
         &CueLayout::new(cues.to_vec()).run_steps().to_string(),
     );
-    let spawn = part("STEINER_STUDY_SPAWN", "Agents()");
+    let layout = CueLayout::new(cues.to_vec());
+    let spawn = match std::env::var("STEINER_STUDY_DENSITY") {
+        Ok(d) => density_spawn(&layout, d.parse().unwrap()),
+        Err(_) => part("STEINER_STUDY_SPAWN", "Agents()"),
+    };
     let model = part(
         "STEINER_STUDY_MODEL",
         "Sense(sensors: 17, angle_deg: 45.0, offset: 9.0, turn_deg: 45.0),
@@ -127,6 +133,14 @@ fn scene_in(cues: &[DVec3], dims: [usize; 3]) -> String {
             Shrink(),
             Recycle(),",
     );
+    let model = match std::env::var("STEINER_STUDY_SHRINK_TO") {
+        Ok(f) => {
+            let total = spawned(&layout, std::env::var("STEINER_STUDY_DENSITY").ok());
+            let to = (total as f64 * f.parse::<f64>().unwrap()).round();
+            model.replace("Shrink()", &format!("Shrink(to_count: {to})"))
+        }
+        Err(_) => model,
+    };
     format!(
         r#"Scene(name: "layout", seed: 1,
     field: Field(dims: ({}, {}, {}), voxel_size: {VOXEL}, boundary: Absorbing),
@@ -143,6 +157,39 @@ fn scene_in(cues: &[DVec3], dims: [usize; 3]) -> String {
         dims[2],
         spheres.join(", ")
     )
+}
+
+/// Agents the study scene spawns: the layout default, or `density` agents per voxel of the
+/// cues' spanning tree length (`STEINER_STUDY_DENSITY`), at least 100 per cue.
+fn spawned(layout: &CueLayout, density: Option<String>) -> usize {
+    match density {
+        Some(d) => ((d.parse::<f64>().unwrap() * layout.mst_voxels()).round() as usize)
+            .max(100 * layout.centres.len()),
+        None => layout.agent_count(),
+    }
+}
+
+/// The layout default spawn (`Agents()`: equal shares in balls of `SPAWN_RADIUS` voxels
+/// around the cues, in cue order) written out with `density` agents per voxel of the cues'
+/// spanning tree length instead of `AGENTS_PER_VOXEL`: at 22 it spawns the same agents.
+fn density_spawn(layout: &CueLayout, density: f64) -> String {
+    let total = spawned(layout, Some(density.to_string()));
+    let k = layout.centres.len();
+    let radius = SPAWN_RADIUS * VOXEL;
+    let balls: Vec<String> = layout
+        .centres
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let w = *c * VOXEL;
+            let share = total / k + usize::from(i < total % k);
+            format!(
+                "Agents(count: {share}, region: Sphere(center: ({:.4}, {:.4}, {:.4}), radius: {radius:.4}))",
+                w.x, w.y, w.z
+            )
+        })
+        .collect();
+    balls.join(", ")
 }
 
 fn run_in(cues: &[DVec3], seed: u64, dims: [usize; 3]) -> NetworkReport {
@@ -393,6 +440,22 @@ fn generated_layouts_converge() {
 /// counts right in all 20, the 12 failures are junction angles 15-42 degrees off. The same 8
 /// pass with every threshold derived (`AnalyseNetwork()`, spur length 10-16 voxels instead of
 /// 40: layouts 5 and 15 then keep a free arm, L/SMT 1.15).
+///
+/// Thinner tubes do not straighten the junctions. With the `Diffuse` rate lowered (the
+/// study's tube radius, 4-6 voxels at rate 1, falls to 4.3-6.0 at 0.7, 3.9-5.5 at 0.5 and
+/// 2.9-3.9 at 0.25) the pass share is 8 / 20 at 0.7 and 10 / 20 at 0.5 with a different set
+/// each time (rate 0.5 gains layouts 3, 13, 15 and 19 and loses 6 and 7: layout 6, three cues,
+/// keeps a loop, L/SMT 2.03), and the median worst angle of the layouts failing on an angle
+/// stays 27-29 degrees off 120 (23 at rate 1); at 0.25 every layout fails, 15 of them on a
+/// length of 1.1-2.7 times the tree: with less diffusion the loops and side paths of the early
+/// network survive the shrinkage. Fewer agents (11 per voxel of spanning tree length instead of
+/// 22, at rate 0.5) pass 6 / 20 and leave two 3-cue layouts disconnected; shrinking to a fifth
+/// instead of a third (at rate 0.5) passes 9 / 20, with layouts 6 and 7 keeping loops
+/// (`STEINER_STUDY_DENSITY`, `STEINER_STUDY_SHRINK_TO`), and at rate 1 it passes 8 / 20 with
+/// the tube radius unchanged (4.4-6.8): the radius follows the diffusion, not the population.
+/// All on seed 1; on seed 2 (`STEINER_STUDY_SEED=2`) rate 1 and rate 0.5 both pass 9 / 20, so
+/// over the two seeds rate 0.5 passes 19 of 40 against 17: within the shuffling, and the
+/// layout defaults stay.
 #[test]
 #[ignore = "full-size study, about 4 minutes on 2 cores"]
 fn full_size_study() {
@@ -407,11 +470,12 @@ fn full_size_study() {
         })
         .collect();
     // `STEINER_STUDY_ONLY=3,7` runs a subset; `STEINER_STUDY_DUMP=dir` writes each final
-    // field there for re-analysis.
+    // field there for re-analysis; `STEINER_STUDY_SEED` runs another seed than 1.
     let only: Option<Vec<u64>> = std::env::var("STEINER_STUDY_ONLY")
         .ok()
         .map(|s| s.split(',').map(|k| k.trim().parse().unwrap()).collect());
     let dump = std::env::var("STEINER_STUDY_DUMP").ok();
+    let seed: u64 = part("STEINER_STUDY_SEED", "1").parse().unwrap();
     let cases: Vec<_> = cases
         .into_iter()
         .filter(|(k, _)| only.as_ref().is_none_or(|o| o.contains(k)))
@@ -426,7 +490,7 @@ fn full_size_study() {
                 std::thread::spawn(move || {
                     let name = format!("layout{k}");
                     let dir = dump.as_deref().map(std::path::Path::new);
-                    let r = run_dumping(&cues, 1, dims, dir.map(|d| (d, name.as_str())));
+                    let r = run_dumping(&cues, seed, dims, dir.map(|d| (d, name.as_str())));
                     (k, cues, r)
                 })
             })
@@ -434,7 +498,11 @@ fn full_size_study() {
         for h in handles {
             let (k, cues, r) = h.join().unwrap();
             let v = check(&cues, &r);
-            eprintln!("full layout {k} ({} cues): {v:?}", cues.len());
+            eprintln!(
+                "full layout {k} ({} cues, tube radius {:.1} voxels): {v:?}",
+                cues.len(),
+                r.scale.tube_radius
+            );
             pass += v.is_ok() as usize;
         }
     }
