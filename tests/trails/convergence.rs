@@ -449,7 +449,8 @@ fn generated_layouts_converge() {
 /// stays 27-29 degrees off 120 (23 at rate 1); at 0.25 every layout fails, 15 of them on a
 /// length of 1.1-2.7 times the tree: with less diffusion the loops and side paths of the early
 /// network survive the shrinkage. Fewer agents (11 per voxel of spanning tree length instead of
-/// 22, at rate 0.5) pass 6 / 20 and leave two 3-cue layouts disconnected; shrinking to a fifth
+/// 22) pass 6 / 20 at rate 0.5 and 4 / 20 at rate 1, leaving two and four layouts
+/// disconnected, with wider tubes (radius up to 8.6 voxels at rate 1); shrinking to a fifth
 /// instead of a third (at rate 0.5) passes 9 / 20, with layouts 6 and 7 keeping loops
 /// (`STEINER_STUDY_DENSITY`, `STEINER_STUDY_SHRINK_TO`), and at rate 1 it passes 8 / 20 with
 /// the tube radius unchanged (4.4-6.8): the radius follows the diffusion, not the population.
