@@ -10,6 +10,9 @@
 //! `DT_BITS_CHECK=1` (with `RAYON_NUM_THREADS=1` or `2`) runs only the small check scene and
 //! prints hashes of its field and agents: a kernel change must leave them unchanged.
 //!
+//! `DT_CPU=1` runs only the bench scene and prints the CPU time per step of the main thread
+//! (the serial part) and of all threads: figures that the machine's load hardly moves.
+//!
 //! `DT_PHASES=1` first times the bench scene with its systems cut after Sense, Move, Deposit
 //! and Diffuse (best of 3 steps each) and prints what each phase adds to the step.
 
@@ -82,6 +85,48 @@ fn phases() {
         );
         before = t;
     }
+}
+
+/// CPU time of the calling thread, and of the whole process [s] (Linux; 0 elsewhere).
+fn cpu_times() -> (f64, f64) {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        let read = |clock| {
+            let mut t = libc::timespec {
+                tv_sec: 0,
+                tv_nsec: 0,
+            };
+            // SAFETY: `t` is a valid timespec for the call to fill.
+            unsafe { libc::clock_gettime(clock, &mut t) };
+            t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
+        };
+        (
+            read(libc::CLOCK_THREAD_CPUTIME_ID),
+            read(libc::CLOCK_PROCESS_CPUTIME_ID),
+        )
+    }
+    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+    {
+        (0.0, 0.0)
+    }
+}
+
+/// With `DT_CPU` set: the CPU time per step of the bench scene, over 8 steps (one re-sort of
+/// the agents) after 2 warm-up steps: of the main thread, which waits while the rayon pool
+/// works, so that its share is the serial part of the step, and of the process. CPU time,
+/// unlike wall time, hardly moves with the machine's load.
+fn cpu_split() {
+    let mut sim = bench_sim(SYSTEMS.len());
+    sim.step_n(2).unwrap();
+    let (t0, p0) = cpu_times();
+    sim.step_n(8).unwrap();
+    let (t1, p1) = cpu_times();
+    println!(
+        "cpu per step at {} threads: serial (main thread) {:.1} ms, all threads {:.1} ms",
+        rayon::current_num_threads(),
+        (t1 - t0) / 8.0 * 1e3,
+        (p1 - p0) / 8.0 * 1e3
+    );
 }
 
 /// Build and run the C loop; its agent-senses/s for cell-sorted agents at `threads` threads.
@@ -174,6 +219,10 @@ fn bits_check() {
 fn bench(c: &mut Criterion) {
     if std::env::var_os("DT_BITS_CHECK").is_some() {
         bits_check();
+        return;
+    }
+    if std::env::var_os("DT_CPU").is_some() {
+        cpu_split();
         return;
     }
     if std::env::var_os("DT_PHASES").is_some() {
