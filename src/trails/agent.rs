@@ -2,6 +2,7 @@
 
 use bevy_ecs::prelude::*;
 use glam::Vec3;
+use rayon::prelude::*;
 
 /// Marks a physarum agent.
 #[derive(Component, Debug, Clone, Copy, Default)]
@@ -56,6 +57,22 @@ impl Occupancy {
     pub fn set(&mut self, i: usize) {
         self.bits[i >> 6] |= 1 << (i & 63);
     }
+    /// Ask the cache for the word holding voxel `i`'s bit, ahead of an [`is_set`](Self::is_set)
+    /// or a write a few agents later: the serial motor probes the bitmap in random voxel
+    /// order, and without a hint each probe waits for its cache miss alone. No effect on the
+    /// bits; a voxel off the grid is ignored.
+    #[inline]
+    pub fn prefetch(&self, i: usize) {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(w) = self.bits.get(i >> 6) {
+            use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+            // SAFETY: a prefetch is a hint without a memory access the program can observe;
+            // the pointer is that of a live element.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>((w as *const u64).cast()) };
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = i;
+    }
     /// Mark voxel `i` as free.
     #[inline]
     pub fn clear(&mut self, i: usize) {
@@ -78,6 +95,57 @@ pub struct TrailsStats {
     pub stages: Vec<usize>,
 }
 
+/// Rows per parallel work item of [`gather`] and [`write_back`] (fixed, so the split never
+/// depends on the thread count).
+const ROWS: usize = 4096;
+
+/// Message of the panic when the agents' components are not all in tables.
+pub(crate) const DENSE: &str = "agent components are table-stored (dense queries)";
+
+/// Appends `f(i)` for `i` in `0..len` (the rows of one table) to `out`, in parallel chunks:
+/// what a serial pass over the query would collect, in the same order.
+pub(crate) fn gather<T: Clone + Default + Send>(
+    out: &mut Vec<T>,
+    len: usize,
+    f: impl Fn(usize) -> T + Sync,
+) {
+    let at = out.len();
+    out.resize(at + len, T::default());
+    out[at..]
+        .par_chunks_mut(ROWS)
+        .enumerate()
+        .for_each(|(c, chunk)| {
+            for (k, x) in chunk.iter_mut().enumerate() {
+                *x = f(c * ROWS + k);
+            }
+        });
+}
+
+/// Writes `new(i)` into row `i` of one table's `column` wherever it differs from the stored
+/// value, and marks just those components changed at the system's tick, as writing through
+/// `Mut` where the value differs does; in parallel chunks of rows. The components are the
+/// truth of the agents' state: this is how the kernels' results reach them.
+pub(crate) fn write_back<T: PartialEq + Send>(
+    column: ContiguousMut<'_, T>,
+    new: impl Fn(usize) -> T + Sync,
+) {
+    let this_run = column.this_run_tick();
+    let (values, mut ticks) = ContiguousMut::bypass_change_detection_split(column);
+    values
+        .par_chunks_mut(ROWS)
+        .zip(ticks.changed_mut().par_chunks_mut(ROWS))
+        .enumerate()
+        .for_each(|(c, (values, ticks))| {
+            for (k, (v, t)) in values.iter_mut().zip(ticks).enumerate() {
+                let x = new(c * ROWS + k);
+                if *v != x {
+                    *v = x;
+                    *t = this_run;
+                }
+            }
+        });
+}
+
 /// Working arrays of the trails kernels, shared by `Sense`, `Move` and `Deposit` so that each
 /// buffer exists once and no step allocates. They are gathered from the components at every
 /// system run and written back to them: the components stay the truth, these are never read
@@ -85,7 +153,8 @@ pub struct TrailsStats {
 ///
 /// Why gathered arrays and not per-entity work: the kernels visit agents in an order of their
 /// own (voxel order for sensing, parallel chunks for the motor's plan), which a query cannot
-/// give; gathering 1 M agents is one linear pass over the component table.
+/// give; gathering 1 M agents is one linear pass over the component table's columns, split
+/// into parallel chunks ([`gather`]), and so is the write-back ([`write_back`]).
 #[derive(Resource, Debug, Default)]
 pub(crate) struct AgentScratch {
     /// (position, heading) per agent, in query order.

@@ -1,6 +1,6 @@
 //! `Deposit(...)`: agents that moved add chemo-attractant at their voxel (Jones 2010 depT).
 
-use super::agent::{Agent, AgentScratch, Moved, Position};
+use super::agent::{Agent, AgentScratch, DENSE, Moved, Position, gather};
 use crate::field::VoxelField;
 use crate::sim::Phase;
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
@@ -51,15 +51,14 @@ impl SimSystem for Deposit {
                 let AgentScratch {
                     voxels, bucketed, ..
                 } = &mut *buffers;
-                let field = &mut *field;
                 voxels.clear();
-                voxels.extend(
-                    agents
-                        .iter()
-                        .filter(|(_, m)| m.0)
-                        .filter_map(|(p, _)| field.index_of(p.0))
-                        .map(|i| i as u32),
-                );
+                let grid: &VoxelField = &field;
+                for (p, moved) in agents.contiguous_iter().expect(DENSE) {
+                    gather(voxels, p.len(), |i| match grid.index_of(p[i].0) {
+                        Some(v) if moved[i].0 => v as u32,
+                        _ => SKIP,
+                    });
+                }
                 deposit(field.values_mut(), voxels, bucketed, amount);
             },
         ))
@@ -70,30 +69,62 @@ impl SimSystem for Deposit {
 /// never depends on the thread count).
 const SLABS: usize = 64;
 
-/// Add `amount` at every voxel of `voxels` (a voxel listed twice gets it twice).
+/// A voxel entry of [`deposit`] that adds nothing (an agent that did not move, or is off the
+/// grid): the deposit system lists every agent, in parallel, rather than filter them in one
+/// serial pass.
+pub const SKIP: u32 = u32::MAX;
+
+/// Entries per parallel work item of [`deposit`]'s count (fixed, so the split never depends
+/// on the thread count).
+const CHUNK: usize = 16384;
+
+/// Add `amount` at every voxel of `voxels` (a voxel listed twice gets it twice; [`SKIP`]
+/// entries add nothing). The field must have fewer than `u32::MAX` voxels.
 ///
 /// Every deposit adds the same amount, so the order of the additions to one voxel does not
 /// change a bit of the sum, and neither does the order between voxels. That lets the voxels
 /// be bucketed by slab of the field (a counting sort) and the slabs filled in parallel: each
 /// slab is 1/64 to 1/32 of the field, so its random writes hit cache instead of memory, where
 /// visiting the agents in id order wrote all over the field. Slabs are a power of two voxels
-/// long, so a voxel's slab is a shift, not a division (two per deposit, in the serial part).
+/// long, so a voxel's slab is a shift, not a division. The count runs in parallel chunks
+/// (integer sums, the same for any split); only the placing into buckets is serial, one
+/// branch-free pass with the skipped entries in a last bucket of their own.
 pub fn deposit(values: &mut [f32], voxels: &[u32], bucketed: &mut Vec<u32>, amount: f32) {
     let slab = values.len().div_ceil(SLABS).max(1).next_power_of_two();
     let shift = slab.trailing_zeros();
-    let mut start = [0usize; SLABS + 1];
-    for &v in voxels {
-        start[(v as usize >> shift) + 1] += 1;
-    }
-    for s in 0..SLABS {
+    let bucket = |v: u32| {
+        if v == SKIP {
+            SLABS
+        } else {
+            v as usize >> shift
+        }
+    };
+    // start[b + 1] counts bucket b's entries; bucket SLABS holds the skipped ones.
+    let mut start = voxels
+        .par_chunks(CHUNK)
+        .map(|chunk| {
+            let mut count = [0usize; SLABS + 2];
+            for &v in chunk {
+                count[bucket(v) + 1] += 1;
+            }
+            count
+        })
+        .reduce(
+            || [0usize; SLABS + 2],
+            |mut a, b| {
+                a.iter_mut().zip(b).for_each(|(a, b)| *a += b);
+                a
+            },
+        );
+    for s in 0..=SLABS {
         start[s + 1] += start[s];
     }
     bucketed.resize(voxels.len(), 0);
     let mut next = start;
     for &v in voxels {
-        let s = v as usize >> shift;
-        bucketed[next[s]] = v;
-        next[s] += 1;
+        let b = bucket(v);
+        bucketed[next[b]] = v;
+        next[b] += 1;
     }
     values
         .par_chunks_mut(slab)

@@ -2,7 +2,8 @@
 //! otherwise stay and pick a random heading; with probability pCD take a random heading instead.
 
 use super::agent::{
-    Agent, AgentScratch, Heading, Moved, NO_PROBE, Occupancy, Position, TrailsStats,
+    Agent, AgentScratch, DENSE, Heading, Moved, NO_PROBE, Occupancy, Position, TrailsStats, gather,
+    write_back,
 };
 use crate::field::VoxelField;
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
@@ -97,9 +98,9 @@ impl SimSystem for Move {
                 } = &mut *buffers;
                 state.clear();
                 ids.clear();
-                for (_, id, pos, h, _) in &agents {
-                    ids.push(id.0);
-                    state.push((pos.0, h.0));
+                for (id, pos, h, _) in agents.contiguous_iter().expect(DENSE) {
+                    gather(ids, id.len(), |i| id[i].0);
+                    gather(state, id.len(), |i| (pos[i].0, h[i].0));
                 }
                 let n = ids.len();
                 let (seed, step) = (seed.0, clock.step);
@@ -132,7 +133,16 @@ impl SimSystem for Move {
                     by_id.sort_unstable_by_key(|&i| ids[i as usize]);
                     by_id_of.clone_from(ids);
                 }
-                let mut probe = |i: usize| {
+                // Each probe reads and writes the bitmap at random; the words of the agent
+                // AHEAD places later in the order are requested first, so that the misses
+                // overlap instead of waiting one after the other (no effect on the bits).
+                let mut probe = |i: usize, later: Option<usize>| {
+                    if let Some(&[from, to]) = later.and_then(|j| probes.get(j))
+                        && from != NO_PROBE
+                    {
+                        occ.prefetch(to as usize);
+                        occ.prefetch(from as usize);
+                    }
                     let [from, to] = probes[i];
                     if from == NO_PROBE {
                         return;
@@ -145,9 +155,11 @@ impl SimSystem for Move {
                     }
                 };
                 if sorted {
-                    (0..n).for_each(&mut probe);
+                    (0..n).for_each(|i| probe(i, Some(i + AHEAD)));
                 } else {
-                    by_id.iter().for_each(|&i| probe(i as usize));
+                    for (k, &i) in by_id.iter().enumerate() {
+                        probe(i as usize, by_id.get(k + AHEAD).map(|&j| j as usize));
+                    }
                 }
                 // 3. Every agent's outcome, in parallel: the plan again (it is a pure function
                 // of the agent and its stream) resolved by the probe. A probe that found its
@@ -175,18 +187,13 @@ impl SimSystem for Move {
                             *f = moved;
                         }
                     });
-                for ((_, _, mut pos, mut h, mut moved), (&(p2, h2), &m)) in
-                    agents.iter_mut().zip(state.iter().zip(flags.iter()))
-                {
-                    if pos.0 != p2 {
-                        pos.0 = p2;
-                    }
-                    if h.0 != h2 {
-                        h.0 = h2;
-                    }
-                    if moved.0 != m {
-                        moved.0 = m;
-                    }
+                let mut at = 0;
+                for (id, pos, h, moved) in agents.contiguous_iter_mut().expect(DENSE) {
+                    let (state, flags) = (&state[at..at + id.len()], &flags[at..at + id.len()]);
+                    write_back(pos, |i| Position(state[i].0));
+                    write_back(h, |i| Heading(state[i].1));
+                    write_back(moved, |i| Moved(flags[i]));
+                    at += id.len();
                 }
                 stats.agent_steps += n as u64;
                 stats.steps += 1;
@@ -201,9 +208,12 @@ impl SimSystem for Move {
 /// Agents per parallel work item (fixed, so the split never depends on the thread count).
 const CHUNK: usize = 4096;
 
+/// How many agents ahead of its probe the occupancy words of an agent are prefetched: enough
+/// misses in flight to cover a memory access at a few nanoseconds per probe.
+const AHEAD: usize = 16;
+
 /// The query data the motor stage writes.
 pub type AgentMut = (
-    Entity,
     &'static StableId,
     &'static mut Position,
     &'static mut Heading,

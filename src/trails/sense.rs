@@ -1,7 +1,7 @@
 //! `Sense(...)`: agents sample the field with the conical sensor array and turn toward the
 //! strongest sensor (Jones 2010 sensory stage, in 3D after Physarealm).
 
-use super::agent::{Agent, AgentScratch, Heading, Position};
+use super::agent::{Agent, AgentScratch, DENSE, Heading, Position, gather, write_back};
 use super::sensor::SensorCone;
 #[cfg(doc)]
 use super::sensor::{best, turn};
@@ -103,7 +103,9 @@ impl SimSystem for Sense {
                     ..
                 } = &mut *buffers;
                 scratch.clear();
-                scratch.extend(agents.iter().map(|(p, h)| (p.0, h.0)));
+                for (p, h) in agents.contiguous_iter().expect(DENSE) {
+                    gather(scratch, p.len(), |i| (p[i].0, h[i].0));
+                }
                 let n = scratch.len();
                 let resort = order.len() != n
                     || (sort_every > 0
@@ -115,11 +117,11 @@ impl SimSystem for Sense {
                     locality_order(&field, scratch, &mut order);
                 }
                 kernel.run_scattered(&field, scratch, &order, out);
-                for ((_, mut h), slot) in agents.iter_mut().zip(out.iter()) {
-                    let new = slot.get();
-                    if h.0 != new {
-                        h.0 = new;
-                    }
+                let mut at = 0;
+                for (p, h) in agents.contiguous_iter_mut().expect(DENSE) {
+                    let out = &out[at..at + p.len()];
+                    write_back(h, |i| Heading(out[i].get()));
+                    at += p.len();
                 }
             },
         ))
@@ -162,7 +164,7 @@ fn locality_order(field: &VoxelField, agents: &[(Vec3, Vec3)], order: &mut Vec<u
         .collect();
     keys.par_sort_unstable();
     order.clear();
-    order.extend(keys.iter().map(|&k| k as u32));
+    order.par_extend(keys.par_iter().map(|&k| k as u32));
 }
 
 /// Edge of the cubic tiles of [`locality_order`] [voxels].
