@@ -124,7 +124,7 @@ impl SimSystem for Move {
                 // grid is a bitmap, so it stays in cache.
                 flags.clear();
                 flags.resize(n, false);
-                let sorted = ids.is_sorted_by(|a, b| a < b);
+                let sorted = ids.par_windows(2).all(|w| w[0] < w[1]);
                 // Despawns (population shrinkage) reorder the component table; the id order
                 // is then sorted once and kept while the table holds the same agents.
                 if !sorted && by_id_of.as_slice() != ids.as_slice() {
