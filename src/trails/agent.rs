@@ -57,22 +57,6 @@ impl Occupancy {
     pub fn set(&mut self, i: usize) {
         self.bits[i >> 6] |= 1 << (i & 63);
     }
-    /// Ask the cache for the word holding voxel `i`'s bit, ahead of an [`is_set`](Self::is_set)
-    /// or a write a few agents later: the serial motor probes the bitmap in random voxel
-    /// order, and without a hint each probe waits for its cache miss alone. No effect on the
-    /// bits; a voxel off the grid is ignored.
-    #[inline]
-    pub fn prefetch(&self, i: usize) {
-        #[cfg(target_arch = "x86_64")]
-        if let Some(w) = self.bits.get(i >> 6) {
-            use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
-            // SAFETY: a prefetch is a hint without a memory access the program can observe;
-            // the pointer is that of a live element.
-            unsafe { _mm_prefetch::<_MM_HINT_T0>((w as *const u64).cast()) };
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        let _ = i;
-    }
     /// Mark voxel `i` as free.
     #[inline]
     pub fn clear(&mut self, i: usize) {

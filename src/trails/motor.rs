@@ -121,7 +121,8 @@ impl SimSystem for Move {
                     });
                 // 2. The occupancy probes one agent at a time in stable-id order: who takes a
                 // contested voxel never depends on scheduling. Only this loop is serial; the
-                // grid is a bitmap, so it stays in cache.
+                // grid is a bitmap, so it stays in cache (prefetching the words of the agent 16
+                // places ahead was measured: 10 % more main-thread time, no gain).
                 flags.clear();
                 flags.resize(n, false);
                 let sorted = ids.par_windows(2).all(|w| w[0] < w[1]);
@@ -133,16 +134,7 @@ impl SimSystem for Move {
                     by_id.sort_unstable_by_key(|&i| ids[i as usize]);
                     by_id_of.clone_from(ids);
                 }
-                // Each probe reads and writes the bitmap at random; the words of the agent
-                // AHEAD places later in the order are requested first, so that the misses
-                // overlap instead of waiting one after the other (no effect on the bits).
-                let mut probe = |i: usize, later: Option<usize>| {
-                    if let Some(&[from, to]) = later.and_then(|j| probes.get(j))
-                        && from != NO_PROBE
-                    {
-                        occ.prefetch(to as usize);
-                        occ.prefetch(from as usize);
-                    }
+                let mut probe = |i: usize| {
                     let [from, to] = probes[i];
                     if from == NO_PROBE {
                         return;
@@ -155,11 +147,9 @@ impl SimSystem for Move {
                     }
                 };
                 if sorted {
-                    (0..n).for_each(|i| probe(i, Some(i + AHEAD)));
+                    (0..n).for_each(&mut probe);
                 } else {
-                    for (k, &i) in by_id.iter().enumerate() {
-                        probe(i as usize, by_id.get(k + AHEAD).map(|&j| j as usize));
-                    }
+                    by_id.iter().for_each(|&i| probe(i as usize));
                 }
                 // 3. Every agent's outcome, in parallel: the plan again (it is a pure function
                 // of the agent and its stream) resolved by the probe. A probe that found its
@@ -207,10 +197,6 @@ impl SimSystem for Move {
 
 /// Agents per parallel work item (fixed, so the split never depends on the thread count).
 const CHUNK: usize = 4096;
-
-/// How many agents ahead of its probe the occupancy words of an agent are prefetched: enough
-/// misses in flight to cover a memory access at a few nanoseconds per probe.
-const AHEAD: usize = 16;
 
 /// The query data the motor stage writes.
 pub type AgentMut = (
