@@ -2,7 +2,8 @@
 //! otherwise stay and pick a random heading; with probability pCD take a random heading instead.
 
 use super::agent::{
-    Agent, AgentScratch, Heading, Moved, NO_PROBE, Occupancy, Position, TrailsStats,
+    Agent, AgentScratch, DENSE, Heading, Moved, NO_PROBE, Occupancy, Position, TrailsStats, gather,
+    write_back,
 };
 use crate::field::VoxelField;
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
@@ -97,9 +98,9 @@ impl SimSystem for Move {
                 } = &mut *buffers;
                 state.clear();
                 ids.clear();
-                for (_, id, pos, h, _) in &agents {
-                    ids.push(id.0);
-                    state.push((pos.0, h.0));
+                for (id, pos, h, _) in agents.contiguous_iter().expect(DENSE) {
+                    gather(ids, id.len(), |i| id[i].0);
+                    gather(state, id.len(), |i| (pos[i].0, h[i].0));
                 }
                 let n = ids.len();
                 let (seed, step) = (seed.0, clock.step);
@@ -120,10 +121,11 @@ impl SimSystem for Move {
                     });
                 // 2. The occupancy probes one agent at a time in stable-id order: who takes a
                 // contested voxel never depends on scheduling. Only this loop is serial; the
-                // grid is a bitmap, so it stays in cache.
+                // grid is a bitmap, so it stays in cache (prefetching the words of the agent 16
+                // places ahead was measured: 10 % more main-thread time, no gain).
                 flags.clear();
                 flags.resize(n, false);
-                let sorted = ids.is_sorted_by(|a, b| a < b);
+                let sorted = ids.par_windows(2).all(|w| w[0] < w[1]);
                 // Despawns (population shrinkage) reorder the component table; the id order
                 // is then sorted once and kept while the table holds the same agents.
                 if !sorted && by_id_of.as_slice() != ids.as_slice() {
@@ -175,18 +177,13 @@ impl SimSystem for Move {
                             *f = moved;
                         }
                     });
-                for ((_, _, mut pos, mut h, mut moved), (&(p2, h2), &m)) in
-                    agents.iter_mut().zip(state.iter().zip(flags.iter()))
-                {
-                    if pos.0 != p2 {
-                        pos.0 = p2;
-                    }
-                    if h.0 != h2 {
-                        h.0 = h2;
-                    }
-                    if moved.0 != m {
-                        moved.0 = m;
-                    }
+                let mut at = 0;
+                for (id, pos, h, moved) in agents.contiguous_iter_mut().expect(DENSE) {
+                    let (state, flags) = (&state[at..at + id.len()], &flags[at..at + id.len()]);
+                    write_back(pos, |i| Position(state[i].0));
+                    write_back(h, |i| Heading(state[i].1));
+                    write_back(moved, |i| Moved(flags[i]));
+                    at += id.len();
                 }
                 stats.agent_steps += n as u64;
                 stats.steps += 1;
@@ -203,7 +200,6 @@ const CHUNK: usize = 4096;
 
 /// The query data the motor stage writes.
 pub type AgentMut = (
-    Entity,
     &'static StableId,
     &'static mut Position,
     &'static mut Heading,
