@@ -474,6 +474,10 @@ fn generated_layouts_converge() {
 ///   junction-count and length failures added.
 /// - A longer sensor reach (offset 12 voxels, from 9) passed none of the 12, with cues
 ///   disconnected (layouts 11, 17) and lengths 11-12 % over (10, 15, 19).
+/// - A time-averaged field (the mean of the last 15 % of the run's steps, analysed in place
+///   of the last step's field) on layouts 2, 3, 4, 5, 10 and 11: layout 11 passes, 2, 3, 5
+///   and 10 still fail on angles 20-60 degrees off. Layout 4 passes on the field one step
+///   before the end and on the average; the strict check flips on single steps there.
 /// - Where the junctions are: the network junction's offset from its Steiner point along
 ///   the exact edges averages +1.2 voxels toward a neighbouring Steiner point (34 edges),
 ///   -0.5 toward a cue (77) and -0.8 along the point's shortest edge (37): the offsets
