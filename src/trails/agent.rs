@@ -1,5 +1,6 @@
 //! Physarum agent components and the one-agent-per-voxel occupancy grid.
 
+use bevy_ecs::change_detection::Tick;
 use bevy_ecs::prelude::*;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -93,6 +94,12 @@ pub(crate) fn gather<T: Clone + Default + Send>(
     len: usize,
     f: impl Fn(usize) -> T + Sync,
 ) {
+    if len <= ROWS {
+        // one chunk: no hand-off to the pool (a wake-up and a wait from the calling thread,
+        // which dominates small populations stepped thousands of times)
+        out.extend((0..len).map(f));
+        return;
+    }
     let at = out.len();
     out.resize(at + len, T::default());
     out[at..]
@@ -115,19 +122,25 @@ pub(crate) fn write_back<T: PartialEq + Send>(
 ) {
     let this_run = column.this_run_tick();
     let (values, mut ticks) = ContiguousMut::bypass_change_detection_split(column);
+    let write = |values: &mut [T], ticks: &mut [Tick], first: usize| {
+        for (k, (v, t)) in values.iter_mut().zip(ticks).enumerate() {
+            let x = new(first + k);
+            if *v != x {
+                *v = x;
+                *t = this_run;
+            }
+        }
+    };
+    if values.len() <= ROWS {
+        // one chunk: no hand-off to the pool (see `gather`)
+        write(values, ticks.changed_mut(), 0);
+        return;
+    }
     values
         .par_chunks_mut(ROWS)
         .zip(ticks.changed_mut().par_chunks_mut(ROWS))
         .enumerate()
-        .for_each(|(c, (values, ticks))| {
-            for (k, (v, t)) in values.iter_mut().zip(ticks).enumerate() {
-                let x = new(c * ROWS + k);
-                if *v != x {
-                    *v = x;
-                    *t = this_run;
-                }
-            }
-        });
+        .for_each(|(c, (values, ticks))| write(values, ticks, c * ROWS));
 }
 
 /// Working arrays of the trails kernels, shared by `Sense`, `Move` and `Deposit` so that each

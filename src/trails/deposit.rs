@@ -100,22 +100,26 @@ pub fn deposit(values: &mut [f32], voxels: &[u32], bucketed: &mut Vec<u32>, amou
         }
     };
     // start[b + 1] counts bucket b's entries; bucket SLABS holds the skipped ones.
-    let mut start = voxels
-        .par_chunks(CHUNK)
-        .map(|chunk| {
-            let mut count = [0usize; SLABS + 2];
-            for &v in chunk {
-                count[bucket(v) + 1] += 1;
-            }
-            count
-        })
-        .reduce(
+    let count = |chunk: &[u32]| {
+        let mut count = [0usize; SLABS + 2];
+        for &v in chunk {
+            count[bucket(v) + 1] += 1;
+        }
+        count
+    };
+    // One chunk is counted on the calling thread: no hand-off to the pool for small
+    // populations.
+    let mut start = if voxels.len() <= CHUNK {
+        count(voxels)
+    } else {
+        voxels.par_chunks(CHUNK).map(count).reduce(
             || [0usize; SLABS + 2],
             |mut a, b| {
                 a.iter_mut().zip(b).for_each(|(a, b)| *a += b);
                 a
             },
-        );
+        )
+    };
     for s in 0..=SLABS {
         start[s + 1] += start[s];
     }

@@ -125,7 +125,11 @@ impl SimSystem for Move {
                 // places ahead was measured: 10 % more main-thread time, no gain).
                 flags.clear();
                 flags.resize(n, false);
-                let sorted = ids.par_windows(2).all(|w| w[0] < w[1]);
+                let sorted = if n <= CHUNK {
+                    ids.is_sorted_by(|a, b| a < b)
+                } else {
+                    ids.par_windows(2).all(|w| w[0] < w[1])
+                };
                 // Despawns (population shrinkage) reorder the component table; the id order
                 // is then sorted once and kept while the table holds the same agents.
                 if !sorted && by_id_of.as_slice() != ids.as_slice() {

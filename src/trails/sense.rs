@@ -164,7 +164,11 @@ fn locality_order(field: &VoxelField, agents: &[(Vec3, Vec3)], order: &mut Vec<u
         .collect();
     keys.par_sort_unstable();
     order.clear();
-    order.par_extend(keys.par_iter().map(|&k| k as u32));
+    if keys.len() <= CHUNK {
+        order.extend(keys.iter().map(|&k| k as u32));
+    } else {
+        order.par_extend(keys.par_iter().map(|&k| k as u32));
+    }
 }
 
 /// Edge of the cubic tiles of [`locality_order`] [voxels].
