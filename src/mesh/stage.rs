@@ -5,6 +5,7 @@
 //! Steps: validate the cloud; repair or estimate normals; choose radii; ball pivoting; clean;
 //! fill small holes; optionally remesh to quads; measure.
 
+use super::ball_pivot::grid::Grid;
 use super::ball_pivot::{PivotStats, ball_pivot};
 use super::clean::{CleanParams, CleanReport, clean_with_edges};
 use super::holes::fill_holes_with;
@@ -217,23 +218,19 @@ pub fn reconstruct(
         };
         return Ok((mesh, report));
     }
-    let index = PointIndex::build(&cloud.points)?;
     let k = DENSITY_NEIGHBOURS.max(NORMAL_NEIGHBOURS);
-    // the neighbour lists of the sampled points serve the normals check and the spacing; every
-    // point's lists only when normals are estimated or repaired
+    // the neighbour lists of the sampled points serve the normals check and the spacing,
+    // from a voxel grid (linear to build); every point's lists, from a k-d tree, only when
+    // normals are estimated or repaired
     let sample = neighbour_sample(cloud.len());
-    let knn = nearest_of(&index, &cloud.points, &sample, k);
-    let all_knn = || {
-        if sample.len() == cloud.len() {
-            knn.clone()
-        } else {
-            index.all_nearest(&cloud.points, k)
-        }
+    let knn = nearest_of(&cloud.points, &sample, k);
+    let all_knn = || -> Result<_, MeshError> {
+        Ok(PointIndex::build(&cloud.points)?.all_nearest(&cloud.points, k))
     };
     let mut normals_repaired = 0;
     match p.normals {
         NormalMode::Estimate => {
-            let all = all_knn();
+            let all = all_knn()?;
             cloud.normals = estimate_normals(&cloud.points, &all);
             orient_normals(&cloud.points, &mut cloud.normals, &all);
             normals_repaired = cloud.points.len();
@@ -251,7 +248,7 @@ pub fn reconstruct(
                         "{:.1} % of neighbour normals disagree: re-orienting",
                         100.0 * share
                     );
-                    let all = all_knn();
+                    let all = all_knn()?;
                     normals_repaired = orient_normals(&cloud.points, &mut cloud.normals, &all);
                 }
             }
@@ -262,7 +259,6 @@ pub fn reconstruct(
         Radii::Auto => auto_radii_from_knn(&knn, &p.radius_factors),
     };
     drop(knn);
-    drop(index);
     tracing::info!("ball pivoting {} points with radii {radii:?}", cloud.len());
     let lap = |what: &str| {
         tracing::debug!(
@@ -332,23 +328,26 @@ pub fn neighbour_sample(n: usize) -> Vec<u32> {
     (0..n as u32).step_by(stride).collect()
 }
 
-/// The `k` nearest other points of each point `sample[s]` (rows in sample order), exactly as
-/// [`PointIndex::all_nearest`] gives them for those points; in parallel over fixed chunks.
-fn nearest_of(
-    index: &PointIndex<glam::DVec3>,
-    points: &[glam::DVec3],
-    sample: &[u32],
-    k: usize,
-) -> Vec<Vec<crate::geom::Hit<f64>>> {
+/// The `k` nearest other points of each point `sample[s]` (rows in sample order), sorted by
+/// (distance, index) as [`PointIndex::all_nearest`] gives them, the tie at the k-th distance
+/// going to the lower index; from a voxel grid ([`Grid::nearest_into`]), in parallel over
+/// fixed chunks.
+fn nearest_of(points: &[glam::DVec3], sample: &[u32], k: usize) -> Vec<Vec<crate::geom::Hit<f64>>> {
     use rayon::prelude::*;
+    let grid = Grid::new(points, Grid::neighbour_cell(points));
     sample
         .par_chunks(4096)
         .flat_map_iter(|chunk| {
-            chunk.iter().map(|&me| {
-                let mut v = index.nearest_n(points[me as usize], k + 1);
-                v.retain(|h| h.index != me);
-                v.truncate(k);
-                v
+            let (mut found, mut reach) = (Vec::new(), 0.0);
+            let grid = &grid;
+            chunk.iter().map(move |&me| {
+                // the previous point's reach, a little widened, usually holds k points at once
+                grid.nearest_into(points[me as usize], k, me, reach, &mut found);
+                reach = found.last().map_or(0.0, |h| 1.25 * h.1);
+                found
+                    .iter()
+                    .map(|&(index, distance)| crate::geom::Hit { index, distance })
+                    .collect()
             })
         })
         .collect()

@@ -64,3 +64,55 @@ fn grid_query_keeps_points_exactly_on_its_sphere() {
         }
     }
 }
+
+#[test]
+fn nearest_matches_brute_force_with_ties_to_the_lower_index() {
+    // a pseudo-random cloud plus an integer lattice (many equal distances), queried from its
+    // own points (skipped) and from free points, with and without a start radius
+    let h = |i: u64| {
+        let mut z = i.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut pts: Vec<DVec3> = (0..1500u64)
+        .map(|i| DVec3::new(h(3 * i), 0.3 * h(3 * i + 1), h(3 * i + 2)))
+        .collect();
+    pts.extend(
+        (0..125).map(|i| DVec3::new((i % 5) as f64, ((i / 5) % 5) as f64, (i / 25) as f64) + 3.0),
+    );
+    let grid = Grid::new(&pts, Grid::neighbour_cell(&pts));
+    let brute = |q: DVec3, k: usize, skip: u32| {
+        let mut all: Vec<(u32, f64)> = (0..pts.len() as u32)
+            .filter(|&i| i != skip)
+            .map(|i| (i, pts[i as usize].distance(q)))
+            .collect();
+        all.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        all.truncate(k);
+        all
+    };
+    let mut got = Vec::new();
+    for (skip, k, start) in [
+        (0u32, 12, 0.0),
+        (17, 1, 0.0),
+        (1400, 30, 1e-6),
+        (1500, 12, 0.0),
+        (1562, 6, 0.5),
+        (1624, 26, 10.0),
+    ] {
+        let q = pts[skip as usize];
+        grid.nearest_into(q, k, skip, start, &mut got);
+        assert_eq!(got, brute(q, k, skip), "point {skip}, k {k}, start {start}");
+    }
+    // a free point between lattice points, and more neighbours than there are points
+    let q = DVec3::splat(4.5);
+    grid.nearest_into(q, 8, u32::MAX, 0.0, &mut got);
+    assert_eq!(got, brute(q, 8, u32::MAX));
+    assert!(
+        got.iter().all(|x| (x.1 - 0.75f64.sqrt()).abs() < 1e-12),
+        "the 8 corners of the lattice cell"
+    );
+    grid.nearest_into(q, 5000, u32::MAX, 0.0, &mut got);
+    assert_eq!(got.len(), pts.len());
+    assert_eq!(got, brute(q, 5000, u32::MAX));
+}

@@ -33,10 +33,8 @@ impl Grid {
     /// Index `points` in cells of side `cell` (model units; enlarged if the grid would have
     /// more than MAX_CELLS_PER_POINT cells per point). Points must be finite.
     pub fn new(points: &[DVec3], cell: f64) -> Self {
-        let (lo, hi) = points.iter().fold(
-            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-        );
+        use rayon::prelude::*;
+        let (lo, hi) = bounds(points);
         let (lo, hi) = if points.is_empty() {
             (DVec3::ZERO, DVec3::ZERO)
         } else {
@@ -60,7 +58,11 @@ impl Grid {
             let at = |k: usize| (c[k] as usize).min(dims[k] - 1);
             at(0) + dims[0] * (at(1) + dims[1] * at(2))
         };
-        let keys: Vec<u32> = points.iter().map(|&p| cell_of(p) as u32).collect();
+        let keys: Vec<u32> = points
+            .par_iter()
+            .with_min_len(4096)
+            .map(|&p| cell_of(p) as u32)
+            .collect();
         let mut starts = vec![0u32; cells + 1];
         for &k in &keys {
             starts[k as usize + 1] += 1;
@@ -168,6 +170,81 @@ impl Grid {
         self.for_each_within(q, radius, |i| out.push(i));
         out.sort_unstable();
     }
+
+    /// The `k` points nearest to `q` other than point `skip` (pass `u32::MAX` to skip none),
+    /// as (index, Euclidean distance in model units) into `out` (cleared first), sorted by
+    /// (distance, index): fewer only if the grid holds fewer. Exact: the points within a
+    /// radius are gathered, the radius (from `start`, or one cell side if `start` is not
+    /// positive) doubling until at least `k` are found, and every point left out is farther
+    /// than all of them; of equally distant points at the k-th place the lower indices are
+    /// kept. `start` changes the work, never the result.
+    pub fn nearest_into(
+        &self,
+        q: DVec3,
+        k: usize,
+        skip: u32,
+        start: f64,
+        out: &mut Vec<(u32, f64)>,
+    ) {
+        out.clear();
+        let others = self.ids.len() - usize::from((skip as usize) < self.ids.len());
+        let want = k.min(others);
+        if want == 0 {
+            return;
+        }
+        let side = 1.0 / self.inv_h;
+        let mut r = if start > 0.0 { start } else { side };
+        loop {
+            out.clear();
+            let r2 = r * r;
+            self.for_each_near(q, r, |id, p| {
+                let d2 = p.distance_squared(q);
+                if d2 <= r2 && id != skip {
+                    out.push((id, d2));
+                }
+            });
+            if out.len() >= want {
+                break;
+            }
+            r = (2.0 * r).max(side);
+        }
+        let closer = |a: &(u32, f64), b: &(u32, f64)| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0));
+        if out.len() > want {
+            out.select_nth_unstable_by(want - 1, closer);
+            out.truncate(want);
+        }
+        for h in out.iter_mut() {
+            h.1 = h.1.sqrt();
+        }
+        out.sort_unstable_by(closer);
+    }
+
+    /// A cell side (model units) for nearest-neighbour queries on `points` with no spacing
+    /// known yet: the side of a cube holding one point if they filled their bounding box,
+    /// or, for a flat box, of a square holding one point of its largest face. On a surface
+    /// sample a cell then holds a few points and a query for a dozen neighbours scans a few
+    /// cells.
+    pub fn neighbour_cell(points: &[DVec3]) -> f64 {
+        let (lo, hi) = bounds(points);
+        let n = points.len().max(1) as f64;
+        let mut e = (hi - lo).max(DVec3::ZERO).to_array();
+        e.sort_unstable_by(f64::total_cmp);
+        let volume = (e[0] * e[1] * e[2] / n).cbrt();
+        let face = (e[1] * e[2] / n).sqrt();
+        volume.max(face)
+    }
+}
+
+/// Lower and upper corners of the bounding box of `points` (infinite when empty); in
+/// parallel (minima and maxima are exact in any order).
+fn bounds(points: &[DVec3]) -> (DVec3, DVec3) {
+    use rayon::prelude::*;
+    let empty = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    points
+        .par_iter()
+        .with_min_len(4096)
+        .fold(|| empty, |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+        .reduce(|| empty, |a, b| (a.0.min(b.0), a.1.max(b.1)))
 }
 
 /// Distance (cell units) from coordinate `a` to the cell slab [c, c + 1) (cells number fewer
