@@ -43,7 +43,17 @@ pub fn measure(mesh: &PolyMesh, p: &MeshParams) -> MeshReport {
 
 /// [`measure`] with the mesh's edge table given.
 pub fn measure_with(mesh: &PolyMesh, p: &MeshParams, table: &EdgeTable) -> MeshReport {
-    let t = topology_with(mesh, table);
+    // the topology's union-find passes are serial: the face measures run beside them
+    let (t, (area, horizontality, quality)) = rayon::join(
+        || topology_with(mesh, table),
+        || {
+            (
+                area(mesh),
+                horizontality(mesh, &p.horizontality),
+                quality_report(mesh, &p.quality),
+            )
+        },
+    );
     MeshReport {
         vertices: t.vertices,
         triangles: mesh.triangles.len(),
@@ -55,9 +65,9 @@ pub fn measure_with(mesh: &PolyMesh, p: &MeshParams, table: &EdgeTable) -> MeshR
         components: t.components,
         euler: t.euler,
         genus: t.genus,
-        area: area(mesh),
-        horizontality: horizontality(mesh, &p.horizontality),
-        quality: quality_report(mesh, &p.quality),
+        area,
+        horizontality,
+        quality,
         seconds: 0.0,
         radii: Vec::new(),
         normals_repaired: 0,

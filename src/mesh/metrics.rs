@@ -51,43 +51,48 @@ pub fn topology(mesh: &PolyMesh) -> Topology {
 /// [`topology`] with the mesh's edge table given.
 pub fn topology_with(mesh: &PolyMesh, table: &EdgeTable) -> Topology {
     let n = mesh.positions.len();
-    let mut referenced = vec![false; n];
-    for f in mesh.faces() {
-        for &v in f {
-            referenced[v as usize] = true;
-        }
-    }
-    let mut t = Topology {
-        vertices: referenced.iter().filter(|r| **r).count(),
-        edges: table.len(),
-        faces: mesh.face_count(),
-        ..Topology::default()
-    };
-    let mut boundary = UnionFind::new(n);
-    let mut on_boundary = vec![false; n];
-    let mut comps = UnionFind::new(n);
-    for e in 0..table.len() {
-        let [a, b] = table.edges[e];
-        comps.union(a, b);
-        match table.valence(e) {
-            1 => {
-                t.boundary_edges += 1;
-                boundary.union(a, b);
-                on_boundary[a as usize] = true;
-                on_boundary[b as usize] = true;
+    let counts = || {
+        let mut referenced = vec![false; n];
+        for f in mesh.faces() {
+            for &v in f {
+                referenced[v as usize] = true;
             }
-            2 => {
-                let u = table.uses_of(e);
-                if u[0].forward == u[1].forward {
-                    t.misoriented_edges += 1;
+        }
+        let mut t = Topology {
+            vertices: referenced.iter().filter(|r| **r).count(),
+            edges: table.len(),
+            faces: mesh.face_count(),
+            ..Topology::default()
+        };
+        let mut boundary = UnionFind::new(n);
+        let mut on_boundary = vec![false; n];
+        let mut comps = UnionFind::new(n);
+        for e in 0..table.len() {
+            let [a, b] = table.edges[e];
+            comps.union(a, b);
+            match table.valence(e) {
+                1 => {
+                    t.boundary_edges += 1;
+                    boundary.union(a, b);
+                    on_boundary[a as usize] = true;
+                    on_boundary[b as usize] = true;
                 }
+                2 => {
+                    let u = table.uses_of(e);
+                    if u[0].forward == u[1].forward {
+                        t.misoriented_edges += 1;
+                    }
+                }
+                _ => t.nonmanifold_edges += 1,
             }
-            _ => t.nonmanifold_edges += 1,
         }
-    }
-    t.boundary_loops = count_roots(&mut boundary, &on_boundary);
-    t.components = count_roots(&mut comps, &referenced);
-    t.nonmanifold_vertices = nonmanifold_vertices(mesh, table);
+        t.boundary_loops = count_roots(&mut boundary, &on_boundary);
+        t.components = count_roots(&mut comps, &referenced);
+        t
+    };
+    // the serial union-find passes beside the parallel fan check
+    let (mut t, nonmanifold) = rayon::join(counts, || nonmanifold_vertices(mesh, table));
+    t.nonmanifold_vertices = nonmanifold;
     t.euler = t.vertices as i64 - t.edges as i64 + t.faces as i64;
     if t.watertight() && t.components == 1 {
         t.genus = Some((2 - t.euler) / 2);
