@@ -673,19 +673,46 @@ fn decode_vertices(
             t.read(&entry[o..], big)
         )
     };
-    data.points.reserve(el.count);
-    if nrm.is_some() {
-        data.normals.reserve(el.count);
-    }
-    for (i, entry) in body.chunks_exact(stride).enumerate() {
-        data.points
-            .push(vec3(entry, xyz).map_err(|k| bad(i, entry, k))?);
-        if let Some(n) = nrm {
-            data.normals
-                .push(vec3(entry, n).map_err(|k| bad(i, entry, k))?);
+    // fixed blocks of entries decoded in parallel straight into place; the error reported is
+    // that of the first bad entry, as a serial pass would find it
+    use rayon::prelude::*;
+    const BLOCK: usize = 4096;
+    let count = body.len() / stride;
+    let (p0, n0) = (data.points.len(), data.normals.len());
+    data.points.resize(p0 + count, DVec3::ZERO);
+    let block = |b: usize, pts: &mut [DVec3], mut nrms: Option<&mut [DVec3]>| {
+        for (i, p) in pts.iter_mut().enumerate() {
+            let v = b * BLOCK + i;
+            let entry = &body[v * stride..(v + 1) * stride];
+            *p = vec3(entry, xyz).map_err(|k| bad(v, entry, k))?;
+            if let (Some(n), Some(out)) = (nrm, nrms.as_deref_mut()) {
+                out[i] = vec3(entry, n).map_err(|k| bad(v, entry, k))?;
+            }
         }
+        Ok(())
+    };
+    let points = &mut data.points[p0..];
+    let first_bad = if nrm.is_some() {
+        data.normals.resize(n0 + count, DVec3::ZERO);
+        points
+            .par_chunks_mut(BLOCK)
+            .zip(data.normals[n0..].par_chunks_mut(BLOCK))
+            .enumerate()
+            .find_map_first(|(b, (p, n))| block(b, p, Some(n)).err())
+    } else {
+        points
+            .par_chunks_mut(BLOCK)
+            .enumerate()
+            .find_map_first(|(b, p)| block(b, p, None).err())
+    };
+    match first_bad {
+        Some(e) => {
+            data.points.truncate(p0);
+            data.normals.truncate(n0);
+            Err(e)
+        }
+        None => Ok(()),
     }
-    Ok(())
 }
 
 #[allow(clippy::too_many_arguments)]

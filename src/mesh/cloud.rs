@@ -50,14 +50,19 @@ impl OrientedCloud {
                 needed: 3,
             });
         }
-        for (index, p) in self.points.iter().enumerate() {
-            if let Some(&value) = p.to_array().iter().find(|c| !c.is_finite()) {
-                return Err(MeshError::NonFinite {
-                    index,
-                    what: "position",
-                    value,
-                });
-            }
+        // the first bad entry, as a serial scan would find it, searched in parallel
+        use rayon::prelude::*;
+        let finite = |v: &DVec3| v.is_finite();
+        if let Some(index) = self.points.par_iter().position_first(|p| !finite(p)) {
+            let p = self.points[index].to_array();
+            return Err(MeshError::NonFinite {
+                index,
+                what: "position",
+                value: *p
+                    .iter()
+                    .find(|c| !c.is_finite())
+                    .expect("a non-finite coordinate"),
+            });
         }
         if self.normals.is_empty() {
             return Ok(());
@@ -69,22 +74,22 @@ impl OrientedCloud {
                 self.points.len()
             )));
         }
-        for (index, n) in self.normals.iter_mut().enumerate() {
-            if let Some(&value) = n.to_array().iter().find(|c| !c.is_finite()) {
-                return Err(MeshError::NonFinite {
+        let bad = |n: &DVec3| !finite(n) || n.length() < 1e-12;
+        if let Some(index) = self.normals.par_iter().position_first(bad) {
+            let n = self.normals[index].to_array();
+            return Err(match n.iter().find(|c| !c.is_finite()) {
+                Some(&value) => MeshError::NonFinite {
                     index,
                     what: "normal",
                     value,
-                });
-            }
-            let len = n.length();
-            if len < 1e-12 {
-                return Err(MeshError::Normals(format!(
-                    "point {index} has a zero normal"
-                )));
-            }
-            *n /= len;
+                },
+                None => MeshError::Normals(format!("point {index} has a zero normal")),
+            });
         }
+        self.normals
+            .par_iter_mut()
+            .with_min_len(4096)
+            .for_each(|n| *n /= n.length());
         Ok(())
     }
 }
