@@ -64,7 +64,7 @@ pub fn clean(mesh: &mut TriMesh, p: &CleanParams) -> CleanReport {
 pub fn clean_with_edges(mesh: &mut TriMesh, p: &CleanParams) -> (CleanReport, EdgeTable) {
     use rayon::prelude::*;
     let mut r = CleanReport::default();
-    let build = |m: &TriMesh| EdgeTable::build(m.triangles.iter().map(|t| t.as_slice()));
+    let build = |m: &TriMesh| EdgeTable::from_triangles(&m.triangles);
     let mut table = build(mesh);
     // degenerate and duplicate triangles: a duplicate has the vertex set of an earlier
     // non-degenerate triangle, and shares every edge with it, so the uses of its first edge

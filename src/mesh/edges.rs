@@ -29,68 +29,158 @@ impl EdgeTable {
     /// Build the table for faces given as vertex-index slices.
     ///
     /// Linear in the number of face sides: the sides are bucketed by their lower vertex with a
-    /// counting sort (stable, so face order is kept), and only each vertex's few sides are
-    /// sorted by (higher vertex, face, side). The order is that of one global sort by
-    /// (low, high, face, side), without its n log n.
+    /// counting sort, and only each vertex's few sides are sorted by (higher vertex, side
+    /// number), the side number growing with (face, side). The order is that of one global
+    /// sort by (low, high, face, side), without its n log n. The buckets are sorted and the
+    /// table filled in parallel over fixed ranges of vertices, each range writing its own
+    /// slices, so the table does not depend on the thread count.
     pub fn build<'a>(faces: impl Iterator<Item = &'a [u32]>) -> Self {
-        // (low, high, face, side, forward) of every face side
-        let mut sides: Vec<(u32, u32, u32, u8, bool)> = Vec::new();
+        // the corners of all faces in one array; side j runs from corner j to the next corner
+        // of its face
+        let mut corners: Vec<u32> = Vec::new();
         let mut face_offsets = vec![0u32];
-        let mut nv = 0usize;
+        let mut side_face: Vec<u32> = Vec::new();
         for (f, face) in faces.enumerate() {
-            let n = face.len();
-            face_offsets.push(face_offsets[f] + n as u32);
-            for k in 0..n {
-                let (a, b) = (face[k], face[(k + 1) % n]);
-                let (lo, hi, forward) = if a < b { (a, b, true) } else { (b, a, false) };
-                nv = nv.max(hi as usize + 1);
-                sides.push((lo, hi, f as u32, k as u8, forward));
-            }
+            corners.extend_from_slice(face);
+            side_face.extend(std::iter::repeat_n(f as u32, face.len()));
+            face_offsets.push(corners.len() as u32);
         }
+        let end_of = |j: usize| {
+            let f = side_face[j] as usize;
+            let (lo, hi) = (face_offsets[f] as usize, face_offsets[f + 1] as usize);
+            corners[if j + 1 == hi { lo } else { j + 1 }]
+        };
+        Self::from_sides(&corners, &face_offsets, |j| side_face[j], end_of)
+    }
+
+    /// [`EdgeTable::build`] for triangles (the same table, without gathering the corners).
+    pub fn from_triangles(triangles: &[[u32; 3]]) -> Self {
+        let corners = triangles.as_flattened();
+        let face_offsets: Vec<u32> = (0..=triangles.len() as u32).map(|f| 3 * f).collect();
+        let end_of = |j: usize| corners[if j % 3 == 2 { j - 2 } else { j + 1 }];
+        Self::from_sides(corners, &face_offsets, |j| (j / 3) as u32, end_of)
+    }
+
+    /// The table of the sides `j` of `corners`, each running from `corners[j]` to
+    /// `end_of(j)` on face `face_of(j)` (faces in order, `face_offsets` their first sides).
+    fn from_sides(
+        corners: &[u32],
+        face_offsets: &[u32],
+        face_of: impl Fn(usize) -> u32 + Sync,
+        end_of: impl Fn(usize) -> u32 + Sync,
+    ) -> Self {
+        use rayon::prelude::*;
+        let ns = corners.len();
+        let nv = corners.iter().map(|&v| v as usize + 1).max().unwrap_or(0);
         let mut start = vec![0u32; nv + 1];
-        for s in &sides {
-            start[s.0 as usize + 1] += 1;
+        for j in 0..ns {
+            start[corners[j].min(end_of(j)) as usize + 1] += 1;
         }
         for v in 0..nv {
             start[v + 1] += start[v];
         }
+        // each bucket's sides as (high << 32 | side)
         let mut fill = start.clone();
-        let mut sorted = vec![(0u32, 0u32, 0u32, 0u8, false); sides.len()];
-        for s in &sides {
-            let at = &mut fill[s.0 as usize];
-            sorted[*at as usize] = *s;
+        let mut sorted = vec![0u64; ns];
+        for j in 0..ns {
+            let (a, b) = (corners[j], end_of(j));
+            let at = &mut fill[a.min(b) as usize];
+            sorted[*at as usize] = (u64::from(a.max(b)) << 32) | j as u64;
             *at += 1;
         }
-        drop(sides);
-        for v in 0..nv {
-            let bucket = &mut sorted[start[v] as usize..start[v + 1] as usize];
-            if bucket.len() > 1 {
-                bucket.sort_unstable_by_key(|s| (s.1, s.2, s.3));
-            }
+        drop(fill);
+        // vertex ranges, each its slice of `sorted`; per range, sort the buckets and count
+        // the distinct edges
+        let ranges: Vec<(usize, usize)> = (0..nv.div_ceil(VERTEX_CHUNK))
+            .map(|c| (c * VERTEX_CHUNK, ((c + 1) * VERTEX_CHUNK).min(nv)))
+            .collect();
+        let counts: Vec<usize> = split_by(&mut sorted, &ranges, &start)
+            .into_par_iter()
+            .zip(&ranges)
+            .map(|(part, &(v0, v1))| {
+                let base = start[v0] as usize;
+                let mut edges = 0;
+                for v in v0..v1 {
+                    let bucket = &mut part[start[v] as usize - base..start[v + 1] as usize - base];
+                    bucket.sort_unstable();
+                    edges += distinct_highs(bucket);
+                }
+                edges
+            })
+            .collect();
+        let mut first_edge = Vec::with_capacity(ranges.len() + 1);
+        first_edge.push(0usize);
+        for c in &counts {
+            first_edge.push(first_edge.last().copied().unwrap_or(0) + c);
         }
-        let mut edges = Vec::with_capacity(sorted.len() / 2 + 1);
-        let mut offsets = Vec::with_capacity(sorted.len() / 2 + 2);
-        offsets.push(0u32);
-        let mut uses = Vec::with_capacity(sorted.len());
-        let mut face_edge_ids = vec![0u32; sorted.len()];
-        let mut i = 0;
-        while i < sorted.len() {
-            let (lo, hi) = (sorted[i].0, sorted[i].1);
-            let e = edges.len() as u32;
-            edges.push([lo, hi]);
-            while i < sorted.len() && (sorted[i].0, sorted[i].1) == (lo, hi) {
-                let (_, _, f, k, forward) = sorted[i];
-                uses.push(EdgeUse { face: f, forward });
-                face_edge_ids[(face_offsets[f as usize] + u32::from(k)) as usize] = e;
-                i += 1;
-            }
-            offsets.push(uses.len() as u32);
-        }
+        let ne = first_edge.last().copied().unwrap_or(0);
+        let mut edges = vec![[0u32; 2]; ne];
+        let mut offsets = vec![0u32; ne + 1];
+        let mut uses = vec![
+            EdgeUse {
+                face: 0,
+                forward: false
+            };
+            ns
+        ];
+        // the first edge of each lower vertex
+        let mut vertex_edges = vec![ne as u32; nv + 1];
+        let edge_ranges: Vec<(usize, usize)> =
+            first_edge.windows(2).map(|w| (w[0], w[1])).collect();
+        let slot_ranges: Vec<(usize, usize)> = ranges
+            .iter()
+            .map(|&(v0, v1)| (start[v0] as usize, start[v1] as usize))
+            .collect();
+        let edge_parts = split_at_ranges(&mut edges, &edge_ranges);
+        let offset_parts = split_at_ranges(&mut offsets[1..], &edge_ranges);
+        let use_parts = split_at_ranges(&mut uses, &slot_ranges);
+        let vertex_parts = split_at_ranges(&mut vertex_edges, &ranges);
+        edge_parts
+            .into_par_iter()
+            .zip(offset_parts)
+            .zip(use_parts)
+            .zip(vertex_parts)
+            .zip(&ranges)
+            .enumerate()
+            .for_each(|(c, ((((es, os), us), ves), &(v0, v1)))| {
+                let (s0, e0) = (start[v0] as usize, first_edge[c]);
+                let mut e = 0;
+                for v in v0..v1 {
+                    ves[v - v0] = (e0 + e) as u32;
+                    let (a, b) = (start[v] as usize, start[v + 1] as usize);
+                    for i in a..b {
+                        let key = sorted[i];
+                        let (hi, j) = ((key >> 32) as u32, key as u32 as usize);
+                        if i == a || (sorted[i - 1] >> 32) as u32 != hi {
+                            es[e] = [v as u32, hi];
+                            e += 1;
+                        }
+                        // the edge runs forward when its side starts at the lower vertex
+                        us[i - s0] = EdgeUse {
+                            face: face_of(j),
+                            forward: corners[j] < hi,
+                        };
+                        os[e - 1] = (i + 1) as u32;
+                    }
+                }
+            });
+        // side j's edge among the few of its lower vertex
+        let face_edge_ids: Vec<u32> = (0..ns)
+            .into_par_iter()
+            .with_min_len(4096)
+            .map(|j| {
+                let (a, b) = (corners[j], end_of(j));
+                let first = vertex_edges[a.min(b) as usize];
+                let own = &edges[first as usize..vertex_edges[a.min(b) as usize + 1] as usize];
+                let at = own.iter().position(|e| e[1] == a.max(b));
+                first + at.expect("every side's edge is in the table") as u32
+            })
+            .collect();
         Self {
             edges,
             offsets,
             uses,
-            face_offsets,
+            face_offsets: face_offsets.to_vec(),
             face_edge_ids,
         }
     }
@@ -134,4 +224,48 @@ impl EdgeTable {
     pub fn is_empty(&self) -> bool {
         self.edges.is_empty()
     }
+}
+
+/// Vertices per parallel range of [`EdgeTable::build`] (fixed, so the split never depends on
+/// the thread count).
+const VERTEX_CHUNK: usize = 16_384;
+
+/// Distinct high vertices in a sorted bucket of (high << 32 | side) keys.
+fn distinct_highs(bucket: &[u64]) -> usize {
+    let mut n = 0;
+    let mut last = u64::MAX;
+    for &k in bucket {
+        if k >> 32 != last {
+            n += 1;
+            last = k >> 32;
+        }
+    }
+    n
+}
+
+/// The slices of `sorted` holding the buckets of each vertex range.
+fn split_by<'a>(
+    sorted: &'a mut [u64],
+    ranges: &[(usize, usize)],
+    start: &[u32],
+) -> Vec<&'a mut [u64]> {
+    let slots: Vec<(usize, usize)> = ranges
+        .iter()
+        .map(|&(v0, v1)| (start[v0] as usize, start[v1] as usize))
+        .collect();
+    split_at_ranges(sorted, &slots)
+}
+
+/// `v` cut into the consecutive ranges `[a, b)` (which must tile a prefix of it, in order).
+fn split_at_ranges<'a, T>(mut v: &'a mut [T], ranges: &[(usize, usize)]) -> Vec<&'a mut [T]> {
+    let mut parts = Vec::with_capacity(ranges.len());
+    let mut at = 0;
+    for &(a, b) in ranges {
+        debug_assert_eq!(a, at);
+        let (head, tail) = std::mem::take(&mut v).split_at_mut(b - a);
+        parts.push(head);
+        v = tail;
+        at = b;
+    }
+    parts
 }

@@ -47,11 +47,11 @@ impl TriMesh {
     /// Drop vertices no triangle uses and renumber; returns the old index of each kept vertex.
     pub fn compact(&mut self) -> Vec<u32> {
         let (positions, map) = compact_vertices(&self.positions, self.triangles.iter().flatten());
-        for t in &mut self.triangles {
-            for v in t.iter_mut() {
-                *v = map[*v as usize];
-            }
-        }
+        use rayon::prelude::*;
+        self.triangles
+            .par_iter_mut()
+            .with_min_len(4096)
+            .for_each(|t| *t = t.map(|v| map[v as usize]));
         let kept = kept_indices(&map);
         self.positions = positions;
         kept
