@@ -82,8 +82,8 @@ impl EdgeTable {
         // each bucket's sides as (high << 32 | side)
         let mut fill = start.clone();
         let mut sorted = vec![0u64; ns];
-        for j in 0..ns {
-            let (a, b) = (corners[j], end_of(j));
+        for (j, &a) in corners.iter().enumerate() {
+            let b = end_of(j);
             let at = &mut fill[a.min(b) as usize];
             sorted[*at as usize] = (u64::from(a.max(b)) << 32) | j as u64;
             *at += 1;
