@@ -5,15 +5,18 @@ use glam::DVec3;
 
 use deep_trails::mesh::ball_pivot::grid::*;
 
+/// A number in [0, 1) from `i` (SplitMix-like hashing): pseudo-random clouds.
+fn unit_hash(i: u64) -> f64 {
+    let mut z = i.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+}
+
 #[test]
 fn grid_query_matches_brute_force() {
     // a pseudo-random cloud (SplitMix-like hashing), queried at several radii
-    let h = |i: u64| {
-        let mut z = i.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let h = unit_hash;
     let pts: Vec<DVec3> = (0..2000u64)
         .map(|i| DVec3::new(h(3 * i), 0.5 * h(3 * i + 1), 2.0 * h(3 * i + 2)))
         .collect();
@@ -69,12 +72,7 @@ fn grid_query_keeps_points_exactly_on_its_sphere() {
 fn nearest_matches_brute_force_with_ties_to_the_lower_index() {
     // a pseudo-random cloud plus an integer lattice (many equal distances), queried from its
     // own points (skipped) and from free points, with and without a start radius
-    let h = |i: u64| {
-        let mut z = i.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let h = unit_hash;
     let mut pts: Vec<DVec3> = (0..1500u64)
         .map(|i| DVec3::new(h(3 * i), 0.3 * h(3 * i + 1), h(3 * i + 2)))
         .collect();
