@@ -9,7 +9,7 @@ use crate::support::split_mix::SplitMix;
 use deep_trails::sim::Simulation;
 use deep_trails::trails::Network;
 use deep_trails::trails::layout::{CueLayout, FACE_MARGIN, SPAWN_RADIUS};
-use deep_trails::trails::network::{NetworkReport, steiner_minimal_tree};
+use deep_trails::trails::network::{NetworkNode, NetworkReport, steiner_minimal_tree};
 use glam::DVec3;
 
 /// Test-size field (voxels) and voxel edge (metres).
@@ -103,14 +103,14 @@ fn part(var: &str, default: &str) -> String {
 /// it; `STEINER_STUDY_DENSITY` (agents per voxel of the cues' spanning tree length, in place
 /// of the spawn) and `STEINER_STUDY_SHRINK_TO` (the share of them left after `Shrink()`) try
 /// the layout's population rules.
-fn scene_in(cues: &[DVec3], dims: [usize; 3]) -> String {
+fn scene_in(cues: &[DVec3], dims: [usize; 3], voxel: f64) -> String {
     let cue = part("STEINER_STUDY_CUE", "");
     let equal = std::env::var("STEINER_STUDY_EQUAL_CUES").is_ok();
     let spheres: Vec<String> = cues
         .iter()
         .map(|c| {
-            let w = (*c * VOXEL * 1e4).round() / 1e4;
-            let v = w / VOXEL;
+            let w = (*c * voxel * 1e4).round() / 1e4;
+            let v = w / voxel;
             let mut n = 0;
             for z in (v.z as i64 - 2)..=(v.z as i64 + 2) {
                 for y in (v.y as i64 - 2)..=(v.y as i64 + 2) {
@@ -126,7 +126,7 @@ fn scene_in(cues: &[DVec3], dims: [usize; 3]) -> String {
                 String::new()
             };
             format!(
-                "Sphere(center: ({:.4}, {:.4}, {:.4}), radius: 0.05{weight}{cue})",
+                "Sphere(center: ({:.4}, {:.4}, {:.4}), radius: {voxel}{weight}{cue})",
                 w.x, w.y, w.z
             )
         })
@@ -137,7 +137,7 @@ fn scene_in(cues: &[DVec3], dims: [usize; 3]) -> String {
     );
     let layout = CueLayout::new(cues.to_vec());
     let spawn = match std::env::var("STEINER_STUDY_DENSITY") {
-        Ok(d) => density_spawn(&layout, d.parse().unwrap()),
+        Ok(d) => density_spawn(&layout, d.parse().unwrap(), voxel),
         Err(_) => part("STEINER_STUDY_SPAWN", "Agents()"),
     };
     let model = part(
@@ -159,7 +159,7 @@ fn scene_in(cues: &[DVec3], dims: [usize; 3]) -> String {
     };
     format!(
         r#"Scene(name: "layout", seed: 1,
-    field: Field(dims: ({}, {}, {}), voxel_size: {VOXEL}, boundary: Absorbing),
+    field: Field(dims: ({}, {}, {}), voxel_size: {voxel}, boundary: Absorbing),
     stages: [Stage(name: "trails",
         spawn: [Cues(cues: [{}]), {spawn}],
         run: Steps({steps}),
@@ -188,16 +188,16 @@ fn spawned(layout: &CueLayout, density: Option<String>) -> usize {
 /// The layout default spawn (`Agents()`: equal shares in balls of `SPAWN_RADIUS` voxels
 /// around the cues, in cue order) written out with `density` agents per voxel of the cues'
 /// spanning tree length instead of `AGENTS_PER_VOXEL`: at 22 it spawns the same agents.
-fn density_spawn(layout: &CueLayout, density: f64) -> String {
+fn density_spawn(layout: &CueLayout, density: f64, voxel: f64) -> String {
     let total = spawned(layout, Some(density.to_string()));
     let k = layout.centres.len();
-    let radius = SPAWN_RADIUS * VOXEL;
+    let radius = SPAWN_RADIUS * voxel;
     let balls: Vec<String> = layout
         .centres
         .iter()
         .enumerate()
         .map(|(i, c)| {
-            let w = *c * VOXEL;
+            let w = *c * voxel;
             let share = total / k + usize::from(i < total % k);
             format!(
                 "Agents(count: {share}, region: Sphere(center: ({:.4}, {:.4}, {:.4}), radius: {radius:.4}))",
@@ -209,20 +209,22 @@ fn density_spawn(layout: &CueLayout, density: f64) -> String {
 }
 
 fn run_in(cues: &[DVec3], seed: u64, dims: [usize; 3]) -> NetworkReport {
-    run_dumping(cues, seed, dims, None)
+    run_dumping(cues, seed, dims, VOXEL, None)
 }
 
-/// [`run_in`], writing the final field (raw little-endian f32, x fastest) and the cue centres
-/// (voxels) to `dump` as `<name>.f32` / `<name>.cues` when given, for re-analysis.
+/// [`run_in`] on a field of voxel edge `voxel` (metres), writing the final field (raw
+/// little-endian f32, x fastest) and the cue centres (voxels) to `dump` as `<name>.f32` /
+/// `<name>.cues` when given, for re-analysis.
 fn run_dumping(
     cues: &[DVec3],
     seed: u64,
     dims: [usize; 3],
+    voxel: f64,
     dump: Option<(&std::path::Path, &str)>,
 ) -> NetworkReport {
     let mut sim = Simulation::builder()
         .seed(Some(seed))
-        .build_str(&scene_in(cues, dims), "<layout>")
+        .build_str(&scene_in(cues, dims, voxel), "<layout>")
         .unwrap();
     sim.run(|_, _, _| {}).unwrap();
     if let Some((dir, name)) = dump {
@@ -244,8 +246,13 @@ fn run_dumping(
 
 /// The checks against the exact Steiner tree of the cues; `Err` says what failed.
 fn check(cues: &[DVec3], r: &NetworkReport) -> Result<(), String> {
+    check_at(cues, r, VOXEL)
+}
+
+/// [`check`] on a field of voxel edge `voxel` (metres); `cues` in its voxels.
+fn check_at(cues: &[DVec3], r: &NetworkReport, voxel: f64) -> Result<(), String> {
     let tree = steiner_minimal_tree(cues);
-    let smt = tree.length() * VOXEL;
+    let smt = tree.length() * voxel;
     let (least, most) = (tree.junctions(JUNCTION_RESOLUTION), tree.junctions(1.0));
     let ratio = r.length / smt;
     let summary = format!(
@@ -430,7 +437,8 @@ fn generated_layouts_converge() {
 }
 
 /// The study at full size: 20 generated layouts of 3 to 8 cues in a 96 x 96 x 48 field, three
-/// at a time, each checked against its exact Steiner tree; the target is 80 % passing. About
+/// at a time, each checked against its exact Steiner tree; the target is 80 % of the runs
+/// passing (over the seeds of `STEINER_STUDY_SEEDS`, default seed 1). About
 /// 4 minutes on 2 cores (at a load of 6), so not part of the test run:
 /// `cargo test --test suite full_size_study -- --ignored --nocapture`.
 ///
@@ -508,61 +516,421 @@ fn generated_layouts_converge() {
 /// All on seed 1; on seed 2 (`STEINER_STUDY_SEED=2`) rate 1 and rate 0.5 both pass 9 / 20, so
 /// over the two seeds rate 0.5 passes 19 of 40 against 17: within the shuffling, and the
 /// layout defaults stay.
+///
+/// Pass probability over seeds (`STEINER_STUDY_SEEDS=1,2,3`, the layout defaults): 8, 9 and
+/// 10 of 20 on seeds 1, 2 and 3, 27 of 60 runs, a share of 0.45 with a spread of 0.05 over
+/// the seeds. Passing is a property of the layout, not of the seed: 7 layouts pass on all three
+/// seeds (1, 6, 7, 8, 9, 12, 18), 4 on some (0 and 15 on two, 4 and 19 on one), 9 on none (2,
+/// 3, 5, 10, 11, 13, 14, 16, 17), where a pass probability of 0.45 shared by all layouts would
+/// leave 3.3 passing on no seed and 1.8 on all. The failures are systematic, and what the
+/// never-passing layouts share is a tree that bends at a cue ([`TreeShape`], Steiner points
+/// within a voxel of a cue merged into it): 7 of the 9 have a cue where two exact edges meet at
+/// 118-149 degrees (3, 5, 10, 11, 13, 16, 17), and the layouts with a Steiner point and such a
+/// bend (those 7 and 19, at 143 degrees) pass 1 of 24 runs, those without one 21 of 30 (their
+/// bends, where any, are 156-169 degrees). The other two never-passing layouts have Steiner
+/// points closer than a tube diameter (2: 12 voxels, one junction of degree 4; 14: 7-8
+/// voxels). The cue count goes with the bends (6.4 cues on average never passing, 4.0 always);
+/// the shortest exact edge at a Steiner point (1.4-15.4 voxels never passing, 2.2-11.7
+/// always), a Steiner point's distance to its nearest cue (the same numbers) and to the faces
+/// (12.5 voxels or more in all) do not tell them apart. Over the 60 runs the network junction
+/// lies a median 3.9 voxels from its Steiner point, 0.35 of the point's shortest exact edge.
+///
+/// Resolution (`STEINER_STUDY_SCALE=2`: the same world layouts on a 192 x 192 x 96 field of
+/// 0.025 m voxels, cue spheres of one voxel, the model's parameters in voxels unchanged), seed
+/// 1, layouts 1, 2, 3, 12, 13, 14, one at a time, 77-142 s each (5-7x the base runs). The
+/// layout defaults double in proportion: 3912-6200 agents, 4446-7045 steps, the shrinkage
+/// window at the same fractions. The tube does not keep its size in voxels: radius 7.4-10.5
+/// voxels (4.8-6.6 at the base resolution). 1 of the 6 passes (12; at the base resolution 1 and
+/// 12 do). Three leave a cue disconnected (1, 2, 13: L/SMT 0.53-0.66); the junctions they do
+/// form sit near the Steiner points (worst angles 20.5, 7.5 and 1.8 degrees off 120, offsets
+/// 1.1-2.7 base voxels, 0.10-0.23 of the shortest edge). On the connected three the angles do
+/// not improve: layout 3 grows an extra junction of degree 4 (worst 32.5 degrees off, 22.7 at
+/// the base resolution), 12 14.0 (12.9), 14 16.8 (29.5). Median junction offset 3.1 base
+/// voxels (3.9 at the base resolution), 0.41 of the shortest exact edge (0.35): neither a
+/// 1/sqrt(L) nor a 1/L fall with the arm length in voxels. The error is no discretisation
+/// noise of the arms, in line with the seed study: it is where the tree bends at a cue.
+/// With 10000 steps (1.8-2.2x the default; the shrinkage window stays) layouts 1 and 13 keep
+/// the same cue disconnected (L/SMT 0.525 and 0.656, tube radius 11.4 and 9.7 voxels), their
+/// junctions 11.3 and 3.3 degrees off 120: the missing arm is no matter of settling time. In
+/// metres the tube keeps its size (7.4-11.4 voxels of 0.025 m, 0.19-0.29 m, against 4.8-6.6 of
+/// 0.05 m, 0.24-0.33 m), so halving the voxel does not thin it against the arms, and the
+/// junction offset over the arm length stays where it was. Not checked yet: whether the
+/// disconnected cues are the analysis's fixed voxel tolerances (`cue_snap`, `cue_tolerance`,
+/// 8 voxels and less, against tubes of 10-11 voxels) or the network's.
 #[test]
-#[ignore = "full-size study, about 4 minutes on 2 cores"]
+#[ignore = "full-size study, about 4 minutes on 2 cores (a run per layout and seed)"]
 fn full_size_study() {
     let dims = [96, 96, 48];
-    let mut pass = 0;
-    let cases: Vec<(u64, Vec<DVec3>)> = (0..20u64)
+    // `STEINER_STUDY_ONLY=3,7` runs a subset; `STEINER_STUDY_DUMP=dir` writes each final
+    // field there for re-analysis; `STEINER_STUDY_SEEDS=1,2,3` (or `STEINER_STUDY_SEED=2`)
+    // runs other seeds than 1; `STEINER_STUDY_SCALE=2` runs the same world layouts on a field
+    // of voxels that many times smaller (grid and cue coordinates in voxels multiplied, the
+    // model's parameters in voxels unchanged), one run at a time.
+    let list = |var: &str| -> Option<Vec<u64>> {
+        std::env::var(var)
+            .ok()
+            .map(|s| s.split(',').map(|k| k.trim().parse().unwrap()).collect())
+    };
+    let only = list("STEINER_STUDY_ONLY");
+    let seeds = list("STEINER_STUDY_SEEDS")
+        .unwrap_or_else(|| vec![part("STEINER_STUDY_SEED", "1").parse().unwrap()]);
+    let scale: usize = part("STEINER_STUDY_SCALE", "1").parse().unwrap();
+    let grid = dims.map(|d| d * scale);
+    let voxel = VOXEL / scale as f64;
+    let dump = std::env::var("STEINER_STUDY_DUMP").ok();
+    let layouts: Vec<(u64, Vec<DVec3>)> = (0..20u64)
+        .filter(|k| only.as_ref().is_none_or(|o| o.contains(k)))
         .map(|k| {
-            (
-                k,
-                random_layout(1000 + k, 3 + (k as usize) % 6, dims, SPACING),
-            )
+            let cues = random_layout(1000 + k, 3 + (k as usize) % 6, dims, SPACING);
+            (k, cues.iter().map(|c| *c * scale as f64).collect())
         })
         .collect();
-    // `STEINER_STUDY_ONLY=3,7` runs a subset; `STEINER_STUDY_DUMP=dir` writes each final
-    // field there for re-analysis; `STEINER_STUDY_SEED` runs another seed than 1.
-    let only: Option<Vec<u64>> = std::env::var("STEINER_STUDY_ONLY")
-        .ok()
-        .map(|s| s.split(',').map(|k| k.trim().parse().unwrap()).collect());
-    let dump = std::env::var("STEINER_STUDY_DUMP").ok();
-    let seed: u64 = part("STEINER_STUDY_SEED", "1").parse().unwrap();
-    let cases: Vec<_> = cases
-        .into_iter()
-        .filter(|(k, _)| only.as_ref().is_none_or(|o| o.contains(k)))
+    for (k, cues) in &layouts {
+        let l = CueLayout::new(cues.clone());
+        eprintln!(
+            "layout {k}: {}; {} agents, {} steps, shrinkage {:?}",
+            TreeShape::of(cues, grid, scale as f64),
+            l.agent_count(),
+            l.run_steps(),
+            l.shrink_window()
+        );
+    }
+    let cases: Vec<(u64, Vec<DVec3>, u64)> = seeds
+        .iter()
+        .flat_map(|&s| layouts.iter().map(move |(k, c)| (*k, c.clone(), s)))
         .collect();
-    let count = cases.len() as u64;
-    for chunk in cases.chunks(3) {
+    let mut runs = Vec::new();
+    for chunk in cases.chunks(if scale == 1 { 3 } else { 1 }) {
         let handles: Vec<_> = chunk
             .iter()
             .cloned()
-            .map(|(k, cues)| {
+            .map(|(k, cues, seed)| {
                 let dump = dump.clone();
+                let name = match (seeds.len(), scale) {
+                    (1, 1) => format!("layout{k}"),
+                    _ => format!("layout{k}_seed{seed}_scale{scale}"),
+                };
                 std::thread::spawn(move || {
-                    let name = format!("layout{k}");
                     let dir = dump.as_deref().map(std::path::Path::new);
-                    let r = run_dumping(&cues, seed, dims, dir.map(|d| (d, name.as_str())));
-                    (k, cues, r)
+                    let start = std::time::Instant::now();
+                    let r = run_dumping(&cues, seed, grid, voxel, dir.map(|d| (d, name.as_str())));
+                    (k, seed, cues, r, start.elapsed().as_secs_f64())
                 })
             })
             .collect();
         for h in handles {
-            let (k, cues, r) = h.join().unwrap();
-            let v = check(&cues, &r);
+            let (k, seed, cues, r, secs) = h.join().unwrap();
+            let run = StudyRun::of(k, seed, &cues, &r, voxel, scale as f64);
             eprintln!(
-                "full layout {k} ({} cues, tube radius {:.1} voxels): {v:?}",
+                "full layout {k} seed {seed} scale {scale} ({} cues, tube radius {:.1} voxels, {secs:.0} s): {:?}; worst angle {:.1} deg off 120; junction offsets (voxels) {:.1?}, over the Steiner point's shortest edge {:.2?}",
                 cues.len(),
-                r.scale.tube_radius
+                r.scale.tube_radius,
+                run.verdict,
+                run.worst_angle,
+                run.offsets,
+                run.relative
             );
-            pass += v.is_ok() as usize;
+            runs.push(run);
         }
     }
-    eprintln!("pass share {pass} / {count}");
+    let pass = StudyRun::summary(&runs, &seeds);
     assert!(
-        pass as f64 >= 0.8 * count as f64,
-        "{pass} of {count} layouts pass"
+        pass as f64 >= 0.8 * runs.len() as f64,
+        "{pass} of {} runs pass",
+        runs.len()
     );
+}
+
+/// The exact Steiner tree of a layout with points closer than `merge` voxels taken as one (a
+/// Steiner point on a cue is the cue), and the shape measures the study's failures are
+/// compared on.
+struct TreeShape {
+    /// Tree points (voxels): the cues first, then the Steiner points.
+    points: Vec<DVec3>,
+    /// Number of cues.
+    cues: usize,
+    /// Edges between distinct points after the merge.
+    edges: Vec<(usize, usize)>,
+    /// Steiner points merged into a cue (where the tree turns at a cue).
+    on_cues: usize,
+    /// Field dims (voxels).
+    dims: [usize; 3],
+}
+
+impl TreeShape {
+    fn of(cues: &[DVec3], dims: [usize; 3], merge: f64) -> Self {
+        let t = steiner_minimal_tree(cues);
+        let mut rep: Vec<usize> = (0..t.points.len()).collect();
+        fn root(g: &[usize], mut i: usize) -> usize {
+            while g[i] != i {
+                i = g[i];
+            }
+            i
+        }
+        for &(i, j) in &t.edges {
+            if t.points[i].distance(t.points[j]) < merge {
+                let (a, b) = (root(&rep, i), root(&rep, j));
+                // The lower index stands for both: a cue wins over a Steiner point.
+                rep[a.max(b)] = a.min(b);
+            }
+        }
+        let edges: Vec<(usize, usize)> = t
+            .edges
+            .iter()
+            .map(|&(i, j)| (root(&rep, i), root(&rep, j)))
+            .filter(|(a, b)| a != b)
+            .collect();
+        let on_cues = (t.terminals..t.points.len())
+            .filter(|&s| root(&rep, s) < t.terminals)
+            .count();
+        let mut points = t.points.clone();
+        // Merged points are left out of `steiner()` by pointing them at their representative.
+        for (i, p) in points.iter_mut().enumerate() {
+            *p = t.points[root(&rep, i)];
+        }
+        Self {
+            points,
+            cues: t.terminals,
+            edges,
+            on_cues,
+            dims,
+        }
+    }
+
+    /// The Steiner points left after the merge (indices into `points`).
+    fn steiner(&self) -> Vec<usize> {
+        (self.cues..self.points.len())
+            .filter(|&s| self.edges.iter().any(|&(a, b)| a == s || b == s))
+            .collect()
+    }
+
+    /// Length (voxels) of the shortest edge at point `s`.
+    fn shortest_edge_at(&self, s: usize) -> f64 {
+        self.edges
+            .iter()
+            .filter(|&&(a, b)| a == s || b == s)
+            .map(|&(a, b)| self.points[a].distance(self.points[b]))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Smallest angle (degrees) between two tree edges meeting at cue `c`; `None` at a leaf.
+    fn cue_angle(&self, c: usize) -> Option<f64> {
+        let dirs: Vec<DVec3> = self
+            .edges
+            .iter()
+            .filter_map(|&(a, b)| match (a == c, b == c) {
+                (true, _) => Some(self.points[b] - self.points[c]),
+                (_, true) => Some(self.points[a] - self.points[c]),
+                _ => None,
+            })
+            .collect();
+        let mut least: Option<f64> = None;
+        for i in 0..dirs.len() {
+            for j in i + 1..dirs.len() {
+                let a = dirs[i].angle_between(dirs[j]).to_degrees();
+                least = Some(least.map_or(a, |l| l.min(a)));
+            }
+        }
+        least
+    }
+
+    /// Smallest angle (degrees) between two tree edges meeting at a cue; `None` when every
+    /// cue is a leaf.
+    fn smallest_cue_angle(&self) -> Option<f64> {
+        (0..self.cues)
+            .filter_map(|c| self.cue_angle(c))
+            .reduce(f64::min)
+    }
+
+    /// Steiner point `s` has an edge to a cue where the tree bends by more than 30 degrees
+    /// (an angle under 150 degrees there).
+    fn next_to_a_bend(&self, s: usize) -> bool {
+        self.edges.iter().any(|&(a, b)| {
+            let c = if a == s {
+                b
+            } else if b == s {
+                a
+            } else {
+                return false;
+            };
+            c < self.cues && self.cue_angle(c).is_some_and(|x| x < 150.0)
+        })
+    }
+
+    /// Nearest Steiner point (index) to `p` (voxels).
+    fn nearest_steiner(&self, p: DVec3) -> Option<usize> {
+        self.steiner().into_iter().min_by(|&a, &b| {
+            self.points[a]
+                .distance(p)
+                .total_cmp(&self.points[b].distance(p))
+        })
+    }
+}
+
+impl std::fmt::Display for TreeShape {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let steiner = self.steiner();
+        let min = |v: Vec<f64>| v.into_iter().fold(f64::INFINITY, f64::min);
+        let shortest = min(steiner.iter().map(|&s| self.shortest_edge_at(s)).collect());
+        let to_cue = min(steiner
+            .iter()
+            .map(|&s| {
+                min((0..self.cues)
+                    .map(|c| self.points[c].distance(self.points[s]))
+                    .collect())
+            })
+            .collect());
+        let to_face = min(steiner
+            .iter()
+            .map(|&s| {
+                let p = self.points[s];
+                min((0..3)
+                    .map(|a| p[a].min(self.dims[a] as f64 - p[a]))
+                    .collect())
+            })
+            .collect());
+        write!(
+            f,
+            "{} cues, {} Steiner points ({} on cues); shortest edge at a Steiner point {shortest:.1} voxels, smallest angle at a cue {:.0?} deg, Steiner point to cue {to_cue:.1}, Steiner point to face {to_face:.1}",
+            self.cues,
+            steiner.len(),
+            self.on_cues,
+            self.smallest_cue_angle()
+        )
+    }
+}
+
+/// One study run measured against its layout's exact tree.
+struct StudyRun {
+    layout: u64,
+    seed: u64,
+    verdict: Result<(), String>,
+    /// Largest junction angle deviation from 120 degrees (0 without junctions).
+    worst_angle: f64,
+    /// Per network junction (not on a cue): distance to the nearest exact Steiner point
+    /// (voxels, at the base resolution's voxel: divided by the scale).
+    offsets: Vec<f64>,
+    /// The same offsets over the shortest exact edge at that Steiner point.
+    relative: Vec<f64>,
+    /// Per network junction: its Steiner point is next to a cue where the tree bends
+    /// ([`TreeShape::next_to_a_bend`]), its degree, its largest angle deviation from 120
+    /// degrees.
+    junctions: Vec<(bool, usize, f64)>,
+}
+
+impl StudyRun {
+    fn of(
+        layout: u64,
+        seed: u64,
+        cues: &[DVec3],
+        r: &NetworkReport,
+        voxel: f64,
+        scale: f64,
+    ) -> Self {
+        let shape = TreeShape::of(cues, [0; 3], scale);
+        let worst_angle = r
+            .junction_angles_deg
+            .iter()
+            .flatten()
+            .map(|a| (a - 120.0).abs())
+            .fold(0.0, f64::max);
+        let (mut offsets, mut relative, mut junctions) = (Vec::new(), Vec::new(), Vec::new());
+        for (n, angles) in junctions_of(r) {
+            let j = n.position / voxel;
+            let Some(s) = shape.nearest_steiner(j).filter(|_| n.cue.is_none()) else {
+                continue;
+            };
+            let d = shape.points[s].distance(j);
+            offsets.push(d / scale);
+            relative.push(d / shape.shortest_edge_at(s));
+            let worst = angles.iter().map(|a| (a - 120.0).abs()).fold(0.0, f64::max);
+            junctions.push((shape.next_to_a_bend(s), n.degree, worst));
+        }
+        Self {
+            layout,
+            seed,
+            verdict: check_at(cues, r, voxel),
+            worst_angle,
+            offsets,
+            relative,
+            junctions,
+        }
+    }
+
+    /// Prints the pass count per layout over the seeds, the share per seed with its mean and
+    /// spread, and the medians of the junction measures; returns the runs passing.
+    fn summary(runs: &[StudyRun], seeds: &[u64]) -> usize {
+        let mut layouts: Vec<u64> = runs.iter().map(|r| r.layout).collect();
+        layouts.sort();
+        layouts.dedup();
+        for k in &layouts {
+            let of: Vec<&StudyRun> = runs.iter().filter(|r| r.layout == *k).collect();
+            let passed: Vec<u64> = of
+                .iter()
+                .filter(|r| r.verdict.is_ok())
+                .map(|r| r.seed)
+                .collect();
+            let worst: Vec<String> = of.iter().map(|r| format!("{:.0}", r.worst_angle)).collect();
+            eprintln!(
+                "layout {k}: passes {} / {} seeds {passed:?}; worst angle off 120 per seed {worst:?}",
+                passed.len(),
+                of.len()
+            );
+        }
+        let shares: Vec<f64> = seeds
+            .iter()
+            .map(|s| {
+                let of = runs.iter().filter(|r| r.seed == *s);
+                let n = of.clone().count() as f64;
+                of.filter(|r| r.verdict.is_ok()).count() as f64 / n
+            })
+            .collect();
+        let mean = shares.iter().sum::<f64>() / shares.len() as f64;
+        let sd = (shares.iter().map(|x| (x - mean).powi(2)).sum::<f64>()
+            / (shares.len().max(2) - 1) as f64)
+            .sqrt();
+        let median = |mut v: Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+        };
+        let pass = runs.iter().filter(|r| r.verdict.is_ok()).count();
+        eprintln!(
+            "pass share per seed {seeds:?}: {shares:.2?}; mean {mean:.3}, sd {sd:.3}; {pass} / {} runs; medians: worst angle off 120 {:.1} deg, junction offset {:.2} base voxels, {:.3} of the shortest exact edge",
+            runs.len(),
+            median(runs.iter().map(|r| r.worst_angle).collect()),
+            median(runs.iter().flat_map(|r| r.offsets.clone()).collect()),
+            median(runs.iter().flat_map(|r| r.relative.clone()).collect()),
+        );
+        for (what, bend, degree) in [
+            ("degree 3, next to a bend at a cue", true, 3),
+            ("degree 3, elsewhere", false, 3),
+        ] {
+            let worst: Vec<f64> = runs
+                .iter()
+                .flat_map(|r| r.junctions.clone())
+                .filter(|j| j.0 == bend && j.1 == degree)
+                .map(|j| j.2)
+                .collect();
+            eprintln!(
+                "junctions {what}: {}, median worst angle off 120 {:.1} deg, {} over 15",
+                worst.len(),
+                median(worst.clone()),
+                worst.iter().filter(|w| **w > 15.0).count()
+            );
+        }
+        let higher: Vec<f64> = runs
+            .iter()
+            .flat_map(|r| r.junctions.clone())
+            .filter(|j| j.1 > 3)
+            .map(|j| j.2)
+            .collect();
+        eprintln!(
+            "junctions of degree 4 or more: {}, {} over 15 off 120",
+            higher.len(),
+            higher.iter().filter(|w| **w > 15.0).count()
+        );
+        pass
+    }
 }
 
 /// The study's bar is reachable: the exact Steiner trees of the 20 full-size layouts, drawn
@@ -1058,23 +1426,12 @@ fn check_as_measured(
     dims: [usize; 3],
 ) -> (Result<(), String>, usize) {
     let ideal = exact_tree_as_measured(cues, dims, r.scale.tube_radius);
-    let ideal_junctions: Vec<(DVec3, &Vec<f64>)> = ideal
-        .graph
-        .nodes
-        .iter()
-        .filter(|n| n.degree >= 3)
-        .zip(&ideal.junction_angles_deg)
+    let ideal_junctions: Vec<(DVec3, &Vec<f64>)> = junctions_of(&ideal)
         .map(|(n, a)| (n.position / VOXEL, a))
         .collect();
     let mut matched = 0;
     let mut bad = Vec::new();
-    for (n, angles) in r
-        .graph
-        .nodes
-        .iter()
-        .filter(|n| n.degree >= 3)
-        .zip(&r.junction_angles_deg)
-    {
+    for (n, angles) in junctions_of(r) {
         let j = n.position / VOXEL;
         let reference = ideal_junctions
             .iter()
@@ -1101,6 +1458,15 @@ fn check_as_measured(
         _ => Ok(()),
     };
     (v, matched)
+}
+
+/// The network's junctions (nodes of degree 3 or more, cues among them) with their angles.
+fn junctions_of(r: &NetworkReport) -> impl Iterator<Item = (&NetworkNode, &Vec<f64>)> {
+    r.graph
+        .nodes
+        .iter()
+        .filter(|n| n.degree >= 3)
+        .zip(&r.junction_angles_deg)
 }
 
 /// Analysis parameters in RON (the scene's reading: a bare value stands for `Some`).
