@@ -124,11 +124,7 @@ pub(crate) fn write_back<T: PartialEq + Send>(
     let (values, mut ticks) = ContiguousMut::bypass_change_detection_split(column);
     let write = |values: &mut [T], ticks: &mut [Tick], first: usize| {
         for (k, (v, t)) in values.iter_mut().zip(ticks).enumerate() {
-            let x = new(first + k);
-            if *v != x {
-                *v = x;
-                *t = this_run;
-            }
+            set_changed(v, t, new(first + k), this_run);
         }
     };
     if values.len() <= ROWS {
@@ -141,6 +137,17 @@ pub(crate) fn write_back<T: PartialEq + Send>(
         .zip(ticks.changed_mut().par_chunks_mut(ROWS))
         .enumerate()
         .for_each(|(c, (values, ticks))| write(values, ticks, c * ROWS));
+}
+
+/// Writes `x` into `v` where it differs from the stored value and then stamps the
+/// component's changed `tick` with `now`: what writing through `Mut` where the value differs
+/// does.
+#[inline]
+pub(crate) fn set_changed<T: PartialEq>(v: &mut T, tick: &mut Tick, x: T, now: Tick) {
+    if *v != x {
+        *v = x;
+        *tick = now;
+    }
 }
 
 /// Working arrays of the trails kernels, shared by `Sense`, `Move` and `Deposit` so that each
@@ -158,9 +165,11 @@ pub(crate) struct AgentScratch {
     pub state: Vec<(Vec3, Vec3)>,
     /// New headings by agent (query order), written by the sensing chunks.
     pub(crate) headings: Vec<super::sense::HeadingSlot>,
-    /// Stable id per agent, in query order.
+    /// Stable id per agent, in query order (gathered by the motor only when the table is not
+    /// in id order).
     pub ids: Vec<u64>,
-    /// The motor's (from, to) voxel per agent, [`NO_PROBE`] when it needs no occupancy probe.
+    /// The motor's (from, to) voxel per agent, [`NO_PROBE`] when it needs no occupancy probe
+    /// ([`IN_VOXEL`] for a step within the agent's voxel).
     pub probes: Vec<[u32; 2]>,
     /// Per agent: the motor's probe found the target voxel taken; then whether it moved.
     pub flags: Vec<bool>,
@@ -172,3 +181,7 @@ pub(crate) struct AgentScratch {
 
 /// Marks an agent whose motor step does not probe the occupancy grid.
 pub(crate) const NO_PROBE: u32 = u32::MAX;
+
+/// The motor's probe entry of an agent whose step stays within its own voxel: no probe, and
+/// it moves to the step's target ([`Plan::Done`](super::motor::Plan::Done) with `moved`).
+pub(crate) const IN_VOXEL: [u32; 2] = [NO_PROBE, 0];

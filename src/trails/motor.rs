@@ -2,12 +2,13 @@
 //! otherwise stay and pick a random heading; with probability pCD take a random heading instead.
 
 use super::agent::{
-    Agent, AgentScratch, DENSE, Heading, Moved, NO_PROBE, Occupancy, Position, TrailsStats, gather,
-    write_back,
+    Agent, AgentScratch, DENSE, Heading, IN_VOXEL, Moved, NO_PROBE, Occupancy, Position,
+    TrailsStats, gather, set_changed,
 };
 use crate::field::VoxelField;
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Clock, Phase, Seed, StableId, StreamRng};
+use bevy_ecs::change_detection::{ContiguousMut, Tick};
 use bevy_ecs::prelude::*;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -90,53 +91,53 @@ impl SimSystem for Move {
                   mut agents: Query<AgentMut, With<Agent>>| {
                 let Some(mut occ) = occupancy else { return };
                 let AgentScratch {
-                    state,
-                    ids,
-                    probes,
-                    flags,
-                    ..
+                    ids, probes, flags, ..
                 } = &mut *buffers;
-                state.clear();
-                ids.clear();
-                for (id, pos, h, _) in agents.contiguous_iter().expect(DENSE) {
-                    gather(ids, id.len(), |i| id[i].0);
-                    gather(state, id.len(), |i| (pos[i].0, h[i].0));
-                }
-                let n = ids.len();
                 let (seed, step) = (seed.0, clock.step);
-                // 1. Every agent's plan, in parallel: it depends only on the agent.
-                probes.resize(n, [NO_PROBE; 2]);
-                probes
-                    .par_chunks_mut(CHUNK)
-                    .zip(state.par_chunks(CHUNK))
-                    .zip(ids.par_chunks(CHUNK))
-                    .for_each(|((probes, state), ids)| {
-                        for ((pr, &(pos, h)), &id) in probes.iter_mut().zip(state).zip(ids) {
-                            let mut rng = StreamRng::new(seed, id, step);
-                            *pr = match plan(&p, &field, pos, h, &mut rng) {
-                                Plan::Probe { from, to, .. } => [from as u32, to as u32],
-                                Plan::Done(..) => [NO_PROBE; 2],
-                            };
+                // 1. Every agent's plan, in parallel: it depends only on the agent, read from
+                // its components in place.
+                probes.clear();
+                for (id, pos, h, _) in agents.contiguous_iter().expect(DENSE) {
+                    gather(probes, id.len(), |i| {
+                        let mut rng = StreamRng::new(seed, id[i].0, step);
+                        match plan(&p, &field, pos[i].0, h[i].0, &mut rng) {
+                            Plan::Probe { from, to, .. } => [from as u32, to as u32],
+                            Plan::Done(_, _, true) => IN_VOXEL,
+                            Plan::Done(..) => [NO_PROBE; 2],
                         }
                     });
+                }
+                let n = probes.len();
                 // 2. The occupancy probes one agent at a time in stable-id order: who takes a
                 // contested voxel never depends on scheduling. Only this loop is serial; the
                 // grid is a bitmap, so it stays in cache (prefetching the words of the agent 16
                 // places ahead was measured: 10 % more main-thread time, no gain).
                 flags.clear();
                 flags.resize(n, false);
-                let sorted = if n <= CHUNK {
-                    ids.is_sorted_by(|a, b| a < b)
-                } else {
-                    ids.par_windows(2).all(|w| w[0] < w[1])
-                };
+                let mut sorted = true;
+                let mut last: Option<StableId> = None;
+                for (id, ..) in agents.contiguous_iter().expect(DENSE) {
+                    let ascending = if id.len() <= CHUNK {
+                        id.is_sorted_by(|a, b| a < b)
+                    } else {
+                        id.par_windows(2).all(|w| w[0] < w[1])
+                    };
+                    sorted &= ascending && last.zip(id.first()).is_none_or(|(l, f)| l < *f);
+                    last = id.last().copied().or(last);
+                }
                 // Despawns (population shrinkage) reorder the component table; the id order
                 // is then sorted once and kept while the table holds the same agents.
-                if !sorted && by_id_of.as_slice() != ids.as_slice() {
-                    by_id.clear();
-                    by_id.extend(0..n as u32);
-                    by_id.sort_unstable_by_key(|&i| ids[i as usize]);
-                    by_id_of.clone_from(ids);
+                if !sorted {
+                    ids.clear();
+                    for (id, ..) in agents.contiguous_iter().expect(DENSE) {
+                        gather(ids, id.len(), |i| id[i].0);
+                    }
+                    if by_id_of.as_slice() != ids.as_slice() {
+                        by_id.clear();
+                        by_id.extend(0..n as u32);
+                        by_id.sort_unstable_by_key(|&i| ids[i as usize]);
+                        by_id_of.clone_from(ids);
+                    }
                 }
                 let mut probe = |i: usize| {
                     let [from, to] = probes[i];
@@ -155,39 +156,29 @@ impl SimSystem for Move {
                 } else {
                     by_id.iter().for_each(|&i| probe(i as usize));
                 }
-                // 3. Every agent's outcome, in parallel: the plan again (it is a pure function
-                // of the agent and its stream) resolved by the probe. A probe that found its
-                // voxel free moves the agent to the plan's target with the plan's heading,
-                // which are [`advance`]'s: no stream, no voxel lookups.
+                // 3. Every agent's outcome, in parallel, written into its components: the plan
+                // again (it is a pure function of the agent and its stream) resolved by the
+                // probe. A step into a free voxel or within the agent's own voxel takes the
+                // plan's target and heading, which are [`advance`]'s: no stream, no voxel
+                // lookups.
                 let size = grid_size(&field);
-                state
-                    .par_chunks_mut(CHUNK)
-                    .zip(flags.par_chunks_mut(CHUNK))
-                    .zip(ids.par_chunks(CHUNK).zip(probes.par_chunks(CHUNK)))
-                    .for_each(|((state, flags), (ids, probes))| {
-                        for ((s, f), (&id, pr)) in
-                            state.iter_mut().zip(flags).zip(ids.iter().zip(probes))
-                        {
-                            let free = pr[0] != NO_PROBE && !*f;
-                            let (pos, h, moved) = match advance(&p, size, s.0, s.1) {
-                                Ok((target, h)) if free => (target, h, true),
-                                _ => {
-                                    let mut rng = StreamRng::new(seed, id, step);
-                                    let plan = plan(&p, &field, s.0, s.1, &mut rng);
-                                    resolve(plan, s.0, *f, &mut rng)
-                                }
-                            };
-                            *s = (pos, h);
-                            *f = moved;
-                        }
-                    });
                 let mut at = 0;
                 for (id, pos, h, moved) in agents.contiguous_iter_mut().expect(DENSE) {
-                    let (state, flags) = (&state[at..at + id.len()], &flags[at..at + id.len()]);
-                    write_back(pos, |i| Position(state[i].0));
-                    write_back(h, |i| Heading(state[i].1));
-                    write_back(moved, |i| Moved(flags[i]));
+                    let rows = at..at + id.len();
+                    let (probes, flags) = (&probes[rows.clone()], &flags[rows]);
                     at += id.len();
+                    write_outcomes((pos, h, moved), |i, pos, h| {
+                        let (pr, taken) = (probes[i], flags[i]);
+                        let moves = (pr[0] != NO_PROBE && !taken) || pr == IN_VOXEL;
+                        match advance(&p, size, pos, h) {
+                            Ok((target, h)) if moves => (target, h, true),
+                            _ => {
+                                let mut rng = StreamRng::new(seed, id[i].0, step);
+                                let plan = plan(&p, &field, pos, h, &mut rng);
+                                resolve(plan, pos, taken, &mut rng)
+                            }
+                        }
+                    });
                 }
                 stats.agent_steps += n as u64;
                 stats.steps += 1;
@@ -202,6 +193,51 @@ impl SimSystem for Move {
 /// Agents per parallel work item (fixed, so the split never depends on the thread count).
 const CHUNK: usize = 4096;
 
+/// The components of one table's agents: position, heading and whether it moved.
+type Columns<'w> = (
+    ContiguousMut<'w, Position>,
+    ContiguousMut<'w, Heading>,
+    ContiguousMut<'w, Moved>,
+);
+
+/// Writes `outcome(row, position, heading)` = (position, heading, moved) of every row of one
+/// table into its components wherever it differs from the stored value, marking just those
+/// changed at the system's tick (as [`write_back`](super::agent::write_back) does), in
+/// parallel chunks of rows. The position and heading are read from the same rows: the
+/// components are updated in place, without copies of the agents' state.
+fn write_outcomes(
+    (pos, h, moved): Columns<'_>,
+    outcome: impl Fn(usize, Vec3, Vec3) -> (Vec3, Vec3, bool) + Sync,
+) {
+    let now = pos.this_run_tick();
+    let (pv, mut pt) = ContiguousMut::bypass_change_detection_split(pos);
+    let (hv, mut ht) = ContiguousMut::bypass_change_detection_split(h);
+    let (mv, mut mt) = ContiguousMut::bypass_change_detection_split(moved);
+    let rows = |first: usize,
+                (pv, pt): (&mut [Position], &mut [Tick]),
+                (hv, ht): (&mut [Heading], &mut [Tick]),
+                (mv, mt): (&mut [Moved], &mut [Tick])| {
+        for k in 0..pv.len() {
+            let (p, hd, m) = outcome(first + k, pv[k].0, hv[k].0);
+            set_changed(&mut pv[k], &mut pt[k], Position(p), now);
+            set_changed(&mut hv[k], &mut ht[k], Heading(hd), now);
+            set_changed(&mut mv[k], &mut mt[k], Moved(m), now);
+        }
+    };
+    let (pt, ht, mt) = (pt.changed_mut(), ht.changed_mut(), mt.changed_mut());
+    if pv.len() <= CHUNK {
+        // one chunk: no hand-off to the pool (see `gather`)
+        rows(0, (pv, pt), (hv, ht), (mv, mt));
+        return;
+    }
+    pv.par_chunks_mut(CHUNK)
+        .zip(pt.par_chunks_mut(CHUNK))
+        .zip(hv.par_chunks_mut(CHUNK).zip(ht.par_chunks_mut(CHUNK)))
+        .zip(mv.par_chunks_mut(CHUNK).zip(mt.par_chunks_mut(CHUNK)))
+        .enumerate()
+        .for_each(|(c, ((p, h), m))| rows(c * CHUNK, p, h, m));
+}
+
 /// The query data the motor stage writes.
 pub type AgentMut = (
     &'static StableId,
@@ -213,7 +249,8 @@ pub type AgentMut = (
 /// What one agent's motor step comes to before the occupancy grid is looked at.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Plan {
-    /// Decided without the grid: (position, heading, moved).
+    /// Decided without the grid: (position, heading, moved). `moved` only for a step within
+    /// the agent's voxel, whose position and heading are then [`advance`]'s.
     Done(Vec3, Vec3, bool),
     /// Step from voxel `from` to `target` (in voxel `to`, another voxel) with heading `heading`
     /// if `to` is free; otherwise stay and take a random heading.
