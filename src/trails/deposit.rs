@@ -74,8 +74,8 @@ const SLABS: usize = 64;
 /// serial pass.
 pub const SKIP: u32 = u32::MAX;
 
-/// Entries per parallel work item of [`deposit`]'s count (fixed, so the split never depends
-/// on the thread count).
+/// Entries per parallel work item of [`deposit`]'s bucketing (fixed, so the split never
+/// depends on the thread count).
 const CHUNK: usize = 16384;
 
 /// Add `amount` at every voxel of `voxels` (a voxel listed twice gets it twice; [`SKIP`]
@@ -86,10 +86,20 @@ const CHUNK: usize = 16384;
 /// be bucketed by slab of the field (a counting sort) and the slabs filled in parallel: each
 /// slab is 1/64 to 1/32 of the field, so its random writes hit cache instead of memory, where
 /// visiting the agents in id order wrote all over the field. Slabs are a power of two voxels
-/// long, so a voxel's slab is a shift, not a division. The count runs in parallel chunks
-/// (integer sums, the same for any split); only the placing into buckets is serial, one
-/// branch-free pass with the skipped entries in a last bucket of their own.
+/// long, so a voxel's slab is a shift, not a division. Each chunk of [`CHUNK`] entries is
+/// bucketed on its own, in parallel, into its own span of `bucketed` (the skipped entries in a
+/// last bucket of their own); a slab then takes its bucket from every chunk's span, found by
+/// binary search since a span is sorted by bucket. No pass over all entries is serial; a
+/// single chunk is added directly.
 pub fn deposit(values: &mut [f32], voxels: &[u32], bucketed: &mut Vec<u32>, amount: f32) {
+    if voxels.len() <= CHUNK {
+        // One chunk is added on the calling thread, without buckets: no hand-off to the pool
+        // for small populations, whose deposits are few.
+        for &v in voxels.iter().filter(|&&v| v != SKIP) {
+            values[v as usize] += amount;
+        }
+        return;
+    }
     let slab = values.len().div_ceil(SLABS).max(1).next_power_of_two();
     let shift = slab.trailing_zeros();
     let bucket = |v: u32| {
@@ -99,44 +109,38 @@ pub fn deposit(values: &mut [f32], voxels: &[u32], bucketed: &mut Vec<u32>, amou
             v as usize >> shift
         }
     };
-    // start[b + 1] counts bucket b's entries; bucket SLABS holds the skipped ones.
-    let count = |chunk: &[u32]| {
-        let mut count = [0usize; SLABS + 2];
-        for &v in chunk {
-            count[bucket(v) + 1] += 1;
-        }
-        count
-    };
-    // One chunk is counted on the calling thread: no hand-off to the pool for small
-    // populations.
-    let mut start = if voxels.len() <= CHUNK {
-        count(voxels)
-    } else {
-        voxels.par_chunks(CHUNK).map(count).reduce(
-            || [0usize; SLABS + 2],
-            |mut a, b| {
-                a.iter_mut().zip(b).for_each(|(a, b)| *a += b);
-                a
-            },
-        )
-    };
-    for s in 0..=SLABS {
-        start[s + 1] += start[s];
-    }
+    // Each chunk's entries in bucket order (stable), into its own span.
     bucketed.resize(voxels.len(), 0);
-    let mut next = start;
-    for &v in voxels {
-        let b = bucket(v);
-        bucketed[next[b]] = v;
-        next[b] += 1;
-    }
+    bucketed
+        .par_chunks_mut(CHUNK)
+        .zip(voxels.par_chunks(CHUNK))
+        .for_each(|(span, chunk)| {
+            // next[b + 1] counts bucket b's entries, then next[b] is where its next one goes.
+            let mut next = [0usize; SLABS + 2];
+            for &v in chunk {
+                next[bucket(v) + 1] += 1;
+            }
+            for b in 0..=SLABS {
+                next[b + 1] += next[b];
+            }
+            for &v in chunk {
+                let b = bucket(v);
+                span[next[b]] = v;
+                next[b] += 1;
+            }
+        });
+    let bucketed = &bucketed[..];
     values
         .par_chunks_mut(slab)
         .enumerate()
-        .for_each(|(s, chunk)| {
+        .for_each(|(s, values)| {
             let base = s * slab;
-            for &v in &bucketed[start[s]..start[s + 1]] {
-                chunk[v as usize - base] += amount;
+            for span in bucketed.chunks(CHUNK) {
+                let from = span.partition_point(|&v| bucket(v) < s);
+                let to = from + span[from..].partition_point(|&v| bucket(v) == s);
+                for &v in &span[from..to] {
+                    values[v as usize - base] += amount;
+                }
             }
         });
 }
