@@ -287,9 +287,16 @@ impl SenseKernel {
     ) {
         slots.resize_with(agents.len(), HeadingSlot::default);
         let slots = &slots[..];
-        order.par_chunks(CHUNK).for_each(|chunk| {
+        let run = |chunk: &[u32]| {
             self.run_chunk(field, agents, chunk, |k, h| slots[chunk[k] as usize].set(h))
-        });
+        };
+        if order.len() <= CHUNK {
+            // one chunk: no hand-off to the pool (a wake-up and a wait from the calling thread,
+            // which dominates small populations stepped thousands of times)
+            run(order);
+        } else {
+            order.par_chunks(CHUNK).for_each(run);
+        }
     }
 
     /// New headings of the agents `order[k]`, written to `out[k]` (in visiting order).
