@@ -120,7 +120,14 @@ impl VoxelField {
         if p.x < 0.0 || p.y < 0.0 || p.z < 0.0 {
             return None;
         }
-        let (x, y, z) = (p.x as usize, p.y as usize, p.z as usize);
+        // Through `u32`: the truncation of `as usize` below 2^32 (and saturated above it, off
+        // any grid of fewer than 2^32 voxels per axis) in about half the instructions (8 not
+        // 15 per axis on x86-64, which converts floats to signed integers only).
+        let (x, y, z) = (
+            p.x as u32 as usize,
+            p.y as u32 as usize,
+            p.z as u32 as usize,
+        );
         (x < self.dims[0] && y < self.dims[1] && z < self.dims[2]).then(|| self.index(x, y, z))
     }
     /// Whether voxel `i` is inside the domain mask (always true without a mask).
