@@ -151,14 +151,15 @@ pub(crate) fn set_changed<T: PartialEq>(v: &mut T, tick: &mut Tick, x: T, now: T
 }
 
 /// Working arrays of the trails kernels, shared by `Sense`, `Move` and `Deposit` so that each
-/// buffer exists once and no step allocates. They are gathered from the components at every
-/// system run and written back to them: the components stay the truth, these are never read
-/// across systems.
+/// buffer exists once and no step allocates. They are made from the components at every
+/// system run, and results reach the components by writing back to them: the components
+/// stay the truth, these are never read across systems.
 ///
-/// Why gathered arrays and not per-entity work: the kernels visit agents in an order of their
-/// own (voxel order for sensing, parallel chunks for the motor's plan), which a query cannot
-/// give; gathering 1 M agents is one linear pass over the component table's columns, split
-/// into parallel chunks ([`gather`]), and so is the write-back ([`write_back`]).
+/// Why gathered arrays and not per-entity work: sensing visits agents in an order of its own
+/// (voxel order), which a query cannot give; gathering 1 M agents is one linear pass over the
+/// component table's columns, split into parallel chunks ([`gather`]), and so is the
+/// write-back ([`write_back`]). The motor visits agents in table order, so it reads and
+/// writes the columns in place and keeps only its per-agent probes and flags here.
 #[derive(Resource, Debug, Default)]
 pub(crate) struct AgentScratch {
     /// (position, heading) per agent, in query order.
