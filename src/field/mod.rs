@@ -4,6 +4,7 @@
 //! See [`VoxelField`] for the layout and [`Diffuse`] for the kernel; [`FieldPlugin`] registers
 //! the `Diffuse` behaviour.
 
+pub mod coverage;
 pub mod diffuse;
 pub mod grid;
 pub mod outputs;

@@ -3,6 +3,7 @@
 
 use super::layout::{FACE_MARGIN, cues_near_faces};
 use crate::field::VoxelField;
+use crate::field::coverage::ball_coverage;
 use crate::scene::Region;
 use crate::sim::registry::{Need, SimSpawner, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{IdAllocator, Phase, StableId};
@@ -24,7 +25,9 @@ pub enum CueSpec {
         #[serde(default = "one")]
         weight: f32,
     },
-    /// Voxels whose centres lie in a ball.
+    /// A ball: each voxel it overlaps gets its share of the ball's volume (in voxels^3), so
+    /// a sphere emits stimulus x weight x 4/3 pi radius^3 per step in total wherever its
+    /// centre falls in its voxel; a ball smaller than a voxel emits less than a `Point`.
     Sphere {
         /// Centre, m.
         center: [f32; 3],
@@ -68,7 +71,8 @@ impl CueSpec {
             CueSpec::Box { min, max, .. } => (Vec3::from(min) + Vec3::from(max)) / 2.0,
         }
     }
-    /// Amount added to each covered voxel per step.
+    /// Amount per step added to each covered voxel (`Point`, `Box`), or per voxel^3 of the
+    /// ball (`Sphere`): stimulus x weight [field units].
     pub fn emission(&self) -> f32 {
         match *self {
             CueSpec::Point {
@@ -90,20 +94,28 @@ impl CueSpec {
             CueSpec::Box { min, max, .. } => (Vec3::from(max) - Vec3::from(min)).length() / 2.0,
         }
     }
-    fn voxels(&self, field: &VoxelField) -> Vec<usize> {
+    /// The voxels fed and the amount each gets per step (ascending voxels).
+    fn feeds(&self, field: &VoxelField) -> (Vec<usize>, Vec<f32>) {
+        let e = self.emission();
+        let whole = |v: Vec<usize>| {
+            let n = v.len();
+            (v, vec![e; n])
+        };
         match *self {
-            CueSpec::Point { at, .. } => field
-                .index_of(field.to_voxel(Vec3::from(at)))
-                .into_iter()
-                .collect(),
+            CueSpec::Point { at, .. } => whole(
+                field
+                    .index_of(field.to_voxel(Vec3::from(at)))
+                    .into_iter()
+                    .collect(),
+            ),
             CueSpec::Sphere { center, radius, .. } => {
-                let mut v = field.voxels_in(&Region::Sphere { center, radius });
-                if v.is_empty() {
-                    v.extend(field.index_of(field.to_voxel(Vec3::from(center))));
-                }
-                v
+                let centre = field.to_voxel(Vec3::from(center));
+                ball_coverage(field, centre, radius / field.voxel_size())
+                    .into_iter()
+                    .map(|(i, v)| (i, e * v))
+                    .unzip()
             }
-            CueSpec::Box { min, max, .. } => field.voxels_in(&Region::Box { min, max }),
+            CueSpec::Box { min, max, .. } => whole(field.voxels_in(&Region::Box { min, max })),
         }
     }
     /// A message starts with the path of the offending value inside the cue (`at.y`,
@@ -140,6 +152,8 @@ pub struct Cue {
     pub spec: CueSpec,
     /// Voxels fed each step, ascending.
     pub voxels: Vec<usize>,
+    /// Amount added to each of `voxels` per step [field units].
+    pub amounts: Vec<f32>,
 }
 
 crate::sim_params! {
@@ -194,9 +208,13 @@ impl SimSpawner for Cues {
             let field = world.resource::<VoxelField>();
             self.cues
                 .iter()
-                .map(|spec| Cue {
-                    spec: spec.clone(),
-                    voxels: spec.voxels(field),
+                .map(|spec| {
+                    let (voxels, amounts) = spec.feeds(field);
+                    Cue {
+                        spec: spec.clone(),
+                        voxels,
+                        amounts,
+                    }
                 })
                 .collect()
         };
@@ -209,7 +227,8 @@ impl SimSpawner for Cues {
 }
 
 crate::sim_params! {
-/// `EmitCues()`: every cue adds stimulus x weight to its voxels each step.
+/// `EmitCues()`: every cue adds stimulus x weight to its voxels each step (a sphere in
+/// proportion to each voxel's share of its volume).
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EmitCues {}
@@ -218,7 +237,8 @@ pub struct EmitCues {}
 impl SimSystem for EmitCues {
     const NAME: &'static str = "EmitCues";
     const PHASE: Phase = Phase::Emit;
-    const DOC: &'static str = "Cues add stimulus x weight to their voxels every step.";
+    const DOC: &'static str =
+        "Cues add stimulus x weight to their voxels every step (spheres by covered volume).";
     fn needs(&self, _world: &World) -> Vec<Need> {
         vec![Need {
             what: "cues",
@@ -233,9 +253,8 @@ impl SimSystem for EmitCues {
                 sorted.sort_by_key(|(id, _)| **id);
                 let data = field.values_mut();
                 for (_, cue) in sorted {
-                    let e = cue.spec.emission();
-                    for &i in &cue.voxels {
-                        data[i] += e;
+                    for (&i, &a) in cue.voxels.iter().zip(&cue.amounts) {
+                        data[i] += a;
                     }
                 }
             },

@@ -105,28 +105,12 @@ fn part(var: &str, default: &str) -> String {
 /// the layout's population rules.
 fn scene_in(cues: &[DVec3], dims: [usize; 3]) -> String {
     let cue = part("STEINER_STUDY_CUE", "");
-    let equal = std::env::var("STEINER_STUDY_EQUAL_CUES").is_ok();
     let spheres: Vec<String> = cues
         .iter()
         .map(|c| {
             let w = (*c * VOXEL * 1e4).round() / 1e4;
-            let v = w / VOXEL;
-            let mut n = 0;
-            for z in (v.z as i64 - 2)..=(v.z as i64 + 2) {
-                for y in (v.y as i64 - 2)..=(v.y as i64 + 2) {
-                    for x in (v.x as i64 - 2)..=(v.x as i64 + 2) {
-                        let d = DVec3::new(x as f64, y as f64, z as f64) + 0.5 - v;
-                        n += (d.length_squared() <= 1.0) as usize;
-                    }
-                }
-            }
-            let weight = if equal {
-                format!(", weight: {:.4}", 4.18879 / n.max(1) as f64)
-            } else {
-                String::new()
-            };
             format!(
-                "Sphere(center: ({:.4}, {:.4}, {:.4}), radius: 0.05{weight}{cue})",
+                "Sphere(center: ({:.4}, {:.4}, {:.4}), radius: 0.05{cue})",
                 w.x, w.y, w.z
             )
         })

@@ -8,6 +8,7 @@
 mod agents;
 mod angles;
 mod convergence;
+mod cue_emission;
 mod deposit;
 mod field_diffuse;
 mod kernels;
