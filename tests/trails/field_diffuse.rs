@@ -139,3 +139,52 @@ fn unit_rate_equal_weights_is_the_27_mean() {
     let got = f.values()[f.index(x, y, z)];
     assert!((got - s / 27.0).abs() < 1e-5, "{got} vs {}", s / 27.0);
 }
+
+/// Steady field of a unit point source at the centre voxel of a 33^3 absorbing grid under
+/// `d` (300 steps: 0.9^300 of the start is left), and the ratios of its values at pairs of
+/// lattice offsets at the same distance from the source, an axis and an off-axis direction:
+/// (3,0,0)/(2,2,1), (5,0,0)/(4,3,0), (6,0,0)/(4,4,2), (7,0,0)/(6,3,2) (off-axis over axis).
+fn point_source_ratios(d: &Diffuse) -> [f32; 4] {
+    let n = 33;
+    let mut f = VoxelField::new([n; 3], 1.0, Vec3::ZERO, Boundary::Absorbing);
+    let c = n / 2;
+    let centre = f.index(c, c, c);
+    for _ in 0..300 {
+        f.values_mut()[centre] += 1.0;
+        f.diffuse(d.coefficients());
+    }
+    let at = |o: [usize; 3]| f.values()[f.index(c + o[0], c + o[1], c + o[2])];
+    [
+        ([3, 0, 0], [2, 2, 1]),
+        ([5, 0, 0], [4, 3, 0]),
+        ([6, 0, 0], [4, 4, 2]),
+        ([7, 0, 0], [6, 3, 2]),
+    ]
+    .map(|(axis, off)| at(off) / at(axis))
+}
+
+#[test]
+fn isotropic_weights_give_a_round_steady_field() {
+    // Faces 14, edges 3, corners 1: the 27-point Laplacian whose leading error term is
+    // isotropic (sum w x^4 = 3 sum w x^2 y^2; Patra & Karttunen 2006, Numer. Methods Partial
+    // Differ. Equ. 22, 936): the steady field of a point source under diffusion and
+    // evaporation depends on the distance only, to 2 % from 3 voxels out.
+    let iso = Diffuse {
+        face: 14.0,
+        edge: 3.0,
+        corner: 1.0,
+        ..Default::default()
+    };
+    let r = point_source_ratios(&iso);
+    assert!(r.iter().all(|x| (x - 1.0).abs() < 0.02), "{r:?}");
+    // Equal weights (the 3x3x3 mean) put 8-20 % more off the axes at the same distance:
+    // trails along diagonals spread their field farther than along axes.
+    let mean = Diffuse {
+        face: 1.0,
+        edge: 1.0,
+        corner: 1.0,
+        ..Default::default()
+    };
+    let r = point_source_ratios(&mean);
+    assert!(r.iter().all(|x| *x > 1.05), "{r:?}");
+}
