@@ -2,6 +2,7 @@
 //! strongest sensor (Jones 2010 sensory stage, in 3D after Physarealm).
 
 use super::agent::{Agent, AgentScratch, DENSE, Heading, Position, gather, write_back};
+use super::sampling::{Sampling, sample_trilinear};
 use super::sensor::SensorCone;
 #[cfg(doc)]
 use super::sensor::{best, turn};
@@ -31,6 +32,8 @@ pub struct Sense {
     pub threshold: f32,
     /// Re-sort the agents by voxel for memory locality every this many steps; 0 = never [steps].
     pub sort_every: u32,
+    /// How a sensor reads the field: `Nearest` (its voxel) or `Trilinear` [Nearest].
+    pub sampling: Sampling,
 }
 }
 
@@ -43,6 +46,7 @@ impl Default for Sense {
             turn_deg: 45.0,
             threshold: 0.0,
             sort_every: 8,
+            sampling: Sampling::Nearest,
         }
     }
 }
@@ -187,6 +191,8 @@ pub struct SenseKernel {
     /// The first 17 local sensor directions by component (x, y, z), zero-padded: what
     /// [`cone_voxels`](Self::cone_voxels) reads one sensor at a time.
     soa: [[f32; 17]; 3],
+    /// How the sensors read the field.
+    sampling: Sampling,
 }
 
 /// Agents per parallel work item (fixed, so the split never depends on the thread count).
@@ -217,6 +223,7 @@ impl SenseKernel {
             threshold: p.threshold,
             turn_cs,
             soa,
+            sampling: p.sampling,
         }
     }
 
@@ -234,16 +241,31 @@ impl SenseKernel {
     /// taking [`best`] and applying [`turn`], in one pass without the sample array.
     #[inline]
     pub fn sense_one(&self, field: &VoxelField, pos: Vec3, w: Vec3) -> Vec3 {
+        match self.sampling {
+            Sampling::Nearest => self.sense_one_by(field, pos, w, sample),
+            Sampling::Trilinear => self.sense_one_by(field, pos, w, sample_trilinear),
+        }
+    }
+
+    /// [`sense_one`](Self::sense_one) with the sensors read by `read`.
+    #[inline(always)]
+    fn sense_one_by(
+        &self,
+        field: &VoxelField,
+        pos: Vec3,
+        w: Vec3,
+        read: impl Fn(&VoxelField, Vec3) -> f32,
+    ) -> Vec3 {
         let (u, v) = super::sensor::frame(w);
         let k = self.cone.len().min(64);
         let local = &self.cone.local[..k];
         let d = local[0];
         let mut best_dir = d.x * u + d.y * v + d.z * w;
-        let mut best_val = sample(field, pos + best_dir * self.offset);
+        let mut best_val = read(field, pos + best_dir * self.offset);
         let mut b = 0;
         for (j, d) in local.iter().enumerate().skip(1) {
             let dir = d.x * u + d.y * v + d.z * w;
-            let s = sample(field, pos + dir * self.offset);
+            let s = read(field, pos + dir * self.offset);
             // Strict `>`: ties keep the earlier sensor, as `best` does.
             if s > best_val {
                 best_val = s;
@@ -323,8 +345,9 @@ impl SenseKernel {
         mut emit: impl FnMut(usize, Vec3),
     ) {
         let k = self.cone.len().min(64);
-        if field.len() >= OUTSIDE as usize || k > 17 {
-            // Grids beyond u32 indices and cones beyond the usual 17 sensors: one pass.
+        if field.len() >= OUTSIDE as usize || k > 17 || self.sampling != Sampling::Nearest {
+            // Grids beyond u32 indices, cones beyond the usual 17 sensors and interpolated
+            // readings: one pass.
             for (j, &i) in chunk.iter().enumerate() {
                 let (p, w) = agents[i as usize];
                 emit(j, self.sense_one(field, p, w));

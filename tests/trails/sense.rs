@@ -96,3 +96,30 @@ fn walls_repel_and_periodic_wraps() {
     }
     assert_eq!(floor_i64(f32::NAN), f32::NAN.floor() as i64);
 }
+
+#[test]
+fn trilinear_sampling_reproduces_a_linear_field() {
+    use deep_trails::trails::sampling::sample_trilinear;
+    // f = 1 + 0.5 x - 0.25 y + 2 z at the voxel centres (x + 0.5, ...): trilinear
+    // interpolation is exact for a linear function between the centres, and equals the voxel
+    // value at a centre.
+    let mut f = VoxelField::new([6, 5, 4], 1.0, Vec3::ZERO, Boundary::Closed);
+    let lin = |p: Vec3| 1.0 + 0.5 * p.x - 0.25 * p.y + 2.0 * p.z;
+    for i in 0..f.len() {
+        let [x, y, z] = f.coords(i);
+        f.values_mut()[i] = lin(Vec3::new(x as f32, y as f32, z as f32) + 0.5);
+    }
+    for p in [
+        Vec3::new(0.5, 0.5, 0.5),
+        Vec3::new(2.5, 3.5, 1.5),
+        Vec3::new(1.3, 2.9, 2.2),
+        Vec3::new(4.99, 0.51, 3.49),
+    ] {
+        let s = sample_trilinear(&f, p);
+        assert!((s - lin(p)).abs() < 1e-5, "{p}: {s} against {}", lin(p));
+    }
+    // Within half a voxel of a face, the corners off the grid read -1 (walls repel).
+    let s = sample_trilinear(&f, Vec3::new(0.25, 2.5, 1.5));
+    let inside = lin(Vec3::new(0.5, 2.5, 1.5));
+    assert!((s - (0.75 * inside - 0.25)).abs() < 1e-5, "{s}");
+}
