@@ -192,7 +192,7 @@ fn density_spawn(layout: &CueLayout, density: f64) -> String {
     balls.join(", ")
 }
 
-fn run_in(cues: &[DVec3], seed: u64, dims: [usize; 3]) -> NetworkReport {
+pub(crate) fn run_in(cues: &[DVec3], seed: u64, dims: [usize; 3]) -> NetworkReport {
     run_dumping(cues, seed, dims, None)
 }
 
@@ -227,7 +227,7 @@ fn run_dumping(
 }
 
 /// The checks against the exact Steiner tree of the cues; `Err` says what failed.
-fn check(cues: &[DVec3], r: &NetworkReport) -> Result<(), String> {
+pub(crate) fn check(cues: &[DVec3], r: &NetworkReport) -> Result<(), String> {
     let tree = steiner_minimal_tree(cues);
     let smt = tree.length() * VOXEL;
     let (least, most) = (tree.junctions(JUNCTION_RESOLUTION), tree.junctions(1.0));
@@ -492,6 +492,31 @@ fn generated_layouts_converge() {
 /// All on seed 1; on seed 2 (`STEINER_STUDY_SEED=2`) rate 1 and rate 0.5 both pass 9 / 20, so
 /// over the two seeds rate 0.5 passes 19 of 40 against 17: within the shuffling, and the
 /// layout defaults stay.
+///
+/// The cubic lattice does not orient the network. Three sources of a lattice bias were
+/// checked: the cue spheres' emission (1-voxel spheres counted 2 to 8 voxel centres, so cues
+/// emitted up to 4x apart and off-centre), the diffusion stencil (the equal-weight 3x3x3 mean
+/// puts 8-20 % more of a point source's steady field off the axes than on them at the same
+/// distance, `isotropic_weights_give_a_round_steady_field`) and the sensors' nearest-voxel
+/// readings. `lattice_orientation_study` rotates one three-cue layout (spokes 18, 24 and 30
+/// voxels, 120 degrees apart, tilted 20 degrees out of the lattice planes) about z by 0-75
+/// degrees in 15-degree steps, seeds 1-3: the junction lies within 1 voxel of the Steiner
+/// point at every orientation (mean 0.5-0.9 voxels, the skeleton's quantisation), every angle
+/// within 5 degrees of 120, and the orientation means spread by 0.58 voxels against 0.43 for
+/// the seeds' scatter of a 3-seed mean: no orientation effect beyond the seeds
+/// (one run of the 18, at 75 degrees, left a cue unconnected). On the 20 layouts:
+/// emission by covered volume (now the model's: each voxel a sphere overlaps gets its share
+/// of 4/3 pi r^3) passes 6 / 20 on seed 1 and 10 / 20 on seed 2 (16 of 40, against 17 of 40
+/// before); the isotropic stencil (`Diffuse(face: 14.0, edge: 3.0, corner: 1.0)`, Patra &
+/// Karttunen 2006: the steady field round to 1 %, the diffusion 0.7x) 9 / 20 on seed 1 with
+/// the counted emission (layouts 0, 1, 4, 7, 8, 9, 10, 15, 18) and 9 / 20 with the covered
+/// one (0, 1, 7, 8, 9, 12, 15, 18, 19);
+/// trilinear sensor readings (`Sense(sampling: Trilinear)`, about 3x slower) with the covered
+/// emission 4 of the first 9 layouts (0, 1, 7, 8; the covered emission alone 3, the counted
+/// one 5). Each variant gains and loses a few layouts, the failures stay junction angles
+/// 15-40 degrees off on arms of 10-20 voxels: the misplaced junctions come from the short
+/// arms' interplay (an isolated junction with arms of 18-30 voxels sits right), not from
+/// the lattice.
 #[test]
 #[ignore = "full-size study, about 4 minutes on 2 cores"]
 fn full_size_study() {

@@ -12,6 +12,7 @@ mod cue_emission;
 mod deposit;
 mod field_diffuse;
 mod kernels;
+mod lattice_orientation;
 mod layout;
 mod mask;
 mod motor;
