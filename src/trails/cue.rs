@@ -25,9 +25,8 @@ pub enum CueSpec {
         #[serde(default = "one")]
         weight: f32,
     },
-    /// A ball: each voxel it overlaps gets its share of the ball's volume (in voxels^3), so
-    /// a sphere emits stimulus x weight x 4/3 pi radius^3 per step in total wherever its
-    /// centre falls in its voxel; a ball smaller than a voxel emits less than a `Point`.
+    /// A ball: the voxels whose centres lie in it, or (`Cues(spheres: Volume)`) each voxel
+    /// it overlaps by its share of the ball's volume.
     Sphere {
         /// Centre, m.
         center: [f32; 3],
@@ -71,8 +70,8 @@ impl CueSpec {
             CueSpec::Box { min, max, .. } => (Vec3::from(min) + Vec3::from(max)) / 2.0,
         }
     }
-    /// Amount per step added to each covered voxel (`Point`, `Box`), or per voxel^3 of the
-    /// ball (`Sphere`): stimulus x weight [field units].
+    /// Amount per step added to each covered voxel, or per voxel^3 of a ball covered by
+    /// volume: stimulus x weight [field units].
     pub fn emission(&self) -> f32 {
         match *self {
             CueSpec::Point {
@@ -95,7 +94,7 @@ impl CueSpec {
         }
     }
     /// The voxels fed and the amount each gets per step (ascending voxels).
-    fn feeds(&self, field: &VoxelField) -> (Vec<usize>, Vec<f32>) {
+    fn feeds(&self, field: &VoxelField, spheres: SphereCover) -> (Vec<usize>, Vec<f32>) {
         let e = self.emission();
         let whole = |v: Vec<usize>| {
             let n = v.len();
@@ -108,6 +107,13 @@ impl CueSpec {
                     .into_iter()
                     .collect(),
             ),
+            CueSpec::Sphere { center, radius, .. } if spheres == SphereCover::Centres => {
+                let mut v = field.voxels_in(&Region::Sphere { center, radius });
+                if v.is_empty() {
+                    v.extend(field.index_of(field.to_voxel(Vec3::from(center))));
+                }
+                whole(v)
+            }
             CueSpec::Sphere { center, radius, .. } => {
                 let centre = field.to_voxel(Vec3::from(center));
                 ball_coverage(field, centre, radius / field.voxel_size())
@@ -163,7 +169,22 @@ crate::sim_params! {
 pub struct Cues {
     /// Point(at), Sphere(center, radius) or Box(min, max), each with stimulus and weight [-].
     pub cues: Vec<CueSpec>,
+    /// Which voxels a sphere feeds: `Centres` or `Volume` [Centres].
+    pub spheres: SphereCover,
 }
+}
+
+/// Which voxels a sphere cue feeds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum SphereCover {
+    /// Each voxel whose centre lies in the ball gets stimulus x weight (2 to 8 voxels for a
+    /// ball of radius one voxel, by where its centre falls in its voxel).
+    #[default]
+    Centres,
+    /// Each voxel the ball overlaps gets stimulus x weight x its share of the ball's volume
+    /// (voxels^3): stimulus x weight x 4/3 pi radius^3 in total wherever the centre falls
+    /// ([`ball_coverage`]); a ball smaller than a voxel emits less than a `Point`.
+    Volume,
 }
 
 impl SimSpawner for Cues {
@@ -209,7 +230,7 @@ impl SimSpawner for Cues {
             self.cues
                 .iter()
                 .map(|spec| {
-                    let (voxels, amounts) = spec.feeds(field);
+                    let (voxels, amounts) = spec.feeds(field, self.spheres);
                     Cue {
                         spec: spec.clone(),
                         voxels,
@@ -227,8 +248,8 @@ impl SimSpawner for Cues {
 }
 
 crate::sim_params! {
-/// `EmitCues()`: every cue adds stimulus x weight to its voxels each step (a sphere in
-/// proportion to each voxel's share of its volume).
+/// `EmitCues()`: every cue adds stimulus x weight to its voxels each step (a sphere covered
+/// by volume in proportion to each voxel's share of it).
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EmitCues {}

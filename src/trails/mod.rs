@@ -28,7 +28,7 @@ mod steady;
 
 pub use agent::{Agent, Heading, Moved, Occupancy, Position, TrailsStats};
 pub use analyse_system::Network;
-pub use cue::{Cue, CueSpec, Cues, EmitCues};
+pub use cue::{Cue, CueSpec, Cues, EmitCues, SphereCover};
 pub use deposit::Deposit;
 pub use motor::{Border, Move};
 pub use record::{RecordTrails, Trails};

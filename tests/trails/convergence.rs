@@ -102,15 +102,32 @@ fn part(var: &str, default: &str) -> String {
 /// systems between `EmitCues()` and the analysis) and `STEINER_STUDY_STEPS` replace parts of
 /// it; `STEINER_STUDY_DENSITY` (agents per voxel of the cues' spanning tree length, in place
 /// of the spawn) and `STEINER_STUDY_SHRINK_TO` (the share of them left after `Shrink()`) try
-/// the layout's population rules.
+/// the layout's population rules; `STEINER_STUDY_SPHERES=Volume` covers the cue spheres by
+/// volume (`Cues(spheres: Volume)`).
 fn scene_in(cues: &[DVec3], dims: [usize; 3]) -> String {
     let cue = part("STEINER_STUDY_CUE", "");
+    let equal = std::env::var("STEINER_STUDY_EQUAL_CUES").is_ok();
     let spheres: Vec<String> = cues
         .iter()
         .map(|c| {
             let w = (*c * VOXEL * 1e4).round() / 1e4;
+            let v = w / VOXEL;
+            let mut n = 0;
+            for z in (v.z as i64 - 2)..=(v.z as i64 + 2) {
+                for y in (v.y as i64 - 2)..=(v.y as i64 + 2) {
+                    for x in (v.x as i64 - 2)..=(v.x as i64 + 2) {
+                        let d = DVec3::new(x as f64, y as f64, z as f64) + 0.5 - v;
+                        n += (d.length_squared() <= 1.0) as usize;
+                    }
+                }
+            }
+            let weight = if equal {
+                format!(", weight: {:.4}", 4.18879 / n.max(1) as f64)
+            } else {
+                String::new()
+            };
             format!(
-                "Sphere(center: ({:.4}, {:.4}, {:.4}), radius: 0.05{cue})",
+                "Sphere(center: ({:.4}, {:.4}, {:.4}), radius: 0.05{weight}{cue})",
                 w.x, w.y, w.z
             )
         })
@@ -119,6 +136,9 @@ fn scene_in(cues: &[DVec3], dims: [usize; 3]) -> String {
         "STEINER_STUDY_STEPS",
         &CueLayout::new(cues.to_vec()).run_steps().to_string(),
     );
+    let cover = std::env::var("STEINER_STUDY_SPHERES")
+        .map(|v| format!(", spheres: {v}"))
+        .unwrap_or_default();
     let layout = CueLayout::new(cues.to_vec());
     let spawn = match std::env::var("STEINER_STUDY_DENSITY") {
         Ok(d) => density_spawn(&layout, d.parse().unwrap()),
@@ -145,7 +165,7 @@ fn scene_in(cues: &[DVec3], dims: [usize; 3]) -> String {
         r#"Scene(name: "layout", seed: 1,
     field: Field(dims: ({}, {}, {}), voxel_size: {VOXEL}, boundary: Absorbing),
     stages: [Stage(name: "trails",
-        spawn: [Cues(cues: [{}]), {spawn}],
+        spawn: [Cues(cues: [{}]{cover}), {spawn}],
         run: Steps({steps}),
         systems: [
             EmitCues(),
@@ -505,9 +525,11 @@ fn generated_layouts_converge() {
 /// within 5 degrees of 120, and the orientation means spread by 0.58 voxels against 0.43 for
 /// the seeds' scatter of a 3-seed mean: no orientation effect beyond the seeds
 /// (one run of the 18, at 75 degrees, left a cue unconnected). On the 20 layouts:
-/// emission by covered volume (now the model's: each voxel a sphere overlaps gets its share
-/// of 4/3 pi r^3) passes 6 / 20 on seed 1 and 10 / 20 on seed 2 (16 of 40, against 17 of 40
-/// before); the isotropic stencil (`Diffuse(face: 14.0, edge: 3.0, corner: 1.0)`, Patra &
+/// emission by covered volume (`STEINER_STUDY_SPHERES=Volume`: each voxel a sphere overlaps
+/// gets its share of 4/3 pi r^3) passes 6 / 20 on seed 1 and 10 / 20 on seed 2 (16 of 40,
+/// against 17 of 40 counting centres), and fails the obtuse triangle of
+/// `degenerate_and_non_planar_layouts_converge` (L/SMT 1.15, arms past the outer cues), so
+/// it is not the default; the isotropic stencil (`Diffuse(face: 14.0, edge: 3.0, corner: 1.0)`, Patra &
 /// Karttunen 2006: the steady field round to 1 %, the diffusion 0.7x) 9 / 20 on seed 1 with
 /// the counted emission (layouts 0, 1, 4, 7, 8, 9, 10, 15, 18) and 9 / 20 with the covered
 /// one (0, 1, 7, 8, 9, 12, 15, 18, 19);

@@ -6,15 +6,16 @@ use deep_trails::field::coverage::ball_coverage;
 use deep_trails::sim::Simulation;
 use glam::Vec3;
 
-/// The field after one `EmitCues()` step of one sphere cue of `radius` voxels centred at
-/// `centre` (voxel coordinates) in a 16^3 field of 0.05 m voxels, stimulus 5.
+/// The field after one `EmitCues()` step of one sphere cue covered by volume, of `radius`
+/// voxels centred at `centre` (voxel coordinates) in a 16^3 field of 0.05 m voxels,
+/// stimulus 5.
 fn emitted(centre: Vec3, radius: f32) -> VoxelField {
     let w = centre * 0.05;
     let text = format!(
         r#"Scene(name: "cue", seed: 1,
     field: Field(dims: (16, 16, 16), voxel_size: 0.05, boundary: Closed),
     stages: [Stage(name: "emit",
-        spawn: [Cues(cues: [Sphere(center: ({}, {}, {}), radius: {})])],
+        spawn: [Cues(cues: [Sphere(center: ({}, {}, {}), radius: {})], spheres: Volume)],
         run: Steps(1),
         systems: [EmitCues()])])"#,
         w.x,
