@@ -3,6 +3,7 @@
 
 use super::layout::{FACE_MARGIN, cues_near_faces};
 use crate::field::VoxelField;
+use crate::field::coverage::ball_coverage;
 use crate::scene::Region;
 use crate::sim::registry::{Need, SimSpawner, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{IdAllocator, Phase, StableId};
@@ -24,7 +25,8 @@ pub enum CueSpec {
         #[serde(default = "one")]
         weight: f32,
     },
-    /// Voxels whose centres lie in a ball.
+    /// A ball: the voxels whose centres lie in it, or (`Cues(spheres: Volume)`) each voxel
+    /// it overlaps by its share of the ball's volume.
     Sphere {
         /// Centre, m.
         center: [f32; 3],
@@ -68,7 +70,8 @@ impl CueSpec {
             CueSpec::Box { min, max, .. } => (Vec3::from(min) + Vec3::from(max)) / 2.0,
         }
     }
-    /// Amount added to each covered voxel per step.
+    /// Amount per step added to each covered voxel, or per voxel^3 of a ball covered by
+    /// volume: stimulus x weight [field units].
     pub fn emission(&self) -> f32 {
         match *self {
             CueSpec::Point {
@@ -90,20 +93,35 @@ impl CueSpec {
             CueSpec::Box { min, max, .. } => (Vec3::from(max) - Vec3::from(min)).length() / 2.0,
         }
     }
-    fn voxels(&self, field: &VoxelField) -> Vec<usize> {
+    /// The voxels fed and the amount each gets per step (ascending voxels).
+    fn feeds(&self, field: &VoxelField, spheres: SphereCover) -> (Vec<usize>, Vec<f32>) {
+        let e = self.emission();
+        let whole = |v: Vec<usize>| {
+            let n = v.len();
+            (v, vec![e; n])
+        };
         match *self {
-            CueSpec::Point { at, .. } => field
-                .index_of(field.to_voxel(Vec3::from(at)))
-                .into_iter()
-                .collect(),
-            CueSpec::Sphere { center, radius, .. } => {
+            CueSpec::Point { at, .. } => whole(
+                field
+                    .index_of(field.to_voxel(Vec3::from(at)))
+                    .into_iter()
+                    .collect(),
+            ),
+            CueSpec::Sphere { center, radius, .. } if spheres == SphereCover::Centres => {
                 let mut v = field.voxels_in(&Region::Sphere { center, radius });
                 if v.is_empty() {
                     v.extend(field.index_of(field.to_voxel(Vec3::from(center))));
                 }
-                v
+                whole(v)
             }
-            CueSpec::Box { min, max, .. } => field.voxels_in(&Region::Box { min, max }),
+            CueSpec::Sphere { center, radius, .. } => {
+                let centre = field.to_voxel(Vec3::from(center));
+                ball_coverage(field, centre, radius / field.voxel_size())
+                    .into_iter()
+                    .map(|(i, v)| (i, e * v))
+                    .unzip()
+            }
+            CueSpec::Box { min, max, .. } => whole(field.voxels_in(&Region::Box { min, max })),
         }
     }
     /// A message starts with the path of the offending value inside the cue (`at.y`,
@@ -140,6 +158,8 @@ pub struct Cue {
     pub spec: CueSpec,
     /// Voxels fed each step, ascending.
     pub voxels: Vec<usize>,
+    /// Amount added to each of `voxels` per step [field units].
+    pub amounts: Vec<f32>,
 }
 
 crate::sim_params! {
@@ -149,7 +169,22 @@ crate::sim_params! {
 pub struct Cues {
     /// Point(at), Sphere(center, radius) or Box(min, max), each with stimulus and weight [-].
     pub cues: Vec<CueSpec>,
+    /// Which voxels a sphere feeds: `Centres` or `Volume` [Centres].
+    pub spheres: SphereCover,
 }
+}
+
+/// Which voxels a sphere cue feeds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum SphereCover {
+    /// Each voxel whose centre lies in the ball gets stimulus x weight (2 to 8 voxels for a
+    /// ball of radius one voxel, by where its centre falls in its voxel).
+    #[default]
+    Centres,
+    /// Each voxel the ball overlaps gets stimulus x weight x its share of the ball's volume
+    /// (voxels^3): stimulus x weight x 4/3 pi radius^3 in total wherever the centre falls
+    /// ([`ball_coverage`]); a ball smaller than a voxel emits less than a `Point`.
+    Volume,
 }
 
 impl SimSpawner for Cues {
@@ -194,9 +229,13 @@ impl SimSpawner for Cues {
             let field = world.resource::<VoxelField>();
             self.cues
                 .iter()
-                .map(|spec| Cue {
-                    spec: spec.clone(),
-                    voxels: spec.voxels(field),
+                .map(|spec| {
+                    let (voxels, amounts) = spec.feeds(field, self.spheres);
+                    Cue {
+                        spec: spec.clone(),
+                        voxels,
+                        amounts,
+                    }
                 })
                 .collect()
         };
@@ -209,7 +248,8 @@ impl SimSpawner for Cues {
 }
 
 crate::sim_params! {
-/// `EmitCues()`: every cue adds stimulus x weight to its voxels each step.
+/// `EmitCues()`: every cue adds stimulus x weight to its voxels each step (a sphere covered
+/// by volume in proportion to each voxel's share of it).
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EmitCues {}
@@ -218,7 +258,8 @@ pub struct EmitCues {}
 impl SimSystem for EmitCues {
     const NAME: &'static str = "EmitCues";
     const PHASE: Phase = Phase::Emit;
-    const DOC: &'static str = "Cues add stimulus x weight to their voxels every step.";
+    const DOC: &'static str =
+        "Cues add stimulus x weight to their voxels every step (spheres by covered volume).";
     fn needs(&self, _world: &World) -> Vec<Need> {
         vec![Need {
             what: "cues",
@@ -233,9 +274,8 @@ impl SimSystem for EmitCues {
                 sorted.sort_by_key(|(id, _)| **id);
                 let data = field.values_mut();
                 for (_, cue) in sorted {
-                    let e = cue.spec.emission();
-                    for &i in &cue.voxels {
-                        data[i] += e;
+                    for (&i, &a) in cue.voxels.iter().zip(&cue.amounts) {
+                        data[i] += a;
                     }
                 }
             },

@@ -102,7 +102,8 @@ fn part(var: &str, default: &str) -> String {
 /// systems between `EmitCues()` and the analysis) and `STEINER_STUDY_STEPS` replace parts of
 /// it; `STEINER_STUDY_DENSITY` (agents per voxel of the cues' spanning tree length, in place
 /// of the spawn) and `STEINER_STUDY_SHRINK_TO` (the share of them left after `Shrink()`) try
-/// the layout's population rules.
+/// the layout's population rules; `STEINER_STUDY_SPHERES=Volume` covers the cue spheres by
+/// volume (`Cues(spheres: Volume)`).
 fn scene_in(cues: &[DVec3], dims: [usize; 3], voxel: f64) -> String {
     let cue = part("STEINER_STUDY_CUE", "");
     let equal = std::env::var("STEINER_STUDY_EQUAL_CUES").is_ok();
@@ -135,6 +136,9 @@ fn scene_in(cues: &[DVec3], dims: [usize; 3], voxel: f64) -> String {
         "STEINER_STUDY_STEPS",
         &CueLayout::new(cues.to_vec()).run_steps().to_string(),
     );
+    let cover = std::env::var("STEINER_STUDY_SPHERES")
+        .map(|v| format!(", spheres: {v}"))
+        .unwrap_or_default();
     let layout = CueLayout::new(cues.to_vec());
     let spawn = match std::env::var("STEINER_STUDY_DENSITY") {
         Ok(d) => density_spawn(&layout, d.parse().unwrap(), voxel),
@@ -161,7 +165,7 @@ fn scene_in(cues: &[DVec3], dims: [usize; 3], voxel: f64) -> String {
         r#"Scene(name: "layout", seed: 1,
     field: Field(dims: ({}, {}, {}), voxel_size: {voxel}, boundary: Absorbing),
     stages: [Stage(name: "trails",
-        spawn: [Cues(cues: [{}]), {spawn}],
+        spawn: [Cues(cues: [{}]{cover}), {spawn}],
         run: Steps({steps}),
         systems: [
             EmitCues(),
@@ -208,7 +212,7 @@ fn density_spawn(layout: &CueLayout, density: f64, voxel: f64) -> String {
     balls.join(", ")
 }
 
-fn run_in(cues: &[DVec3], seed: u64, dims: [usize; 3]) -> NetworkReport {
+pub(crate) fn run_in(cues: &[DVec3], seed: u64, dims: [usize; 3]) -> NetworkReport {
     run_dumping(cues, seed, dims, VOXEL, None)
 }
 
@@ -245,7 +249,7 @@ fn run_dumping(
 }
 
 /// The checks against the exact Steiner tree of the cues; `Err` says what failed.
-fn check(cues: &[DVec3], r: &NetworkReport) -> Result<(), String> {
+pub(crate) fn check(cues: &[DVec3], r: &NetworkReport) -> Result<(), String> {
     check_at(cues, r, VOXEL)
 }
 
@@ -557,6 +561,33 @@ fn generated_layouts_converge() {
 /// junction offset over the arm length stays where it was. Not checked yet: whether the
 /// disconnected cues are the analysis's fixed voxel tolerances (`cue_snap`, `cue_tolerance`,
 /// 8 voxels and less, against tubes of 10-11 voxels) or the network's.
+///
+/// The cubic lattice does not orient the network. Three sources of a lattice bias were
+/// checked: the cue spheres' emission (1-voxel spheres counted 2 to 8 voxel centres, so cues
+/// emitted up to 4x apart and off-centre), the diffusion stencil (the equal-weight 3x3x3 mean
+/// puts 8-20 % more of a point source's steady field off the axes than on them at the same
+/// distance, `isotropic_weights_give_a_round_steady_field`) and the sensors' nearest-voxel
+/// readings. `lattice_orientation_study` rotates one three-cue layout (spokes 18, 24 and 30
+/// voxels, 120 degrees apart, tilted 20 degrees out of the lattice planes) about z by 0-75
+/// degrees in 15-degree steps, seeds 1-3: the junction lies within 1 voxel of the Steiner
+/// point at every orientation (mean 0.5-0.9 voxels, the skeleton's quantisation), every angle
+/// within 5 degrees of 120, and the orientation means spread by 0.58 voxels against 0.43 for
+/// the seeds' scatter of a 3-seed mean: no orientation effect beyond the seeds
+/// (one run of the 18, at 75 degrees, left a cue unconnected). On the 20 layouts:
+/// emission by covered volume (`STEINER_STUDY_SPHERES=Volume`: each voxel a sphere overlaps
+/// gets its share of 4/3 pi r^3) passes 6 / 20 on seed 1 and 10 / 20 on seed 2 (16 of 40,
+/// against 17 of 40 counting centres), and fails the obtuse triangle of
+/// `degenerate_and_non_planar_layouts_converge` (L/SMT 1.15, arms past the outer cues), so
+/// it is not the default; the isotropic stencil (`Diffuse(face: 14.0, edge: 3.0, corner: 1.0)`, Patra &
+/// Karttunen 2006: the steady field round to 1 %, the diffusion 0.7x) 9 / 20 on seed 1 with
+/// the counted emission (layouts 0, 1, 4, 7, 8, 9, 10, 15, 18) and 9 / 20 with the covered
+/// one (0, 1, 7, 8, 9, 12, 15, 18, 19);
+/// trilinear sensor readings (`Sense(sampling: Trilinear)`, about 3x slower) with the covered
+/// emission 4 of the first 9 layouts (0, 1, 7, 8; the covered emission alone 3, the counted
+/// one 5). Each variant gains and loses a few layouts, the failures stay junction angles
+/// 15-40 degrees off on arms of 10-20 voxels: the misplaced junctions come from the short
+/// arms' interplay (an isolated junction with arms of 18-30 voxels sits right), not from
+/// the lattice.
 #[test]
 #[ignore = "full-size study, about 4 minutes on 2 cores (a run per layout and seed)"]
 fn full_size_study() {

@@ -8,9 +8,11 @@
 mod agents;
 mod angles;
 mod convergence;
+mod cue_emission;
 mod deposit;
 mod field_diffuse;
 mod kernels;
+mod lattice_orientation;
 mod layout;
 mod mask;
 mod motor;
