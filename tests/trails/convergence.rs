@@ -103,9 +103,14 @@ fn part(var: &str, default: &str) -> String {
 /// it; `STEINER_STUDY_DENSITY` (agents per voxel of the cues' spanning tree length, in place
 /// of the spawn) and `STEINER_STUDY_SHRINK_TO` (the share of them left after `Shrink()`) try
 /// the layout's population rules; `STEINER_STUDY_SPHERES=Volume` covers the cue spheres by
-/// volume (`Cues(spheres: Volume)`).
+/// volume (`Cues(spheres: Volume)`); `STEINER_STUDY_CUE_RADIUS` sets the cue spheres' radius
+/// in voxels (default 1; the analysis takes cues at their sphere's radius plus its tolerance).
 fn scene_in(cues: &[DVec3], dims: [usize; 3], voxel: f64) -> String {
     let cue = part("STEINER_STUDY_CUE", "");
+    let radius = voxel
+        * part("STEINER_STUDY_CUE_RADIUS", "1")
+            .parse::<f64>()
+            .unwrap();
     let equal = std::env::var("STEINER_STUDY_EQUAL_CUES").is_ok();
     let spheres: Vec<String> = cues
         .iter()
@@ -127,7 +132,7 @@ fn scene_in(cues: &[DVec3], dims: [usize; 3], voxel: f64) -> String {
                 String::new()
             };
             format!(
-                "Sphere(center: ({:.4}, {:.4}, {:.4}), radius: {voxel}{weight}{cue})",
+                "Sphere(center: ({:.4}, {:.4}, {:.4}), radius: {radius}{weight}{cue})",
                 w.x, w.y, w.z
             )
         })
@@ -588,6 +593,18 @@ fn generated_layouts_converge() {
 /// 15-40 degrees off on arms of 10-20 voxels: the misplaced junctions come from the short
 /// arms' interplay (an isolated junction with arms of 18-30 voxels sits right), not from
 /// the lattice.
+///
+/// Cue spheres of two voxels' radius instead of one (`STEINER_STUDY_CUE_RADIUS=2`, everything
+/// else the layout defaults, seed 1) pin the trail where the tree bends at a cue: the seven
+/// layouts bending at a cue at 118-149 degrees with a Steiner point beside it and layout 19
+/// (143 degrees) pass 5 of 8 (3, 10, 13, 17, 19; at one voxel none on this seed, 1 of 24 runs
+/// over seeds 1-3), their junctions 1.0-2.5 voxels from the Steiner points (median 3.9 at one
+/// voxel). Over the 20: 12 / 20 (0, 3, 7, 8, 10, 12, 13, 14, 15, 17, 18, 19), against 8. Lost
+/// against one voxel: 1 (an angle 20.5 degrees off), 6 (three cues keep a loop, L/SMT 1.78)
+/// and 9 (one junction short); 4 grows past the tree (L/SMT 1.24). The bigger sphere changes
+/// the cue's footprint (33 voxels against 2-8), its total emission (about 8x; a 4x stimulus
+/// at one voxel passed 9 / 20, so the total alone does not do it) and the analysis's reach
+/// around the cue together; which of them pins the tube is not yet separated.
 #[test]
 #[ignore = "full-size study, about 4 minutes on 2 cores (a run per layout and seed)"]
 fn full_size_study() {
