@@ -18,8 +18,8 @@ pub enum CueSpec {
     Point {
         /// Position, m.
         at: [f32; 3],
-        /// Stimulus per step (default 5).
-        #[serde(default = "five")]
+        /// Stimulus per step and covered voxel (default [`DEFAULT_STIMULUS`], 30).
+        #[serde(default = "default_stimulus")]
         stimulus: f32,
         /// Weight multiplying the stimulus (default 1).
         #[serde(default = "one")]
@@ -32,8 +32,8 @@ pub enum CueSpec {
         center: [f32; 3],
         /// Radius, m.
         radius: f32,
-        /// Stimulus per step (default 5).
-        #[serde(default = "five")]
+        /// Stimulus per step and covered voxel (default [`DEFAULT_STIMULUS`], 30).
+        #[serde(default = "default_stimulus")]
         stimulus: f32,
         /// Weight (default 1).
         #[serde(default = "one")]
@@ -45,8 +45,8 @@ pub enum CueSpec {
         min: [f32; 3],
         /// Maximum corner, m.
         max: [f32; 3],
-        /// Stimulus per step (default 5).
-        #[serde(default = "five")]
+        /// Stimulus per step and covered voxel (default [`DEFAULT_STIMULUS`], 30).
+        #[serde(default = "default_stimulus")]
         stimulus: f32,
         /// Weight (default 1).
         #[serde(default = "one")]
@@ -54,8 +54,28 @@ pub enum CueSpec {
     },
 }
 
-fn five() -> f32 {
-    5.0
+/// Default cue stimulus per step and covered voxel [field units]: 30, six times the 5 per
+/// step Physarealm's food voxels project (maajor/Physarealm, `projectvalue`), against the
+/// `Deposit` amount of 5 per agent and step.
+///
+/// A cue as strong as one agent's deposit does not hold the trail where the Steiner tree
+/// bends at the cue (two tree edges meeting at 118-149 degrees there): the tube cuts the
+/// corner beside the cue and the junction next to it sits a tube radius off its Steiner
+/// point. Measured on 20 generated layouts of 3 to 8 cues (96 x 96 x 48 voxels, the layout
+/// defaults, seeds 1-3, 60 runs, each checked against its exact Steiner tree: all cues
+/// connected, length within 10 %, the tree's junctions, angles 120 +- 15 degrees), the runs
+/// passing were 27 at 5, 33 at 20, 36 at 30, 39 at 40 and 35 at 50 (on seed 1 alone 11 of
+/// 20 at 60): a plateau from 30 to 50, about 4 runs of binomial scatter. Above it, cues
+/// begin to pull trails through themselves: at 40 a twisted quadrilateral of four cues at two
+/// heights joins on seed 1 with one junction and a cue on a through path where its tree has
+/// two junctions; from 5 to 30 it keeps both on seeds 1-5. A stronger cue, not a wider one,
+/// holds the bend: cue spheres of two voxels emitting the same total as one voxel at 40 (a
+/// stimulus of 0.625) passed none of the eight layouts bending at a cue on seed 1, one-voxel
+/// spheres at 40 five.
+pub const DEFAULT_STIMULUS: f32 = 30.0;
+
+fn default_stimulus() -> f32 {
+    DEFAULT_STIMULUS
 }
 fn one() -> f32 {
     1.0

@@ -370,21 +370,27 @@ fn failures(runs: &[(String, Vec<DVec3>, NetworkReport)]) -> Vec<String> {
         .collect()
 }
 
-#[test]
-fn degenerate_and_non_planar_layouts_converge() {
-    let runs = study(vec![
-        ("obtuse triangle".to_string(), obtuse_triangle(), 1),
+/// The three hand-made layouts (obtuse triangle, Steiner point on a cue, twisted
+/// quadrilateral) on `seed`.
+fn hand_made_cases(seed: u64) -> Vec<(String, Vec<DVec3>, u64)> {
+    vec![
+        ("obtuse triangle".to_string(), obtuse_triangle(), seed),
         (
             "Steiner point on a cue".to_string(),
             steiner_point_on_a_cue(),
-            1,
+            seed,
         ),
         (
             "twisted quadrilateral".to_string(),
             twisted_quadrilateral(),
-            1,
+            seed,
         ),
-    ]);
+    ]
+}
+
+/// What the hand-made layouts' runs (in the order of [`hand_made_cases`]) miss of their
+/// checks, each printed.
+fn hand_made_failures(runs: &[(String, Vec<DVec3>, NetworkReport)]) -> Vec<String> {
     // Cue 2 of the Steiner-point-on-a-cue layout lies on a through path: degree 2.
     let on_cue = &runs[1].2.graph;
     let degree = on_cue
@@ -400,7 +406,7 @@ fn degenerate_and_non_planar_layouts_converge() {
     // 13-22 voxels long, about the 5-20 voxel window the directions are fitted on, and one of
     // its angles comes out at 87 degrees (L/SMT 1.016); the junction 16 voxels from the cue it
     // points to bends (angles of 110-138 degrees).
-    let _ = failures(&runs);
+    let _ = failures(runs);
     let mut failed = Vec::new();
     let (name, cues, r) = &runs[2];
     let smt = steiner_minimal_tree(cues).length() * VOXEL;
@@ -411,7 +417,7 @@ fn degenerate_and_non_planar_layouts_converge() {
     if let Err(e) = check(cues, r) {
         failed.push(format!("{name}: {e}"));
     }
-    for (name, cues, r) in &runs {
+    for (name, cues, r) in runs {
         let want = steiner_minimal_tree(cues).junctions(JUNCTION_TOLERANCE);
         if !r.cues_connected || r.junctions != want {
             failed.push(format!(
@@ -425,6 +431,28 @@ fn degenerate_and_non_planar_layouts_converge() {
             "cue 2 of the Steiner-point-on-a-cue layout has degree {degree:?}, want 2"
         ));
     }
+    failed
+}
+
+#[test]
+fn degenerate_and_non_planar_layouts_converge() {
+    let failed = hand_made_failures(&study(hand_made_cases(1)));
+    assert!(failed.is_empty(), "{failed:#?}");
+}
+
+/// [`degenerate_and_non_planar_layouts_converge`] on the seeds of `STEINER_STUDY_SEEDS`
+/// (default 1-5), all at once: a few seconds each.
+#[test]
+#[ignore = "the hand-made layouts on five seeds"]
+fn hand_made_layouts_over_seeds() {
+    let seeds: Vec<u64> = std::env::var("STEINER_STUDY_SEEDS")
+        .map(|s| s.split(',').map(|k| k.trim().parse().unwrap()).collect())
+        .unwrap_or_else(|_| (1..=5).collect());
+    let runs = study(seeds.iter().flat_map(|&s| hand_made_cases(s)).collect());
+    let failed: Vec<String> = runs
+        .chunks(3)
+        .flat_map(|three| hand_made_failures(three))
+        .collect();
     assert!(failed.is_empty(), "{failed:#?}");
 }
 
@@ -451,7 +479,24 @@ fn generated_layouts_converge() {
 /// 4 minutes on 2 cores (at a load of 6), so not part of the test run:
 /// `cargo test --test suite full_size_study -- --ignored --nocapture`.
 ///
-/// Measured on seed 1: 9 of 20 pass; every failure is a junction angle (worst 18-44 degrees
+/// With the cue stimulus default of 30 (`DEFAULT_STIMULUS`; everything below up to the last
+/// paragraphs was measured at the earlier 5): 36 of 60 runs pass over seeds 1-3 (12, 11 and 13
+/// of 20), against 27 at 5. Layouts 0, 8, 12, 18 and 19 pass on every seed, 5 and 11 on none
+/// (junction angles 17-31 degrees off 120); the layouts whose tree bends at a cue beside a
+/// Steiner point pass 11 of 24 runs (1 of 24 at 5). Of the 24 failing runs, 16 fail on a
+/// junction angle, 9 of them within 3 degrees of the 15-degree bound; 3 on the junction count
+/// (layouts 2, 9 and 11, Steiner points 2.9-10.5 voxels apart, inside the tube's junction
+/// blob, merged), 4 on the length (an extra arm or loop, L/SMT 1.13-1.98), 1 a cue left
+/// unconnected.
+/// Median worst angle 13.3 degrees off 120, median junction offset 2.2 voxels from the Steiner
+/// point (3.9 at 5). Other stimuli on the same 60 runs: 20 passes 33, 40 39 (14, 12 and 13:
+/// layouts 5, 11, 16 never, 2 and 9 a junction short, 4 an extra arm), 50 35; 60 passes 11 of
+/// 20 on seed 1, 40 with the `Diffuse` rate at 0.5 12 of 20 (layouts 6 and 7 keep loops). 40
+/// is not the default because it joins the twisted quadrilateral of
+/// `degenerate_and_non_planar_layouts_converge` through a cue on seed 1 (one junction, two in
+/// its tree; `hand_made_layouts_over_seeds`), which 5-30 keep right on seeds 1-5.
+///
+/// Measured on seed 1 at stimulus 5: 9 of 20 pass; every failure is a junction angle (worst 18-44 degrees
 /// off 120), with the network junction a median 3.7 voxels from the exact Steiner point. The
 /// trail network itself is off there, not its measurement (`reanalyse_dumped_fields` on the
 /// dumped fields): the field's 3x3x3 mean is higher at the skeleton junction than at the

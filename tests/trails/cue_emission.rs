@@ -15,7 +15,7 @@ fn emitted(centre: Vec3, radius: f32) -> VoxelField {
         r#"Scene(name: "cue", seed: 1,
     field: Field(dims: (16, 16, 16), voxel_size: 0.05, boundary: Closed),
     stages: [Stage(name: "emit",
-        spawn: [Cues(cues: [Sphere(center: ({}, {}, {}), radius: {})], spheres: Volume)],
+        spawn: [Cues(cues: [Sphere(center: ({}, {}, {}), radius: {}, stimulus: 5.0)], spheres: Volume)],
         run: Steps(1),
         systems: [EmitCues()])])"#,
         w.x,
