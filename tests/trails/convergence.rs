@@ -491,7 +491,11 @@ fn generated_layouts_converge() {
 /// Median worst angle 13.3 degrees off 120, median junction offset 2.2 voxels from the Steiner
 /// point (3.9 at 5). Other stimuli on the same 60 runs: 20 passes 33, 40 39 (14, 12 and 13:
 /// layouts 5, 11, 16 never, 2 and 9 a junction short, 4 an extra arm), 50 35; 60 passes 11 of
-/// 20 on seed 1, 40 with the `Diffuse` rate at 0.5 12 of 20 (layouts 6 and 7 keep loops). 40
+/// 20 on seed 1, 40 with the `Diffuse` rate at 0.5 12 of 20 (layouts 6 and 7 keep loops);
+/// the emission by covered volume (`STEINER_STUDY_SPHERES=Volume`, every cue the same total)
+/// passes 31 of 60 at 30 and 35 at 50; at 30, shrinking to a fifth instead of a third
+/// (`STEINER_STUDY_SHRINK_TO=0.2`) 28 of 60, and 33 agents per voxel of spanning tree length
+/// instead of 22 (`STEINER_STUDY_DENSITY=33`) 37 of 60, within the scatter. 40
 /// is not the default because it joins the twisted quadrilateral of
 /// `degenerate_and_non_planar_layouts_converge` through a cue on seed 1 (one junction, two in
 /// its tree; `hand_made_layouts_over_seeds`), which 5-30 keep right on seeds 1-5.
