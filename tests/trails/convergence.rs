@@ -495,7 +495,8 @@ fn generated_layouts_converge() {
 /// the emission by covered volume (`STEINER_STUDY_SPHERES=Volume`, every cue the same total)
 /// passes 31 of 60 at 30 and 35 at 50; at 30, shrinking to a fifth instead of a third
 /// (`STEINER_STUDY_SHRINK_TO=0.2`) 28 of 60, and 33 agents per voxel of spanning tree length
-/// instead of 22 (`STEINER_STUDY_DENSITY=33`) 37 of 60, within the scatter. 40
+/// instead of 22 (`STEINER_STUDY_DENSITY=33`) 37 of 60, within the scatter, and 7000 steps
+/// (settling after the shrinkage window, which stays) 35 of 60. 40
 /// is not the default because it joins the twisted quadrilateral of
 /// `degenerate_and_non_planar_layouts_converge` through a cue on seed 1 (one junction, two in
 /// its tree; `hand_made_layouts_over_seeds`), which 5-30 keep right on seeds 1-5.
