@@ -16,8 +16,9 @@
 //!
 //! Front edges are taken from the active stack in batches of fixed size [`PIVOT_BATCH`]; their
 //! pivots (a pure function of the edge, the radius and the points) are computed in parallel and
-//! committed one by one in stack order, skipping edges an earlier commit of the batch changed.
-//! Batches and commit order do not depend on the thread count, so neither does the output.
+//! committed one by one in stack order, skipping edges an earlier commit of the batch changed;
+//! the commits start as soon as the first pivots are ready, beside the others. Batches and
+//! commit order do not depend on the thread count, so neither does the output.
 
 pub mod ball;
 pub mod front;
@@ -185,37 +186,70 @@ impl Pivoter<'_> {
         self.stats.seeds += 1;
     }
 
-    /// Pivot a batch of front edges (snapshots taken when popped) with radius `r`: the hits in
-    /// parallel, then the commits in batch order. An edge whose slot no longer holds the same
-    /// active edge (glued away, or freed and reused, by an earlier commit) is skipped; a reused
-    /// slot was pushed onto the active stack again.
+    /// Pivot a batch of front edges (snapshots taken when popped) with radius `r` and commit
+    /// the hits in batch order. An edge whose slot no longer holds the same active edge (glued
+    /// away, or freed and reused, by an earlier commit) is skipped; a reused slot was pushed
+    /// onto the active stack again.
+    ///
+    /// The hits are claimed in batch order from a shared counter by this thread and by one
+    /// helper task per other pool thread; this thread commits hit `i` as soon as it is ready
+    /// and computes a hit itself only while hit `i` is not. The commits (serial, about a fifth
+    /// of the pivoting work) thus overlap the pivots of the same batch instead of following
+    /// them with the other threads idle. A hit is a pure function of its snapshot, the radius
+    /// and the points, and the commits run in batch order, so nothing depends on which thread
+    /// computed what.
     fn pivot_batch(&mut self, batch: &[(front::EdgeId, front::FrontEdge)], r: f64) {
-        use rayon::prelude::*;
+        use std::sync::atomic::{AtomicUsize, Ordering};
         let (points, grid) = (self.points, self.grid);
-        let hits: Vec<Option<pivot::Hit>> = batch
-            .par_iter()
-            .with_min_len(16)
-            .map(|(_, edge)| {
-                pivot::pivot(
-                    points[edge.a as usize],
-                    points[edge.b as usize],
-                    edge.centre,
-                    r,
-                    [edge.a, edge.b, edge.opp],
-                    grid,
-                )
-            })
-            .collect();
-        for (&(e, snap), hit) in batch.iter().zip(hits) {
-            let now = self.front.get(e);
-            if now.status != front::EdgeStatus::Active
-                || (now.a, now.b, now.opp) != (snap.a, snap.b, snap.opp)
-                || now.centre != snap.centre
-            {
-                continue;
+        let hits: Vec<pivot::HitSlot> = batch.iter().map(|_| pivot::HitSlot::default()).collect();
+        let next = AtomicUsize::new(0);
+        // claim the next unclaimed edge and compute its hit; false once all are claimed
+        let compute_next = || {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some((_, edge)) = batch.get(i) else {
+                return false;
+            };
+            let hit = pivot::pivot(
+                points[edge.a as usize],
+                points[edge.b as usize],
+                edge.centre,
+                r,
+                [edge.a, edge.b, edge.opp],
+                grid,
+            );
+            hits[i].set(hit);
+            true
+        };
+        rayon::scope(|s| {
+            for _ in 1..rayon::current_num_threads().min(batch.len()) {
+                s.spawn(|_| while compute_next() {});
             }
-            self.commit(e, hit);
-        }
+            for (&(e, snap), hit) in batch.iter().zip(&hits) {
+                let mut spins = 0u32;
+                let hit = loop {
+                    if let Some(h) = hit.get() {
+                        break h;
+                    }
+                    // another thread holds this edge: help with later ones, else wait for it
+                    if !compute_next() {
+                        spins += 1;
+                        if spins < 1 << 10 {
+                            std::hint::spin_loop();
+                        } else {
+                            std::thread::yield_now();
+                        }
+                    }
+                };
+                let now = self.front.get(e);
+                if now.status != front::EdgeStatus::Active
+                    || (now.a, now.b, now.opp) != (snap.a, snap.b, snap.opp)
+                    || now.centre != snap.centre
+                {
+                    continue;
+                }
+                self.commit(e, hit);
+            }
+        });
     }
 
     /// Commit the pivot `hit` of active front edge `e`: join (and glue) or mark boundary.

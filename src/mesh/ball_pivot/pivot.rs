@@ -3,6 +3,7 @@
 use super::grid::Grid;
 use glam::DVec3;
 use std::f64::consts::TAU;
+use std::sync::atomic::{AtomicU8, AtomicU32, AtomicU64, Ordering};
 
 /// Angles within this many radians below zero count as a hit at zero (a point already on the
 /// starting ball, ahead of the edge: co-spherical quadruples on regular samplings).
@@ -37,6 +38,53 @@ impl Hit {
             angle + TAU
         } else {
             angle
+        }
+    }
+}
+
+/// A [`pivot`] result handed from the thread that computed it to the thread that commits it:
+/// the fields in atomics (floats as bits), published by a release store of the state and read
+/// after an acquire load of it. A lock or a `OnceLock` per hit cost about 100 instructions a
+/// pivot (a twentieth of the pivot itself); this costs a few plain stores and loads.
+#[derive(Debug, Default)]
+pub struct HitSlot {
+    /// 0: not computed yet; 1: no hit; 2: a hit in the other fields.
+    state: AtomicU8,
+    vertex: AtomicU32,
+    /// centre x, y, z and turn (cos, sin), as `f64::to_bits`.
+    floats: [AtomicU64; 5],
+}
+
+impl HitSlot {
+    /// Publish `hit` (once per slot).
+    pub fn set(&self, hit: Option<Hit>) {
+        if let Some(h) = hit {
+            self.vertex.store(h.vertex, Ordering::Relaxed);
+            let f = [h.centre.x, h.centre.y, h.centre.z, h.turn.0, h.turn.1];
+            for (a, v) in self.floats.iter().zip(f) {
+                a.store(v.to_bits(), Ordering::Relaxed);
+            }
+        }
+        self.state
+            .store(if hit.is_some() { 2 } else { 1 }, Ordering::Release);
+    }
+
+    /// The published result, or `None` while it is not computed yet.
+    pub fn get(&self) -> Option<Option<Hit>> {
+        match self.state.load(Ordering::Acquire) {
+            0 => None,
+            1 => Some(None),
+            _ => {
+                let f = self
+                    .floats
+                    .each_ref()
+                    .map(|a| f64::from_bits(a.load(Ordering::Relaxed)));
+                Some(Some(Hit {
+                    vertex: self.vertex.load(Ordering::Relaxed),
+                    centre: DVec3::new(f[0], f[1], f[2]),
+                    turn: (f[3], f[4]),
+                }))
+            }
         }
     }
 }
