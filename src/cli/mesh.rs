@@ -1,7 +1,7 @@
 //! `deep-trails mesh`: surface reconstruction of an oriented point cloud.
 //!
 //! Reads a PLY cloud (x y z, and nx ny nz unless `--normals estimate`), runs
-//! [`crate::mesh::reconstruct`] and writes the mesh as PLY, OBJ, STL or binary glTF (by the extension of
+//! [`crate::mesh::stage::reconstruct_with`] and writes the mesh as PLY, OBJ, STL or binary glTF (by the extension of
 //! `--out`) and optionally a JSON report and a PNG picture coloured by element quality. All input is checked before any work; on bad input
 //! nothing is written and the exit code is 2.
 
@@ -9,8 +9,9 @@ use super::CliError;
 use crate::io::ply::{PlyFormat, read_ply, write_mesh_ply};
 use crate::io::{glb::write_mesh_glb, obj::write_mesh_obj, stl::write_mesh_stl, write_atomic};
 use crate::mesh::render::{QualityPicture, quality_png};
+use crate::mesh::stage::reconstruct_with;
 use crate::mesh::stage::{MeshParams, NormalMode, Radii, validate_params};
-use crate::mesh::{MeshError, OrientedCloud, reconstruct};
+use crate::mesh::{MeshError, OrientedCloud, PolyMesh};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `deep-trails mesh`.
@@ -153,21 +154,25 @@ pub fn run(args: MeshArgs) -> Result<(), CliError> {
             args.cloud.display()
         )));
     }
-    let (mesh, report) = reconstruct(cloud, &params).map_err(|e| input_error(&args.cloud, e))?;
-    match format {
+    // the mesh file is written beside the measures (encoding, the copy into the page cache and
+    // the sync took as long as a third of them on a 200 000 point torus)
+    let write = |mesh: &PolyMesh| match format {
         OutFormat::Ply => write_mesh_ply(
             &args.out,
-            &mesh,
+            mesh,
             if args.ascii {
                 PlyFormat::Ascii
             } else {
                 PlyFormat::Binary
             },
-        )?,
-        OutFormat::Obj => write_mesh_obj(&args.out, &mesh)?,
-        OutFormat::Stl => write_mesh_stl(&args.out, &mesh)?,
-        OutFormat::Glb => write_mesh_glb(&args.out, &mesh)?,
-    }
+        ),
+        OutFormat::Obj => write_mesh_obj(&args.out, mesh),
+        OutFormat::Stl => write_mesh_stl(&args.out, mesh),
+        OutFormat::Glb => write_mesh_glb(&args.out, mesh),
+    };
+    let (mesh, report, written) =
+        reconstruct_with(cloud, &params, write).map_err(|e| input_error(&args.cloud, e))?;
+    written?;
     if let Some(path) = &args.png {
         let png = quality_png(&mesh, &params.quality, &QualityPicture::default());
         write_atomic(path, &png)?;

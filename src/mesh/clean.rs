@@ -69,10 +69,13 @@ pub fn clean_with_edges(mesh: &mut TriMesh, p: &CleanParams) -> (CleanReport, Ed
     // degenerate and duplicate triangles: a duplicate has the vertex set of an earlier
     // non-degenerate triangle, and shares every edge with it, so the uses of its first edge
     // hold every candidate
-    let areas: Vec<f64> = (0..mesh.triangles.len())
-        .into_par_iter()
-        .map(|t| mesh.area(t))
-        .collect();
+    let face_areas = |m: &TriMesh| -> Vec<f64> {
+        (0..m.triangles.len())
+            .into_par_iter()
+            .map(|t| m.area(t))
+            .collect()
+    };
+    let areas = face_areas(mesh);
     let mean_area = areas.iter().sum::<f64>() / mesh.triangles.len().max(1) as f64;
     let degenerate: Vec<bool> = mesh
         .triangles
@@ -113,8 +116,11 @@ pub fn clean_with_edges(mesh: &mut TriMesh, p: &CleanParams) -> (CleanReport, Ed
         .zip(&duplicate)
         .map(|(a, b)| *a || *b)
         .collect();
+    // the faces still those `areas` were measured on
+    let mut unchanged = true;
     if retain(mesh, &drop) > 0 {
         table = build(mesh);
+        unchanged = false;
     }
     // non-manifold edges: keep the two best-shaped faces of each over-used edge
     let mut drop = vec![false; mesh.triangles.len()];
@@ -139,12 +145,14 @@ pub fn clean_with_edges(mesh: &mut TriMesh, p: &CleanParams) -> (CleanReport, Ed
     r.nonmanifold_edge_faces_removed = retain(mesh, &drop);
     if r.nonmanifold_edge_faces_removed > 0 {
         table = build(mesh);
+        unchanged = false;
     }
     // non-manifold vertices: keep the largest fan at each
     let drop = nonmanifold_vertex_faces(mesh, &table);
     r.nonmanifold_vertex_faces_removed = retain(mesh, &drop);
     if r.nonmanifold_vertex_faces_removed > 0 {
         table = build(mesh);
+        unchanged = false;
     }
     // small components by area
     let mut uf = UnionFind::new(mesh.triangles.len());
@@ -154,23 +162,21 @@ pub fn clean_with_edges(mesh: &mut TriMesh, p: &CleanParams) -> (CleanReport, Ed
             uf.union(w[0].face, w[1].face);
         }
     }
-    let areas: Vec<f64> = (0..mesh.triangles.len())
-        .into_par_iter()
-        .map(|t| mesh.area(t))
-        .collect();
+    let areas = if unchanged { areas } else { face_areas(mesh) };
     let total: f64 = areas.iter().sum();
-    let mut comp_area = vec![0.0; mesh.triangles.len()];
-    for (t, a) in areas.iter().enumerate() {
-        let root = uf.find(t as u32) as usize;
-        comp_area[root] += a;
-    }
-    let drop: Vec<bool> = (0..mesh.triangles.len())
-        .map(|t| comp_area[uf.find(t as u32) as usize] < p.min_component_area_fraction * total)
+    let roots: Vec<u32> = (0..mesh.triangles.len() as u32)
+        .map(|t| uf.find(t))
         .collect();
-    r.small_components_removed = (0..mesh.triangles.len())
-        .filter(|&t| {
-            uf.find(t as u32) as usize == t && comp_area[t] < p.min_component_area_fraction * total
-        })
+    let mut comp_area = vec![0.0; mesh.triangles.len()];
+    for (&root, a) in roots.iter().zip(&areas) {
+        comp_area[root as usize] += a;
+    }
+    let small = |root: u32| comp_area[root as usize] < p.min_component_area_fraction * total;
+    let drop: Vec<bool> = roots.iter().map(|&root| small(root)).collect();
+    r.small_components_removed = roots
+        .iter()
+        .enumerate()
+        .filter(|&(t, &root)| root as usize == t && small(root))
         .count();
     r.small_component_faces_removed = retain(mesh, &drop);
     if r.small_component_faces_removed > 0 {
@@ -183,15 +189,23 @@ pub fn clean_with_edges(mesh: &mut TriMesh, p: &CleanParams) -> (CleanReport, Ed
     let before_v = mesh.positions.len();
     let kept = mesh.compact();
     r.unreferenced_removed = before_v - mesh.positions.len();
-    let mut map = vec![u32::MAX; before_v];
-    for (new, &old) in kept.iter().enumerate() {
-        map[old as usize] = new as u32;
+    // with every vertex kept the numbering is unchanged
+    if r.unreferenced_removed > 0 {
+        let mut map = vec![u32::MAX; before_v];
+        for (new, &old) in kept.iter().enumerate() {
+            map[old as usize] = new as u32;
+        }
+        table.renumber(&map);
     }
-    table.renumber(&map);
     (r, table)
 }
 
+/// Remove the triangles marked in `drop`; returns how many.
 fn retain(mesh: &mut TriMesh, drop: &[bool]) -> usize {
+    // usually nothing is dropped: a scan of the flags is cheaper than a pass that moves faces
+    if !drop.contains(&true) {
+        return 0;
+    }
     let before = mesh.triangles.len();
     let mut i = 0;
     mesh.triangles.retain(|_| {

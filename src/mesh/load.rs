@@ -4,7 +4,7 @@
 //! mesh becomes the [`ShellMesh`] resource with its measured [`MeshReport`].
 
 use super::edges::EdgeTable;
-use super::metrics::{area, horizontality, topology_with};
+use super::metrics::{area_and_horizontality, topology_with};
 use super::quality::quality_report;
 use super::{MeshParams, MeshReport, PolyMesh, ShellMesh};
 use crate::sim::registry::{SimSystem, SystemConfig, SystemError, system};
@@ -47,11 +47,8 @@ pub fn measure_with(mesh: &PolyMesh, p: &MeshParams, table: &EdgeTable) -> MeshR
     let (t, (area, horizontality, quality)) = rayon::join(
         || topology_with(mesh, table),
         || {
-            (
-                area(mesh),
-                horizontality(mesh, &p.horizontality),
-                quality_report(mesh, &p.quality),
-            )
+            let (area, horizontality) = area_and_horizontality(mesh, &p.horizontality);
+            (area, horizontality, quality_report(mesh, &p.quality))
         },
     );
     MeshReport {

@@ -221,6 +221,12 @@ pub struct Horizontality {
 
 /// Compute horizontality of `mesh`.
 pub fn horizontality(mesh: &PolyMesh, s: &HorizontalitySettings) -> Horizontality {
+    area_and_horizontality(mesh, s).1
+}
+
+/// [`area`] and [`horizontality`] from one computation of the faces' areas and normals (the
+/// same values: the area is summed as [`area`] sums it).
+pub fn area_and_horizontality(mesh: &PolyMesh, s: &HorizontalitySettings) -> (f64, Horizontality) {
     let an = face_areas_normals(mesh);
     let cos_limit = s.angle_deg.to_radians().cos();
     let (mut up, mut upd, mut a_up, mut a_upd, mut a_all) = (0usize, 0usize, 0.0, 0.0, 0.0);
@@ -241,7 +247,7 @@ pub fn horizontality(mesh: &PolyMesh, s: &HorizontalitySettings) -> Horizontalit
     }
     let nf = an.len().max(1) as f64;
     let pa = |x: f64| if a_all > 0.0 { 100.0 * x / a_all } else { 0.0 };
-    Horizontality {
+    let h = Horizontality {
         angle_deg: s.angle_deg,
         zmin: s.zmin,
         zmax: s.zmax,
@@ -249,5 +255,6 @@ pub fn horizontality(mesh: &PolyMesh, s: &HorizontalitySettings) -> Horizontalit
         faces_up_or_down_pct: 100.0 * upd as f64 / nf,
         area_up_pct: pa(a_up),
         area_up_or_down_pct: pa(a_upd),
-    }
+    };
+    (an.iter().map(|(a, _)| a).sum(), h)
 }

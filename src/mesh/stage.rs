@@ -201,22 +201,42 @@ pub fn validate_params(p: &MeshParams) -> Result<(), MeshError> {
 
 /// Reconstruct, clean and measure a mesh from an oriented cloud.
 pub fn reconstruct(
-    mut cloud: OrientedCloud,
+    cloud: OrientedCloud,
     p: &MeshParams,
 ) -> Result<(PolyMesh, MeshReport), MeshError> {
+    reconstruct_with(cloud, p, |_| ()).map(|(mesh, report, ())| (mesh, report))
+}
+
+/// [`reconstruct`], running `beside(&mesh)` (writing the mesh, say) as soon as the mesh is
+/// made, on another thread beside its measures, and returning its result too. The report's
+/// `seconds` end with the measures. The measures and `beside` only read the mesh, so the
+/// report is that of [`reconstruct`].
+pub fn reconstruct_with<R: Send>(
+    mut cloud: OrientedCloud,
+    p: &MeshParams,
+    beside: impl FnOnce(&PolyMesh) -> R + Send,
+) -> Result<(PolyMesh, MeshReport, R), MeshError> {
     let start = Instant::now();
     validate_params(p)?;
     cloud.validate()?;
     if let MeshMethod::Sheet(s) = &p.method {
         let (quads, sheet) = sheet_quads(&cloud, s, &p.quality)?;
         let mesh = PolyMesh::from(quads);
-        let measured = super::load::measure(&mesh, p);
+        let (measured, out) = rayon::join(
+            || {
+                let measured = super::load::measure(&mesh, p);
+                MeshReport {
+                    seconds: start.elapsed().as_secs_f64(),
+                    ..measured
+                }
+            },
+            || beside(&mesh),
+        );
         let report = MeshReport {
-            seconds: start.elapsed().as_secs_f64(),
             sheet: Some(sheet),
             ..measured
         };
-        return Ok((mesh, report));
+        return Ok((mesh, report, out));
     }
     let k = DENSITY_NEIGHBOURS.max(NORMAL_NEIGHBOURS);
     // the neighbour lists of the sampled points serve the normals check and the spacing,
@@ -294,13 +314,21 @@ pub fn reconstruct(
         });
     }
     lap("quads");
-    let measured = match &table {
-        Some(t) => super::load::measure_with(&mesh, p, t),
-        None => super::load::measure(&mesh, p),
-    };
-    lap("measures");
+    let (measured, out) = rayon::join(
+        || {
+            let measured = match &table {
+                Some(t) => super::load::measure_with(&mesh, p, t),
+                None => super::load::measure(&mesh, p),
+            };
+            lap("measures");
+            MeshReport {
+                seconds: start.elapsed().as_secs_f64(),
+                ..measured
+            }
+        },
+        || beside(&mesh),
+    );
     let report = MeshReport {
-        seconds: start.elapsed().as_secs_f64(),
         radii,
         normals_repaired,
         ball_pivoting: stats,
@@ -310,7 +338,7 @@ pub fn reconstruct(
         quad_remeshing: quad_stats,
         ..measured
     };
-    Ok((mesh, report))
+    Ok((mesh, report, out))
 }
 
 /// Points sampled for the spacing and the normals check on large clouds: every point up to

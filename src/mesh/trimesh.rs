@@ -47,11 +47,14 @@ impl TriMesh {
     /// Drop vertices no triangle uses and renumber; returns the old index of each kept vertex.
     pub fn compact(&mut self) -> Vec<u32> {
         let (positions, map) = compact_vertices(&self.positions, self.triangles.iter().flatten());
-        use rayon::prelude::*;
-        self.triangles
-            .par_iter_mut()
-            .with_min_len(4096)
-            .for_each(|t| *t = t.map(|v| map[v as usize]));
+        // with every vertex kept the map is the identity
+        if positions.len() < self.positions.len() {
+            use rayon::prelude::*;
+            self.triangles
+                .par_iter_mut()
+                .with_min_len(4096)
+                .for_each(|t| *t = t.map(|v| map[v as usize]));
+        }
         let kept = kept_indices(&map);
         self.positions = positions;
         kept
@@ -68,7 +71,7 @@ pub(crate) fn compact_vertices<'a>(
     for &v in used {
         map[v as usize] = 0;
     }
-    let mut out = Vec::new();
+    let mut out = Vec::with_capacity(positions.len());
     for (i, m) in map.iter_mut().enumerate() {
         if *m == 0 {
             *m = out.len() as u32;
