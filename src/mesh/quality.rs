@@ -289,9 +289,12 @@ fn summary(
     let median = match (min, max) {
         (Some(lo), Some(hi)) if lo.total_cmp(&hi) == Ordering::Equal => lo,
         (Some(_), Some(_)) => {
-            let mut v: Vec<f64> = q.iter().map(f).collect();
+            // selected on integer keys in the order of `f64::total_cmp` (a third fewer
+            // instructions than comparing floats by it; the same element, each key being one
+            // bit pattern)
+            let mut v: Vec<i64> = q.iter().map(|e| total_order_key(f(e))).collect();
             let mid = v.len() / 2;
-            *v.select_nth_unstable_by(mid, f64::total_cmp).1
+            from_total_order_key(*v.select_nth_unstable(mid).1)
         }
         _ => 0.0,
     };
@@ -302,6 +305,18 @@ fn summary(
         over_threshold: over,
         threshold,
     }
+}
+
+/// The integer whose order is that of [`f64::total_cmp`] on `x` (the transform that method
+/// applies before comparing: negative values get their magnitude bits flipped).
+fn total_order_key(x: f64) -> i64 {
+    let bits = x.to_bits() as i64;
+    bits ^ ((((bits >> 63) as u64) >> 1) as i64)
+}
+
+/// Inverse of [`total_order_key`] (the transform is its own inverse: it keeps the sign bit).
+fn from_total_order_key(key: i64) -> f64 {
+    f64::from_bits((key ^ ((((key >> 63) as u64) >> 1) as i64)) as u64)
 }
 
 /// Element quality of every face (triangles first, then quads).
@@ -331,20 +346,36 @@ pub fn quality_report(mesh: &PolyMesh, t: &QualityThresholds) -> QualityReport {
     } else {
         (t.tria_min_angle_deg, t.tria_max_angle_deg)
     };
-    type Metric = (fn(&ElementQuality) -> f64, f64, bool);
+    // (measure, threshold, lower is bad, its value on every triangle if it has one)
+    type Metric = (fn(&ElementQuality) -> f64, f64, bool, Option<f64>);
     let metrics: [Metric; 7] = [
-        (|e| e.aspect, t.aspect, false),
-        (|e| e.warpage_deg, t.warpage_deg, false),
-        (|e| e.skew_deg, t.skew_deg, false),
-        (|e| e.jacobian, t.jacobian, true),
-        (|e| e.min_angle_deg, amin, true),
-        (|e| e.max_angle_deg, amax, false),
-        (|e| e.taper, t.taper, false),
+        (|e| e.aspect, t.aspect, false, None),
+        (|e| e.warpage_deg, t.warpage_deg, false, Some(0.0)),
+        (|e| e.skew_deg, t.skew_deg, false, Some(0.0)),
+        (|e| e.jacobian, t.jacobian, true, Some(1.0)),
+        (|e| e.min_angle_deg, amin, true, None),
+        (|e| e.max_angle_deg, amax, false, None),
+        (|e| e.taper, t.taper, false, Some(0.0)),
     ];
-    // the seven summaries side by side (each a pure function of `q`: no order reaches them)
+    // the seven summaries side by side (each a pure function of `q`: no order reaches them);
+    // a measure that is the same on every element of an all-triangle mesh is summarised
+    // without a pass, as the pass would (min = median = max, all over the threshold or none)
     let s: Vec<MetricSummary> = metrics
         .par_iter()
-        .map(|&(f, threshold, lower)| summary(&q, f, threshold, lower))
+        .map(|&(f, threshold, lower, on_triangles)| match on_triangles {
+            Some(c) if !any_quad && !q.is_empty() => MetricSummary {
+                min: c,
+                median: c,
+                max: c,
+                over_threshold: if (lower && c < threshold) || (!lower && c > threshold) {
+                    q.len()
+                } else {
+                    0
+                },
+                threshold,
+            },
+            _ => summary(&q, f, threshold, lower),
+        })
         .collect();
     let (passing, inverted) = q
         .par_iter()
