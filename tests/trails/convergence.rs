@@ -451,7 +451,7 @@ fn hand_made_layouts_over_seeds() {
     let runs = study(seeds.iter().flat_map(|&s| hand_made_cases(s)).collect());
     let failed: Vec<String> = runs
         .chunks(3)
-        .flat_map(|three| hand_made_failures(three))
+        .flat_map(hand_made_failures)
         .collect();
     assert!(failed.is_empty(), "{failed:#?}");
 }
