@@ -49,3 +49,45 @@ macro_rules! avx2_dispatch {
     };
 }
 pub(crate) use avx2_dispatch;
+
+/// Run `f` with subnormal floats flushed to zero on this thread: the x86 MXCSR register's
+/// flush-to-zero (FTZ, bit 15: subnormal results become 0) and denormals-are-zero (DAZ, bit 6:
+/// subnormal inputs read as 0) bits set, and the register restored afterwards (Intel 64 and
+/// IA-32 Architectures Software Developer's Manual, vol. 1, sec. 10.2.3). A field that
+/// evaporates by a factor each step decays toward 0 through the subnormal range, where x86
+/// cores take a microcode assist per operation (on the order of 100 cycles); with the bits set
+/// the same sweep stays at full speed and every value that would have been below
+/// `f32::MIN_POSITIVE` (1.2e-38) is 0 instead. The same on every thread, so results still do
+/// not depend on the thread count. A plain call off x86-64.
+#[inline]
+pub fn without_subnormals<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        // The intrinsics are deprecated in favour of inline assembly for general use (changing
+        // MXCSR under code that does not expect it); here the change is scoped to `f` and
+        // undone before returning, and SSE2 is part of the x86-64 baseline.
+        #[allow(deprecated)]
+        use std::arch::x86_64::{_mm_getcsr, _mm_setcsr};
+        const FTZ_DAZ: u32 = (1 << 15) | (1 << 6);
+        #[allow(deprecated)]
+        // SAFETY: reading and writing MXCSR is always valid on x86-64 (SSE2 baseline); only the
+        // FTZ and DAZ bits change, and the old value is restored.
+        let old = unsafe { _mm_getcsr() };
+        #[allow(deprecated)]
+        // SAFETY: as above.
+        unsafe {
+            _mm_setcsr(old | FTZ_DAZ)
+        };
+        let r = f();
+        #[allow(deprecated)]
+        // SAFETY: as above.
+        unsafe {
+            _mm_setcsr(old)
+        };
+        r
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        f()
+    }
+}

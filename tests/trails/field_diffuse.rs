@@ -188,3 +188,32 @@ fn isotropic_weights_give_a_round_steady_field() {
     let r = point_source_ratios(&mean);
     assert!(r.iter().all(|x| *x > 1.05), "{r:?}");
 }
+
+#[test]
+fn decay_flushes_to_zero_below_the_smallest_normal_float() {
+    // A closed field of equal values under evaporation alone decays by `keep` per sweep,
+    // exactly (every neighbour sum cancels: the diffusion adds w (s - n u) = 0). From 1e-36
+    // at keep 0.5 it passes below f32::MIN_POSITIVE (1.18e-38) after 7 sweeps (1e-36 / 2^7 =
+    // 7.8e-39): the sweep flushes such values to zero instead of keeping subnormals, and
+    // leaves normal values as IEEE arithmetic gives them.
+    let mut f = field(6, Boundary::Closed);
+    f.values_mut().iter_mut().for_each(|v| *v = 1e-36);
+    let d = Diffuse {
+        stencil: Stencil::N26,
+        evaporation: 0.5,
+        ..Default::default()
+    };
+    let mut want = 1e-36f32;
+    for sweep in 1..=8 {
+        f.diffuse(d.coefficients());
+        want *= 0.5;
+        let expect = if want < f32::MIN_POSITIVE { 0.0 } else { want };
+        assert!(
+            f.values().iter().all(|&v| v == expect),
+            "sweep {sweep}: want {expect:e}, got {:e}..{:e}",
+            f.values().iter().cloned().fold(f32::INFINITY, f32::min),
+            f.values().iter().cloned().fold(0.0, f32::max)
+        );
+    }
+    assert!(f.values().iter().all(|&v| v == 0.0));
+}
