@@ -449,10 +449,7 @@ fn hand_made_layouts_over_seeds() {
         .map(|s| s.split(',').map(|k| k.trim().parse().unwrap()).collect())
         .unwrap_or_else(|_| (1..=5).collect());
     let runs = study(seeds.iter().flat_map(|&s| hand_made_cases(s)).collect());
-    let failed: Vec<String> = runs
-        .chunks(3)
-        .flat_map(hand_made_failures)
-        .collect();
+    let failed: Vec<String> = runs.chunks(3).flat_map(hand_made_failures).collect();
     assert!(failed.is_empty(), "{failed:#?}");
 }
 
