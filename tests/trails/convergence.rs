@@ -478,7 +478,8 @@ fn generated_layouts_converge() {
 ///
 /// With the cue stimulus default of 30 (`DEFAULT_STIMULUS`; everything below up to the last
 /// paragraphs was measured at the earlier 5): 36 of 60 runs pass over seeds 1-3 (12, 11 and 13
-/// of 20), against 27 at 5. Layouts 0, 8, 12, 18 and 19 pass on every seed, 5 and 11 on none
+/// of 20; seeds 4 and 5 10 and 11, 57 of 100 over seeds 1-5), against 27 at 5. Layouts 0,
+/// 8, 12, 18 and 19 pass on every seed of 1-3, 5 and 11 on none
 /// (junction angles 17-31 degrees off 120); the layouts whose tree bends at a cue beside a
 /// Steiner point pass 11 of 24 runs (1 of 24 at 5). Of the 24 failing runs, 16 fail on a
 /// junction angle, 9 of them within 3 degrees of the 15-degree bound; 3 on the junction count
