@@ -62,28 +62,21 @@ pub(crate) use avx2_dispatch;
 #[inline]
 pub fn without_subnormals<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
+    // The intrinsics are deprecated in favour of inline assembly for general use (changing
+    // MXCSR under code that does not expect it); here the change is scoped to `f` and undone
+    // before returning, and SSE2 is part of the x86-64 baseline.
+    #[allow(deprecated)]
     {
-        // The intrinsics are deprecated in favour of inline assembly for general use (changing
-        // MXCSR under code that does not expect it); here the change is scoped to `f` and
-        // undone before returning, and SSE2 is part of the x86-64 baseline.
-        #[allow(deprecated)]
         use std::arch::x86_64::{_mm_getcsr, _mm_setcsr};
         const FTZ_DAZ: u32 = (1 << 15) | (1 << 6);
-        #[allow(deprecated)]
-        // SAFETY: reading and writing MXCSR is always valid on x86-64 (SSE2 baseline); only the
-        // FTZ and DAZ bits change, and the old value is restored.
+        // SAFETY: reading and writing MXCSR is always valid on x86-64 (SSE2 baseline); only
+        // the FTZ and DAZ bits change, and the old value is restored.
         let old = unsafe { _mm_getcsr() };
-        #[allow(deprecated)]
         // SAFETY: as above.
-        unsafe {
-            _mm_setcsr(old | FTZ_DAZ)
-        };
+        unsafe { _mm_setcsr(old | FTZ_DAZ) };
         let r = f();
-        #[allow(deprecated)]
         // SAFETY: as above.
-        unsafe {
-            _mm_setcsr(old)
-        };
+        unsafe { _mm_setcsr(old) };
         r
     }
     #[cfg(not(target_arch = "x86_64"))]

@@ -153,90 +153,113 @@ impl VoxelField {
             &zeros_owned
         };
         let wide = crate::cpu::has_avx2();
+        let sweep = PlaneSweep {
+            src: &src,
+            dims: [nx, ny, nz],
+            boundary,
+            zeros,
+            c,
+            wide,
+        };
         dst.par_chunks_mut(plane)
             .enumerate()
             .for_each(|(z, out_plane)| {
-                crate::cpu::without_subnormals(|| {
-                    let row = |y: usize, dz: i64| -> Option<&[f32]> {
-                        let zz = wrap(z as i64 + dz, nz, boundary)?;
-                        let s = (y + ny * zz) * nx;
-                        Some(&src[s..s + nx])
-                    };
-                    SCRATCH.with(|cell| {
-                        let mut scratch = cell.borrow_mut();
-                        scratch.resize(plane + 2 * nx * STRIP_ROWS, 0.0);
-                        let (pz, rows) = scratch.split_at_mut(plane);
-                        // The pairs (y, z - 1) + (y, z + 1) of every row of the plane, once: each
-                        // is the two z-faces of row y and half the edges of rows y - 1 and y + 1.
-                        for y in 0..ny {
-                            let (lo, hi) =
-                                (row(y, -1).unwrap_or(zeros), row(y, 1).unwrap_or(zeros));
-                            pair_sums(&mut pz[y * nx..(y + 1) * nx], lo, hi, wide);
-                        }
-                        let pz = &*pz;
-                        // One output row with the rows it reads looked up one by one: any row of
-                        // any plane, under any boundary.
-                        let any_row = |y: usize, out: &mut [f32], rows: &mut [f32]| {
-                            let at = |dy: i64| wrap(y as i64 + dy, ny, boundary);
-                            let row2 = |dy: i64, dz: i64| row(at(dy)?, dz);
-                            let centre = row2(0, 0).expect("centre row exists");
-                            let faces = [row2(-1, 0), row2(1, 0), row2(0, -1), row2(0, 1)];
-                            let edges = [row2(-1, -1), row2(-1, 1), row2(1, -1), row2(1, 1)];
-                            let pz_row =
-                                |y: Option<usize>| y.map_or(zeros, |y| &pz[y * nx..(y + 1) * nx]);
-                            let pairs = [pz_row(at(-1)), pz_row(Some(y)), pz_row(at(1))];
-                            let sweep = Sweep {
-                                c0: centre,
-                                faces: &faces,
-                                edges: &edges,
-                                pairs,
-                                zeros,
-                                c,
-                                boundary,
-                                wide,
-                            };
-                            sweep_row(out, &sweep, rows);
-                        };
-                        let inner = boundary != Boundary::Periodic
-                            && z > 0
-                            && z + 1 < nz
-                            && ny >= 3
-                            && nx >= 3;
-                        if !inner {
-                            for (y, out) in out_plane.chunks_mut(nx).enumerate() {
-                                any_row(y, out, rows);
-                            }
-                            return;
-                        }
-                        any_row(0, &mut out_plane[..nx], rows);
-                        any_row(ny - 1, &mut out_plane[(ny - 1) * nx..], rows);
-                        let planes = Planes {
-                            below: &src[(z - 1) * plane..z * plane],
-                            centre: &src[z * plane..(z + 1) * plane],
-                            above: &src[(z + 1) * plane..(z + 2) * plane],
-                            pairs: pz,
-                            nx,
-                        };
-                        let mut ya = 1;
-                        while ya + 1 < ny {
-                            let yb = (ya + STRIP_ROWS).min(ny - 1);
-                            planes.strip(
-                                &mut out_plane[ya * nx..yb * nx],
-                                ya,
-                                yb,
-                                rows,
-                                c,
-                                boundary,
-                                wide,
-                            );
-                            ya = yb;
-                        }
-                    });
-                })
+                crate::cpu::without_subnormals(|| sweep.plane(z, out_plane))
             });
         self.data = dst;
         self.back = src;
         self.apply_mask();
+    }
+}
+
+/// One sweep's source field and settings, shared by the planes it computes.
+struct PlaneSweep<'a> {
+    src: &'a [f32],
+    dims: [usize; 3],
+    boundary: Boundary,
+    /// `nx` zeros: the rows outside an absorbing face.
+    zeros: &'a [f32],
+    c: Coefficients,
+    wide: bool,
+}
+
+impl PlaneSweep<'_> {
+    /// Output plane `z` into `out_plane`: the inner rows in strips ([`Planes::strip`]), the
+    /// rows at the faces (or every row of a face plane or a periodic field) one by one.
+    fn plane(&self, z: usize, out_plane: &mut [f32]) {
+        let [nx, ny, nz] = self.dims;
+        let (src, boundary, zeros, c, wide) =
+            (self.src, self.boundary, self.zeros, self.c, self.wide);
+        let plane = nx * ny;
+        let row = |y: usize, dz: i64| -> Option<&[f32]> {
+            let zz = wrap(z as i64 + dz, nz, boundary)?;
+            let s = (y + ny * zz) * nx;
+            Some(&src[s..s + nx])
+        };
+        SCRATCH.with(|cell| {
+            let mut scratch = cell.borrow_mut();
+            scratch.resize(plane + 2 * nx * STRIP_ROWS, 0.0);
+            let (pz, rows) = scratch.split_at_mut(plane);
+            // The pairs (y, z - 1) + (y, z + 1) of every row of the plane, once: each
+            // is the two z-faces of row y and half the edges of rows y - 1 and y + 1.
+            for y in 0..ny {
+                let (lo, hi) = (row(y, -1).unwrap_or(zeros), row(y, 1).unwrap_or(zeros));
+                pair_sums(&mut pz[y * nx..(y + 1) * nx], lo, hi, wide);
+            }
+            let pz = &*pz;
+            // One output row with the rows it reads looked up one by one: any row of
+            // any plane, under any boundary.
+            let any_row = |y: usize, out: &mut [f32], rows: &mut [f32]| {
+                let at = |dy: i64| wrap(y as i64 + dy, ny, boundary);
+                let row2 = |dy: i64, dz: i64| row(at(dy)?, dz);
+                let centre = row2(0, 0).expect("centre row exists");
+                let faces = [row2(-1, 0), row2(1, 0), row2(0, -1), row2(0, 1)];
+                let edges = [row2(-1, -1), row2(-1, 1), row2(1, -1), row2(1, 1)];
+                let pz_row = |y: Option<usize>| y.map_or(zeros, |y| &pz[y * nx..(y + 1) * nx]);
+                let pairs = [pz_row(at(-1)), pz_row(Some(y)), pz_row(at(1))];
+                let sweep = Sweep {
+                    c0: centre,
+                    faces: &faces,
+                    edges: &edges,
+                    pairs,
+                    zeros,
+                    c,
+                    boundary,
+                    wide,
+                };
+                sweep_row(out, &sweep, rows);
+            };
+            let inner = boundary != Boundary::Periodic && z > 0 && z + 1 < nz && ny >= 3 && nx >= 3;
+            if !inner {
+                for (y, out) in out_plane.chunks_mut(nx).enumerate() {
+                    any_row(y, out, rows);
+                }
+                return;
+            }
+            any_row(0, &mut out_plane[..nx], rows);
+            any_row(ny - 1, &mut out_plane[(ny - 1) * nx..], rows);
+            let planes = Planes {
+                below: &src[(z - 1) * plane..z * plane],
+                centre: &src[z * plane..(z + 1) * plane],
+                above: &src[(z + 1) * plane..(z + 2) * plane],
+                pairs: pz,
+                nx,
+            };
+            let mut ya = 1;
+            while ya + 1 < ny {
+                let yb = (ya + STRIP_ROWS).min(ny - 1);
+                planes.strip(
+                    &mut out_plane[ya * nx..yb * nx],
+                    ya,
+                    yb,
+                    rows,
+                    c,
+                    boundary,
+                    wide,
+                );
+                ya = yb;
+            }
+        });
     }
 }
 

@@ -914,6 +914,14 @@ struct StudyRun {
     junctions: Vec<(bool, usize, f64)>,
 }
 
+/// The largest deviation (degrees) of `angles` from 120 degrees; 0 for none.
+pub(crate) fn worst_off_120<'a>(angles: impl IntoIterator<Item = &'a f64>) -> f64 {
+    angles
+        .into_iter()
+        .map(|a| (a - 120.0).abs())
+        .fold(0.0, f64::max)
+}
+
 impl StudyRun {
     fn of(
         layout: u64,
@@ -924,12 +932,7 @@ impl StudyRun {
         scale: f64,
     ) -> Self {
         let shape = TreeShape::of(cues, [0; 3], scale);
-        let worst_angle = r
-            .junction_angles_deg
-            .iter()
-            .flatten()
-            .map(|a| (a - 120.0).abs())
-            .fold(0.0, f64::max);
+        let worst_angle = worst_off_120(r.junction_angles_deg.iter().flatten());
         let (mut offsets, mut relative, mut junctions) = (Vec::new(), Vec::new(), Vec::new());
         for (n, angles) in junctions_of(r) {
             let j = n.position / voxel;
@@ -939,7 +942,7 @@ impl StudyRun {
             let d = shape.points[s].distance(j);
             offsets.push(d / scale);
             relative.push(d / shape.shortest_edge_at(s));
-            let worst = angles.iter().map(|a| (a - 120.0).abs()).fold(0.0, f64::max);
+            let worst = worst_off_120(angles);
             junctions.push((shape.next_to_a_bend(s), n.degree, worst));
         }
         Self {

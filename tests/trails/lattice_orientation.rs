@@ -3,7 +3,7 @@
 //! layout's own frame) and its angles, per orientation. Without a lattice bias the offset
 //! is the same in the layout's frame at every orientation, up to the seeds' scatter.
 
-use super::convergence::{check, run_in};
+use super::convergence::{check, run_in, worst_off_120};
 use glam::{DMat3, DVec3};
 
 /// The layout with spokes of `spokes` voxels from the Steiner point, 120 degrees apart (so
@@ -74,12 +74,7 @@ fn lattice_orientation_study() {
                         .iter()
                         .find(|n| n.degree >= 3 && n.cue.is_none())
                         .map(|n| rot.transpose() * (n.position / 0.05 - centre));
-                    let worst = r
-                        .junction_angles_deg
-                        .iter()
-                        .flatten()
-                        .map(|a| (a - 120.0).abs())
-                        .fold(0.0, f64::max);
+                    let worst = worst_off_120(r.junction_angles_deg.iter().flatten());
                     let v = check(&cues, &r);
                     eprintln!(
                         "theta {theta} seed {seed}: junction offset (layout frame, voxels) {junction:.2?}, angles {:.1?}, {v:?}",
