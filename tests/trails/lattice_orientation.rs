@@ -35,9 +35,11 @@ fn mean_sd(v: &[f64]) -> (f64, f64) {
 /// `LATTICE_THETAS` (degrees about z, default 0,15,30,45,60,75), `LATTICE_TILT` (degrees
 /// about x, default 20: no two cues in one lattice plane), `LATTICE_SPOKES` (voxels, default
 /// 18,24,30) and `LATTICE_SEEDS` (default 1,2,3) choose the runs; `STEINER_STUDY_MODEL` etc.
-/// as in the convergence study.
+/// as in the convergence study. At the default cue stimulus (30), defaults otherwise: all 18
+/// runs pass the strict check, the orientation means spread by 0.81 voxels against a seed
+/// scatter of 0.48 for a mean of three seeds, every mean offset 0.4-1.1 voxels; 72 s.
 #[test]
-#[ignore = "orientation study, a few minutes on 2 cores"]
+#[ignore = "orientation study, about a minute and a half on 2 cores"]
 fn lattice_orientation_study() {
     let dims = [80, 80, 56];
     let list = |var: &str, default: &str| -> Vec<f64> {
@@ -132,4 +134,16 @@ fn lattice_orientation_study() {
         seeds.len(),
         pooled / (seeds.len() as f64).sqrt()
     );
+    // No orientation effect beyond the seeds: the orientation means spread by at most twice
+    // the seed scatter of a mean (a two-sigma bound under the hypothesis that the lattice
+    // does not orient the network), and each orientation's mean junction lies within 1.5
+    // voxels of the Steiner point (the skeleton's quantisation and a half).
+    let scatter = pooled / (seeds.len() as f64).sqrt();
+    assert!(
+        between <= 2.0 * scatter,
+        "orientation means spread {between:.2} voxels, seed scatter of a mean {scatter:.2}"
+    );
+    for (t, m) in thetas.iter().zip(&means) {
+        assert!(m.length() <= 1.5, "theta {t}: mean junction offset {m:.2?}");
+    }
 }
