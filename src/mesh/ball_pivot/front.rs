@@ -74,6 +74,10 @@ pub struct Front {
     first_from: Vec<EdgeId>,
     /// Batch number in which each slot was last taken by [`Front::pop_active_batch`].
     taken: Vec<u32>,
+    /// Batch number in which each slot was last passed over as a neighbour of a taken edge.
+    passed: Vec<u32>,
+    /// Reused list of the slots passed over by the current batch.
+    passed_over: Vec<EdgeId>,
     batches: u32,
     /// Number of front edges incident to each vertex.
     pub count: Vec<u32>,
@@ -124,18 +128,39 @@ impl Front {
     }
 
     /// Up to `n` active edges with snapshots, in pop order, into `out` (cleared first).
-    /// Each slot appears at most once.
+    /// Each slot appears at most once, and no two taken edges are neighbours on the front.
+    ///
+    /// A join of edge `i -> j` can only glue away its loop neighbours (the new edge `i -> k`
+    /// meets a front edge `k -> i` only if that is the edge before `i -> j`, and `k -> j` meets
+    /// `j -> k` only if that is the edge after it), so a batch of neighbours would pivot edges
+    /// that an earlier commit of the same batch removes. The active stack holds the newest
+    /// edges on top, mostly consecutive along the front: taking them all wasted about 30 % of
+    /// the pivots on an evenly sampled torus. An edge next to a taken one is passed over and
+    /// put back on the stack (in its order) for a later batch.
     pub fn pop_active_batch(&mut self, n: usize, out: &mut Vec<(EdgeId, FrontEdge)>) {
         out.clear();
         self.batches += 1;
         self.taken.resize(self.edges.len(), 0);
+        self.passed.resize(self.edges.len(), 0);
+        let mut passed_over = std::mem::take(&mut self.passed_over);
+        passed_over.clear();
         while out.len() < n {
             let Some(e) = self.pop_active() else { break };
-            if self.taken[e as usize] != self.batches {
-                self.taken[e as usize] = self.batches;
-                out.push((e, self.edges[e as usize]));
+            let edge = self.edges[e as usize];
+            let now = self.batches;
+            if self.taken[e as usize] == now || self.passed[e as usize] == now {
+                continue;
             }
+            if self.taken[edge.prev as usize] == now || self.taken[edge.next as usize] == now {
+                self.passed[e as usize] = now;
+                passed_over.push(e);
+                continue;
+            }
+            self.taken[e as usize] = now;
+            out.push((e, edge));
         }
+        self.active.extend(passed_over.iter().rev());
+        self.passed_over = passed_over;
     }
 
     fn alloc(&mut self, mut edge: FrontEdge) -> EdgeId {

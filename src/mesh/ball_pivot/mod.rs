@@ -14,8 +14,9 @@
 //!    neither new edge already exists with the same direction (this keeps the output
 //!    edge-manifold and consistently oriented); otherwise the edge becomes boundary.
 //!
-//! Front edges are taken from the active stack in batches of fixed size [`PIVOT_BATCH`]; their
-//! pivots (a pure function of the edge, the radius and the points) are computed in parallel and
+//! Front edges are taken from the active stack in batches of up to [`PIVOT_BATCH`], no two of
+//! them neighbours on the front (a join can only glue away its neighbours, see
+//! [`front::Front::pop_active_batch`]); their pivots (a pure function of the edge, the radius and the points) are computed in parallel and
 //! committed one by one in stack order, skipping edges an earlier commit of the batch changed;
 //! the commits start as soon as the first pivots are ready, beside the others. Batches and
 //! commit order do not depend on the thread count, so neither does the output.
@@ -36,6 +37,11 @@ use out_edges::OutEdges;
 
 /// Front edges pivoted in parallel per batch (fixed, so results do not depend on threads).
 pub const PIVOT_BATCH: usize = 256;
+
+/// Consecutive batch edges a thread claims at a time: their hit slots share cache lines, so
+/// one thread writes them all, and the shared claim counter moves a quarter as often (a
+/// claim per edge bounced both between the cores on every pivot).
+const CLAIM: usize = 4;
 
 /// Counts from one ball pivoting run.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
@@ -191,9 +197,9 @@ impl Pivoter<'_> {
     /// away, or freed and reused, by an earlier commit) is skipped; a reused slot was pushed
     /// onto the active stack again.
     ///
-    /// The hits are claimed in batch order from a shared counter by this thread and by one
-    /// helper task per other pool thread; this thread commits hit `i` as soon as it is ready
-    /// and computes a hit itself only while hit `i` is not. The commits (serial, about a fifth
+    /// The hits are claimed in batch order, [`CLAIM`] at a time, from a shared counter by this
+    /// thread and by one helper task per other pool thread; this thread commits hit `i` as soon
+    /// as it is ready and computes hits itself only while hit `i` is not. The commits (serial, about a fifth
     /// of the pivoting work) thus overlap the pivots of the same batch instead of following
     /// them with the other threads idle. A hit is a pure function of its snapshot, the radius
     /// and the points, and the commits run in batch order, so nothing depends on which thread
@@ -203,25 +209,28 @@ impl Pivoter<'_> {
         let (points, grid) = (self.points, self.grid);
         let hits: Vec<pivot::HitSlot> = batch.iter().map(|_| pivot::HitSlot::default()).collect();
         let next = AtomicUsize::new(0);
-        // claim the next unclaimed edge and compute its hit; false once all are claimed
+        // claim the next CLAIM unclaimed edges and compute their hits; false once all are
+        // claimed
         let compute_next = || {
-            let i = next.fetch_add(1, Ordering::Relaxed);
-            let Some((_, edge)) = batch.get(i) else {
+            let first = CLAIM * next.fetch_add(1, Ordering::Relaxed);
+            if first >= batch.len() {
                 return false;
-            };
-            let hit = pivot::pivot(
-                points[edge.a as usize],
-                points[edge.b as usize],
-                edge.centre,
-                r,
-                [edge.a, edge.b, edge.opp],
-                grid,
-            );
-            hits[i].set(hit);
+            }
+            for (i, (_, edge)) in batch.iter().enumerate().skip(first).take(CLAIM) {
+                let hit = pivot::pivot(
+                    points[edge.a as usize],
+                    points[edge.b as usize],
+                    edge.centre,
+                    r,
+                    [edge.a, edge.b, edge.opp],
+                    grid,
+                );
+                hits[i].set(hit);
+            }
             true
         };
         rayon::scope(|s| {
-            for _ in 1..rayon::current_num_threads().min(batch.len()) {
+            for _ in 1..rayon::current_num_threads().min(batch.len().div_ceil(CLAIM)) {
                 s.spawn(|_| while compute_next() {});
             }
             for (&(e, snap), hit) in batch.iter().zip(&hits) {
