@@ -16,10 +16,11 @@
 //!
 //! Front edges are taken from the active stack in batches of up to [`PIVOT_BATCH`], no two of
 //! them neighbours on the front (a join can only glue away its neighbours, see
-//! [`front::Front::pop_active_batch`]); their pivots (a pure function of the edge, the radius and the points) are computed in parallel and
-//! committed one by one in stack order, skipping edges an earlier commit of the batch changed;
-//! the commits start as soon as the first pivots are ready, beside the others. Batches and
-//! commit order do not depend on the thread count, so neither does the output.
+//! [`front::Front::pop_active_batch`]); their pivots (a pure function of the edge, the radius
+//! and the points) are computed in parallel and committed one by one in stack order, skipping
+//! edges an earlier commit of the batch changed; the commits start as soon as the first pivots
+//! are ready, beside the others. Batches and commit order do not depend on the thread count,
+//! so neither does the output.
 
 pub mod ball;
 pub mod front;
@@ -199,11 +200,11 @@ impl Pivoter<'_> {
     ///
     /// The hits are claimed in batch order, [`CLAIM`] at a time, from a shared counter by this
     /// thread and by one helper task per other pool thread; this thread commits hit `i` as soon
-    /// as it is ready and computes hits itself only while hit `i` is not. The commits (serial, about a fifth
-    /// of the pivoting work) thus overlap the pivots of the same batch instead of following
-    /// them with the other threads idle. A hit is a pure function of its snapshot, the radius
-    /// and the points, and the commits run in batch order, so nothing depends on which thread
-    /// computed what.
+    /// as it is ready and computes hits itself only while hit `i` is not. The commits (serial,
+    /// about a fifth of the pivoting work) thus overlap the pivots of the same batch instead of
+    /// following them with the other threads idle. A hit is a pure function of its snapshot,
+    /// the radius and the points, and the commits run in batch order, so nothing depends on
+    /// which thread computed what.
     fn pivot_batch(&mut self, batch: &[(front::EdgeId, front::FrontEdge)], r: f64) {
         use std::sync::atomic::{AtomicUsize, Ordering};
         let (points, grid) = (self.points, self.grid);
