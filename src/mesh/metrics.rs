@@ -145,35 +145,28 @@ fn nonmanifold_vertices(mesh: &PolyMesh, table: &EdgeTable) -> usize {
         .count()
 }
 
-/// Area and normal of every face: triangles exactly, quads as the two triangles of the 0-2
+/// Area and normal of face `f`: a triangle exactly, a quad as the two triangles of its 0-2
 /// diagonal; the normal is the unit vector area.
-pub fn face_areas_normals(mesh: &PolyMesh) -> Vec<(f64, DVec3)> {
-    use rayon::prelude::*;
-    let one = |f: &[u32]| {
-        let p = |k: usize| mesh.positions[f[k] as usize];
-        let mut va = (p(1) - p(0)).cross(p(2) - p(0));
-        if f.len() == 4 {
-            va += (p(2) - p(0)).cross(p(3) - p(0));
-        }
-        let norm = va.length();
-        // area of the two triangles (not of the vector area, which is smaller when warped)
-        let area = if f.len() == 4 {
-            0.5 * ((p(1) - p(0)).cross(p(2) - p(0)).length()
-                + (p(2) - p(0)).cross(p(3) - p(0)).length())
-        } else {
-            0.5 * norm
-        };
-        (area, va.normalize_or_zero())
+fn face_area_normal(mesh: &PolyMesh, f: &[u32]) -> (f64, DVec3) {
+    let p = |k: usize| mesh.positions[f[k] as usize];
+    let mut va = (p(1) - p(0)).cross(p(2) - p(0));
+    if f.len() == 4 {
+        va += (p(2) - p(0)).cross(p(3) - p(0));
+    }
+    let norm = va.length();
+    // area of the two triangles (not of the vector area, which is smaller when warped)
+    let area = if f.len() == 4 {
+        0.5 * ((p(1) - p(0)).cross(p(2) - p(0)).length()
+            + (p(2) - p(0)).cross(p(3) - p(0)).length())
+    } else {
+        0.5 * norm
     };
-    // in parallel, collected in face order (triangles, then quads)
-    let mut out: Vec<(f64, DVec3)> = mesh.triangles.par_iter().map(|t| one(t)).collect();
-    out.par_extend(mesh.quads.par_iter().map(|q| one(q)));
-    out
+    (area, va.normalize_or_zero())
 }
 
-/// Total face area.
+/// Total face area (summed as [`area_and_horizontality`] sums it).
 pub fn area(mesh: &PolyMesh) -> f64 {
-    face_areas_normals(mesh).iter().map(|(a, _)| a).sum()
+    area_and_horizontality(mesh, &HorizontalitySettings::default()).0
 }
 
 /// Settings of the horizontality measure.
@@ -224,37 +217,82 @@ pub fn horizontality(mesh: &PolyMesh, s: &HorizontalitySettings) -> Horizontalit
     area_and_horizontality(mesh, s).1
 }
 
-/// [`area`] and [`horizontality`] from one computation of the faces' areas and normals (the
-/// same values: the area is summed as [`area`] sums it).
+/// Faces per part of the sums of [`area_and_horizontality`]: fixed, so the parts, summed in
+/// order, give the same bits at any thread count.
+const FACE_CHUNK: usize = 4096;
+
+/// Sums over the faces of one part, for [`area_and_horizontality`].
+#[derive(Debug, Clone, Copy, Default)]
+struct FaceTally {
+    area: f64,
+    up: usize,
+    up_or_down: usize,
+    area_up: f64,
+    area_up_or_down: f64,
+}
+
+/// [`area`] and [`horizontality`] in one parallel pass over the faces (no per-face array): the
+/// faces' sums in fixed parts of [`FACE_CHUNK`], the parts added in order.
 pub fn area_and_horizontality(mesh: &PolyMesh, s: &HorizontalitySettings) -> (f64, Horizontality) {
-    let an = face_areas_normals(mesh);
+    use rayon::prelude::*;
     let cos_limit = s.angle_deg.to_radians().cos();
-    let (mut up, mut upd, mut a_up, mut a_upd, mut a_all) = (0usize, 0usize, 0.0, 0.0, 0.0);
-    for (f, &(a, n)) in mesh.faces().zip(&an) {
-        a_all += a;
-        let z = f.iter().map(|&v| mesh.positions[v as usize].z).sum::<f64>() / f.len() as f64;
-        if s.zmin.is_some_and(|lo| z < lo) || s.zmax.is_some_and(|hi| z > hi) {
-            continue;
+    let nt = mesh.triangles.len();
+    let nf = mesh.face_count();
+    let face = |f: usize| -> &[u32] {
+        if f < nt {
+            &mesh.triangles[f]
+        } else {
+            &mesh.quads[f - nt]
         }
-        if n.z >= cos_limit {
-            up += 1;
-            a_up += a;
+    };
+    let parts: Vec<FaceTally> = (0..nf.div_ceil(FACE_CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let mut t = FaceTally::default();
+            for f in (c * FACE_CHUNK..nf).take(FACE_CHUNK).map(face) {
+                let (a, n) = face_area_normal(mesh, f);
+                t.area += a;
+                let z =
+                    f.iter().map(|&v| mesh.positions[v as usize].z).sum::<f64>() / f.len() as f64;
+                if s.zmin.is_some_and(|lo| z < lo) || s.zmax.is_some_and(|hi| z > hi) {
+                    continue;
+                }
+                if n.z >= cos_limit {
+                    t.up += 1;
+                    t.area_up += a;
+                }
+                if n.z.abs() >= cos_limit {
+                    t.up_or_down += 1;
+                    t.area_up_or_down += a;
+                }
+            }
+            t
+        })
+        .collect();
+    let t = parts.iter().fold(FaceTally::default(), |s, p| FaceTally {
+        area: s.area + p.area,
+        up: s.up + p.up,
+        up_or_down: s.up_or_down + p.up_or_down,
+        area_up: s.area_up + p.area_up,
+        area_up_or_down: s.area_up_or_down + p.area_up_or_down,
+    });
+    let nf = nf.max(1) as f64;
+    // the share first: all of the area gives exactly 100
+    let pa = |x: f64| {
+        if t.area > 0.0 {
+            100.0 * (x / t.area)
+        } else {
+            0.0
         }
-        if n.z.abs() >= cos_limit {
-            upd += 1;
-            a_upd += a;
-        }
-    }
-    let nf = an.len().max(1) as f64;
-    let pa = |x: f64| if a_all > 0.0 { 100.0 * x / a_all } else { 0.0 };
+    };
     let h = Horizontality {
         angle_deg: s.angle_deg,
         zmin: s.zmin,
         zmax: s.zmax,
-        faces_up_pct: 100.0 * up as f64 / nf,
-        faces_up_or_down_pct: 100.0 * upd as f64 / nf,
-        area_up_pct: pa(a_up),
-        area_up_or_down_pct: pa(a_upd),
+        faces_up_pct: 100.0 * t.up as f64 / nf,
+        faces_up_or_down_pct: 100.0 * t.up_or_down as f64 / nf,
+        area_up_pct: pa(t.area_up),
+        area_up_or_down_pct: pa(t.area_up_or_down),
     };
-    (an.iter().map(|(a, _)| a).sum(), h)
+    (t.area, h)
 }
