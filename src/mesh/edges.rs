@@ -1,6 +1,8 @@
 //! Edge table of a polygon mesh: unique undirected edges and the faces using each, built by
 //! sorting (no hash-map order reaches results).
 
+use std::sync::atomic::{AtomicU32, Ordering};
+
 /// One use of an undirected edge by a face.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct EdgeUse {
@@ -33,7 +35,8 @@ impl EdgeTable {
     /// number), the side number growing with (face, side). The order is that of one global
     /// sort by (low, high, face, side), without its n log n. The buckets are sorted and the
     /// table filled in parallel over fixed ranges of vertices, each range writing its own
-    /// slices, so the table does not depend on the thread count.
+    /// slices (and the edge ids of its sides, each side held by exactly one range), so the
+    /// table does not depend on the thread count.
     pub fn build<'a>(faces: impl Iterator<Item = &'a [u32]>) -> Self {
         // the corners of all faces in one array; side j runs from corner j to the next corner
         // of its face
@@ -50,7 +53,7 @@ impl EdgeTable {
             let (lo, hi) = (face_offsets[f] as usize, face_offsets[f + 1] as usize);
             corners[if j + 1 == hi { lo } else { j + 1 }]
         };
-        Self::from_sides(&corners, &face_offsets, |j| side_face[j], end_of)
+        Self::from_sides(&corners, face_offsets.clone(), |j| side_face[j], end_of)
     }
 
     /// [`EdgeTable::build`] for triangles (the same table, without gathering the corners).
@@ -58,14 +61,14 @@ impl EdgeTable {
         let corners = triangles.as_flattened();
         let face_offsets: Vec<u32> = (0..=triangles.len() as u32).map(|f| 3 * f).collect();
         let end_of = |j: usize| corners[if j % 3 == 2 { j - 2 } else { j + 1 }];
-        Self::from_sides(corners, &face_offsets, |j| (j / 3) as u32, end_of)
+        Self::from_sides(corners, face_offsets, |j| (j / 3) as u32, end_of)
     }
 
     /// The table of the sides `j` of `corners`, each running from `corners[j]` to
     /// `end_of(j)` on face `face_of(j)` (faces in order, `face_offsets` their first sides).
     fn from_sides(
         corners: &[u32],
-        face_offsets: &[u32],
+        face_offsets: Vec<u32>,
         face_of: impl Fn(usize) -> u32 + Sync,
         end_of: impl Fn(usize) -> u32 + Sync,
     ) -> Self {
@@ -123,8 +126,8 @@ impl EdgeTable {
             };
             ns
         ];
-        // the first edge of each lower vertex
-        let mut vertex_edges = vec![ne as u32; nv + 1];
+        // each side's edge, set where the side is filled in (each side by one range)
+        let face_edge_ids: Vec<AtomicU32> = (0..ns).map(|_| AtomicU32::new(0)).collect();
         let edge_ranges: Vec<(usize, usize)> =
             first_edge.windows(2).map(|w| (w[0], w[1])).collect();
         let slot_ranges: Vec<(usize, usize)> = ranges
@@ -134,19 +137,16 @@ impl EdgeTable {
         let edge_parts = split_at_ranges(&mut edges, &edge_ranges);
         let offset_parts = split_at_ranges(&mut offsets[1..], &edge_ranges);
         let use_parts = split_at_ranges(&mut uses, &slot_ranges);
-        let vertex_parts = split_at_ranges(&mut vertex_edges, &ranges);
         edge_parts
             .into_par_iter()
             .zip(offset_parts)
             .zip(use_parts)
-            .zip(vertex_parts)
             .zip(&ranges)
             .enumerate()
-            .for_each(|(c, ((((es, os), us), ves), &(v0, v1)))| {
+            .for_each(|(c, (((es, os), us), &(v0, v1)))| {
                 let (s0, e0) = (start[v0] as usize, first_edge[c]);
                 let mut e = 0;
                 for v in v0..v1 {
-                    ves[v - v0] = (e0 + e) as u32;
                     let (a, b) = (start[v] as usize, start[v + 1] as usize);
                     for i in a..b {
                         let key = sorted[i];
@@ -160,27 +160,21 @@ impl EdgeTable {
                             face: face_of(j),
                             forward: corners[j] < hi,
                         };
+                        face_edge_ids[j].store((e0 + e - 1) as u32, Ordering::Relaxed);
                         os[e - 1] = (i + 1) as u32;
                     }
                 }
             });
-        // side j's edge among the few of its lower vertex
-        let face_edge_ids: Vec<u32> = (0..ns)
-            .into_par_iter()
-            .with_min_len(4096)
-            .map(|j| {
-                let (a, b) = (corners[j], end_of(j));
-                let first = vertex_edges[a.min(b) as usize];
-                let own = &edges[first as usize..vertex_edges[a.min(b) as usize + 1] as usize];
-                let at = own.iter().position(|e| e[1] == a.max(b));
-                first + at.expect("every side's edge is in the table") as u32
-            })
+        // every side is written once, by the range holding its lower vertex
+        let face_edge_ids: Vec<u32> = face_edge_ids
+            .into_iter()
+            .map(AtomicU32::into_inner)
             .collect();
         Self {
             edges,
             offsets,
             uses,
-            face_offsets: face_offsets.to_vec(),
+            face_offsets,
             face_edge_ids,
         }
     }
