@@ -96,6 +96,23 @@ fn part(var: &str, default: &str) -> String {
     std::env::var(var).unwrap_or_else(|_| default.to_string())
 }
 
+/// The comma-separated values of environment variable `var` (`STEINER_STUDY_SEEDS=1,2,3`), or
+/// `None` when it is not set; a value that does not parse stops the test, naming `var`.
+pub(crate) fn env_list<T: std::str::FromStr>(var: &str) -> Option<Vec<T>>
+where
+    T::Err: std::fmt::Debug,
+{
+    std::env::var(var).ok().map(|s| {
+        s.split(',')
+            .map(|k| {
+                k.trim()
+                    .parse()
+                    .unwrap_or_else(|e| panic!("{var}: {k:?}: {e:?}"))
+            })
+            .collect()
+    })
+}
+
 /// A test-size scene with cues at `cues` (voxel coordinates) and the layout defaults.
 /// `STEINER_STUDY_CUE` (appended to each cue sphere, e.g. `, stimulus: 10.0`),
 /// `STEINER_STUDY_SPAWN` (after the cues; default `Agents()`), `STEINER_STUDY_MODEL` (the
@@ -443,13 +460,12 @@ fn degenerate_and_non_planar_layouts_converge() {
 /// [`degenerate_and_non_planar_layouts_converge`] on the seeds of `STEINER_STUDY_SEEDS`
 /// (default 1-5), all at once: a few seconds each.
 #[test]
-#[ignore = "the hand-made layouts on five seeds"]
+#[ignore = "a long run: the hand-made layouts on five seeds, about 20 s on 2 cores"]
 fn hand_made_layouts_over_seeds() {
-    let seeds: Vec<u64> = std::env::var("STEINER_STUDY_SEEDS")
-        .map(|s| s.split(',').map(|k| k.trim().parse().unwrap()).collect())
-        .unwrap_or_else(|_| (1..=5).collect());
+    let seeds: Vec<u64> = env_list("STEINER_STUDY_SEEDS").unwrap_or_else(|| (1..=5).collect());
     let runs = study(seeds.iter().flat_map(|&s| hand_made_cases(s)).collect());
-    let failed: Vec<String> = runs.chunks(3).flat_map(hand_made_failures).collect();
+    let per_seed = hand_made_cases(0).len();
+    let failed: Vec<String> = runs.chunks(per_seed).flat_map(hand_made_failures).collect();
     assert!(failed.is_empty(), "{failed:#?}");
 }
 
@@ -662,13 +678,8 @@ fn full_size_study() {
     // runs other seeds than 1; `STEINER_STUDY_SCALE=2` runs the same world layouts on a field
     // of voxels that many times smaller (grid and cue coordinates in voxels multiplied, the
     // model's parameters in voxels unchanged), one run at a time.
-    let list = |var: &str| -> Option<Vec<u64>> {
-        std::env::var(var)
-            .ok()
-            .map(|s| s.split(',').map(|k| k.trim().parse().unwrap()).collect())
-    };
-    let only = list("STEINER_STUDY_ONLY");
-    let seeds = list("STEINER_STUDY_SEEDS")
+    let only: Option<Vec<u64>> = env_list("STEINER_STUDY_ONLY");
+    let seeds = env_list("STEINER_STUDY_SEEDS")
         .unwrap_or_else(|| vec![part("STEINER_STUDY_SEED", "1").parse().unwrap()]);
     let scale: usize = part("STEINER_STUDY_SCALE", "1").parse().unwrap();
     let grid = dims.map(|d| d * scale);

@@ -3,7 +3,7 @@
 //! layout's own frame) and its angles, per orientation. Without a lattice bias the offset
 //! is the same in the layout's frame at every orientation, up to the seeds' scatter.
 
-use super::convergence::{check, run_in, worst_off_120};
+use super::convergence::{check, env_list, run_in, worst_off_120};
 use glam::{DMat3, DVec3};
 
 /// The layout with spokes of `spokes` voxels from the Steiner point, 120 degrees apart (so
@@ -42,20 +42,11 @@ fn mean_sd(v: &[f64]) -> (f64, f64) {
 #[ignore = "orientation study, about a minute and a half on 2 cores"]
 fn lattice_orientation_study() {
     let dims = [80, 80, 56];
-    let list = |var: &str, default: &str| -> Vec<f64> {
-        std::env::var(var)
-            .unwrap_or_else(|_| default.to_string())
-            .split(',')
-            .map(|x| x.trim().parse().unwrap())
-            .collect()
-    };
-    let thetas = list("LATTICE_THETAS", "0,15,30,45,60,75");
-    let tilt = list("LATTICE_TILT", "20")[0];
-    let spokes = list("LATTICE_SPOKES", "18,24,30");
-    let seeds: Vec<u64> = list("LATTICE_SEEDS", "1,2,3")
-        .iter()
-        .map(|&s| s as u64)
-        .collect();
+    let list = |var: &str, default: &[f64]| env_list(var).unwrap_or_else(|| default.to_vec());
+    let thetas = list("LATTICE_THETAS", &[0.0, 15.0, 30.0, 45.0, 60.0, 75.0]);
+    let tilt = list("LATTICE_TILT", &[20.0])[0];
+    let spokes = list("LATTICE_SPOKES", &[18.0, 24.0, 30.0]);
+    let seeds: Vec<u64> = env_list("LATTICE_SEEDS").unwrap_or_else(|| vec![1, 2, 3]);
     let cases: Vec<(f64, u64)> = thetas
         .iter()
         .flat_map(|&t| seeds.iter().map(move |&s| (t, s)))
@@ -129,16 +120,15 @@ fn lattice_orientation_study() {
     let pooled = (within.iter().map(|d| d.length_squared()).sum::<f64>()
         / (within.len() as f64 - means.len() as f64).max(1.0))
     .sqrt();
+    let scatter = pooled / (seeds.len() as f64).sqrt();
     eprintln!(
-        "grand mean offset {grand:.2?}; spread of the orientation means {between:.2} voxels; seed scatter of one run {pooled:.2} voxels, of a mean of {} seeds {:.2}",
+        "grand mean offset {grand:.2?}; spread of the orientation means {between:.2} voxels; seed scatter of one run {pooled:.2} voxels, of a mean of {} seeds {scatter:.2}",
         seeds.len(),
-        pooled / (seeds.len() as f64).sqrt()
     );
     // No orientation effect beyond the seeds: the orientation means spread by at most twice
     // the seed scatter of a mean (a two-sigma bound under the hypothesis that the lattice
     // does not orient the network), and each orientation's mean junction lies within 1.5
     // voxels of the Steiner point (the skeleton's quantisation and a half).
-    let scatter = pooled / (seeds.len() as f64).sqrt();
     assert!(
         between <= 2.0 * scatter,
         "orientation means spread {between:.2} voxels, seed scatter of a mean {scatter:.2}"
