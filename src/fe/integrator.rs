@@ -73,6 +73,7 @@ fn element_chunk(
         }
     };
     let n = elem.len();
+    let wide = crate::cpu::has_avx2();
     let mut k = 0;
     while k < n {
         // Four quads of one part that are not eroded go through the lane kernel; the sums are
@@ -101,6 +102,7 @@ fn element_chunk(
                     stride,
                     &mut elem[k..k + LANES],
                     &mut out[k..k + LANES],
+                    wide,
                 )
             });
             if let Some(steps) = done.flatten() {

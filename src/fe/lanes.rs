@@ -2,183 +2,160 @@
 //! once, laid out lane-wise (structure of arrays over the four elements) end to end: [`batch`]
 //! gathers the nodal positions and velocities of four elements straight into lanes, and the
 //! geometry, kinematics, material update, resultants, hourglass, drilling and rotation
-//! arithmetic compiles to 4-wide SIMD (AVX2 when the CPU has it, chosen at run time; SSE2
-//! otherwise) in one function.
+//! arithmetic runs on [`F64x4`] values, four elements per instruction: one 256-bit AVX
+//! register per value where the CPU has AVX2 (chosen at run time), an array and a loop
+//! otherwise.
 //!
 //! The formulas are those of `shell.rs` (Belytschko, Lin & Tsay,
-//! CMAME 42 (1984)), evaluated in the same order with the same operations. Rust does not contract
-//! `a * b + c` into fused multiply-adds and IEEE square root and division are correctly rounded,
-//! so every lane is bit-identical to the scalar kernel (tested in `tests/fe/patch.rs` on four
-//! elements and in `tests/fe/lane_pass.rs` on a whole mesh), the plastic return map included
-//! (lane-wise under masks). Four elements go through here only when they are all quads, not
-//! eroded and of one part; the caller falls back to the scalar kernel otherwise and whenever
-//! [`geometry`] refuses a collapsed element.
+//! CMAME 42 (1984)), evaluated in the same order with the same operations. No operation here
+//! is a fused multiply-add and IEEE square root and division are correctly rounded, so every
+//! lane is bit-identical to the scalar kernel (tested in `tests/fe/patch.rs` on four elements
+//! with both builds and in `tests/fe/lane_pass.rs` on a whole mesh), the plastic return map
+//! included (lane-wise under masks). Four elements go through here only when they are all
+//! quads, not eroded and of one part; the caller falls back to the scalar kernel otherwise and
+//! whenever the geometry of one of them is collapsed.
 
 #![allow(
     clippy::needless_range_loop,
     reason = "node and lane indices address several arrays at once, as in the formulas"
 )]
 
+use super::f64x4::{F64x4, Mask, Portable};
 use super::hourglass::H;
 use super::material::{IpState, Material};
 use super::model::HourglassForm;
 use super::shell::{ElementFailure, ElementState, ElementStep, ShellProps};
 use glam::DVec3;
-use std::array::from_fn;
 
 /// Elements per batch.
 pub const LANES: usize = 4;
 
-type L = [f64; LANES];
-
-/// Three lane vectors: one 3-vector per element.
+/// Three lane values: one 3-vector per element.
 #[derive(Clone, Copy)]
-struct V {
-    x: L,
-    y: L,
-    z: L,
+struct V<F> {
+    x: F,
+    y: F,
+    z: F,
 }
 
-#[inline(always)]
-fn zip(a: L, b: L, f: impl Fn(f64, f64) -> f64) -> L {
-    from_fn(|l| f(a[l], b[l]))
-}
-
-impl V {
+impl<F: F64x4> V<F> {
     #[inline(always)]
-    fn load(p: &[[DVec3; 4]; LANES], i: usize) -> V {
+    fn sub(self, o: Self) -> Self {
         V {
-            x: from_fn(|l| p[l][i].x),
-            y: from_fn(|l| p[l][i].y),
-            z: from_fn(|l| p[l][i].z),
+            x: self.x - o.x,
+            y: self.y - o.y,
+            z: self.z - o.z,
         }
     }
     #[inline(always)]
-    fn sub(self, o: V) -> V {
+    fn add(self, o: Self) -> Self {
         V {
-            x: zip(self.x, o.x, |a, b| a - b),
-            y: zip(self.y, o.y, |a, b| a - b),
-            z: zip(self.z, o.z, |a, b| a - b),
-        }
-    }
-    #[inline(always)]
-    fn add(self, o: V) -> V {
-        V {
-            x: zip(self.x, o.x, |a, b| a + b),
-            y: zip(self.y, o.y, |a, b| a + b),
-            z: zip(self.z, o.z, |a, b| a + b),
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
         }
     }
     /// glam `dot`: (x x') + (y y') + (z z').
     #[inline(always)]
-    fn dot(self, o: V) -> L {
-        from_fn(|l| self.x[l] * o.x[l] + self.y[l] * o.y[l] + self.z[l] * o.z[l])
+    fn dot(self, o: Self) -> F {
+        self.x * o.x + self.y * o.y + self.z * o.z
     }
     /// glam `cross`.
     #[inline(always)]
-    fn cross(self, o: V) -> V {
+    fn cross(self, o: Self) -> Self {
         V {
-            x: from_fn(|l| self.y[l] * o.z[l] - o.y[l] * self.z[l]),
-            y: from_fn(|l| self.z[l] * o.x[l] - o.z[l] * self.x[l]),
-            z: from_fn(|l| self.x[l] * o.y[l] - o.x[l] * self.y[l]),
+            x: self.y * o.z - o.y * self.z,
+            y: self.z * o.x - o.z * self.x,
+            z: self.x * o.y - o.x * self.y,
         }
     }
     /// s * v, component-wise as glam's `f64 * DVec3`.
     #[inline(always)]
-    fn scale(self, s: L) -> V {
+    fn scale(self, s: F) -> Self {
         V {
-            x: zip(s, self.x, |a, b| a * b),
-            y: zip(s, self.y, |a, b| a * b),
-            z: zip(s, self.z, |a, b| a * b),
+            x: s * self.x,
+            y: s * self.y,
+            z: s * self.z,
         }
     }
     /// v / s, component-wise as glam's `DVec3 / f64`.
     #[inline(always)]
-    fn div(self, s: L) -> V {
+    fn div(self, s: F) -> Self {
         V {
-            x: zip(self.x, s, |a, b| a / b),
-            y: zip(self.y, s, |a, b| a / b),
-            z: zip(self.z, s, |a, b| a / b),
+            x: self.x / s,
+            y: self.y / s,
+            z: self.z / s,
         }
     }
 }
 
 /// Co-rotational frame, local coordinates, B operators and characteristic length of four
 /// elements (Belytschko, Lin & Tsay 1984; LS-DYNA time step control).
-pub struct Geometry {
-    r: [V; 3],
-    x: [L; 4],
-    y: [L; 4],
-    z: [L; 4],
-    area: L,
-    b1: [L; 4],
-    b2: [L; 4],
-    length: L,
+struct Geometry<F> {
+    r: [V<F>; 3],
+    x: [F; 4],
+    y: [F; 4],
+    z: [F; 4],
+    area: F,
+    b1: [F; 4],
+    b2: [F; 4],
+    length: F,
 }
 
-/// Frames and B operators of four quads as [`super::shell::local_geometry`] and
-/// [`super::shell::characteristic_length`] compute them; `None` when any of them is collapsed
-/// or inverted.
+/// Frames and B operators of the four quads with nodes `p[node]` in lane layout, as
+/// [`super::shell::local_geometry`] and [`super::shell::characteristic_length`] compute them;
+/// `None` when any of them is collapsed or inverted.
 #[inline(always)]
-pub fn geometry(x: &[[DVec3; 4]; LANES], isdo: i32) -> Option<Geometry> {
-    geometry_lanes(&from_fn(|i| V::load(x, i)), isdo)
-}
-
-/// [`geometry`] of the four nodes `p[node]` in lane layout.
-#[inline(always)]
-fn geometry_lanes(p: &[V; 4], isdo: i32) -> Option<Geometry> {
+fn geometry<F: F64x4>(p: &[V<F>; 4], isdo: i32) -> Option<Geometry<F>> {
     let n = p[2].sub(p[0]).cross(p[3].sub(p[1]));
-    let nl: L = n.dot(n).map(f64::sqrt);
+    let nl = n.dot(n).sqrt();
     let e3 = n.div(nl);
     let r21 = p[1].sub(p[0]);
     let e1 = r21.sub(e3.scale(r21.dot(e3)));
-    let l1: L = e1.dot(e1).map(f64::sqrt);
+    let l1 = e1.dot(e1).sqrt();
     let e1 = e1.div(l1);
     let e2 = e3.cross(e1);
-    let quarter = [0.25; LANES];
-    let c = p[0].add(p[1]).add(p[2]).add(p[3]).scale(quarter);
-    let d: [V; 4] = from_fn(|i| p[i].sub(c));
-    let lx: [L; 4] = from_fn(|i| e1.dot(d[i]));
-    let ly: [L; 4] = from_fn(|i| e2.dot(d[i]));
-    let lz: [L; 4] = from_fn(|i| e3.dot(d[i]));
-    let area: L = from_fn(|l| {
-        0.5 * ((lx[2][l] - lx[0][l]) * (ly[3][l] - ly[1][l])
-            + (lx[1][l] - lx[3][l]) * (ly[2][l] - ly[0][l]))
-    });
-    let mut ok = true;
-    for l in 0..LANES {
-        ok &= nl[l] > 0.0 && l1[l] > 0.0 && area[l] > 0.0;
+    let c = p[0].add(p[1]).add(p[2]).add(p[3]).scale(F::splat(0.25));
+    let zero = F::splat(0.0);
+    let (mut lx, mut ly, mut lz) = ([zero; 4], [zero; 4], [zero; 4]);
+    for i in 0..4 {
+        let d = p[i].sub(c);
+        (lx[i], ly[i], lz[i]) = (e1.dot(d), e2.dot(d), e3.dot(d));
     }
-    if !ok {
+    let area =
+        F::splat(0.5) * ((lx[2] - lx[0]) * (ly[3] - ly[1]) + (lx[1] - lx[3]) * (ly[2] - ly[0]));
+    if !(nl.gt(zero) & l1.gt(zero) & area.gt(zero)).all() {
         return None;
     }
-    let s: L = area.map(|a| 0.5 / a);
+    let s = F::splat(0.5) / area;
     let b1 = [
-        from_fn(|l| s[l] * (ly[1][l] - ly[3][l])),
-        from_fn(|l| s[l] * (ly[2][l] - ly[0][l])),
-        from_fn(|l| s[l] * (ly[3][l] - ly[1][l])),
-        from_fn(|l| s[l] * (ly[0][l] - ly[2][l])),
+        s * (ly[1] - ly[3]),
+        s * (ly[2] - ly[0]),
+        s * (ly[3] - ly[1]),
+        s * (ly[0] - ly[2]),
     ];
     let b2 = [
-        from_fn(|l| s[l] * (lx[3][l] - lx[1][l])),
-        from_fn(|l| s[l] * (lx[0][l] - lx[2][l])),
-        from_fn(|l| s[l] * (lx[1][l] - lx[3][l])),
-        from_fn(|l| s[l] * (lx[2][l] - lx[0][l])),
+        s * (lx[3] - lx[1]),
+        s * (lx[0] - lx[2]),
+        s * (lx[1] - lx[3]),
+        s * (lx[2] - lx[0]),
     ];
-    // L_s = A / max(side) (ISDO 0) or A / max(diagonal) (ISDO 1), quads (LS-DYNA Theory Manual).
-    let l2: L = if isdo == 1 {
+    // L_s = A / max(side) (ISDO 0) or A / max(diagonal) (ISDO 1), quads (LS-DYNA Theory
+    // Manual). Squared lengths are never NaN here (the checks above reject NaN coordinates).
+    let l2 = if isdo == 1 {
         let d1 = p[2].sub(p[0]);
         let d2 = p[3].sub(p[1]);
-        zip(d1.dot(d1), d2.dot(d2), f64::max)
+        d1.dot(d1).max(d2.dot(d2))
     } else {
-        let mut m: L = [0.0; LANES];
+        let mut m = zero;
         for i in 0..4 {
             let e = p[(i + 1) % 4].sub(p[i]);
-            m = zip(m, e.dot(e), f64::max);
+            m = m.max(e.dot(e));
         }
         m
     };
-    let length = from_fn(|l| 1.0 * area[l] / l2[l].sqrt());
+    // The scalar kernel's 1.0 * A is A exactly.
+    let length = area / l2.sqrt();
     Some(Geometry {
         r: [e1, e2, e3],
         x: lx,
@@ -193,120 +170,45 @@ fn geometry_lanes(p: &[V; 4], isdo: i32) -> Option<Geometry> {
 
 /// Mean over the four nodes, 0.25 (a0 + a1 + a2 + a3).
 #[inline(always)]
-fn mean(a: &[L; 4]) -> L {
-    from_fn(|l| 0.25 * (a[0][l] + a[1][l] + a[2][l] + a[3][l]))
+fn mean<F: F64x4>(a: &[F; 4]) -> F {
+    F::splat(0.25) * (a[0] + a[1] + a[2] + a[3])
 }
 
 /// Local nodal vectors `a[c][node]` back to global, e1 a_x + e2 a_y + e3 a_z (glam order).
-///
-/// Plain loops in a function, not a closure: a closure is compiled without the caller's AVX2
-/// when it is not inlined, and an array `from_fn` with a body this large is not always inlined.
 #[inline(always)]
-fn back(r: &[V; 3], a: &[[L; 4]; 3]) -> [V; 4] {
+fn back<F: F64x4>(r: &[V<F>; 3], a: &[[F; 4]; 3]) -> [V<F>; 4] {
     let [e1, e2, e3] = r;
-    let zero = [0.0; LANES];
+    let zero = F::splat(0.0);
     let mut out = [V {
         x: zero,
         y: zero,
         z: zero,
     }; 4];
-    for i in 0..4 {
-        for l in 0..LANES {
-            let (fx, fy, fz) = (a[0][i][l], a[1][i][l], a[2][i][l]);
-            out[i].x[l] = e1.x[l] * fx + e2.x[l] * fy + e3.x[l] * fz;
-            out[i].y[l] = e1.y[l] * fx + e2.y[l] * fy + e3.y[l] * fz;
-            out[i].z[l] = e1.z[l] * fx + e2.z[l] * fy + e3.z[l] * fz;
-        }
+    for (i, o) in out.iter_mut().enumerate() {
+        let (fx, fy, fz) = (a[0][i], a[1][i], a[2][i]);
+        *o = V {
+            x: e1.x * fx + e2.x * fy + e3.x * fz,
+            y: e1.y * fx + e2.y * fy + e3.y * fz,
+            z: e1.z * fx + e2.z * fy + e3.z * fz,
+        };
     }
     out
 }
 
 /// Dot product of a B (or gamma) row with a nodal row, summed in node order.
 #[inline(always)]
-fn row(b: &[L; 4], a: &[L; 4]) -> L {
-    from_fn(|l| b[0][l] * a[0][l] + b[1][l] * a[1][l] + b[2][l] * a[2][l] + b[3][l] * a[3][l])
+fn row<F: F64x4>(b: &[F; 4], a: &[F; 4]) -> F {
+    b[0] * a[0] + b[1] * a[1] + b[2] * a[2] + b[3] * a[3]
 }
 
-/// All bits set in the lanes that are on, none elsewhere: the mask of [`pick`].
+/// The lanes of each value.
 #[inline(always)]
-fn mask(on: &[bool; LANES]) -> [u64; LANES] {
-    from_fn(|l| if on[l] { u64::MAX } else { 0 })
-}
-
-/// `new` in the lanes of mask `m`, else `old`: a select per lane on the bit patterns, so that
-/// it compiles to vector and / and-not / or (a select on `bool` lanes was left scalar here).
-#[inline(always)]
-fn pick(m: &[u64; LANES], new: L, old: L) -> L {
-    let mut r = [0.0; LANES];
-    for l in 0..LANES {
-        r[l] = f64::from_bits((new[l].to_bits() & m[l]) | (old[l].to_bits() & !m[l]));
+fn lanes_of<F: F64x4, const N: usize>(a: &[F; N]) -> [[f64; LANES]; N] {
+    let mut out = [[0.0; LANES]; N];
+    for i in 0..N {
+        out[i] = a[i].to_array();
     }
-    r
-}
-
-/// a + b c per lane.
-#[inline(always)]
-fn add_product(a: L, b: L, c: L) -> L {
-    let mut r = [0.0; LANES];
-    for l in 0..LANES {
-        r[l] = a[l] + b[l] * c[l];
-    }
-    r
-}
-
-crate::cpu::avx2_dispatch! {
-    /// One cycle of four elements: the lane-wise [`super::shell::element_forces`] for quads
-    /// that are not eroded, of one part `p`. `ips` holds `stride` points per element, `st` and
-    /// `out` one entry per element. On a non-finite force the lane index is returned with the
-    /// failure. The hot kernel takes its inputs by reference, as the scalar one.
-    pub fn element_forces(
-        g: &Geometry,
-        vel: &[[DVec3; 4]; LANES],
-        omega: &[[DVec3; 4]; LANES],
-        p: &ShellProps,
-        rho: &L,
-        dt: f64,
-        ips: &mut [IpState],
-        stride: usize,
-        st: &mut [ElementState],
-        out: &mut [[DVec3; 8]],
-    ) -> Result<[ElementStep; LANES], (usize, ElementFailure)> => forces_of_nodes,
-        if crate::cpu::has_avx2()
-}
-
-/// [`forces`] of the elements' nodal velocities, put into lane layout first.
-#[inline(always)]
-#[allow(clippy::too_many_arguments, reason = "see element_forces")]
-fn forces_of_nodes(
-    g: &Geometry,
-    vel: &[[DVec3; 4]; LANES],
-    omega: &[[DVec3; 4]; LANES],
-    p: &ShellProps,
-    rho: &L,
-    dt: f64,
-    ips: &mut [IpState],
-    stride: usize,
-    st: &mut [ElementState],
-    out: &mut [[DVec3; 8]],
-) -> Result<[ElementStep; LANES], (usize, ElementFailure)> {
-    forces(
-        g,
-        &lanes(vel),
-        &lanes(omega),
-        p,
-        rho,
-        dt,
-        ips,
-        stride,
-        st,
-        out,
-    )
-}
-
-/// The four nodal vectors of four elements in lane layout.
-#[inline(always)]
-fn lanes(a: &[[DVec3; 4]; LANES]) -> [V; 4] {
-    from_fn(|i| V::load(a, i))
+    out
 }
 
 /// The nodal arrays a batch reads (positions, velocities, angular velocities), indexed by the
@@ -322,88 +224,139 @@ pub struct Nodes<'a> {
 
 /// Gathers vector `i` of the four elements' nodes straight into lane layout.
 #[inline(always)]
-fn gather(a: &[DVec3], conn: &[[u32; 4]; LANES]) -> [V; 4] {
-    // Plain loops: an array `from_fn` with a closure this large is not always inlined.
-    let zero = [0.0; LANES];
+fn gather<F: F64x4>(a: &[DVec3], conn: &[[u32; 4]; LANES]) -> [V<F>; 4] {
+    let zero = F::splat(0.0);
     let mut p = [V {
         x: zero,
         y: zero,
         z: zero,
     }; 4];
     for i in 0..4 {
+        let (mut x, mut y, mut z) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
         for l in 0..LANES {
             let n = a[conn[l][i] as usize];
-            p[i].x[l] = n.x;
-            p[i].y[l] = n.y;
-            p[i].z[l] = n.z;
+            (x[l], y[l], z[l]) = (n.x, n.y, n.z);
         }
+        p[i] = V {
+            x: F::new(x),
+            y: F::new(y),
+            z: F::new(z),
+        };
     }
     p
 }
 
-crate::cpu::avx2_dispatch! {
-    /// The whole cycle of four elements of part `p` with connectivity `conn`: gather of their
-    /// nodal positions and velocities, [`geometry`], [`element_forces`] (material update
-    /// included), all in one SIMD-compiled function. `None` when [`geometry`] refuses one of
-    /// them (nothing is written then, so the caller can fall back to the scalar kernel).
-    pub fn batch(
-        nodes: &Nodes,
-        conn: &[[u32; 4]; LANES],
-        p: &ShellProps,
-        rho: &L,
-        dt: f64,
-        ips: &mut [IpState],
-        stride: usize,
-        st: &mut [ElementState],
-        out: &mut [[DVec3; 8]],
-    ) -> Option<Result<[ElementStep; LANES], (usize, ElementFailure)>> => batch_lanes,
-        if crate::cpu::has_avx2()
-}
+/// What [`batch`] returns: `None` when the geometry of one of the four elements is collapsed
+/// or inverted (nothing is written then, so the caller can fall back to the scalar kernel);
+/// else each element's step, or on a non-finite force the lane index with the failure.
+pub type BatchResult = Option<Result<[ElementStep; LANES], (usize, ElementFailure)>>;
 
-#[inline(always)]
-#[allow(clippy::too_many_arguments, reason = "see batch")]
-fn batch_lanes(
+/// The whole cycle of four elements of part `p` with connectivity `conn`: gather of their
+/// nodal positions and velocities, geometry, the lane-wise [`super::shell::element_forces`]
+/// (material update included). `ips` holds `stride` points per element, `st` and `out` one
+/// entry per element, `rho` the elements' densities in kg/m^3, `dt` the step in s. `wide`
+/// picks the AVX2 build and must hold only where [`crate::cpu::has_avx2`] does (read it once
+/// before a loop); both builds give the same bits.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the scalar kernel's arguments, four-wide"
+)]
+#[inline]
+pub fn batch(
     nodes: &Nodes,
     conn: &[[u32; 4]; LANES],
     p: &ShellProps,
-    rho: &L,
+    rho: &[f64; LANES],
     dt: f64,
     ips: &mut [IpState],
     stride: usize,
     st: &mut [ElementState],
     out: &mut [[DVec3; 8]],
-) -> Option<Result<[ElementStep; LANES], (usize, ElementFailure)>> {
+    wide: bool,
+) -> BatchResult {
+    #[cfg(target_arch = "x86_64")]
+    {
+        // The benches count this function's instructions by its name.
+        #[target_feature(enable = "avx2")]
+        #[allow(clippy::too_many_arguments, reason = "see batch")]
+        fn avx2_build(
+            nodes: &Nodes,
+            conn: &[[u32; 4]; LANES],
+            p: &ShellProps,
+            rho: &[f64; LANES],
+            dt: f64,
+            ips: &mut [IpState],
+            stride: usize,
+            st: &mut [ElementState],
+            out: &mut [[DVec3; 8]],
+        ) -> BatchResult {
+            batch_lanes::<super::f64x4::Avx>(nodes, conn, p, rho, dt, ips, stride, st, out)
+        }
+        if wide {
+            // SAFETY: `wide` holds only where AVX2 was detected (see above).
+            return unsafe { avx2_build(nodes, conn, p, rho, dt, ips, stride, st, out) };
+        }
+    }
+    let _ = wide;
+    batch_lanes::<Portable>(nodes, conn, p, rho, dt, ips, stride, st, out)
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments, reason = "see batch")]
+fn batch_lanes<F: F64x4>(
+    nodes: &Nodes,
+    conn: &[[u32; 4]; LANES],
+    p: &ShellProps,
+    rho: &[f64; LANES],
+    dt: f64,
+    ips: &mut [IpState],
+    stride: usize,
+    st: &mut [ElementState],
+    out: &mut [[DVec3; 8]],
+) -> BatchResult {
     // v and w sliced to the length of x, so that the bounds check of a node index on x
     // covers the other two.
     let nn = nodes.x.len();
     let (xs, vs, ws) = (nodes.x, &nodes.v[..nn], &nodes.w[..nn]);
-    let g = geometry_lanes(&gather(xs, conn), p.isdo)?;
+    let g = geometry::<F>(&gather(xs, conn), p.isdo)?;
     let (vel, omega) = (gather(vs, conn), gather(ws, conn));
-    Some(forces(&g, &vel, &omega, p, rho, dt, ips, stride, st, out))
+    Some(forces(
+        &g,
+        &vel,
+        &omega,
+        p,
+        F::new(*rho),
+        dt,
+        ips,
+        stride,
+        st,
+        out,
+    ))
 }
 
 #[inline(always)]
-#[allow(clippy::too_many_arguments, reason = "see element_forces")]
-fn forces(
-    g: &Geometry,
-    vel: &[V; 4],
-    omega: &[V; 4],
+#[allow(clippy::too_many_arguments, reason = "see batch")]
+fn forces<F: F64x4>(
+    g: &Geometry<F>,
+    vel: &[V<F>; 4],
+    omega: &[V<F>; 4],
     p: &ShellProps,
-    rho: &L,
+    rho: F,
     dt: f64,
     ips: &mut [IpState],
     stride: usize,
     st: &mut [ElementState],
     out: &mut [[DVec3; 8]],
 ) -> Result<[ElementStep; LANES], (usize, ElementFailure)> {
+    let s = F::splat;
     // Local velocities v[c][node] and angular velocities (co-rotational frame).
-    let mut v: [[L; 4]; 3] = [[[0.0; LANES]; 4]; 3];
-    let mut w: [[L; 4]; 3] = [[[0.0; LANES]; 4]; 3];
-    for i in 0..4 {
-        let (vi, wi) = (vel[i], omega[i]);
-        for c in 0..3 {
-            v[c][i] = g.r[c].dot(vi);
-            w[c][i] = g.r[c].dot(wi);
+    let zero = s(0.0);
+    let mut v: [[F; 4]; 3] = [[zero; 4]; 3];
+    let mut w: [[F; 4]; 3] = [[zero; 4]; 3];
+    for c in 0..3 {
+        for i in 0..4 {
+            v[c][i] = g.r[c].dot(vel[i]);
+            w[c][i] = g.r[c].dot(omega[i]);
         }
     }
     let warp = p.bwc;
@@ -412,26 +365,24 @@ fn forces(
         let a = row(&g.b1, &v[2]);
         let b = row(&g.b2, &v[2]);
         for i in 0..4 {
-            v[0][i] = from_fn(|l| v[0][i][l] + g.z[i][l] * a[l]);
-            v[1][i] = from_fn(|l| v[1][i][l] + g.z[i][l] * b[l]);
+            v[0][i] = v[0][i] + g.z[i] * a;
+            v[1][i] = v[1][i] + g.z[i] * b;
         }
     }
     // shell::strain_rates
-    let b1v0 = row(&g.b1, &v[0]);
-    let b2v1 = row(&g.b2, &v[1]);
-    let b2v0 = row(&g.b2, &v[0]);
-    let b1v1 = row(&g.b1, &v[1]);
-    let membrane: [L; 3] = [b1v0, b2v1, zip(b2v0, b1v1, |a, b| a + b)];
-    let b1w1 = row(&g.b1, &w[1]);
-    let b2w0 = row(&g.b2, &w[0]);
-    let b2w1 = row(&g.b2, &w[1]);
-    let b1w0 = row(&g.b1, &w[0]);
-    let curvature: [L; 3] = [b1w1, b2w0.map(|a| -a), zip(b2w1, b1w0, |a, b| a - b)];
-    let mw0 = mean(&w[0]);
-    let mw1 = mean(&w[1]);
-    let shear: [L; 2] = [
-        zip(row(&g.b2, &v[2]), mw0, |a, b| a - b),
-        zip(row(&g.b1, &v[2]), mw1, |a, b| a + b),
+    let membrane = [
+        row(&g.b1, &v[0]),
+        row(&g.b2, &v[1]),
+        row(&g.b2, &v[0]) + row(&g.b1, &v[1]),
+    ];
+    let curvature = [
+        row(&g.b1, &w[1]),
+        -row(&g.b2, &w[0]),
+        row(&g.b2, &w[1]) - row(&g.b1, &w[0]),
+    ];
+    let shear = [
+        row(&g.b2, &v[2]) - mean(&w[0]),
+        row(&g.b1, &v[2]) + mean(&w[1]),
     ];
     // Integration points: the material update lane-wise (see `integrate_thickness`).
     let t = integrate_thickness(ips, stride, p, &membrane, &curvature, &shear, dt);
@@ -444,40 +395,36 @@ fn forces(
         }
     }
     // Lanes of elements that eroded in this step keep the resultant forces and their states.
-    let on = mask(&active);
+    let on = F::Mask::from_bools(active);
     // As arrays: no bounds checks per lane below.
     let st: &mut [ElementState; LANES] = (&mut st[..LANES]).try_into().expect("four elements");
     let out: &mut [[DVec3; 8]; LANES] = (&mut out[..LANES]).try_into().expect("four elements");
     // shell::resultant_forces
     let a = g.area;
-    let mut f: [[L; 4]; 3] = [[[0.0; LANES]; 4]; 3];
-    let mut m: [[L; 4]; 3] = [[[0.0; LANES]; 4]; 3];
+    let mut f: [[F; 4]; 3] = [[zero; 4]; 3];
+    let mut m: [[F; 4]; 3] = [[zero; 4]; 3];
     for i in 0..4 {
         let (b1, b2) = (g.b1[i], g.b2[i]);
-        f[0][i] = from_fn(|l| a[l] * (b1[l] * n[0][l] + b2[l] * n[2][l]));
-        f[1][i] = from_fn(|l| a[l] * (b2[l] * n[1][l] + b1[l] * n[2][l]));
-        f[2][i] = from_fn(|l| a[l] * (b1[l] * q[1][l] + b2[l] * q[0][l]));
-        m[0][i] = from_fn(|l| a[l] * (-b2[l] * mm[1][l] - b1[l] * mm[2][l] - 0.25 * q[0][l]));
-        m[1][i] = from_fn(|l| a[l] * (b1[l] * mm[0][l] + b2[l] * mm[2][l] + 0.25 * q[1][l]));
+        f[0][i] = a * (b1 * n[0] + b2 * n[2]);
+        f[1][i] = a * (b2 * n[1] + b1 * n[2]);
+        f[2][i] = a * (b1 * q[1] + b2 * q[0]);
+        m[0][i] = a * (-b2 * mm[1] - b1 * mm[2] - s(0.25) * q[0]);
+        m[1][i] = a * (b1 * mm[0] + b2 * mm[2] + s(0.25) * q[1]);
     }
-    let mut hg_work: L = [0.0; LANES];
+    let mut hg_work = s(0.0);
     if p.hourglass.qm > 0.0 {
         // hourglass::gamma and hourglass::add_forces (LS-DYNA Theory Manual, BT hourglass).
-        let hx: L =
-            from_fn(|l| H[0] * g.x[0][l] + H[1] * g.x[1][l] + H[2] * g.x[2][l] + H[3] * g.x[3][l]);
-        let hy: L =
-            from_fn(|l| H[0] * g.y[0][l] + H[1] * g.y[1][l] + H[2] * g.y[2][l] + H[3] * g.y[3][l]);
-        // Plain loops: a nested `from_fn` here was compiled out of line, without AVX2.
-        let mut gamma: [L; 4] = [[0.0; LANES]; 4];
+        let hx = s(H[0]) * g.x[0] + s(H[1]) * g.x[1] + s(H[2]) * g.x[2] + s(H[3]) * g.x[3];
+        let hy = s(H[0]) * g.y[0] + s(H[1]) * g.y[1] + s(H[2]) * g.y[2] + s(H[3]) * g.y[3];
+        let mut gamma: [F; 4] = [zero; 4];
         for i in 0..4 {
-            for l in 0..LANES {
-                gamma[i][l] = 0.25 * (H[i] - hx[l] * g.b1[i][l] - hy[l] * g.b2[i][l]);
-            }
+            gamma[i] = s(0.25) * (s(H[i]) - hx * g.b1[i] - hy * g.b2[i]);
         }
-        let bb: L = from_fn(|l| {
-            let t = |i: usize| g.b1[i][l] * g.b1[i][l] + g.b2[i][l] * g.b2[i][l];
-            t(0) + t(1) + t(2) + t(3)
-        });
+        let (b1, b2) = (&g.b1, &g.b2);
+        let bb = (b1[0] * b1[0] + b2[0] * b2[0])
+            + (b1[1] * b1[1] + b2[1] * b2[1])
+            + (b1[2] * b1[2] + b2[2] * b2[2])
+            + (b1[3] * b1[3] + b2[3] * b2[3]);
         let qdot = [
             row(&gamma, &v[0]),
             row(&gamma, &v[1]),
@@ -486,39 +433,34 @@ fn forces(
             row(&gamma, &w[1]),
         ];
         let t = p.thickness;
-        let km: L = from_fn(|l| p.e * t * a[l] / 8.0 * bb[l]);
-        let kw: L = from_fn(|l| p.shrf * p.g * t * t * t / 12.0 * bb[l]);
-        let kr: L = from_fn(|l| p.e * t * t * t * a[l] / 192.0 * bb[l]);
+        let km = s(p.e * t) * a / s(8.0) * bb;
+        let kw = s(p.shrf * p.g * t * t * t / 12.0) * bb;
+        let kr = s(p.e * t * t * t) * a / s(192.0) * bb;
         let k = [km, km, kw, kr, kr];
-        let mut qh: [L; 5] = from_fn(|i| from_fn(|l| st[l].hg[i]));
+        let mut qh: [F; 5] = [zero; 5];
+        for i in 0..5 {
+            qh[i] = F::new([st[0].hg[i], st[1].hg[i], st[2].hg[i], st[3].hg[i]]);
+        }
         match p.hourglass.form {
             HourglassForm::Stiffness => {
                 for i in 0..5 {
-                    let (mut new, mut work) = ([0.0; LANES], [0.0; LANES]);
-                    for l in 0..LANES {
-                        let old = qh[i][l];
-                        new[l] = old + dt * p.hourglass.qm * k[i][l] * qdot[i][l];
-                        let dw = dt * 0.5 * (old + new[l]) * qdot[i][l];
-                        work[l] = hg_work[l] + dw;
-                    }
-                    qh[i] = pick(&on, new, qh[i]);
-                    hg_work = pick(&on, work, hg_work);
+                    let old = qh[i];
+                    let new = old + s(dt * p.hourglass.qm) * k[i] * qdot[i];
+                    let work = hg_work + s(dt * 0.5) * (old + new) * qdot[i];
+                    qh[i] = F::select(on, new, old);
+                    hg_work = F::select(on, work, hg_work);
                 }
             }
             HourglassForm::Viscous => {
-                let mass: L = from_fn(|l| rho[l] * t * a[l] / 4.0);
-                let inertia: L =
-                    from_fn(|l| crate::fe::mass::rotary_inertia(mass[l], a[l], t, 1.0 / 9.0));
+                let mass = rho * s(t) * a / s(4.0);
+                // mass::rotary_inertia with alpha = 1/9.
+                let inertia = mass * (s(1.0 / 9.0) * a + s(t * t / 12.0));
                 let mmv = [mass, mass, mass, inertia, inertia];
                 for i in 0..5 {
-                    let (mut new, mut work) = ([0.0; LANES], [0.0; LANES]);
-                    for l in 0..LANES {
-                        new[l] = 2.0 * p.hourglass.qm * (k[i][l] * mmv[i][l]).sqrt() * qdot[i][l];
-                        let dw = dt * new[l] * qdot[i][l];
-                        work[l] = hg_work[l] + dw;
-                    }
-                    qh[i] = pick(&on, new, qh[i]);
-                    hg_work = pick(&on, work, hg_work);
+                    let new = s(2.0 * p.hourglass.qm) * (k[i] * mmv[i]).sqrt() * qdot[i];
+                    let work = hg_work + s(dt) * new * qdot[i];
+                    qh[i] = F::select(on, new, qh[i]);
+                    hg_work = F::select(on, work, hg_work);
                 }
             }
         }
@@ -526,53 +468,57 @@ fn forces(
             // Forces from q[0..3], moments from q[3..5].
             let gm = gamma[nd];
             for c in 0..3 {
-                f[c][nd] = pick(&on, add_product(f[c][nd], gm, qh[c]), f[c][nd]);
+                f[c][nd] = F::select(on, f[c][nd] + gm * qh[c], f[c][nd]);
             }
             for c in 0..2 {
-                m[c][nd] = pick(&on, add_product(m[c][nd], gm, qh[3 + c]), m[c][nd]);
+                m[c][nd] = F::select(on, m[c][nd] + gm * qh[3 + c], m[c][nd]);
             }
         }
-        for (l, s) in st.iter_mut().enumerate().take(LANES) {
-            s.hg = from_fn(|i| qh[i][l]);
+        let qh = lanes_of(&qh);
+        for (l, e) in st.iter_mut().enumerate() {
+            for i in 0..5 {
+                e.hg[i] = qh[i][l];
+            }
         }
     }
     if p.drill > 0.0 {
         // Drilling penalty of shell::element_forces (see shell::DRILL_STIFFNESS).
-        let spin: L = from_fn(|l| {
-            let t = |i: usize| g.b1[i][l] * v[1][i][l] - g.b2[i][l] * v[0][i][l];
-            0.5 * (t(0) + t(1) + t(2) + t(3))
-        });
-        let kd: L = from_fn(|l| p.drill * p.e * p.thickness * a[l]);
-        let mut dr: [L; 4] = from_fn(|i| from_fn(|l| st[l].drill[i]));
-        let mut sum: L = [0.0; LANES];
+        let (b1, b2) = (&g.b1, &g.b2);
+        let spin = s(0.5)
+            * ((b1[0] * v[1][0] - b2[0] * v[0][0])
+                + (b1[1] * v[1][1] - b2[1] * v[0][1])
+                + (b1[2] * v[1][2] - b2[2] * v[0][2])
+                + (b1[3] * v[1][3] - b2[3] * v[0][3]));
+        let kd = s(p.drill * p.e * p.thickness) * a;
+        let mut dr: [F; 4] = [zero; 4];
         for i in 0..4 {
-            let (mut new, mut work) = ([0.0; LANES], [0.0; LANES]);
-            let (mut moment, mut total) = ([0.0; LANES], [0.0; LANES]);
-            for l in 0..LANES {
-                let rate = w[2][i][l] - spin[l];
-                let old = dr[i][l];
-                new[l] = old + dt * kd[l] * rate;
-                let dw = dt * 0.5 * (old + new[l]) * rate;
-                work[l] = hg_work[l] + dw;
-                moment[l] = m[2][i][l] + new[l];
-                total[l] = sum[l] + new[l];
-            }
-            dr[i] = pick(&on, new, dr[i]);
-            hg_work = pick(&on, work, hg_work);
-            m[2][i] = pick(&on, moment, m[2][i]);
-            sum = pick(&on, total, sum);
+            dr[i] = F::new([
+                st[0].drill[i],
+                st[1].drill[i],
+                st[2].drill[i],
+                st[3].drill[i],
+            ]);
+        }
+        let mut sum = s(0.0);
+        for i in 0..4 {
+            let rate = w[2][i] - spin;
+            let old = dr[i];
+            let new = old + s(dt) * kd * rate;
+            let work = hg_work + s(dt * 0.5) * (old + new) * rate;
+            dr[i] = F::select(on, new, old);
+            hg_work = F::select(on, work, hg_work);
+            m[2][i] = F::select(on, m[2][i] + new, m[2][i]);
+            sum = F::select(on, sum + new, sum);
         }
         for j in 0..4 {
-            let (mut fx, mut fy) = ([0.0; LANES], [0.0; LANES]);
-            for l in 0..LANES {
-                fx[l] = f[0][j][l] + 0.5 * g.b2[j][l] * sum[l];
-                fy[l] = f[1][j][l] - 0.5 * g.b1[j][l] * sum[l];
-            }
-            f[0][j] = pick(&on, fx, f[0][j]);
-            f[1][j] = pick(&on, fy, f[1][j]);
+            f[0][j] = F::select(on, f[0][j] + s(0.5) * g.b2[j] * sum, f[0][j]);
+            f[1][j] = F::select(on, f[1][j] - s(0.5) * g.b1[j] * sum, f[1][j]);
         }
-        for (l, s) in st.iter_mut().enumerate().take(LANES) {
-            s.drill = from_fn(|i| dr[i][l]);
+        let dr = lanes_of(&dr);
+        for (l, e) in st.iter_mut().enumerate() {
+            for i in 0..4 {
+                e.drill[i] = dr[i][l];
+            }
         }
     }
     if warp {
@@ -580,32 +526,34 @@ fn forces(
         let sx = row(&g.z, &f[0]);
         let sy = row(&g.z, &f[1]);
         for j in 0..4 {
-            f[2][j] = from_fn(|l| f[2][j][l] + (g.b1[j][l] * sx[l] + g.b2[j][l] * sy[l]));
+            f[2][j] = f[2][j] + (g.b1[j] * sx + g.b2[j] * sy);
         }
     }
     // Back to global: e1 f_x + e2 f_y + e3 f_z (glam order), lane-wise, then stored per
     // element (forces at 0..4, moments at 4..8).
     let gf = back(&g.r, &f);
     let gm = back(&g.r, &m);
-    let work: L = from_fn(|l| dt * a[l] * power[l]);
-    // `&`, not `&&`: without the short-circuit branches the checks compile to vector compares.
-    let mut finite: [bool; LANES] = from_fn(|l| work[l].is_finite());
+    let work = s(dt) * a * power;
+    let mut finite = work.is_finite();
     for i in 0..4 {
+        for u in [gf[i], gm[i]] {
+            finite = finite & u.x.is_finite() & u.y.is_finite() & u.z.is_finite();
+        }
+    }
+    let finite = finite.to_bools();
+    let (work, hg_work, length) = (work.to_array(), hg_work.to_array(), g.length.to_array());
+    for (k, u) in gf.iter().chain(gm.iter()).enumerate() {
+        let (x, y, z) = (u.x.to_array(), u.y.to_array(), u.z.to_array());
         for l in 0..LANES {
-            finite[l] &= gf[i].x[l].is_finite() & gf[i].y[l].is_finite() & gf[i].z[l].is_finite();
-            finite[l] &= gm[i].x[l].is_finite() & gm[i].y[l].is_finite() & gm[i].z[l].is_finite();
+            out[l][k] = DVec3::new(x[l], y[l], z[l]);
         }
     }
     let mut steps = [ElementStep::default(); LANES];
     for l in 0..LANES {
-        for i in 0..4 {
-            out[l][i] = DVec3::new(gf[i].x[l], gf[i].y[l], gf[i].z[l]);
-            out[l][4 + i] = DVec3::new(gm[i].x[l], gm[i].y[l], gm[i].z[l]);
-        }
         steps[l] = ElementStep {
             internal_work: work[l],
             hourglass_work: hg_work[l],
-            length: g.length[l],
+            length: length[l],
         };
         if !finite[l] {
             return Err((l, ElementFailure::NonFinite));
@@ -615,11 +563,11 @@ fn forces(
 }
 
 /// Lane-wise [`super::shell::ThicknessResultants`]: one entry per element.
-struct Resultants {
-    n: [L; 3],
-    m: [L; 3],
-    q: [L; 2],
-    power: L,
+struct Resultants<F> {
+    n: [F; 3],
+    m: [F; 3],
+    q: [F; 2],
+    power: F,
     alive: [usize; LANES],
 }
 
@@ -634,20 +582,22 @@ struct Resultants {
 /// ([`super::material::PlasticKinematic::return_map_lanes`]), so every lane stays
 /// bit-identical to the scalar kernel.
 #[inline(always)]
-fn integrate_thickness(
+fn integrate_thickness<F: F64x4>(
     ips: &mut [IpState],
     stride: usize,
     p: &ShellProps,
-    membrane: &[L; 3],
-    curvature: &[L; 3],
-    shear: &[L; 2],
+    membrane: &[F; 3],
+    curvature: &[F; 3],
+    shear: &[F; 2],
     dt: f64,
-) -> Resultants {
+) -> Resultants<F> {
+    let s = F::splat;
+    let zero = s(0.0);
     let mut t = Resultants {
-        n: [[0.0; LANES]; 3],
-        m: [[0.0; LANES]; 3],
-        q: [[0.0; LANES]; 2],
-        power: [0.0; LANES],
+        n: [zero; 3],
+        m: [zero; 3],
+        q: [zero; 2],
+        power: zero,
         alive: [0; LANES],
     };
     let kg = p.shrf * p.g * dt;
@@ -660,113 +610,120 @@ fn integrate_thickness(
     for k in 0..p.nip.min(stride) {
         let z = p.z[k];
         let wt = p.w[k];
-        let d: [L; 3] = from_fn(|c| from_fn(|l| membrane[c][l] + z * curvature[c][l]));
-        let mut old: [L; 5] = [[0.0; LANES]; 5];
-        let mut was_failed = [false; LANES];
-        for l in 0..LANES {
-            let q = &lane[l][k];
-            for c in 0..5 {
-                old[c][l] = q.sigma[c];
-            }
-            was_failed[l] = q.failed;
+        let mut d: [F; 3] = [zero; 3];
+        for c in 0..3 {
+            d[c] = membrane[c] + s(z) * curvature[c];
         }
+        let ip: [&IpState; LANES] = [&lane[0][k], &lane[1][k], &lane[2][k], &lane[3][k]];
+        let mut old: [F; 5] = [zero; 5];
+        for c in 0..5 {
+            old[c] = F::new([
+                ip[0].sigma[c],
+                ip[1].sigma[c],
+                ip[2].sigma[c],
+                ip[3].sigma[c],
+            ]);
+        }
+        let was_failed = [ip[0].failed, ip[1].failed, ip[2].failed, ip[3].failed];
         // In-plane stress after the material update and whether the point failed in it.
-        let mut s3: [L; 3];
+        let mut s3: [F; 3];
         let mut failed = was_failed;
         match &p.material {
             Material::Elastic(m) => {
                 let ds = plane_stress_increment(m.e, m.pr, &d, dt);
-                s3 = from_fn(|c| from_fn(|l| old[c][l] + ds[c][l]));
+                s3 = [old[0] + ds[0], old[1] + ds[1], old[2] + ds[2]];
             }
             Material::PlasticKinematic(m) => {
                 let ds = plane_stress_increment(m.e, m.pr, &d, dt);
-                s3 = from_fn(|c| from_fn(|l| old[c][l] + ds[c][l]));
-                let mut alpha: [L; 3] = [[0.0; LANES]; 3];
-                let mut eps_p: L = [0.0; LANES];
-                for l in 0..LANES {
-                    let q = &lane[l][k];
-                    for c in 0..3 {
-                        alpha[c][l] = q.alpha[c];
-                    }
-                    eps_p[l] = q.eps_p;
+                s3 = [old[0] + ds[0], old[1] + ds[1], old[2] + ds[2]];
+                let mut alpha: [F; 3] = [zero; 3];
+                for c in 0..3 {
+                    alpha[c] = F::new([
+                        ip[0].alpha[c],
+                        ip[1].alpha[c],
+                        ip[2].alpha[c],
+                        ip[3].alpha[c],
+                    ]);
                 }
-                let s: L = from_fn(|l| s3[0][l] - alpha[0][l] + s3[1][l] - alpha[1][l]);
-                let dd: L = from_fn(|l| s3[0][l] - alpha[0][l] - (s3[1][l] - alpha[1][l]));
-                let tt: L = from_fn(|l| s3[2][l] - alpha[2][l]);
-                let eq: L = from_fn(|l| {
-                    (0.25 * s[l] * s[l] + 0.75 * dd[l] * dd[l] + 3.0 * tt[l] * tt[l]).sqrt()
-                });
+                let eps_p = F::new([ip[0].eps_p, ip[1].eps_p, ip[2].eps_p, ip[3].eps_p]);
+                let sm = s3[0] - alpha[0] + s3[1] - alpha[1];
+                let dd = s3[0] - alpha[0] - (s3[1] - alpha[1]);
+                let tt = s3[2] - alpha[2];
+                let eq = (s(0.25) * sm * sm + s(0.75) * dd * dd + s(3.0) * tt * tt).sqrt();
                 let hi = m.beta * m.hardening_modulus();
                 // The rate factor at zero plastic increment: 1 for VP = 1 (no plastic rate yet)
                 // and without a step; for VP = 0 the Cowper-Symonds factor of the total rate.
-                let r0: L = if m.vp == 1.0 || dt <= 0.0 {
-                    [1.0; LANES]
+                let r0 = if m.vp == 1.0 || dt <= 0.0 {
+                    s(1.0)
                 } else {
-                    from_fn(|l| {
+                    let d = lanes_of(&d);
+                    let mut r = [0.0; LANES];
+                    for l in 0..LANES {
                         let (a, b, c) = (d[0][l], d[1][l], d[2][l]);
-                        m.rate_factor((a * a + b * b + 0.5 * c * c).sqrt())
-                    })
+                        r[l] = m.rate_factor((a * a + b * b + 0.5 * c * c).sqrt());
+                    }
+                    F::new(r)
                 };
-                let radius: L = from_fn(|l| r0[l] * (m.sigy + hi * (eps_p[l] + 0.0)));
+                let radius = r0 * (s(m.sigy) + s(hi) * (eps_p + s(0.0)));
                 // Outside the yield surface (or not a number, as in the scalar test): the
                 // return map, lane-wise under the mask.
-                let on: [bool; LANES] = from_fn(|l| !was_failed[l] && !(eq[l] <= radius[l]));
-                if on.iter().any(|&b| b) {
-                    let r = m.return_map_lanes(on, &s3, &alpha, &eps_p, &d, dt);
+                let on = !F::Mask::from_bools(was_failed) & !eq.le(radius);
+                if on.any() {
+                    let r = m.return_map_lanes(
+                        on.to_bools(),
+                        &lanes_of(&s3),
+                        &lanes_of(&alpha),
+                        &eps_p.to_array(),
+                        &lanes_of(&d),
+                        dt,
+                    );
+                    let bools = on.to_bools();
                     for l in 0..LANES {
-                        if on[l] {
+                        if bools[l] {
                             let ip = &mut lane[l][k];
-                            ip.alpha = from_fn(|c| r.alpha[c][l]);
+                            ip.alpha = [r.alpha[0][l], r.alpha[1][l], r.alpha[2][l]];
                             ip.eps_p = r.eps_p[l];
                             ip.failed = r.failed[l];
                             failed[l] = r.failed[l];
-                            for c in 0..3 {
-                                s3[c][l] = r.sigma[c][l];
-                            }
                         }
+                    }
+                    for c in 0..3 {
+                        s3[c] = F::select(on, F::new(r.sigma[c]), s3[c]);
                     }
                 }
             }
         }
-        let live: [bool; LANES] = from_fn(|l| !(was_failed[l] || failed[l]));
-        // The stresses of live points, +0 at failed ones.
-        let keep = mask(&live);
-        let zero = [0.0; LANES];
-        let mut sig: [L; 5] = [zero; 5];
-        for c in 0..3 {
-            sig[c] = pick(&keep, s3[c], zero);
-        }
-        for c in 3..5 {
-            let mut v = [0.0; LANES];
-            for l in 0..LANES {
-                v[l] = old[c][l] + kg * shear[c - 3][l];
-            }
-            sig[c] = pick(&keep, v, zero);
-        }
+        let mut live = [false; LANES];
         for l in 0..LANES {
-            let q = &mut lane[l][k];
-            for c in 0..5 {
-                q.sigma[c] = sig[c][l];
-            }
+            live[l] = !(was_failed[l] || failed[l]);
+        }
+        // The stresses of live points, +0 at failed ones.
+        let keep = F::Mask::from_bools(live);
+        let sig: [F; 5] = [
+            F::select(keep, s3[0], zero),
+            F::select(keep, s3[1], zero),
+            F::select(keep, s3[2], zero),
+            F::select(keep, old[3] + s(kg) * shear[0], zero),
+            F::select(keep, old[4] + s(kg) * shear[1], zero),
+        ];
+        let sa = lanes_of(&sig);
+        for l in 0..LANES {
+            lane[l][k].sigma = [sa[0][l], sa[1][l], sa[2][l], sa[3][l], sa[4][l]];
             t.alive[l] += usize::from(live[l]);
         }
-        // A plain loop: as a `from_fn` this was compiled out of line, without AVX2.
-        let s = &sig;
-        for l in 0..LANES {
-            t.power[l] += wt
-                * 0.5
-                * ((old[0][l] + s[0][l]) * d[0][l]
-                    + (old[1][l] + s[1][l]) * d[1][l]
-                    + (old[2][l] + s[2][l]) * d[2][l]
-                    + (old[3][l] + s[3][l]) * shear[0][l]
-                    + (old[4][l] + s[4][l]) * shear[1][l]);
-        }
+        t.power = t.power
+            + s(wt * 0.5)
+                * ((old[0] + sig[0]) * d[0]
+                    + (old[1] + sig[1]) * d[1]
+                    + (old[2] + sig[2]) * d[2]
+                    + (old[3] + sig[3]) * shear[0]
+                    + (old[4] + sig[4]) * shear[1]);
         for c in 0..3 {
-            t.n[c] = from_fn(|l| t.n[c][l] + wt * s[c][l]);
-            t.m[c] = from_fn(|l| t.m[c][l] + wt * z * s[c][l]);
+            t.n[c] = t.n[c] + s(wt) * sig[c];
+            t.m[c] = t.m[c] + s(wt * z) * sig[c];
         }
-        t.q[0] = from_fn(|l| t.q[0][l] + wt * s[3][l]);
-        t.q[1] = from_fn(|l| t.q[1][l] + wt * s[4][l]);
+        t.q[0] = t.q[0] + s(wt) * sig[3];
+        t.q[1] = t.q[1] + s(wt) * sig[4];
     }
     t
 }
@@ -774,11 +731,12 @@ fn integrate_thickness(
 /// Lane-wise [`super::material::plane_stress_increment`]: sigma += C_ps d dt (Hooke's law in
 /// plane stress), the same operations per lane.
 #[inline(always)]
-fn plane_stress_increment(e: f64, pr: f64, d: &[L; 3], dt: f64) -> [L; 3] {
+fn plane_stress_increment<F: F64x4>(e: f64, pr: f64, d: &[F; 3], dt: f64) -> [F; 3] {
+    let s = F::splat;
     let c = e / (1.0 - pr * pr);
     [
-        from_fn(|l| c * (d[0][l] + pr * d[1][l]) * dt),
-        from_fn(|l| c * (d[1][l] + pr * d[0][l]) * dt),
-        from_fn(|l| 0.5 * c * (1.0 - pr) * d[2][l] * dt),
+        s(c) * (d[0] + s(pr) * d[1]) * s(dt),
+        s(c) * (d[1] + s(pr) * d[0]) * s(dt),
+        s(0.5 * c * (1.0 - pr)) * d[2] * s(dt),
     ]
 }

@@ -427,11 +427,16 @@ fn four_element_lane_kernel_is_bit_identical_to_the_scalar_one() {
                 )
             })
         });
+        let builds = [false, deep_trails::cpu::has_avx2()];
         let mut ips_s = vec![IpState::default(); 8];
-        let mut ips_l = ips_s.clone();
+        let mut ips_l = [ips_s.clone(), ips_s.clone()];
         let mut st_s = [ElementState::default(); 4];
-        let mut st_l = st_s;
+        let mut st_l = [st_s; 2];
         let rho = [1000.0, 1100.0, 900.0, 1000.0];
+        // Element l has nodes 4 l .. 4 l + 4.
+        let conn: [[u32; 4]; 4] =
+            std::array::from_fn(|l| std::array::from_fn(|i| (4 * l + i) as u32));
+        let flat = |a: &[[DVec3; 4]; 4]| a.iter().flatten().copied().collect::<Vec<_>>();
         for cycle in 0..6 {
             let amp = if cycle == 3 { 50.0 } else { 0.5 };
             let v: [[DVec3; 4]; 4] = std::array::from_fn(|l| {
@@ -463,16 +468,34 @@ fn four_element_lane_kernel_is_bit_identical_to_the_scalar_one() {
                     .unwrap(),
                 );
             }
-            let g = lanes::geometry(&x, p.isdo).unwrap();
-            let mut out_l = [[DVec3::ZERO; 8]; 4];
-            let steps_l = lanes::element_forces(
-                &g, &v, &w, &p, &rho, dt, &mut ips_l, 2, &mut st_l, &mut out_l,
-            )
-            .unwrap();
-            assert_eq!(steps_s, steps_l.to_vec(), "cycle {cycle}");
-            assert_eq!(out_s, out_l, "cycle {cycle}");
-            assert_eq!(st_s, st_l, "cycle {cycle}");
-            assert_eq!(ips_s, ips_l, "cycle {cycle}");
+            let (xs, vs, ws) = (flat(&x), flat(&v), flat(&w));
+            let nodes = lanes::Nodes {
+                x: &xs,
+                v: &vs,
+                w: &ws,
+            };
+            // Both builds when the CPU has AVX2 (the portable one twice otherwise).
+            for (b, &wide) in builds.iter().enumerate() {
+                let mut out_l = [[DVec3::ZERO; 8]; 4];
+                let steps_l = lanes::batch(
+                    &nodes,
+                    &conn,
+                    &p,
+                    &rho,
+                    dt,
+                    &mut ips_l[b],
+                    2,
+                    &mut st_l[b],
+                    &mut out_l,
+                    wide,
+                )
+                .expect("no collapsed element")
+                .unwrap();
+                assert_eq!(steps_s, steps_l.to_vec(), "cycle {cycle}, wide {wide}");
+                assert_eq!(out_s, out_l, "cycle {cycle}, wide {wide}");
+                assert_eq!(st_s, st_l[b], "cycle {cycle}, wide {wide}");
+                assert_eq!(ips_s, ips_l[b], "cycle {cycle}, wide {wide}");
+            }
         }
         assert!(ips_s[4].eps_p > 0.0, "the plastic lane never yielded");
     }
