@@ -90,25 +90,38 @@ fn element_pass(c: &mut Criterion) {
     g.finish();
 }
 
-/// Best of `reps` runs of `cycles` cycles in ns per element-cycle on `threads` threads.
-fn ns_per_element_cycle(model: &Model, threads: usize, cycles: usize, reps: usize) -> f64 {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap();
-    let mut world = World::new();
-    let mut solver = Solver::new(&mut world, model).unwrap();
-    let ne = solver.state().elem_ids.len() as f64;
-    let mut best = f64::INFINITY;
-    pool.install(|| {
-        for _ in 0..reps {
-            let t0 = std::time::Instant::now();
-            for _ in 0..cycles {
+/// Best of `reps` runs of `cycles` cycles in ns per element-cycle on 1 and on 2 threads, the
+/// runs of the two alternating (one solver per thread count), so that both see the same spells
+/// of a shared machine's noise and their ratio is measured under the same conditions.
+fn ns_per_element_cycle(model: &Model, cycles: usize, reps: usize) -> [f64; 2] {
+    let mut worlds = [World::new(), World::new()];
+    let [w1, w2] = &mut worlds;
+    let mut runs = [(1, w1), (2, w2)].map(|(threads, world)| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut solver = Solver::new(world, model).unwrap();
+        pool.install(|| {
+            for _ in 0..20 {
                 solver.cycle().unwrap();
             }
-            best = best.min(t0.elapsed().as_secs_f64() * 1e9 / (cycles as f64 * ne));
-        }
+        });
+        (pool, solver)
     });
+    let ne = runs[0].1.state().elem_ids.len() as f64;
+    let mut best = [f64::INFINITY; 2];
+    for _ in 0..reps {
+        for (b, (pool, solver)) in best.iter_mut().zip(runs.iter_mut()) {
+            pool.install(|| {
+                let t0 = std::time::Instant::now();
+                for _ in 0..cycles {
+                    solver.cycle().unwrap();
+                }
+                *b = b.min(t0.elapsed().as_secs_f64() * 1e9 / (cycles as f64 * ne));
+            });
+        }
+    }
     best
 }
 
@@ -211,9 +224,10 @@ fn disassembly_counts(name: &str) -> Option<Counts> {
 /// The same-run summary (see the module docs).
 fn summary() {
     let model = plate(100);
-    let one = ns_per_element_cycle(&model, 1, 40, 5);
-    let two = ns_per_element_cycle(&model, 2, 40, 5);
-    println!("summary: whole cycle, 100 x 100 plate, best of 5 x 40 cycles");
+    let [one, two] = ns_per_element_cycle(&model, 40, 15);
+    println!(
+        "summary: whole cycle, 100 x 100 plate, best of 15 x 40 cycles, 1 and 2 threads in turn"
+    );
     println!("  1 thread : {one:7.1} ns per element-cycle (target <= 150)");
     println!(
         "  2 threads: {two:7.1} ns per element-cycle, speed-up {:.2}x (target >= 1.6)",
