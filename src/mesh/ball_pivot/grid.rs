@@ -23,10 +23,18 @@ pub struct Grid {
     dims: [usize; 3],
     /// Offset of each cell's first point in `pos` / `ids` (`cells + 1` entries).
     starts: Vec<u32>,
-    /// Positions in cell order.
-    pos: Vec<DVec3>,
-    /// Original index of each sorted point.
-    ids: Vec<u32>,
+    /// The points in cell order with their original indices.
+    points: Vec<Entry>,
+}
+
+/// A point of the grid and its original index, together in 32 bytes: a scan reads one
+/// sequential stream, and no entry straddles a 64-byte cache line (a 24-byte position does in
+/// three of eight places).
+#[derive(Clone, Copy)]
+#[repr(C, align(32))]
+struct Entry {
+    p: DVec3,
+    id: u32,
 }
 
 impl Grid {
@@ -71,21 +79,27 @@ impl Grid {
             starts[c + 1] += starts[c];
         }
         let mut fill = starts.clone();
-        let mut pos = vec![DVec3::ZERO; points.len()];
-        let mut ids = vec![0u32; points.len()];
+        let mut sorted = vec![
+            Entry {
+                p: DVec3::ZERO,
+                id: 0
+            };
+            points.len()
+        ];
         for (i, &k) in keys.iter().enumerate() {
             let at = fill[k as usize] as usize;
             fill[k as usize] += 1;
-            pos[at] = points[i];
-            ids[at] = i as u32;
+            sorted[at] = Entry {
+                p: points[i],
+                id: i as u32,
+            };
         }
         Self {
             origin: lo,
             inv_h,
             dims,
             starts,
-            pos,
-            ids,
+            points: sorted,
         }
     }
 
@@ -132,8 +146,8 @@ impl Grid {
                 let row = self.dims[0] * (y + self.dims[1] * z);
                 let a = self.starts[row + lo as usize] as usize;
                 let b = self.starts[row + hi as usize + 1] as usize;
-                for (p, &id) in self.pos[a..b].iter().zip(&self.ids[a..b]) {
-                    f(id, *p);
+                for e in &self.points[a..b] {
+                    f(e.id, e.p);
                 }
             }
         }
@@ -187,7 +201,8 @@ impl Grid {
         out: &mut Vec<(u32, f64)>,
     ) {
         out.clear();
-        let others = self.ids.len() - usize::from((skip as usize) < self.ids.len());
+        let n = self.points.len();
+        let others = n - usize::from((skip as usize) < n);
         let want = k.min(others);
         if want == 0 {
             return;
