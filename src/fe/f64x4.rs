@@ -177,12 +177,13 @@ impl Mask for Flags {
 }
 
 #[cfg(target_arch = "x86_64")]
-pub use avx::{Avx, AvxMask};
+pub use avx::Avx;
 
 /// The AVX lanes. Their operations execute AVX instructions, so values of these types exist
 /// only inside functions compiled with AVX2 enabled that run where AVX2 was detected (the
 /// `avx2_build` of [`super::lanes::batch`]); the methods are `#[inline(always)]` so that they
-/// compile into that function's body.
+/// compile into that function's body. The operations are safe functions, sound only under that
+/// rule, which is why this module is private to the crate.
 #[cfg(target_arch = "x86_64")]
 mod avx {
     use super::{F64x4, Mask};

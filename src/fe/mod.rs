@@ -26,7 +26,7 @@ pub mod damping;
 pub mod deck;
 pub mod entities;
 pub mod error;
-pub mod f64x4;
+pub(crate) mod f64x4;
 pub mod hourglass;
 pub mod integrator;
 pub mod lanes;
