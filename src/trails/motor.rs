@@ -268,6 +268,8 @@ pub enum Plan {
 
 /// One agent's motor plan (Jones 2010 motor stage, borders after Physarealm): the random
 /// change of direction, the border policy and the domain mask, all but the occupancy test.
+/// Always inlined, as [`advance`]: the caller reads only part of the returned plan.
+#[inline(always)]
 pub fn plan(p: &Move, field: &VoxelField, pos: Vec3, heading: Vec3, rng: &mut StreamRng) -> Plan {
     if p.random_turn > 0.0 && rng.f32() < p.random_turn {
         return Plan::Done(pos, rng.unit_vec3(), false);
@@ -311,7 +313,9 @@ enum Stop {
 /// The step of [`plan`] from `pos` along `heading` under the border policy (grid of `size`
 /// voxels per axis): the target and the heading after it, before the grid's voxels are looked
 /// at. A [`Plan::Probe`] holds exactly these.
-#[inline]
+// Always inlined: out of line, its `Result` came back through the stack and the caller's
+// wider reloads of the narrower stores stalled on store forwarding (a third of `plan`'s time).
+#[inline(always)]
 fn advance(p: &Move, size: Vec3, pos: Vec3, heading: Vec3) -> Result<(Vec3, Vec3), Stop> {
     let mut target = pos + heading * p.step;
     let mut h = heading;
