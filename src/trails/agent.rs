@@ -63,6 +63,18 @@ impl Occupancy {
     pub fn clear(&mut self, i: usize) {
         self.bits[i >> 6] &= !(1 << (i & 63));
     }
+    /// The motor stage's occupancy probe (Jones 2010: one agent per voxel): move an agent from
+    /// voxel `from` to voxel `to` if `to` is free, and return whether `to` was held (then
+    /// nothing changes).
+    #[inline]
+    pub fn try_move(&mut self, from: usize, to: usize) -> bool {
+        let taken = self.is_set(to);
+        if !taken {
+            self.clear(from);
+            self.set(to);
+        }
+        taken
+    }
     /// Number of held voxels.
     pub fn count(&self) -> usize {
         self.bits.iter().map(|w| w.count_ones() as usize).sum()

@@ -144,12 +144,7 @@ impl SimSystem for Move {
                     if from == NO_PROBE {
                         return;
                     }
-                    if occ.is_set(to as usize) {
-                        flags[i] = true;
-                    } else {
-                        occ.clear(from as usize);
-                        occ.set(to as usize);
-                    }
+                    flags[i] = occ.try_move(from as usize, to as usize);
                 };
                 if sorted {
                     (0..n).for_each(&mut probe);
@@ -369,14 +364,7 @@ pub fn motor(
 ) -> (Vec3, Vec3, bool) {
     let pl = plan(p, field, pos, heading, rng);
     let taken = match pl {
-        Plan::Probe { from, to, .. } => {
-            let taken = occ.is_set(to);
-            if !taken {
-                occ.clear(from);
-                occ.set(to);
-            }
-            taken
-        }
+        Plan::Probe { from, to, .. } => occ.try_move(from, to),
         Plan::Done(..) => false,
     };
     resolve(pl, pos, taken, rng)
