@@ -86,24 +86,23 @@ fn element_chunk(
             let conn: [[u32; 4]; LANES] = std::array::from_fn(|l| s.conn[e0 + l]);
             let p = &s.parts[part as usize];
             let rho = std::array::from_fn(|l| s.rho[e0 + l]);
-            let nodes = lanes::Nodes {
-                x: s.x,
-                v: s.v,
-                w: s.w,
-            };
             let done = batch.then(|| {
-                lanes::batch(
-                    &nodes,
-                    &conn,
+                let mut b = lanes::Batch {
+                    nodes: lanes::Nodes {
+                        x: s.x,
+                        v: s.v,
+                        w: s.w,
+                    },
+                    conn: &conn,
                     p,
-                    &rho,
+                    rho: &rho,
                     dt,
-                    &mut ips[k * stride..(k + LANES) * stride],
+                    ips: &mut ips[k * stride..(k + LANES) * stride],
                     stride,
-                    &mut elem[k..k + LANES],
-                    &mut out[k..k + LANES],
-                    wide,
-                )
+                    st: &mut elem[k..k + LANES],
+                    out: &mut out[k..k + LANES],
+                };
+                lanes::batch(&mut b, wide)
             });
             if let Some(steps) = done.flatten() {
                 let steps = steps.map_err(|(l, f)| (e0 + l, f))?;

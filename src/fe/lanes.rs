@@ -251,91 +251,76 @@ fn gather<F: F64x4>(a: &[DVec3], conn: &[[u32; 4]; LANES]) -> [V<F>; 4] {
 /// else each element's step, or on a non-finite force the lane index with the failure.
 pub type BatchResult = Option<Result<[ElementStep; LANES], (usize, ElementFailure)>>;
 
-/// The whole cycle of four elements of part `p` with connectivity `conn`: gather of their
-/// nodal positions and velocities, geometry, the lane-wise [`super::shell::element_forces`]
-/// (material update included). `ips` holds `stride` points per element, `st` and `out` one
-/// entry per element, `rho` the elements' densities in kg/m^3, `dt` the step in s. `wide`
-/// picks the AVX2 build and must hold only where [`crate::cpu::has_avx2`] does (read it once
-/// before a loop); both builds give the same bits.
-#[allow(
-    clippy::too_many_arguments,
-    reason = "the scalar kernel's arguments, four-wide"
-)]
+/// One batch of four elements of one part: what [`batch`] reads and the per-element state it
+/// updates.
+pub struct Batch<'a> {
+    /// The nodal arrays.
+    pub nodes: Nodes<'a>,
+    /// The four elements' nodes (indices into `nodes`).
+    pub conn: &'a [[u32; 4]; LANES],
+    /// Their part's section and material.
+    pub p: &'a ShellProps,
+    /// Their densities in kg/m^3.
+    pub rho: &'a [f64; LANES],
+    /// The step the current velocities were integrated with, in s.
+    pub dt: f64,
+    /// Their integration points, `stride` per element.
+    pub ips: &'a mut [IpState],
+    /// Integration points per element in `ips`.
+    pub stride: usize,
+    /// Their hourglass, drilling and erosion states, one per element.
+    pub st: &'a mut [ElementState],
+    /// Their nodal forces (slots 0..4) and moments (4..8), one entry per element.
+    pub out: &'a mut [[DVec3; 8]],
+}
+
+/// The whole cycle of the four elements of `b`: gather of their nodal positions and
+/// velocities, geometry, the lane-wise [`super::shell::element_forces`] (material update
+/// included). `wide` picks the AVX2 build and must hold only where [`crate::cpu::has_avx2`]
+/// does (read it once before a loop); both builds give the same bits.
 #[inline]
-pub fn batch(
-    nodes: &Nodes,
-    conn: &[[u32; 4]; LANES],
-    p: &ShellProps,
-    rho: &[f64; LANES],
-    dt: f64,
-    ips: &mut [IpState],
-    stride: usize,
-    st: &mut [ElementState],
-    out: &mut [[DVec3; 8]],
-    wide: bool,
-) -> BatchResult {
+pub fn batch(b: &mut Batch, wide: bool) -> BatchResult {
     #[cfg(target_arch = "x86_64")]
     {
         // The benches count this function's instructions by its name.
         #[target_feature(enable = "avx2")]
-        #[allow(clippy::too_many_arguments, reason = "see batch")]
-        fn avx2_build(
-            nodes: &Nodes,
-            conn: &[[u32; 4]; LANES],
-            p: &ShellProps,
-            rho: &[f64; LANES],
-            dt: f64,
-            ips: &mut [IpState],
-            stride: usize,
-            st: &mut [ElementState],
-            out: &mut [[DVec3; 8]],
-        ) -> BatchResult {
-            batch_lanes::<super::f64x4::Avx>(nodes, conn, p, rho, dt, ips, stride, st, out)
+        fn avx2_build(b: &mut Batch) -> BatchResult {
+            batch_lanes::<super::f64x4::Avx>(b)
         }
         if wide {
             // SAFETY: `wide` holds only where AVX2 was detected (see above).
-            return unsafe { avx2_build(nodes, conn, p, rho, dt, ips, stride, st, out) };
+            return unsafe { avx2_build(b) };
         }
     }
     let _ = wide;
-    batch_lanes::<Portable>(nodes, conn, p, rho, dt, ips, stride, st, out)
+    batch_lanes::<Portable>(b)
 }
 
 #[inline(always)]
-#[allow(clippy::too_many_arguments, reason = "see batch")]
-fn batch_lanes<F: F64x4>(
-    nodes: &Nodes,
-    conn: &[[u32; 4]; LANES],
-    p: &ShellProps,
-    rho: &[f64; LANES],
-    dt: f64,
-    ips: &mut [IpState],
-    stride: usize,
-    st: &mut [ElementState],
-    out: &mut [[DVec3; 8]],
-) -> BatchResult {
+fn batch_lanes<F: F64x4>(b: &mut Batch) -> BatchResult {
     // v and w sliced to the length of x, so that the bounds check of a node index on x
     // covers the other two.
+    let nodes = &b.nodes;
     let nn = nodes.x.len();
     let (xs, vs, ws) = (nodes.x, &nodes.v[..nn], &nodes.w[..nn]);
-    let g = geometry::<F>(&gather(xs, conn), p.isdo)?;
-    let (vel, omega) = (gather(vs, conn), gather(ws, conn));
+    let g = geometry::<F>(&gather(xs, b.conn), b.p.isdo)?;
+    let (vel, omega) = (gather(vs, b.conn), gather(ws, b.conn));
     Some(forces(
         &g,
         &vel,
         &omega,
-        p,
-        F::new(*rho),
-        dt,
-        ips,
-        stride,
-        st,
-        out,
+        b.p,
+        F::new(*b.rho),
+        b.dt,
+        b.ips,
+        b.stride,
+        b.st,
+        b.out,
     ))
 }
 
 #[inline(always)]
-#[allow(clippy::too_many_arguments, reason = "see batch")]
+#[allow(clippy::too_many_arguments, reason = "the fields of a Batch, split")]
 fn forces<F: F64x4>(
     g: &Geometry<F>,
     vel: &[V<F>; 4],

@@ -469,32 +469,31 @@ fn four_element_lane_kernel_is_bit_identical_to_the_scalar_one() {
                 );
             }
             let (xs, vs, ws) = (flat(&x), flat(&v), flat(&w));
-            let nodes = lanes::Nodes {
-                x: &xs,
-                v: &vs,
-                w: &ws,
-            };
             // Both builds when the CPU has AVX2 (the portable one twice otherwise).
-            for (b, &wide) in builds.iter().enumerate() {
+            for (k, &wide) in builds.iter().enumerate() {
                 let mut out_l = [[DVec3::ZERO; 8]; 4];
-                let steps_l = lanes::batch(
-                    &nodes,
-                    &conn,
-                    &p,
-                    &rho,
+                let mut b = lanes::Batch {
+                    nodes: lanes::Nodes {
+                        x: &xs,
+                        v: &vs,
+                        w: &ws,
+                    },
+                    conn: &conn,
+                    p: &p,
+                    rho: &rho,
                     dt,
-                    &mut ips_l[b],
-                    2,
-                    &mut st_l[b],
-                    &mut out_l,
-                    wide,
-                )
-                .expect("no collapsed element")
-                .unwrap();
+                    ips: &mut ips_l[k],
+                    stride: 2,
+                    st: &mut st_l[k],
+                    out: &mut out_l,
+                };
+                let steps_l = lanes::batch(&mut b, wide)
+                    .expect("no collapsed element")
+                    .unwrap();
                 assert_eq!(steps_s, steps_l.to_vec(), "cycle {cycle}, wide {wide}");
                 assert_eq!(out_s, out_l, "cycle {cycle}, wide {wide}");
-                assert_eq!(st_s, st_l[b], "cycle {cycle}, wide {wide}");
-                assert_eq!(ips_s, ips_l[b], "cycle {cycle}, wide {wide}");
+                assert_eq!(st_s, st_l[k], "cycle {cycle}, wide {wide}");
+                assert_eq!(ips_s, ips_l[k], "cycle {cycle}, wide {wide}");
             }
         }
         assert!(ips_s[4].eps_p > 0.0, "the plastic lane never yielded");
