@@ -21,7 +21,7 @@ pub struct Grid {
     origin: DVec3,
     inv_h: f64,
     dims: [usize; 3],
-    /// Offset of each cell's first point in `pos` / `ids` (`cells + 1` entries).
+    /// Offset of each cell's first point in `points` (`cells + 1` entries).
     starts: Vec<u32>,
     /// The points in cell order with their original indices.
     points: Vec<Entry>,
