@@ -654,15 +654,15 @@ fn integrate_thickness<F: F64x4>(
                 // return map, lane-wise under the mask.
                 let on = !F::Mask::from_bools(was_failed) & !eq.le(radius);
                 if on.any() {
+                    let bools = on.to_bools();
                     let r = m.return_map_lanes(
-                        on.to_bools(),
+                        bools,
                         &lanes_of(&s3),
                         &lanes_of(&alpha),
                         &eps_p.to_array(),
                         &lanes_of(&d),
                         dt,
                     );
-                    let bools = on.to_bools();
                     for l in 0..LANES {
                         if bools[l] {
                             let ip = &mut lane[l][k];

@@ -114,14 +114,6 @@ fn nonmanifold_vertices(mesh: &PolyMesh, table: &EdgeTable) -> usize {
     let n = mesh.positions.len();
     let around = VertexFaces::build(n, || mesh.faces());
     // face f of `faces()`: the triangles, then the quads
-    fn face_of(mesh: &PolyMesh, f: u32) -> &[u32] {
-        let (f, nt) = (f as usize, mesh.triangles.len());
-        if f < nt {
-            &mesh.triangles[f]
-        } else {
-            &mesh.quads[f - nt]
-        }
-    }
     let mut bad = vec![false; n];
     for e in 0..table.len() {
         if table.valence(e) > 2 {
@@ -136,7 +128,7 @@ fn nonmanifold_vertices(mesh: &PolyMesh, table: &EdgeTable) -> usize {
             let faces = around.of(v);
             on_bad_edge
                 || (faces.len() >= 2
-                    && match fan_count(v as u32, faces, |f| face_of(mesh, f)) {
+                    && match fan_count(v as u32, faces, |f| mesh.face(f as usize)) {
                         Some(fans) => fans > 1,
                         None => fans_at(v, faces, table, roots) > 1,
                     })
@@ -236,20 +228,12 @@ struct FaceTally {
 pub fn area_and_horizontality(mesh: &PolyMesh, s: &HorizontalitySettings) -> (f64, Horizontality) {
     use rayon::prelude::*;
     let cos_limit = s.angle_deg.to_radians().cos();
-    let nt = mesh.triangles.len();
     let nf = mesh.face_count();
-    let face = |f: usize| -> &[u32] {
-        if f < nt {
-            &mesh.triangles[f]
-        } else {
-            &mesh.quads[f - nt]
-        }
-    };
     let parts: Vec<FaceTally> = (0..nf.div_ceil(FACE_CHUNK))
         .into_par_iter()
         .map(|c| {
             let mut t = FaceTally::default();
-            for f in (c * FACE_CHUNK..nf).take(FACE_CHUNK).map(face) {
+            for f in (c * FACE_CHUNK..nf).take(FACE_CHUNK).map(|f| mesh.face(f)) {
                 let (a, n) = face_area_normal(mesh, f);
                 t.area += a;
                 let z =

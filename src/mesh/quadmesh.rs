@@ -52,6 +52,16 @@ impl PolyMesh {
             .chain(self.quads.iter().map(|q| q.as_slice()))
     }
 
+    /// Face `f` in the order of [`PolyMesh::faces`] (triangles first, then quads).
+    pub fn face(&self, f: usize) -> &[u32] {
+        let nt = self.triangles.len();
+        if f < nt {
+            &self.triangles[f]
+        } else {
+            &self.quads[f - nt]
+        }
+    }
+
     /// Number of faces.
     pub fn face_count(&self) -> usize {
         self.triangles.len() + self.quads.len()
