@@ -13,6 +13,7 @@
 pub mod clock;
 pub mod error;
 pub mod ids;
+pub mod in_order;
 pub mod outputs;
 pub mod phase;
 pub mod progress;

@@ -6,6 +6,7 @@ use super::agent::{
     TrailsStats, gather, set_changed,
 };
 use crate::field::VoxelField;
+use crate::sim::in_order::fill_then_consume_in_order;
 use crate::sim::registry::{Need, SimSystem, SystemConfig, SystemError, system};
 use crate::sim::{Clock, Phase, Seed, StableId, StreamRng};
 use bevy_ecs::change_detection::{ContiguousMut, Tick};
@@ -94,28 +95,10 @@ impl SimSystem for Move {
                     ids, probes, flags, ..
                 } = &mut *buffers;
                 let (seed, step) = (seed.0, clock.step);
-                // 1. Every agent's plan, in parallel: it depends only on the agent, read from
-                // its components in place.
-                probes.clear();
-                for (id, pos, h, _) in agents.contiguous_iter().expect(DENSE) {
-                    gather(probes, id.len(), |i| {
-                        let mut rng = StreamRng::new(seed, id[i].0, step);
-                        match plan(&p, &field, pos[i].0, h[i].0, &mut rng) {
-                            Plan::Probe { from, to, .. } => [from as u32, to as u32],
-                            Plan::Done(_, _, true) => IN_VOXEL,
-                            Plan::Done(..) => [NO_PROBE; 2],
-                        }
-                    });
-                }
-                let n = probes.len();
-                // 2. The occupancy probes one agent at a time in stable-id order: who takes a
-                // contested voxel never depends on scheduling. Only this loop is serial; the
-                // grid is a bitmap, so it stays in cache (prefetching the words of the agent 16
-                // places ahead was measured: 10 % more main-thread time, no gain).
-                flags.clear();
-                flags.resize(n, false);
+                // Whether the table is in stable-id order, the order of the occupancy probes.
                 let mut sorted = true;
                 let mut last: Option<StableId> = None;
+                let mut n = 0;
                 for (id, ..) in agents.contiguous_iter().expect(DENSE) {
                     let ascending = if id.len() <= CHUNK {
                         id.is_sorted_by(|a, b| a < b)
@@ -124,10 +107,72 @@ impl SimSystem for Move {
                     };
                     sorted &= ascending && last.zip(id.first()).is_none_or(|(l, f)| l < *f);
                     last = id.last().copied().or(last);
+                    n += id.len();
                 }
-                // Despawns (population shrinkage) reorder the component table; the id order
-                // is then sorted once and kept while the table holds the same agents.
-                if !sorted {
+                // 1. Every agent's plan, in parallel: it depends only on the agent, read from
+                // its components in place.
+                let tables: Vec<_> = agents
+                    .contiguous_iter()
+                    .expect(DENSE)
+                    .map(|(id, pos, h, _)| (id, pos, h))
+                    .collect();
+                let starts: Vec<usize> = tables
+                    .iter()
+                    .scan(0, |at, t| {
+                        let first = *at;
+                        *at += t.0.len();
+                        Some(first)
+                    })
+                    .collect();
+                let plan_of = |i: usize| {
+                    let t = starts.partition_point(|&s| s <= i) - 1;
+                    let (id, pos, h) = tables[t];
+                    let r = i - starts[t];
+                    let mut rng = StreamRng::new(seed, id[r].0, step);
+                    match plan(&p, &field, pos[r].0, h[r].0, &mut rng) {
+                        Plan::Probe { from, to, .. } => [from as u32, to as u32],
+                        Plan::Done(_, _, true) => IN_VOXEL,
+                        Plan::Done(..) => [NO_PROBE; 2],
+                    }
+                };
+                probes.clear();
+                probes.resize(n, [NO_PROBE; 2]);
+                flags.clear();
+                flags.resize(n, false);
+                // 2. The occupancy probes one agent at a time in stable-id order: who takes a
+                // contested voxel never depends on scheduling. Only this loop is serial; the
+                // grid is a bitmap, so it stays in cache (prefetching the words of the agent 16
+                // places ahead was measured: 10 % more main-thread time, no gain).
+                let mut probe = |i: usize, [from, to]: [u32; 2]| {
+                    if from != NO_PROBE {
+                        flags[i] = occ.try_move(from as usize, to as usize);
+                    }
+                };
+                if sorted {
+                    // Table order is probe order: each chunk of plans is probed as soon as it
+                    // is made, while the pool plans the chunks after it.
+                    fill_then_consume_in_order(
+                        probes,
+                        CHUNK,
+                        |first, out| {
+                            for (k, o) in out.iter_mut().enumerate() {
+                                *o = plan_of(first + k);
+                            }
+                        },
+                        |first, done| {
+                            for (k, &pr) in done.iter().enumerate() {
+                                probe(first + k, pr);
+                            }
+                        },
+                    );
+                } else {
+                    probes
+                        .par_iter_mut()
+                        .enumerate()
+                        .with_min_len(CHUNK)
+                        .for_each(|(i, o)| *o = plan_of(i));
+                    // Despawns (population shrinkage) reorder the component table; the id
+                    // order is then sorted once and kept while the table holds the same agents.
                     ids.clear();
                     for (id, ..) in agents.contiguous_iter().expect(DENSE) {
                         gather(ids, id.len(), |i| id[i].0);
@@ -138,19 +183,11 @@ impl SimSystem for Move {
                         by_id.sort_unstable_by_key(|&i| ids[i as usize]);
                         by_id_of.clone_from(ids);
                     }
-                }
-                let mut probe = |i: usize| {
-                    let [from, to] = probes[i];
-                    if from == NO_PROBE {
-                        return;
+                    for &i in by_id.iter() {
+                        probe(i as usize, probes[i as usize]);
                     }
-                    flags[i] = occ.try_move(from as usize, to as usize);
-                };
-                if sorted {
-                    (0..n).for_each(&mut probe);
-                } else {
-                    by_id.iter().for_each(|&i| probe(i as usize));
                 }
+                drop(tables);
                 // 3. Every agent's outcome, in parallel, written into its components: the plan
                 // again (it is a pure function of the agent and its stream) resolved by the
                 // probe. A step into a free voxel or within the agent's own voxel takes the
