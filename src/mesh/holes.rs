@@ -63,26 +63,64 @@ pub fn boundary_loops_with(mesh: &TriMesh, table: &EdgeTable) -> Vec<Vec<u32>> {
 }
 
 /// Fill every hole whose loop has at most `max_edges` edges with a faired patch; returns
-/// (holes filled, triangles added). See [`patch`].
+/// (holes filled, triangles added). See [`patch`]. A loop is a hole only when its patch would
+/// be small beside the surface around it ([`HOLE_SHARE`]): the edge of an open sheet or the
+/// rim of a bowl stays open however few edges it has.
 pub fn fill_holes(mesh: &mut TriMesh, max_edges: usize) -> (usize, usize) {
     let table = EdgeTable::build(mesh.triangles.iter().map(|t| t.as_slice()));
     fill_holes_with(mesh, max_edges, &table)
 }
 
+/// Largest share of the area of a boundary loop's connected piece of surface that the loop's
+/// minimum-area patch may have for the loop to be filled as a hole (0.2). A gap in a scanned
+/// surface is a small part of the surface around it (a cap of 30 degrees cut from a sphere is
+/// 7 % of it); the boundary of an open piece is not: a flat sheet's outer loop spans the whole
+/// sheet (share 1, and filling it would lay a second, reversed copy on it), a hemisphere's rim
+/// half of the hemisphere.
+pub const HOLE_SHARE: f64 = 0.2;
+
 /// [`fill_holes`] with the mesh's edge table given (it is stale afterwards if triangles were
 /// added).
 pub fn fill_holes_with(mesh: &mut TriMesh, max_edges: usize, table: &EdgeTable) -> (usize, usize) {
     let (mut holes, mut added) = (0, 0);
-    for lp in boundary_loops_with(mesh, table) {
-        if lp.len() < 3 || lp.len() > max_edges {
+    let loops: Vec<Vec<u32>> = boundary_loops_with(mesh, table)
+        .into_iter()
+        .filter(|lp| lp.len() >= 3 && lp.len() <= max_edges)
+        .collect();
+    if loops.is_empty() {
+        return (0, 0);
+    }
+    let (piece, piece_area) = piece_areas(mesh);
+    for lp in loops {
+        let p: Vec<DVec3> = lp.iter().map(|&v| mesh.positions[v as usize]).collect();
+        let (area, tris) = min_area_triangulation(&p);
+        if area > HOLE_SHARE * piece_area[piece[lp[0] as usize] as usize] {
             continue;
         }
         holes += 1;
         let before = mesh.triangles.len();
-        patch(mesh, &lp);
+        patch_triangulated(mesh, &lp, &tris);
         added += mesh.triangles.len() - before;
     }
     (holes, added)
+}
+
+/// Per vertex, the representative of its connected piece of surface (vertices linked by
+/// triangles), and per representative the piece's area (m^2; 0 for other indices).
+fn piece_areas(mesh: &TriMesh) -> (Vec<u32>, Vec<f64>) {
+    let n = mesh.positions.len();
+    let mut uf = crate::geom::union_find::UnionFind::new(n);
+    for t in &mesh.triangles {
+        uf.union(t[0], t[1]);
+        uf.union(t[1], t[2]);
+    }
+    let piece: Vec<u32> = (0..n as u32).map(|v| uf.find(v)).collect();
+    let mut area = vec![0.0; n];
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|v| mesh.positions[v as usize]);
+        area[piece[t[0] as usize] as usize] += 0.5 * (b - a).cross(c - a).length();
+    }
+    (piece, area)
 }
 
 /// Ratio of a new vertex's distance to the triangle corners over the local edge length above
@@ -106,13 +144,22 @@ const FAIR_SWEEPS: usize = 200;
 ///    (the discrete membrane energy minimiser, Kobbelt et al. 1998), Gauss-Seidel in vertex
 ///    order.
 pub fn patch(mesh: &mut TriMesh, lp: &[u32]) {
-    let k = lp.len();
-    if k < 3 {
+    if lp.len() < 3 {
         return;
     }
-    let pos = |v: u32, m: &TriMesh| m.positions[v as usize];
-    // 1. minimum-area triangulation over loop positions
-    let p: Vec<DVec3> = lp.iter().map(|&v| pos(v, mesh)).collect();
+    let p: Vec<DVec3> = lp.iter().map(|&v| mesh.positions[v as usize]).collect();
+    let (_, tris) = min_area_triangulation(&p);
+    patch_triangulated(mesh, lp, &tris);
+}
+
+/// The minimum-area triangulation of the closed polygon `p` (Barequet & Sharir 1995, by
+/// dynamic programming: W(i, k) = min over m of W(i, m) + W(m, k) + area(i, m, k)): its area
+/// (m^2) and its triangles as corner indices into `p`, in the loop's orientation.
+fn min_area_triangulation(p: &[DVec3]) -> (f64, Vec<[usize; 3]>) {
+    let k = p.len();
+    if k < 3 {
+        return (0.0, Vec::new());
+    }
     let area = |i: usize, m: usize, j: usize| 0.5 * (p[m] - p[i]).cross(p[j] - p[i]).length();
     let mut w = vec![0.0f64; k * k];
     let mut arg = vec![0usize; k * k];
@@ -130,17 +177,27 @@ pub fn patch(mesh: &mut TriMesh, lp: &[u32]) {
             arg[i * k + j] = best.1;
         }
     }
-    let mut tris: Vec<[u32; 3]> = Vec::with_capacity(k - 2);
+    let mut tris = Vec::with_capacity(k - 2);
     let mut stack = vec![(0usize, k - 1)];
     while let Some((i, j)) = stack.pop() {
         if j < i + 2 {
             continue;
         }
         let m = arg[i * k + j];
-        tris.push([lp[i], lp[m], lp[j]]);
+        tris.push([i, m, j]);
         stack.push((i, m));
         stack.push((m, j));
     }
+    (w[k - 1], tris)
+}
+
+/// Steps 2 and 3 of [`patch`] on the loop `lp` triangulated by `tris` (corner indices into
+/// `lp`, from [`min_area_triangulation`]).
+fn patch_triangulated(mesh: &mut TriMesh, lp: &[u32], tris: &[[usize; 3]]) {
+    let k = lp.len();
+    let pos = |v: u32, m: &TriMesh| m.positions[v as usize];
+    let p: Vec<DVec3> = lp.iter().map(|&v| pos(v, mesh)).collect();
+    let mut tris: Vec<[u32; 3]> = tris.iter().map(|t| t.map(|i| lp[i])).collect();
     // 2. refinement: local edge length sigma per vertex
     let first_new = mesh.positions.len() as u32;
     let mut sigma: std::collections::BTreeMap<u32, f64> = std::collections::BTreeMap::new();

@@ -75,3 +75,49 @@ fn hole_cut_into_a_sphere_is_closed_near_the_sphere() {
     let area = area(&poly);
     assert!((area / (4.0 * PI) - 1.0).abs() < 0.01, "area {area}");
 }
+
+/// The outer loop of an open piece is no hole, however few edges it has: a lone triangle, a
+/// small flat sheet and a coarse hemisphere keep their boundary (filling a flat sheet's loop
+/// would lay a reversed copy of the sheet on it: area doubled, no boundary left), while the
+/// cap cut from the sphere above (1.6 % of its area) is filled.
+#[test]
+fn the_boundary_of_an_open_piece_is_not_filled() {
+    let mut lone = deep_trails::mesh::TriMesh {
+        positions: vec![DVec3::ZERO, DVec3::X, DVec3::Y],
+        triangles: vec![[0, 1, 2]],
+    };
+    assert_eq!(fill_holes(&mut lone, 30), (0, 0));
+    assert_eq!(lone.triangles.len(), 1);
+
+    // a 5 x 5 grid of points 0.1 m apart, split into triangles: 16 boundary edges
+    let mut sheet = deep_trails::mesh::TriMesh::default();
+    for j in 0..5 {
+        for i in 0..5 {
+            sheet
+                .positions
+                .push(DVec3::new(0.1 * i as f64, 0.1 * j as f64, 0.0));
+        }
+    }
+    for j in 0..4u32 {
+        for i in 0..4u32 {
+            let v = 5 * j + i;
+            sheet.triangles.push([v, v + 1, v + 6]);
+            sheet.triangles.push([v, v + 6, v + 5]);
+        }
+    }
+    assert_eq!(boundary_loops(&sheet)[0].len(), 16);
+    assert_eq!(fill_holes(&mut sheet, 30), (0, 0));
+    let a = area(&PolyMesh::from(sheet));
+    assert!(
+        (a - 0.16).abs() < 1e-12,
+        "sheet area {a}, expected 0.16 m^2"
+    );
+
+    let cloud = samples::hemisphere(400, 1.0);
+    let r = 2.0 * samples::hex_spacing(2.0 * PI, 400);
+    let (mut bowl, _) = ball_pivot(&cloud.points, &cloud.normals, &[r]).unwrap();
+    let rim = boundary_loops(&bowl).iter().map(Vec::len).max().unwrap();
+    let before = bowl.triangles.len();
+    assert_eq!(fill_holes(&mut bowl, rim), (0, 0), "rim of {rim} edges");
+    assert_eq!(bowl.triangles.len(), before);
+}
