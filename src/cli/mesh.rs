@@ -71,6 +71,9 @@ fn parse_radii(s: &str) -> Result<Radii, CliError> {
 }
 
 fn out_format(p: &Path) -> Result<OutFormat, CliError> {
+    if p.is_dir() {
+        super::check_out_file("--out", p)?;
+    }
     match p
         .extension()
         .and_then(|e| e.to_str())
@@ -86,6 +89,11 @@ fn out_format(p: &Path) -> Result<OutFormat, CliError> {
             p.display()
         ))),
     }
+}
+
+/// Whether `a` and `b` name the same existing file.
+fn same_file(a: &Path, b: &Path) -> bool {
+    matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
 }
 
 fn input_error(path: &Path, e: MeshError) -> CliError {
@@ -134,18 +142,24 @@ pub fn run(args: MeshArgs) -> Result<(), CliError> {
     };
     validate_params(&params).map_err(|e| CliError::input(format!("--{e}")))?;
     let data = read_ply(&args.cloud).map_err(CliError::input)?;
-    if args.out.is_dir() {
-        return Err(CliError::input(format!(
-            "--out {}: is a folder; expected the path of the mesh file to write",
-            args.out.display()
-        )));
+    super::check_out_file("--out", &args.out)?;
+    for (flag, path) in [("--png", &args.png), ("--report", &args.report)] {
+        if let Some(path) = path {
+            super::check_out_file(flag, path)?;
+        }
     }
-    let folder = args
-        .out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    super::check_out_dir(folder)?;
+    for (flag, path) in [
+        ("--out", Some(&args.out)),
+        ("--png", args.png.as_ref()),
+        ("--report", args.report.as_ref()),
+    ] {
+        if path.is_some_and(|p| same_file(p, &args.cloud)) {
+            return Err(CliError::input(format!(
+                "{flag} {}: is the input cloud; expected another file (the cloud would be overwritten)",
+                args.cloud.display()
+            )));
+        }
+    }
     let mut cloud = OrientedCloud::new(data.points, data.normals);
     cloud.validate().map_err(|e| input_error(&args.cloud, e))?;
     if normals != NormalMode::Estimate && !cloud.has_normals() {

@@ -83,6 +83,10 @@ impl From<crate::io::WriteError> for CliError {
     }
 }
 
+/// Most worker threads [`init_threads`] starts: beyond a few per core they only cost memory
+/// (a stack each) and start-up time, and tens of thousands exhaust the process's memory maps.
+pub const MAX_THREADS: usize = 1024;
+
 /// Configure the global thread pool used by all parallel kernels.
 pub fn init_threads(threads: Option<usize>) -> Result<usize, CliError> {
     let n = match threads {
@@ -100,6 +104,12 @@ pub fn init_threads(threads: Option<usize>) -> Result<usize, CliError> {
             Err(_) => std::thread::available_parallelism().map_or(1, |n| n.get()),
         },
     };
+    if n > MAX_THREADS {
+        let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+        return Err(CliError::input(format!(
+            "{n} worker threads asked for: expected at most {MAX_THREADS} (this machine has {cores} cores; results never depend on the count)"
+        )));
+    }
     rayon::ThreadPoolBuilder::new()
         .num_threads(n)
         .build_global()
@@ -136,14 +146,49 @@ pub fn main() -> u8 {
 /// creating and removing a probe file there, which works for root as the system decides it).
 /// Nothing is left behind.
 pub fn check_out_dir(out: &std::path::Path) -> Result<(), CliError> {
-    let shown = out.display();
-    if out.exists() && !out.is_dir() {
+    check_folder("--out", out, out)
+}
+
+/// The check of [`check_out_dir`] for a file that a command writes at the end (`flag` names
+/// its option, `--png` say): made before any work, so that a path that cannot be written fails
+/// at once with exit 2 instead of after the work, beside the outputs already written.
+pub fn check_out_file(flag: &str, file: &std::path::Path) -> Result<(), CliError> {
+    if file.is_dir() {
         return Err(CliError::input(format!(
-            "--out {shown}: exists and is a file; expected a folder (or a path where one can be made)"
+            "{flag} {}: is a folder; expected the path of a file to write",
+            file.display()
         )));
     }
+    let folder = file
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    check_folder(flag, file, folder)
+}
+
+/// `folder` (the path `shown` given with `flag`, or the folder of that file) is a folder, or
+/// can be made, in a folder that can be written.
+fn check_folder(
+    flag: &str,
+    shown: &std::path::Path,
+    folder: &std::path::Path,
+) -> Result<(), CliError> {
+    let dir_itself = shown == folder;
+    let shown = shown.display();
+    if folder.exists() && !folder.is_dir() {
+        return Err(CliError::input(if dir_itself {
+            format!(
+                "{flag} {shown}: exists and is a file; expected a folder (or a path where one can be made)"
+            )
+        } else {
+            format!(
+                "{flag} {shown}: {} is a file, so no file can be written inside it; expected a folder",
+                folder.display()
+            )
+        }));
+    }
     // the nearest folder that exists: the outputs (and any missing folders) go there
-    let mut dir = out;
+    let mut dir = folder;
     while !dir.exists() {
         match dir.parent() {
             Some(p) if !p.as_os_str().is_empty() => dir = p,
@@ -155,7 +200,7 @@ pub fn check_out_dir(out: &std::path::Path) -> Result<(), CliError> {
     }
     if !dir.is_dir() {
         return Err(CliError::input(format!(
-            "--out {shown}: {} is a file, so no folder can be made inside it; expected a folder",
+            "{flag} {shown}: {} is a file, so no folder can be made inside it; expected a folder",
             dir.display()
         )));
     }
@@ -166,7 +211,7 @@ pub fn check_out_dir(out: &std::path::Path) -> Result<(), CliError> {
             Ok(())
         }
         Err(e) => Err(CliError::input(format!(
-            "--out {shown}: cannot write in {} ({e}); expected a writable folder",
+            "{flag} {shown}: cannot write in {} ({e}); expected a writable folder",
             dir.display()
         ))),
     }

@@ -64,6 +64,7 @@ impl OrientedCloud {
                     .expect("a non-finite coordinate"),
             });
         }
+        check_spread(&self.points)?;
         if self.normals.is_empty() {
             return Ok(());
         }
@@ -92,4 +93,39 @@ impl OrientedCloud {
             .for_each(|n| *n /= n.length());
         Ok(())
     }
+}
+
+/// The points span a surface: they neither all coincide nor all lie on one straight line
+/// (judged by the principal variances of the points, Pearson 1901: the second largest must be
+/// more than 1e-12 of the largest, a relative spread of 1e-6). Ball pivoting finds no triangle
+/// on such a cloud, and a normal estimate has no plane to fit.
+fn check_spread(points: &[DVec3]) -> Result<(), MeshError> {
+    // a serial sum: the same bits, and so the same message, on any thread count
+    let mean = points.iter().copied().sum::<DVec3>() / points.len() as f64;
+    let (variances, axes) =
+        crate::geom::symmetric_eigen(crate::geom::scatter(points.iter().map(|p| *p - mean)));
+    let largest = variances[2].max(0.0);
+    if largest <= 0.0 {
+        return Err(MeshError::Degenerate(format!(
+            "all {} points coincide at ({}, {}, {})",
+            points.len(),
+            mean.x,
+            mean.y,
+            mean.z
+        )));
+    }
+    if variances[1] <= 1e-12 * largest {
+        let d = axes[2];
+        return Err(MeshError::Degenerate(format!(
+            "the {} points lie on one straight line (through ({}, {}, {}) along ({:.4}, {:.4}, {:.4})); a surface needs points spread in two directions",
+            points.len(),
+            mean.x,
+            mean.y,
+            mean.z,
+            d.x,
+            d.y,
+            d.z
+        )));
+    }
+    Ok(())
 }

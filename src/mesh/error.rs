@@ -35,6 +35,9 @@ pub enum MeshError {
         /// What is wrong.
         message: String,
     },
+    /// The points span no surface (they coincide or lie on a line).
+    #[error("{0}")]
+    Degenerate(String),
     /// The reconstruction produced no triangle.
     #[error(
         "ball pivoting produced no triangle (radii {radii:?}); the cloud may be too sparse for them"

@@ -274,10 +274,31 @@ pub fn reconstruct_with<R: Send>(
             }
         }
     }
+    // A ball wider than the whole cloud rests on no three points the way pivoting assumes (it
+    // spans the convex hull at best, and its pivots cross the surface): radii given so are
+    // refused, radii derived from the spacing of a tiny cloud are cut to its size.
+    let (lo, hi) = cloud.points.iter().fold(
+        (glam::DVec3::INFINITY, glam::DVec3::NEG_INFINITY),
+        |(lo, hi), q| (lo.min(*q), hi.max(*q)),
+    );
+    let extent = lo.distance(hi);
     let radii = match &p.radii {
         Radii::List(r) => r.clone(),
-        Radii::Auto => auto_radii_from_knn(&knn, &p.radius_factors),
+        Radii::Auto => {
+            let mut r = auto_radii_from_knn(&knn, &p.radius_factors);
+            r.iter_mut().for_each(|r| *r = r.min(extent));
+            r.dedup();
+            r
+        }
     };
+    if let Some(r) = radii.iter().find(|r| **r > extent) {
+        return Err(MeshError::Parameter {
+            name: "radii",
+            message: format!(
+                "ball radius {r} is larger than the whole cloud (bounding-box diagonal {extent:.6}); expected radii of a few point spacings"
+            ),
+        });
+    }
     drop(knn);
     tracing::info!("ball pivoting {} points with radii {radii:?}", cloud.len());
     let lap = |what: &str| {

@@ -142,3 +142,62 @@ fn bad_arguments_are_exit_code_2() {
         &["expected increasing radii"],
     );
 }
+
+#[test]
+fn clouds_that_span_no_surface_are_named_as_such() {
+    let nrm = "property float nx\nproperty float ny\nproperty float nz\nend_header\n";
+    let coincident = format!("{HEAD}{nrm}{}", "1 2 3 0 0 1\n".repeat(4));
+    expect_input_error("same.ply", coincident.as_bytes(), "all 4 points coincide");
+    let line = format!("{HEAD}{nrm}0 0 0 0 0 1\n1 0 0 0 0 1\n2 0 0 0 0 1\n3 0 0 0 0 1\n");
+    expect_input_error("line.ply", line.as_bytes(), "lie on one straight line");
+}
+
+/// Output paths that cannot be written, and a ball larger than the cloud, are refused before
+/// any work: exit 2 and no mesh file beside them. The flag is named.
+#[test]
+fn unwritable_outputs_and_oversized_radii_are_refused_before_the_work() {
+    let w = Workdir::new();
+    sphere_cloud(w.dir());
+    w.write("afile", "not a folder");
+    for flag in ["--png", "--report"] {
+        let bad = "afile/x.out";
+        w.expect_rejected(
+            &["mesh", "sphere.ply", "--out", "m.ply", flag, bad],
+            &format!("{flag} {bad}: afile is a file"),
+            &[],
+        );
+    }
+    w.expect_rejected(
+        &["mesh", "sphere.ply", "--out", "sphere.ply"],
+        "is the input cloud",
+        &[],
+    );
+    // the unit sphere's bounding box has a diagonal of 2 sqrt 3 = 3.46
+    w.expect_rejected(
+        &["mesh", "sphere.ply", "--out", "m.ply", "--radii", "0.1,4.0"],
+        "ball radius 4 is larger than the whole cloud",
+        &[],
+    );
+}
+
+/// Three points meshed with the automatic radii (which, from their spacing, would exceed the
+/// cloud and are cut to its size) give their one triangle: area 0.5, three boundary edges,
+/// not a doubled, closed pair.
+#[test]
+fn three_points_give_one_triangle() {
+    let w = Workdir::new();
+    let tri = format!(
+        "{}property float nx\nproperty float ny\nproperty float nz\nend_header\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n",
+        HEAD.replace("vertex 4", "vertex 3")
+    );
+    w.write("tri.ply", tri);
+    let o = w.run(&[
+        "-q", "mesh", "tri.ply", "--out", "m.ply", "--report", "r.json",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(w.path("r.json")).unwrap()).unwrap();
+    assert_eq!(r["triangles"], 1, "{r}");
+    assert_eq!(r["boundary_edges"], 3, "{r}");
+    assert!((r["area"].as_f64().unwrap() - 0.5).abs() < 1e-12, "{r}");
+}
