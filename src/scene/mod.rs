@@ -93,7 +93,11 @@ pub(crate) fn field_value_offset(text: &str, entry_offset: usize, field: &str) -
     let rest = text.get(entry_offset..)?;
     let rest = &rest[..message::value_text(rest).len()];
     let key = format!("{field}:");
-    let p = rest.find(&key)?;
+    let comments = comment_spans(rest);
+    let p = rest
+        .match_indices(&key)
+        .map(|(o, _)| o)
+        .find(|&o| !in_spans(&comments, o))?;
     let after = &rest[p + key.len()..];
     Some(entry_offset + p + key.len() + (after.len() - after.trim_start().len()))
 }
@@ -132,9 +136,63 @@ fn check_scene(scene: &Scene, file: &str, text: &str) -> Result<(), SceneError> 
     Ok(())
 }
 
-/// Byte offset of the `nth` occurrence of `needle`.
+/// Byte offset of the `nth` occurrence of `needle` outside comments.
 pub(crate) fn find_offset(text: &str, needle: &str, nth: usize) -> Option<usize> {
-    text.match_indices(needle).nth(nth - 1).map(|(o, _)| o)
+    let comments = comment_spans(text);
+    text.match_indices(needle)
+        .map(|(o, _)| o)
+        .filter(|&o| !in_spans(&comments, o))
+        .nth(nth - 1)
+}
+
+/// Byte ranges of the comments of RON text: `//` to the end of the line and `/* */` blocks
+/// (which nest in RON), not counting comment marks inside string literals.
+pub(crate) fn comment_spans(text: &str) -> Vec<std::ops::Range<usize>> {
+    let b = text.as_bytes();
+    let mut spans = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        match b[i] {
+            b'"' => {
+                i += 1;
+                while i < b.len() && b[i] != b'"' {
+                    i += if b[i] == b'\\' { 2 } else { 1 };
+                }
+                i += 1;
+            }
+            b'/' if b.get(i + 1) == Some(&b'/') => {
+                let end = text[i..].find('\n').map_or(b.len(), |e| i + e);
+                spans.push(i..end);
+                i = end;
+            }
+            b'/' if b.get(i + 1) == Some(&b'*') => {
+                let (start, mut depth) = (i, 0usize);
+                while i < b.len() {
+                    if b[i] == b'/' && b.get(i + 1) == Some(&b'*') {
+                        depth += 1;
+                        i += 2;
+                    } else if b[i] == b'*' && b.get(i + 1) == Some(&b'/') {
+                        depth -= 1;
+                        i += 2;
+                        if depth == 0 {
+                            break;
+                        }
+                    } else {
+                        i += 1;
+                    }
+                }
+                spans.push(start..i.min(b.len()));
+            }
+            _ => i += 1,
+        }
+    }
+    spans
+}
+
+/// Whether byte `offset` lies in one of `spans` (sorted, disjoint).
+fn in_spans(spans: &[std::ops::Range<usize>], offset: usize) -> bool {
+    let k = spans.partition_point(|r| r.end <= offset);
+    spans.get(k).is_some_and(|r| r.contains(&offset))
 }
 
 /// 1-based line and column (in characters) of byte `offset` of `text`.

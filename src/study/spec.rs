@@ -271,6 +271,15 @@ impl StudySpec {
                     if let Some(bad) = ls.iter().find(|c| c.is_empty()) {
                         return Err(format!("Listed layouts: a layout has no cue ({bad:?})"));
                     }
+                    for (k, cues) in ls.iter().enumerate() {
+                        if let Some(j) = cues.iter().position(|c| !c.iter().all(|x| x.is_finite()))
+                        {
+                            return Err(format!(
+                                "Listed layouts: cue {j} of layout {k} is {:?}; expected a finite point (m)",
+                                cues[j]
+                            ));
+                        }
+                    }
                 }
                 LayoutSource::Random {
                     count,

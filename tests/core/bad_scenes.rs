@@ -135,6 +135,29 @@ fn agents_outside_the_field_are_rejected_by_validate_too() {
     );
 }
 
+/// A comment that quotes the spawner (`Agents(count: ...)`, a `region:` field) above the
+/// scene does not draw the caret: it sits on the entry itself.
+#[test]
+fn a_spawner_quoted_in_a_comment_does_not_take_the_caret() {
+    let bad = mutant(
+        "Agents(count: 50)",
+        "Agents(count: 50, region: Box(min: (5.0, 5.0, 5.0), max: (6.0, 6.0, 6.0)))",
+    );
+    let t = format!(
+        "// Agents(count: N, region: Box(...)) spawns the agents /* Agents(count: */\n{bad}"
+    );
+    let at = t.find("Box(min").unwrap();
+    let l = t[..at].matches('\n').count() + 1;
+    let c = at - t[..at].rfind('\n').unwrap();
+    assert_eq!(l, 8, "the entry's line");
+    assert_rejected(
+        &t,
+        l,
+        c,
+        &["region must be a region holding free voxels of the field"],
+    );
+}
+
 #[test]
 fn more_agents_than_free_voxels_are_rejected_by_validate_too() {
     // 16 x 16 x 8 = 2048 voxels

@@ -67,3 +67,35 @@ fn rayon_num_threads_applies_without_threads_flag() {
     run(dir.path(), "flag1", &["-q", "--threads", "1"], Some("3"));
     assert_eq!(threads(dir.path(), "flag1"), 1);
 }
+
+/// A thread count beyond the limit (1024) is refused up front with exit 2, from the flag and
+/// from the variable alike, before any thread starts (100 000 threads would exhaust the
+/// process's memory maps); nothing is written.
+#[test]
+fn absurd_thread_counts_are_refused_with_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("pipe.ron");
+    std::fs::write(&scene, SCENE).unwrap();
+    for (flag, env) in [(Some("100000"), None), (None, Some("5000"))] {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_deep-trails"));
+        c.env_remove("RAYON_NUM_THREADS");
+        if let Some(n) = flag {
+            c.args(["--threads", n]);
+        }
+        if let Some(n) = env {
+            c.env("RAYON_NUM_THREADS", n);
+        }
+        let o = c
+            .arg("run")
+            .arg(&scene)
+            .arg("--out")
+            .arg(dir.path().join("out"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains("expected at most 1024"), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(!dir.path().join("out").exists());
+    }
+}

@@ -5,7 +5,8 @@
 //! The kernels' own tests, one file per library module: geometry (`closest_point`, `eigen`,
 //! `normal`, `orient`, `point_index`, `surface_nets`, `union_find`), rendering (`camera`,
 //! `colormap`, `font`, `heatmap`, `overlay`, `plot`, `raster`, `ticks`), formats (`atomic`,
-//! `ply_format`, `polyline_obj`, `vti`), scene messages and the seeded generator (`rng`).
+//! `ply_format`, `polyline_obj`, `vti`), scene messages, the seeded generator (`rng`) and the
+//! in-order pipeline (`in_order`).
 
 mod atomic;
 mod bad_scenes;
@@ -18,6 +19,7 @@ mod determinism;
 mod eigen;
 mod font;
 mod heatmap;
+mod in_order;
 mod normal;
 mod orient;
 mod overlay;
