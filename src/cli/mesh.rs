@@ -40,7 +40,9 @@ pub struct MeshArgs {
     /// Write a PNG picture of the mesh coloured by element quality (worst threshold ratio).
     #[arg(long, value_name = "PATH")]
     pub png: Option<PathBuf>,
-    /// Largest hole to fill, in boundary edges (0: none).
+    /// Largest hole to fill, in boundary edges (0: none). A loop counts as a hole only when its
+    /// patch would cover at most a fifth of the surface piece it bounds: the edge of an open
+    /// sheet or the rim of a bowl stays open.
     #[arg(long, default_value_t = 30, value_name = "EDGES")]
     pub max_hole_edges: usize,
 }

@@ -235,7 +235,7 @@ fn run_stage(world: &mut World, p: &StructureParams) -> Result<(), String> {
         .collect();
     let Some(shell) = world.get_resource::<ShellMesh>() else {
         return Err(
-            "Structure needs the shell mesh of a mesh stage (ReconstructMesh) before it".into(),
+            "Structure needs a shell mesh made before it runs: ReconstructMesh or LoadMesh in an earlier stage, or before Structure in this stage's systems".into(),
         );
     };
     let mesh = &shell.mesh;

@@ -23,6 +23,7 @@ impl bevy_app::Plugin for FieldPlugin {
     fn build(&self, app: &mut bevy_app::App) {
         use crate::sim::RegisterOutputs;
         app.add_sim_system::<Diffuse>();
-        app.add_streamed_output("field", "field.vti", outputs::field_vti);
+        app.add_streamed_output("field", "field.vti", outputs::field_vti)
+            .add_summary_section("field", outputs::field_section);
     }
 }

@@ -223,7 +223,8 @@ pub fn rewrite(raw: &str, text: &str, offset: usize) -> Rewritten {
         "Expected comma" => keep(format!(
             "expected `,` or a closing bracket after `{name}: {value}`"
         )),
-        "Integer is out of bounds" if value.starts_with('-') => at_value(
+        // `-1`, or `Steps(-1)` for a tuple variant's whole number
+        "Integer is out of bounds" if value.contains('-') => at_value(
             &f,
             format!("`{name}` must be a whole number >= 0, found `{value}`"),
         ),

@@ -123,7 +123,15 @@ fn check_scene(scene: &Scene, file: &str, text: &str) -> Result<(), SceneError> 
             _ => None,
         };
         if let Some(msg) = bad {
-            let (line, col) = find(text, &format!("\"{}\"", s.name), 1);
+            // the caret on the stage's `run:` value (its first after the stage's name)
+            let name_at = find_offset(text, &format!("\"{}\"", s.name), 1).unwrap_or(0);
+            let comments = comment_spans(text);
+            let at = text[name_at..]
+                .match_indices("run:")
+                .map(|(o, _)| name_at + o)
+                .find(|&o| !in_spans(&comments, o))
+                .map_or(name_at, |o| skip_blanks(text, o + "run:".len()));
+            let (line, col) = line_col(text, at);
             return Err(SceneError::at(
                 file,
                 text,
@@ -187,6 +195,11 @@ pub(crate) fn comment_spans(text: &str) -> Vec<std::ops::Range<usize>> {
         }
     }
     spans
+}
+
+/// `from` moved past blanks.
+fn skip_blanks(text: &str, from: usize) -> usize {
+    from + (text[from..].len() - text[from..].trim_start().len())
 }
 
 /// Whether byte `offset` lies in one of `spans` (sorted, disjoint).

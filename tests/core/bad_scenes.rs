@@ -221,9 +221,10 @@ fn a_byte_order_mark_is_accepted_and_positions_stay_those_the_editor_shows() {
     w.write("bad.ron", format!("\u{feff}{GOOD}"));
     let o = w.run(&args("validate"));
     assert_eq!(o.code, 0, "{}", o.stderr);
-    // a BOM on a one-line scene: the error's column is counted without it
+    // a BOM on a one-line scene: the error's column is counted without it (the caret on the
+    // stage's `run:` value)
     let one_line = "Scene(name: \"x\", stages: [Stage(name: \"t\", run: Steps(0))])";
-    let col = one_line.find("\"t\"").unwrap() + 1;
+    let col = one_line.find("Steps(0)").unwrap() + 1;
     assert_bytes_rejected(
         format!("\u{feff}{one_line}").as_bytes(),
         1,

@@ -99,3 +99,38 @@ fn absurd_thread_counts_are_refused_with_exit_2() {
         assert!(!dir.path().join("out").exists());
     }
 }
+
+/// `summary.json` keeps the documented key order (engine keys, then the sections in the
+/// plugins' order, `timing` last), and its `field` section echoes the scene's grid and
+/// brackets the final attractant: min <= mean <= max, total = mean x voxel count.
+#[test]
+fn summary_keys_keep_their_order_and_the_field_section_describes_the_grid() {
+    let dir = tempfile::tempdir().unwrap();
+    run(dir.path(), "s", &["-q"], None);
+    let text = std::fs::read_to_string(dir.path().join("s/summary.json")).unwrap();
+    let s: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let keys: Vec<&str> = s.as_object().unwrap().keys().map(String::as_str).collect();
+    assert_eq!(
+        keys,
+        [
+            "schema_version",
+            "version",
+            "scene",
+            "seed",
+            "files",
+            "removed_files",
+            "stale_files",
+            "stages",
+            "field",
+            "trails",
+            "timing"
+        ]
+    );
+    let f = &s["field"];
+    assert_eq!(f["dims"], serde_json::json!([16, 16, 8]), "{f}");
+    assert_eq!(f["voxel_size_m"], 0.05, "{f}");
+    assert_eq!(f["boundary"], "Closed", "{f}");
+    let [min, mean, max, total] = ["min", "mean", "max", "total"].map(|k| f[k].as_f64().unwrap());
+    assert!(min <= mean && mean <= max && max > 0.0, "{f}");
+    assert!((total - mean * 2048.0).abs() <= 1e-9 * total, "{f}");
+}

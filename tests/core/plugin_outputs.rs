@@ -138,7 +138,8 @@ fn outputs_keep_the_plugins_registration_order() {
     assert_eq!(
         sections,
         [
-            "trails", "network", "planes", "mesh", "isomesh", "fe", "bodies", "ornament", "pour"
+            "field", "trails", "network", "planes", "mesh", "isomesh", "fe", "bodies", "ornament",
+            "pour"
         ]
     );
     assert_eq!(reg.outputs().next(), Some("field"));

@@ -244,7 +244,15 @@ fn checks_of_the_whole_model_name_the_card_and_field() {
     ];
     for (from, to, line, field, message) in cases {
         let (text, _) = mutant(from, to);
-        assert_rejected(&text, line, &[field, message]);
+        let (w, args) = fe_on(&text, &[]);
+        let o = w.expect_rejected(&args, &format!("bad.k:{line}"), &[field, message]);
+        // the place names the card once: `field ENDTIM of *CONTROL_TERMINATION: ENDTIM ...`
+        let keyword = field.rsplit(' ').next().unwrap();
+        assert!(
+            !o.stderr.contains(&format!("{keyword}: {keyword}")),
+            "{}",
+            o.stderr
+        );
     }
     // found by the solver's set-up, placed the same way: a node no element holds
     let (text, _) = mutant("6,2,1,0\n", "6,2,1,0\n7,5,5,0\n");

@@ -98,7 +98,15 @@ impl Places {
             _ => field,
         };
         match card.field(name) {
-            Some(f) => self.at(file, &card.keyword, f, message),
+            // the place names the field and its card: a check about a keyword's card gives
+            // the bare message, without the card's name again in front of it
+            Some(f) => match err {
+                ModelError::Invalid {
+                    what: Subject::Keyword(_),
+                    message,
+                } => self.at(file, &card.keyword, f, message.clone()),
+                _ => self.at(file, &card.keyword, f, message),
+            },
             None => DeckError::at(file, self.last_line.max(1), 1, "", message),
         }
     }
