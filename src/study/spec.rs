@@ -201,7 +201,7 @@ impl StudySpec {
             ))
         })?;
         spec.check()
-            .map_err(|m| StudyError::Input(crate::scene::SceneError::whole(file, m)))?;
+            .map_err(|m| StudyError::Input(m.locate(file, text)))?;
         Ok(spec)
     }
 
@@ -217,35 +217,52 @@ impl StudySpec {
         Self::parse(&text, &file)
     }
 
-    /// Range checks that need no base scene.
-    fn check(&self) -> Result<(), String> {
+    /// Range checks that need no base scene; an error names the text it is about.
+    fn check(&self) -> Result<(), Misplaced> {
         if !(self.cue_radius.is_finite() && self.cue_radius >= 0.0) {
-            return Err(format!(
-                "cue_radius: expected >= 0 m, got {}",
-                self.cue_radius
+            return Err(at(
+                "cue_radius:",
+                1,
+                format!("cue_radius: expected >= 0 m, got {}", self.cue_radius),
             ));
         }
         if let Some(t) = self.filter.tolerance
             && !(t.is_finite() && t >= 0.0)
         {
-            return Err(format!("filter tolerance: expected >= 0 m, got {t}"));
+            return Err(at(
+                "tolerance:",
+                1,
+                format!("filter tolerance: expected >= 0 m, got {t}"),
+            ));
         }
         let c = &self.criteria;
         if !(c.angle_deg.is_finite() && (0.0..=90.0).contains(&c.angle_deg)) {
-            return Err(format!(
-                "criteria angle_deg: expected 0..=90 degrees, got {}",
-                c.angle_deg
+            return Err(at(
+                "angle_deg:",
+                1,
+                format!(
+                    "criteria angle_deg: expected 0..=90 degrees, got {}",
+                    c.angle_deg
+                ),
             ));
         }
         if let Some((lo, hi)) = c.elevation
             && !(lo.is_finite() && hi.is_finite() && lo <= hi)
         {
-            return Err(format!(
-                "criteria elevation: expected (low, high) with low <= high in m, got ({lo}, {hi})"
+            return Err(at(
+                "elevation:",
+                1,
+                format!(
+                    "criteria elevation: expected (low, high) with low <= high in m, got ({lo}, {hi})"
+                ),
             ));
         }
         if !(c.doubly_curved_min.is_finite() && c.doubly_curved_min >= 0.0) {
-            return Err("criteria doubly_curved_min: expected >= 0 1/m^2".into());
+            return Err(at(
+                "doubly_curved_min:",
+                1,
+                "criteria doubly_curved_min: expected >= 0 1/m^2",
+            ));
         }
         let w = &self.weights;
         let all = [
@@ -257,26 +274,48 @@ impl StudySpec {
             w.doubly_curved,
         ];
         if all.iter().any(|x| !(x.is_finite() && *x >= 0.0)) || all.iter().sum::<f64>() <= 0.0 {
-            return Err("weights: expected >= 0 each and a positive sum".into());
+            return Err(at(
+                "weights:",
+                1,
+                "weights: expected >= 0 each and a positive sum",
+            ));
         }
         if self.orientations == Orientations::Best(0) {
-            return Err("orientations: Best(n) needs n >= 1".into());
+            return Err(at("orientations:", 1, "orientations: Best(n) needs n >= 1"));
         }
         if self.layouts.is_empty() {
-            return Err("layouts: give at least one layout source".into());
+            return Err(at(
+                "layouts:",
+                1,
+                "layouts: give at least one layout source",
+            ));
         }
-        for l in &self.layouts {
+        for (k, l) in self.layouts.iter().enumerate() {
+            // the how-manieth source of its kind, to find its entry in the text
+            let kind = std::mem::discriminant(l);
+            let nth = 1 + self.layouts[..k]
+                .iter()
+                .filter(|o| std::mem::discriminant(*o) == kind)
+                .count();
             match l {
                 LayoutSource::Listed(ls) => {
                     if let Some(bad) = ls.iter().find(|c| c.is_empty()) {
-                        return Err(format!("Listed layouts: a layout has no cue ({bad:?})"));
+                        return Err(at(
+                            "Listed(",
+                            nth,
+                            format!("Listed layouts: a layout has no cue ({bad:?})"),
+                        ));
                     }
                     for (k, cues) in ls.iter().enumerate() {
                         if let Some(j) = cues.iter().position(|c| !c.iter().all(|x| x.is_finite()))
                         {
-                            return Err(format!(
-                                "Listed layouts: cue {j} of layout {k} is {:?}; expected a finite point (m)",
-                                cues[j]
+                            return Err(at(
+                                "Listed(",
+                                nth,
+                                format!(
+                                    "Listed layouts: cue {j} of layout {k} is {:?}; expected a finite point (m)",
+                                    cues[j]
+                                ),
                             ));
                         }
                     }
@@ -289,17 +328,25 @@ impl StudySpec {
                     ..
                 } => {
                     if *count == 0 || *cues == 0 {
-                        return Err("Random layouts: count and cues must be >= 1".into());
+                        return Err(at(
+                            "Random(",
+                            nth,
+                            "Random layouts: count and cues must be >= 1",
+                        ));
                     }
-                    check_box(min, max)?;
+                    check_box(min, max).map_err(|m| at("Random(", nth, m))?;
                 }
                 LayoutSource::Grid {
                     min, max, counts, ..
                 } => {
                     if counts.contains(&0) {
-                        return Err("Grid layouts: counts must be >= 1 along each axis".into());
+                        return Err(at(
+                            "Grid(",
+                            nth,
+                            "Grid layouts: counts must be >= 1 along each axis",
+                        ));
                     }
-                    check_box(min, max)?;
+                    check_box(min, max).map_err(|m| at("Grid(", nth, m))?;
                 }
             }
         }
@@ -314,5 +361,42 @@ fn check_box(min: &[f64; 3], max: &[f64; 3]) -> Result<(), String> {
         Err(format!(
             "layout box: expected finite min <= max, got {min:?} .. {max:?}"
         ))
+    }
+}
+
+/// A range error of a study file and the text it is about: the `nth` occurrence of `key`
+/// (outside comments) in the file.
+#[derive(Debug)]
+struct Misplaced {
+    key: &'static str,
+    nth: usize,
+    message: String,
+}
+
+/// A [`Misplaced`] error.
+fn at(key: &'static str, nth: usize, message: impl Into<String>) -> Misplaced {
+    Misplaced {
+        key,
+        nth,
+        message: message.into(),
+    }
+}
+
+impl Misplaced {
+    /// The error at `file:line:col` of its key's value (the key itself for an entry such as
+    /// `Listed(`), or about the whole file when the text does not show the key.
+    fn locate(self, file: &str, text: &str) -> crate::scene::SceneError {
+        match crate::scene::find_offset(text, self.key, self.nth) {
+            Some(o) => {
+                let mut at = o;
+                if self.key.ends_with(':') {
+                    let rest = &text[o + self.key.len()..];
+                    at = o + self.key.len() + (rest.len() - rest.trim_start().len());
+                }
+                let (line, col) = crate::scene::line_col(text, at);
+                crate::scene::SceneError::at(file, text, line, col, self.message)
+            }
+            None => crate::scene::SceneError::whole(file, self.message),
+        }
     }
 }

@@ -49,6 +49,33 @@ fn a_bad_study_file_exits_2_naming_file_line_and_column() {
         "bad.ron:4:5",
         &["layuots"],
     );
+    // range errors point at the value (or the layout source) they are about; a comment
+    // that quotes the key does not take the caret
+    let cases = [
+        (
+            FILTERED.replace("    base:", "    // Grid( and orientations: are optional\n    orientations: Best(0),\n    base:"),
+            "bad.ron:4:19",
+            "Best(n) needs n >= 1",
+        ),
+        (
+            FILTERED.replace("counts: (2, 1, 1)", "counts: (0, 1, 1)"),
+            "bad.ron:9:9",
+            "counts must be >= 1",
+        ),
+        (
+            FILTERED.replace("(0.52, 1.0, 0.7)", "(0.52, NaN, 0.7)"),
+            "bad.ron:5:9",
+            "cue 1 of layout 0",
+        ),
+    ];
+    for (text, place, needle) in cases {
+        w.write("bad.ron", text);
+        w.expect_rejected(
+            &["-q", "study", "bad.ron", "--out", "out"],
+            place,
+            &[needle],
+        );
+    }
     // a base scene without a Cues spawner
     w.write(
         "nocues.ron",
