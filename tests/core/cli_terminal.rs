@@ -110,22 +110,33 @@ fn summary_keys_keep_their_order_and_the_field_section_describes_the_grid() {
     let text = std::fs::read_to_string(dir.path().join("s/summary.json")).unwrap();
     let s: serde_json::Value = serde_json::from_str(&text).unwrap();
     let keys: Vec<&str> = s.as_object().unwrap().keys().map(String::as_str).collect();
-    assert_eq!(
-        keys,
-        [
-            "schema_version",
-            "version",
-            "scene",
-            "seed",
-            "files",
-            "removed_files",
-            "stale_files",
-            "stages",
-            "field",
-            "trails",
-            "timing"
-        ]
-    );
+    // the order the README's table gives: its rows' keys, the row of sections standing for
+    // those this run has (field and trails), in the row's order
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let table = readme
+        .split_once("`summary.json` holds, in\nthis order:")
+        .expect("the README's summary table")
+        .1;
+    let mut expected: Vec<&str> = Vec::new();
+    for row in table
+        .lines()
+        .skip_while(|l| !l.starts_with('|'))
+        .take_while(|l| l.starts_with('|'))
+    {
+        let cell = row.split('|').nth(1).unwrap().trim();
+        let named: Vec<&str> = cell
+            .split(", ")
+            .filter_map(|k| k.strip_prefix('`')?.strip_suffix('`'))
+            .collect();
+        if cell.ends_with("...") {
+            expected.extend(named.into_iter().filter(|k| keys.contains(k)));
+        } else {
+            expected.extend(named);
+        }
+    }
+    assert!(expected.len() >= 10, "{expected:?}");
+    assert_eq!(keys, expected);
     let f = &s["field"];
     assert_eq!(f["dims"], serde_json::json!([16, 16, 8]), "{f}");
     assert_eq!(f["voxel_size_m"], 0.05, "{f}");
