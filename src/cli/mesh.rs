@@ -166,7 +166,7 @@ pub fn run(args: MeshArgs) -> Result<(), CliError> {
     cloud.validate().map_err(|e| input_error(&args.cloud, e))?;
     if normals != NormalMode::Estimate && !cloud.has_normals() {
         return Err(CliError::input(format!(
-            "{}: the vertex element has no nx, ny, nz properties; ball pivoting needs oriented normals (or pass --normals estimate)",
+            "{}: the vertex element has no nx, ny, nz (or normal_x, normal_y, normal_z) properties; ball pivoting needs oriented normals (or pass --normals estimate)",
             args.cloud.display()
         )));
     }

@@ -305,9 +305,13 @@ pub fn parse_ply(path: &Path, bytes: &[u8]) -> Result<PlyData, PlyError> {
             "the vertex element lacks `x`, `y` or `z` properties".into(),
         ));
     };
+    // `nx ny nz` (Stanford, Open3D, MeshLab) or `normal_x normal_y normal_z` (PCL)
     let normal_idx = match (find("nx"), find("ny"), find("nz")) {
         (Some(a), Some(b), Some(c)) => Some([a, b, c]),
-        _ => None,
+        _ => match (find("normal_x"), find("normal_y"), find("normal_z")) {
+            (Some(a), Some(b), Some(c)) => Some([a, b, c]),
+            _ => None,
+        },
     };
     for &k in [ix, iy, iz].iter().chain(normal_idx.iter().flatten()) {
         if matches!(vel.props[k], Property::List(..)) {

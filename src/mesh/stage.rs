@@ -299,6 +299,9 @@ pub fn reconstruct_with<R: Send>(
             ),
         });
     }
+    // kept normals' disagreement (sampled), to name it if pivoting then finds nothing
+    let kept_disagree = (p.normals == NormalMode::Keep)
+        .then(|| inconsistent_share_sampled(&cloud.normals, &sample, &knn));
     drop(knn);
     tracing::info!("ball pivoting {} points with radii {radii:?}", cloud.len());
     let lap = |what: &str| {
@@ -309,7 +312,20 @@ pub fn reconstruct_with<R: Send>(
         )
     };
     lap("normals and radii");
-    let (mut tri, stats) = ball_pivot(&cloud.points, &cloud.normals, &radii)?;
+    let (mut tri, stats) = match ball_pivot(&cloud.points, &cloud.normals, &radii) {
+        // with the normals kept as given, name their disagreement when it is the likely cause
+        Err(MeshError::Empty { radii }) if kept_disagree.is_some() => {
+            let share = kept_disagree.unwrap_or(0.0);
+            if share > INCONSISTENT_SHARE {
+                return Err(MeshError::Normals(format!(
+                    "ball pivoting produced no triangle (radii {radii:?}): {:.0} % of neighbouring normals point opposite ways; re-orient them (normals: Auto, --normals auto) or estimate them",
+                    100.0 * share
+                )));
+            }
+            return Err(MeshError::Empty { radii });
+        }
+        r => r?,
+    };
     lap("ball pivoting");
     // one edge table serves cleaning, hole finding and the measures, unless a step changes
     // the faces

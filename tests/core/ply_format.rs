@@ -45,3 +45,13 @@ fn truncated_binary_is_an_error() {
     assert!(e.contains("claims 2 `vertex` entries"), "{e}");
     assert!(e.contains("4 bytes after the header"), "{e}");
 }
+
+/// PCL names the normal components `normal_x normal_y normal_z`; they read as normals, in the
+/// file's order of properties (here with curvature between them and the position).
+#[test]
+fn pcl_normal_names_read_as_normals() {
+    let src = b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nproperty float curvature\nproperty float normal_x\nproperty float normal_y\nproperty float normal_z\nend_header\n0 0 0 0.1 0 0 1\n1 2 3 0.2 0 1 0\n";
+    let d = parse_ply(Path::new("pcl.ply"), src).unwrap();
+    assert_eq!(d.points, vec![DVec3::ZERO, DVec3::new(1.0, 2.0, 3.0)]);
+    assert_eq!(d.normals, vec![DVec3::Z, DVec3::Y]);
+}

@@ -201,3 +201,21 @@ fn three_points_give_one_triangle() {
     assert_eq!(r["boundary_edges"], 3, "{r}");
     assert!((r["area"].as_f64().unwrap() - 0.5).abs() < 1e-12, "{r}");
 }
+
+/// Normals kept as given (`--normals keep`) that point opposite ways at every other point
+/// leave ball pivoting without a triangle: the error names the normals (exit 2), not the
+/// spacing.
+#[test]
+fn kept_normals_that_disagree_are_named_when_pivoting_finds_nothing() {
+    let w = Workdir::new();
+    let mut c = samples::sphere(2000, 1.0);
+    for n in c.normals.iter_mut().skip(1).step_by(2) {
+        *n = -*n;
+    }
+    write_point_cloud_ply(&w.path("f.ply"), &c.points, &c.normals, PlyFormat::Binary).unwrap();
+    w.expect_rejected(
+        &["-q", "mesh", "f.ply", "--out", "m.ply", "--normals", "keep"],
+        "neighbouring normals point opposite ways",
+        &["--normals auto"],
+    );
+}
