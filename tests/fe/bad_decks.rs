@@ -149,7 +149,16 @@ fn truncated_and_empty_decks_are_rejected_with_a_place() {
         line_of(&seed, "2,1,2,5,6,3"),
         &["N3 of *ELEMENT_SHELL"],
     );
-    assert_rejected("", 1, &["no *ELEMENT_SHELL"]);
+    // cut before the elements: no *END either
+    let (w, args) = fe_on(&seed[..seed.find("*ELEMENT_SHELL").unwrap()], &[]);
+    w.expect_rejected(
+        &args,
+        "bad.k:",
+        &["ends without *END: is the file cut short?"],
+    );
+    assert_rejected("", 1, &["the file is empty"]);
+    assert_rejected(" \n\t\n", 1, &["holds only blanks"]);
+    assert_rejected("*KEYWORD\n\0\0\x01", 2, &["binary data"]);
 }
 
 #[test]

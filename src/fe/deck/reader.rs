@@ -87,6 +87,33 @@ pub fn read_deck_file(path: &Path, unsupported: Unsupported) -> Result<Deck, Dec
             return Err(DeckError::at(&name, line, column, "", message));
         }
     };
+    if text.trim().is_empty() {
+        let what = if text.is_empty() {
+            "the file is empty"
+        } else {
+            "the file holds only blanks"
+        };
+        return Err(DeckError::at(
+            &name,
+            1,
+            1,
+            "",
+            format!(
+                "{what}: expected an LS-DYNA keyword deck (*KEYWORD, *NODE, *ELEMENT_SHELL, ... *END)"
+            ),
+        ));
+    }
+    if let Some(at) = text.find('\0') {
+        let line = text[..at].matches('\n').count() + 1;
+        let column = text[..at].rfind('\n').map_or(at, |p| at - p - 1) + 1;
+        return Err(DeckError::at(
+            &name,
+            line,
+            column,
+            "",
+            "not a text file: it holds binary data (a NUL character here); expected an LS-DYNA keyword deck",
+        ));
+    }
     read_deck(&name, &text, unsupported)
 }
 
@@ -1079,7 +1106,11 @@ impl<'a> Reader<'a> {
                 self.places.last_line,
                 1,
                 "",
-                "the deck has no *ELEMENT_SHELL cards; expected at least one shell element",
+                if self.ended {
+                    "the deck has no *ELEMENT_SHELL cards; expected at least one shell element"
+                } else {
+                    "the deck has no *ELEMENT_SHELL cards and ends without *END: is the file cut short? Expected at least one shell element"
+                },
             ));
         }
         for (s, (line, cols)) in self.model.shells.iter().zip(&self.shell_lines) {
