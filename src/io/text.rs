@@ -22,3 +22,24 @@ pub fn not_utf8_message(bytes: &[u8], byte: u8) -> String {
         )
     }
 }
+
+/// Why UTF-8 `text` is no text document at all, with the 1-based line and column (in
+/// characters) to point at: it is empty, holds only blanks, or holds binary data (a NUL
+/// character); `None` for a text worth parsing.
+pub fn not_a_document(text: &str) -> Option<(usize, usize, &'static str)> {
+    if text.trim().is_empty() {
+        let what = if text.is_empty() {
+            "the file is empty"
+        } else {
+            "the file holds only blanks"
+        };
+        return Some((1, 1, what));
+    }
+    let at = text.find('\0')?;
+    let line_start = text[..at].rfind('\n').map_or(0, |p| p + 1);
+    Some((
+        text[..at].matches('\n').count() + 1,
+        text[line_start..at].chars().count() + 1,
+        "not a text file: it holds binary data (a NUL character here)",
+    ))
+}

@@ -48,31 +48,14 @@ pub fn strip_bom(text: &str) -> &str {
 /// The checks made before the parser sees `text` (already without its byte-order mark): an
 /// empty file, and text that is binary data (a NUL character).
 pub(crate) fn check_text(text: &str, file: &str) -> Result<(), SceneError> {
-    if text.trim().is_empty() {
-        let what = if text.is_empty() {
-            "the file is empty"
-        } else {
-            "the file holds only blanks"
-        };
-        return Err(SceneError::at(
-            file,
-            text,
-            1,
-            1,
-            format!("{what}: expected {EXPECTED_SCENE}"),
-        ));
-    }
-    if let Some(at) = text.find('\0') {
-        let (line, col) = super::line_col(text, at);
-        return Err(SceneError::at(
+    match crate::io::text::not_a_document(text) {
+        Some((line, col, what)) => Err(SceneError::at(
             file,
             text,
             line,
             col,
-            format!(
-                "not a text file: it holds binary data (a NUL character here); expected {EXPECTED_SCENE}"
-            ),
-        ));
+            format!("{what}; expected {EXPECTED_SCENE}"),
+        )),
+        None => Ok(()),
     }
-    Ok(())
 }

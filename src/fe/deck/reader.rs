@@ -87,31 +87,15 @@ pub fn read_deck_file(path: &Path, unsupported: Unsupported) -> Result<Deck, Dec
             return Err(DeckError::at(&name, line, column, "", message));
         }
     };
-    if text.trim().is_empty() {
-        let what = if text.is_empty() {
-            "the file is empty"
-        } else {
-            "the file holds only blanks"
-        };
-        return Err(DeckError::at(
-            &name,
-            1,
-            1,
-            "",
-            format!(
-                "{what}: expected an LS-DYNA keyword deck (*KEYWORD, *NODE, *ELEMENT_SHELL, ... *END)"
-            ),
-        ));
-    }
-    if let Some(at) = text.find('\0') {
-        let line = text[..at].matches('\n').count() + 1;
-        let column = text[..at].rfind('\n').map_or(at, |p| at - p - 1) + 1;
+    if let Some((line, column, what)) = crate::io::text::not_a_document(&text) {
         return Err(DeckError::at(
             &name,
             line,
             column,
             "",
-            "not a text file: it holds binary data (a NUL character here); expected an LS-DYNA keyword deck",
+            format!(
+                "{what}; expected an LS-DYNA keyword deck (*KEYWORD, *NODE, *ELEMENT_SHELL, ... *END)"
+            ),
         ));
     }
     read_deck(&name, &text, unsupported)
