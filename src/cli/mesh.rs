@@ -150,15 +150,26 @@ pub fn run(args: MeshArgs) -> Result<(), CliError> {
             super::check_out_file(flag, path)?;
         }
     }
-    for (flag, path) in [
+    let outputs = [
         ("--out", Some(&args.out)),
         ("--png", args.png.as_ref()),
         ("--report", args.report.as_ref()),
-    ] {
-        if path.is_some_and(|p| same_file(p, &args.cloud)) {
+    ];
+    for (k, &(flag, path)) in outputs.iter().enumerate() {
+        let Some(path) = path else { continue };
+        if same_file(path, &args.cloud) {
             return Err(CliError::input(format!(
                 "{flag} {}: is the input cloud; expected another file (the cloud would be overwritten)",
-                args.cloud.display()
+                path.display()
+            )));
+        }
+        if let Some((other, _)) = outputs[..k]
+            .iter()
+            .find(|(_, o)| o.is_some_and(|o| o == path || same_file(o, path)))
+        {
+            return Err(CliError::input(format!(
+                "{flag} {}: is also the {other} file; expected a file of its own",
+                path.display()
             )));
         }
     }

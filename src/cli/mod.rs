@@ -89,6 +89,11 @@ pub const MAX_THREADS: usize = 1024;
 
 /// Configure the global thread pool used by all parallel kernels.
 pub fn init_threads(threads: Option<usize>) -> Result<usize, CliError> {
+    let source = if threads.is_some() {
+        "--threads"
+    } else {
+        "RAYON_NUM_THREADS"
+    };
     let n = match threads {
         Some(0) => return Err(CliError::input("--threads must be at least 1")),
         Some(n) => n,
@@ -107,7 +112,7 @@ pub fn init_threads(threads: Option<usize>) -> Result<usize, CliError> {
     if n > MAX_THREADS {
         let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
         return Err(CliError::input(format!(
-            "{n} worker threads asked for: expected at most {MAX_THREADS} (this machine has {cores} cores; results never depend on the count)"
+            "{source} {n}: expected at most {MAX_THREADS} worker threads (this machine has {cores} cores; results never depend on the count)"
         )));
     }
     rayon::ThreadPoolBuilder::new()

@@ -224,7 +224,7 @@ impl<'w> Solver<'w> {
             self.cycle()?;
             let c = self.time();
             if c.cycle == start_cycle + 1 {
-                warn_of_a_long_run(&ctl, end_time, c.dt_new, self.model.shells.len());
+                warn_of_a_long_run(&ctl, end_time - c.time, c.dt_new, self.model.shells.len());
             }
             let e = self.energy();
             window_peak = window_peak.max(e.kinetic);
@@ -375,13 +375,13 @@ struct Recorder {
 /// Cycles beyond which [`Solver::run`] warns that the run will be long.
 const LONG_RUN_CYCLES: f64 = 1e8;
 
-/// After the first cycle: a warning when the end time at the current step (`dt`, s) needs
-/// more than [`LONG_RUN_CYCLES`] cycles, with the wall time they would take at 1e7
+/// After the first cycle: a warning when the time still to run (`remaining`, s) at the current
+/// step (`dt`, s) needs more than [`LONG_RUN_CYCLES`] cycles, with the wall time they would take at 1e7
 /// element-cycles per second (a core's order of magnitude), so that an end time or a
 /// stiffness off by powers of ten shows at once rather than as a bar that does not move.
-fn warn_of_a_long_run(ctl: &super::model::Control, end_time: f64, dt: f64, shells: usize) {
-    let by_time = if end_time.is_finite() && dt > 0.0 {
-        end_time / dt
+fn warn_of_a_long_run(ctl: &super::model::Control, remaining: f64, dt: f64, shells: usize) {
+    let by_time = if remaining.is_finite() && dt > 0.0 {
+        remaining / dt
     } else {
         f64::INFINITY
     };
@@ -393,7 +393,7 @@ fn warn_of_a_long_run(ctl: &super::model::Control, end_time: f64, dt: f64, shell
     if cycles > LONG_RUN_CYCLES && cycles.is_finite() {
         let hours = cycles * shells.max(1) as f64 / 1e7 / 3600.0;
         tracing::warn!(
-            "the run needs about {cycles:.2e} cycles (end time {end_time:e} s at a time step of {dt:e} s): on the order of {hours:.1e} hours; check ENDTIM and the material's units"
+            "the run needs about {cycles:.2e} more cycles ({remaining:e} s to go at a time step of {dt:e} s): on the order of {hours:.1e} hours; check ENDTIM and the material's units"
         );
     }
 }

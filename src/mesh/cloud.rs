@@ -105,16 +105,18 @@ fn check_spread(points: &[DVec3]) -> Result<(), MeshError> {
     let (variances, axes) =
         crate::geom::symmetric_eigen(crate::geom::scatter(points.iter().map(|p| *p - mean)));
     let largest = variances[2].max(0.0);
-    if largest <= 0.0 {
+    // equal points, tested as such: their mean need not be representable, and then the
+    // scatter is rounding noise rather than 0
+    if points.iter().all(|p| *p == points[0]) {
         return Err(MeshError::Degenerate(format!(
             "all {} points coincide at ({}, {}, {})",
             points.len(),
-            mean.x,
-            mean.y,
-            mean.z
+            points[0].x,
+            points[0].y,
+            points[0].z
         )));
     }
-    if variances[1] <= 1e-12 * largest {
+    if variances[1] <= 1e-12 * largest || largest <= 0.0 {
         let d = axes[2];
         return Err(MeshError::Degenerate(format!(
             "the {} points lie on one straight line (through ({}, {}, {}) along ({:.4}, {:.4}, {:.4})); a surface needs points spread in two directions",

@@ -123,15 +123,11 @@ fn check_scene(scene: &Scene, file: &str, text: &str) -> Result<(), SceneError> 
             _ => None,
         };
         if let Some(msg) = bad {
-            // the caret on the stage's `run:` value (its first after the stage's name)
-            let name_at = find_offset(text, &format!("\"{}\"", s.name), 1).unwrap_or(0);
-            let comments = comment_spans(text);
-            let at = text[name_at..]
-                .match_indices("run:")
-                .map(|(o, _)| name_at + o)
-                .find(|&o| !in_spans(&comments, o))
-                .map_or(name_at, |o| skip_blanks(text, o + "run:".len()));
-            let (line, col) = line_col(text, at);
+            // the caret on the stage entry's `run:` value, else on the stage's name
+            let at = find_offset(text, "Stage(", i + 1)
+                .and_then(|o| field_value_offset(text, o, "run"))
+                .or_else(|| find_offset(text, &format!("\"{}\"", s.name), 1));
+            let (line, col) = at.map_or((0, 0), |o| line_col(text, o));
             return Err(SceneError::at(
                 file,
                 text,
@@ -161,9 +157,28 @@ pub(crate) fn comment_spans(text: &str) -> Vec<std::ops::Range<usize>> {
     let mut i = 0;
     while i < b.len() {
         match b[i] {
-            b'"' => {
+            // a raw string r"..." or r#"..."#: no escapes, ends at the quote and its hashes
+            b'r' if (i == 0 || !is_ident_byte(b[i - 1]))
+                && matches!(b.get(i + 1), Some(b'"' | b'#')) =>
+            {
+                let hashes = b[i + 1..].iter().take_while(|&&c| c == b'#').count();
+                if b.get(i + 1 + hashes) != Some(&b'"') {
+                    i += 1;
+                    continue;
+                }
+                let close: Vec<u8> = std::iter::once(b'"')
+                    .chain(std::iter::repeat_n(b'#', hashes))
+                    .collect();
+                let body = i + 2 + hashes;
+                i = b[body..]
+                    .windows(close.len())
+                    .position(|w| w == close.as_slice())
+                    .map_or(b.len(), |p| body + p + close.len());
+            }
+            // a string, or a char literal ('"' holds no string)
+            q @ (b'"' | b'\'') => {
                 i += 1;
-                while i < b.len() && b[i] != b'"' {
+                while i < b.len() && b[i] != q {
                     i += if b[i] == b'\\' { 2 } else { 1 };
                 }
                 i += 1;
@@ -197,9 +212,9 @@ pub(crate) fn comment_spans(text: &str) -> Vec<std::ops::Range<usize>> {
     spans
 }
 
-/// `from` moved past blanks.
-fn skip_blanks(text: &str, from: usize) -> usize {
-    from + (text[from..].len() - text[from..].trim_start().len())
+/// Whether `c` can be part of an identifier (so an `r` before a quote is a name's last letter).
+fn is_ident_byte(c: u8) -> bool {
+    c.is_ascii_alphanumeric() || c == b'_'
 }
 
 /// Whether byte `offset` lies in one of `spans` (sorted, disjoint).

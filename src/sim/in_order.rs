@@ -11,13 +11,14 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// Fills `out` chunk by chunk (`chunk` items each, the last one shorter) with
 /// `fill(first, items)`, where `first` is the index in `out` of the chunk's first item, on the
-/// rayon pool's threads and the calling thread; the calling thread passes each chunk, in
-/// chunk order, to `consume(first, items)` once it is filled.
+/// calling thread and the rayon pool's threads less one (so that as many threads work as the
+/// pool has: `--threads 1` fills on the caller alone); the calling thread passes each chunk,
+/// in chunk order, to `consume(first, items)` once it is filled.
 ///
 /// `out` ends as a serial `fill` of every chunk would leave it, and `consume` sees the chunks
 /// in the same order with the same contents, whatever the thread count: which thread fills a
 /// chunk never matters as long as `fill` writes only its own items (it gets no other).
-/// Populations of one chunk run on the calling thread alone.
+/// Inputs of at most one chunk run on the calling thread alone.
 pub fn fill_then_consume_in_order<T: Send>(
     out: &mut [T],
     chunk: usize,
@@ -37,7 +38,7 @@ pub fn fill_then_consume_in_order<T: Send>(
     // Claims the next unfilled chunk and fills it; false once every chunk is claimed.
     let work = || {
         let c = next.fetch_add(1, Ordering::Relaxed);
-        if c >= chunks.len() {
+        if c >= chunks.len() || failed.load(Ordering::Relaxed) {
             return false;
         }
         let guard = FailFlag(&failed);
@@ -49,7 +50,7 @@ pub fn fill_then_consume_in_order<T: Send>(
         true
     };
     rayon::in_place_scope(|s| {
-        for _ in 0..rayon::current_num_threads() {
+        for _ in 1..rayon::current_num_threads() {
             s.spawn(|_| while work() {});
         }
         for (c, items) in chunks.iter().enumerate() {

@@ -305,7 +305,8 @@ pub fn split_timing(v: &mut Value) -> Option<Value> {
             let keys: Vec<String> = m.keys().cloned().collect();
             for k in keys {
                 if is_timing_key(&k) {
-                    if let Some(x) = m.remove(&k) {
+                    // shift_remove: the keys after it keep their order (remove swaps the last in)
+                    if let Some(x) = m.shift_remove(&k) {
                         t.insert(k, x);
                     }
                 } else if let Some(sub) = m.get_mut(&k).and_then(split_timing) {

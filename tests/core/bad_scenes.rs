@@ -158,6 +158,29 @@ fn a_spawner_quoted_in_a_comment_does_not_take_the_caret() {
     );
 }
 
+/// A stage whose `run:` comes before its name: the caret sits on that stage's own `run:`
+/// value. The scene's name is a raw string ending in a backslash (`r"ok\"`), and the comment
+/// after it quotes a stage: the comment is still seen as one, so its `Stage(` takes no caret.
+#[test]
+fn the_run_caret_sits_in_its_own_stage_after_a_raw_string() {
+    let t = GOOD
+        .replacen("name: \"ok\",", "name: r\"ok\\\",", 1)
+        .replacen(
+            "    stages: [",
+            "    // Stage(run: Steps(7), ...) is how a stage reads\n    stages: [",
+            1,
+        )
+        .replacen(
+            "            name: \"trails\",\n",
+            "            run: Steps(0),\n            name: \"trails\",\n",
+            1,
+        )
+        .replacen("            run: Steps(3),\n", "", 1);
+    assert!(t.contains("r\"ok\\\"") && !t.contains("Steps(3)"), "{t}");
+    let (l, c) = place(&t, "Steps(0)");
+    assert_rejected(&t, l, c, &["run: Steps(n) needs n >= 1"]);
+}
+
 #[test]
 fn more_agents_than_free_voxels_are_rejected_by_validate_too() {
     // 16 x 16 x 8 = 2048 voxels

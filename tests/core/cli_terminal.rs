@@ -102,7 +102,7 @@ fn absurd_thread_counts_are_refused_with_exit_2() {
 
 /// `summary.json` keeps the documented key order (engine keys, then the sections in the
 /// plugins' order, `timing` last), and its `field` section echoes the scene's grid and
-/// brackets the final attractant: min <= mean <= max, total = mean x voxel count.
+/// brackets the final attractant: min <= mean <= max.
 #[test]
 fn summary_keys_keep_their_order_and_the_field_section_describes_the_grid() {
     let dir = tempfile::tempdir().unwrap();
@@ -141,7 +141,8 @@ fn summary_keys_keep_their_order_and_the_field_section_describes_the_grid() {
     assert_eq!(f["dims"], serde_json::json!([16, 16, 8]), "{f}");
     assert_eq!(f["voxel_size_m"], 0.05, "{f}");
     assert_eq!(f["boundary"], "Closed", "{f}");
-    let [min, mean, max, total] = ["min", "mean", "max", "total"].map(|k| f[k].as_f64().unwrap());
+    let [min, mean, max] = ["min", "mean", "max"].map(|k| f[k].as_f64().unwrap());
     assert!(min <= mean && mean <= max && max > 0.0, "{f}");
-    assert!((total - mean * 2048.0).abs() <= 1e-9 * total, "{f}");
+    // the total is the trails section's field total (one sum over the same voxels)
+    assert_eq!(f["total"], s["trails"]["field_total"], "{f}");
 }

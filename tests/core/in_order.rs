@@ -6,12 +6,18 @@ use deep_trails::sim::in_order::fill_then_consume_in_order;
 
 #[test]
 fn consumes_every_chunk_once_in_order_with_the_filled_items() {
-    for threads in [1, 2, 3] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
+    // `None`: called from the test's own thread, outside any pool (as the engine's systems
+    // run), with the global pool behind it
+    for threads in [None, Some(1), Some(2), Some(3)] {
+        let run = |f: &(dyn Fn() + Sync)| match threads {
+            None => f(),
+            Some(n) => rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .unwrap()
+                .install(f),
+        };
+        run(&|| {
             let mut out = vec![0u64; 10_007];
             let mut seen = Vec::new();
             fill_then_consume_in_order(
@@ -35,7 +41,7 @@ fn consumes_every_chunk_once_in_order_with_the_filled_items() {
             }
             let firsts: Vec<usize> = seen.iter().map(|s| s.0).collect();
             let expect: Vec<usize> = (0..out.len()).step_by(64).collect();
-            assert_eq!(firsts, expect, "{threads} threads");
+            assert_eq!(firsts, expect, "{threads:?} threads");
             assert_eq!(seen.iter().map(|s| s.1).sum::<usize>(), out.len());
             for &(first, len, sum) in &seen {
                 let direct = out[first..first + len]

@@ -148,6 +148,9 @@ fn clouds_that_span_no_surface_are_named_as_such() {
     let nrm = "property float nx\nproperty float ny\nproperty float nz\nend_header\n";
     let coincident = format!("{HEAD}{nrm}{}", "1 2 3 0 0 1\n".repeat(4));
     expect_input_error("same.ply", coincident.as_bytes(), "all 4 points coincide");
+    // a point whose mean is not representable (the scatter is rounding noise, not 0)
+    let inexact = format!("{HEAD}{nrm}{}", "0.1 0.2 0.3 0 0 1\n".repeat(4));
+    expect_input_error("inexact.ply", inexact.as_bytes(), "all 4 points coincide");
     let line = format!("{HEAD}{nrm}0 0 0 0 0 1\n1 0 0 0 0 1\n2 0 0 0 0 1\n3 0 0 0 0 1\n");
     expect_input_error("line.ply", line.as_bytes(), "lie on one straight line");
 }
@@ -170,6 +173,11 @@ fn unwritable_outputs_and_oversized_radii_are_refused_before_the_work() {
     w.expect_rejected(
         &["mesh", "sphere.ply", "--out", "sphere.ply"],
         "is the input cloud",
+        &[],
+    );
+    w.expect_rejected(
+        &["mesh", "sphere.ply", "--out", "m.ply", "--png", "m.ply"],
+        "--png m.ply: is also the --out file",
         &[],
     );
     // the unit sphere's bounding box has a diagonal of 2 sqrt 3 = 3.46
