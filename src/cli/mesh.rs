@@ -144,12 +144,7 @@ pub fn run(args: MeshArgs) -> Result<(), CliError> {
     };
     validate_params(&params).map_err(|e| CliError::input(format!("--{e}")))?;
     let data = read_ply(&args.cloud).map_err(CliError::input)?;
-    super::check_out_file("--out", &args.out)?;
-    for (flag, path) in [("--png", &args.png), ("--report", &args.report)] {
-        if let Some(path) = path {
-            super::check_out_file(flag, path)?;
-        }
-    }
+    // every file written: a writable place, neither the input nor another output
     let outputs = [
         ("--out", Some(&args.out)),
         ("--png", args.png.as_ref()),
@@ -157,6 +152,7 @@ pub fn run(args: MeshArgs) -> Result<(), CliError> {
     ];
     for (k, &(flag, path)) in outputs.iter().enumerate() {
         let Some(path) = path else { continue };
+        super::check_out_file(flag, path)?;
         if same_file(path, &args.cloud) {
             return Err(CliError::input(format!(
                 "{flag} {}: is the input cloud; expected another file (the cloud would be overwritten)",

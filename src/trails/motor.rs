@@ -124,15 +124,23 @@ impl SimSystem for Move {
                         Some(first)
                     })
                     .collect();
-                let plan_of = |i: usize| {
-                    let t = starts.partition_point(|&s| s <= i) - 1;
-                    let (id, pos, h) = tables[t];
-                    let r = i - starts[t];
-                    let mut rng = StreamRng::new(seed, id[r].0, step);
-                    match plan(&p, &field, pos[r].0, h[r].0, &mut rng) {
-                        Plan::Probe { from, to, .. } => [from as u32, to as u32],
-                        Plan::Done(_, _, true) => IN_VOXEL,
-                        Plan::Done(..) => [NO_PROBE; 2],
+                // The plans of rows `first..` (in table order, across the tables) into `out`:
+                // the table is found once per chunk and followed row by row.
+                let fill = |first: usize, out: &mut [[u32; 2]]| {
+                    let mut t = starts.partition_point(|&s| s <= first) - 1;
+                    for (k, o) in out.iter_mut().enumerate() {
+                        let i = first + k;
+                        while starts.get(t + 1).is_some_and(|&s| s <= i) {
+                            t += 1;
+                        }
+                        let (id, pos, h) = tables[t];
+                        let r = i - starts[t];
+                        let mut rng = StreamRng::new(seed, id[r].0, step);
+                        *o = match plan(&p, &field, pos[r].0, h[r].0, &mut rng) {
+                            Plan::Probe { from, to, .. } => [from as u32, to as u32],
+                            Plan::Done(_, _, true) => IN_VOXEL,
+                            Plan::Done(..) => [NO_PROBE; 2],
+                        };
                     }
                 };
                 probes.clear();
@@ -151,26 +159,16 @@ impl SimSystem for Move {
                 if sorted {
                     // Table order is probe order: each chunk of plans is probed as soon as it
                     // is made, while the pool plans the chunks after it.
-                    fill_then_consume_in_order(
-                        probes,
-                        CHUNK,
-                        |first, out| {
-                            for (k, o) in out.iter_mut().enumerate() {
-                                *o = plan_of(first + k);
-                            }
-                        },
-                        |first, done| {
-                            for (k, &pr) in done.iter().enumerate() {
-                                probe(first + k, pr);
-                            }
-                        },
-                    );
+                    fill_then_consume_in_order(probes, CHUNK, fill, |first, done| {
+                        for (k, &pr) in done.iter().enumerate() {
+                            probe(first + k, pr);
+                        }
+                    });
                 } else {
                     probes
-                        .par_iter_mut()
+                        .par_chunks_mut(CHUNK)
                         .enumerate()
-                        .with_min_len(CHUNK)
-                        .for_each(|(i, o)| *o = plan_of(i));
+                        .for_each(|(c, out)| fill(c * CHUNK, out));
                     // Despawns (population shrinkage) reorder the component table; the id
                     // order is then sorted once and kept while the table holds the same agents.
                     ids.clear();
